@@ -1,0 +1,52 @@
+// Pinhole camera (DESIGN.md): OpenCV's camera frame (x right, y down, z forward), no distortion,
+// with its pose in W and the frame rate of the sequence it films. camera.json reads and writes it.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <string>
+
+namespace skiskill {
+
+struct Camera {
+  int width = 640;   // pixels
+  int height = 480;  // pixels
+  double fx = 1600, fy = 1600;    // focal lengths, pixels
+  double cx = 319.5, cy = 239.5;  // principal point, pixels (pixel centres at integers)
+  double fps = 30;                // frames per second: frame i is at t = i / fps
+  Eigen::Isometry3d cam_from_world = Eigen::Isometry3d::Identity();
+
+  // Pixel of a point given in the camera frame (z > 0).
+  Eigen::Vector2d ProjectFromCam(const Eigen::Vector3d& point_in_cam) const {
+    return {fx * point_in_cam.x() / point_in_cam.z() + cx, fy * point_in_cam.y() / point_in_cam.z() + cy};
+  }
+  Eigen::Vector2d Project(const Eigen::Vector3d& point_in_world) const {
+    return ProjectFromCam(cam_from_world * point_in_world);
+  }
+  // Pixel of a world point and d(pixel)/d(point_in_world).
+  Eigen::Vector2d ProjectWithJacobian(const Eigen::Vector3d& point_in_world,
+                                      Eigen::Matrix<double, 2, 3>* d_pixel_d_point_in_world) const;
+  // Camera centre in W.
+  Eigen::Vector3d CentreInWorld() const { return cam_from_world.inverse().translation(); }
+  // Scales intrinsics and image size (a resolution change).
+  Camera Scaled(double factor) const;
+};
+
+// DESIGN.md's default: at W (15, 0, 0.9), looking along -x; 640x480, f = 1600 px.
+Camera DefaultCamera();
+
+// A camera at `centre_in_world` looking at `target_in_world` with no roll (image down = -z_W as
+// far as the view direction allows).
+Eigen::Isometry3d CamFromWorldLookAt(const Eigen::Vector3d& centre_in_world,
+                                     const Eigen::Vector3d& target_in_world);
+
+// camera.json: {"width", "height", "fx", "fy", "cx", "cy", "fps",
+//               "world_from_cam": {"rotation": [[3x3 row-major]], "translation": [x, y, z]}}
+// translation is the camera centre in W; rotation's columns are the camera axes in W.
+std::string CameraToJson(const Camera& camera);
+// Throws InputError naming the file and field (missing, wrong type, non-positive size or focal
+// length, a rotation that is not orthonormal).
+Camera ReadCameraJson(const std::string& path);
+Camera CameraFromJsonText(const std::string& text, const std::string& path_for_errors);
+
+}  // namespace skiskill
