@@ -1,0 +1,42 @@
+// One small interface over an off-screen OpenGL 3.3 core context. Two backends: OSMesa (Mesa's
+// software rasteriser, removed from Mesa 25.1) and EGL on the surfaceless platform (software or
+// GPU; the future). The renderer draws into its own framebuffer object, so a context needs no
+// window or surface of its own.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "render/gl_functions.h"
+
+namespace skiskill {
+
+enum class GlBackend { kEgl, kOsMesa };
+
+// "egl" or "osmesa".
+std::string_view GlBackendName(GlBackend backend);
+// Parses a backend name; throws InputError (field "backend") for anything else.
+GlBackend ParseGlBackend(std::string_view name);
+// The default: EGL, the path that outlives OSMesa. SKISKILL_GL_BACKEND=osmesa overrides it.
+GlBackend DefaultGlBackend();
+
+class GlContext {
+ public:
+  virtual ~GlContext() = default;
+  // Makes the context current on the calling thread.
+  virtual void MakeCurrent() = 0;
+  virtual GlBackend backend() const = 0;
+  const GlFunctions& gl() const { return gl_; }
+  // GL_RENDERER and GL_VERSION, e.g. "llvmpipe (LLVM 15.0.6, 256 bits) / 3.3 (Core Profile) ...".
+  std::string Description() const;
+
+  // Creates and makes current a context of the given backend. Throws RunError (exit status 1)
+  // naming the backend and why when none can be made.
+  static std::unique_ptr<GlContext> Create(GlBackend backend);
+
+ protected:
+  GlFunctions gl_;
+};
+
+}  // namespace skiskill

@@ -1,0 +1,192 @@
+#include "render/renderer.h"
+
+#include <catch2/catch.hpp>
+#include <functional>
+#include <limits>
+
+#include "common/dof.h"
+
+using namespace skiskill;
+
+namespace {
+
+const BodyModel& Model() {
+  static const BodyModel model = LoadBodyModel(DefaultBodyModelPath());
+  return model;
+}
+
+DofVector SkiingPose(double phase) {
+  DofVector q = DofVector::Zero();
+  auto set = [&](const char* name, double value) { q[DofIndexOrDie(name)] = value; };
+  set("trunk.tx", 0.5 * phase);
+  set("trunk.ty", 0.35 * std::sin(phase));
+  set("trunk.tz", 0.80);
+  set("trunk.ry", 0.25);
+  set("trunk.rz", 0.2 * std::cos(phase));
+  set("r_upper_arm.rx", -0.3);
+  set("l_upper_arm.rx", 0.3);
+  set("r_lower_arm.ry", -0.5);
+  set("l_lower_arm.ry", -0.5);
+  set("r_upper_leg.rx", 0.25 * std::sin(phase));
+  set("l_upper_leg.rx", 0.25 * std::sin(phase));
+  set("r_upper_leg.ry", -0.5);
+  set("l_upper_leg.ry", -0.6);
+  set("r_upper_leg.rz", 0.1);
+  set("l_upper_leg.rz", 0.1);
+  set("r_lower_leg.ry", 0.7);
+  set("l_lower_leg.ry", 0.8);
+  return q;
+}
+
+RenderOptions Options(GlBackend backend, Background background = Background::kSnow) {
+  RenderOptions options;
+  options.backend = backend;
+  options.background = background;
+  return options;
+}
+
+// Nearest hit of the ray through pixel (c, r) with the posed meshes: part index and the hit in W.
+struct Hit {
+  int part = -1;
+  double depth_m = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d point_in_world;
+};
+
+Hit CastRay(const Camera& camera, const BodyData& pose, double c, double r) {
+  const Eigen::Vector3d direction_in_cam((c - camera.cx) / camera.fx, (r - camera.cy) / camera.fy, 1.0);
+  Hit hit;
+  const Eigen::Isometry3d world_from_cam = camera.cam_from_world.inverse();
+  for (int part = 0; part < kNumParts; ++part) {
+    const Mesh& mesh = Model().meshes[part];
+    const Eigen::Isometry3d cam_from_part = camera.cam_from_world * pose.world_from_part[part];
+    for (size_t t = 0; t < mesh.indices.size(); t += 3) {
+      const Eigen::Vector3d a = cam_from_part * mesh.positions_in_part[mesh.indices[t]].cast<double>();
+      const Eigen::Vector3d b = cam_from_part * mesh.positions_in_part[mesh.indices[t + 1]].cast<double>();
+      const Eigen::Vector3d d = cam_from_part * mesh.positions_in_part[mesh.indices[t + 2]].cast<double>();
+      // Moller-Trumbore from the camera centre.
+      const Eigen::Vector3d e1 = b - a, e2 = d - a;
+      const Eigen::Vector3d p = direction_in_cam.cross(e2);
+      const double det = e1.dot(p);
+      if (std::abs(det) < 1e-14) continue;
+      const Eigen::Vector3d s = -a;
+      const double u = s.dot(p) / det;
+      if (u < 0 || u > 1) continue;
+      const Eigen::Vector3d q = s.cross(e1);
+      const double v = direction_in_cam.dot(q) / det;
+      if (v < 0 || u + v > 1) continue;
+      const double z = e2.dot(q) / det;  // direction has unit z, so the parameter is the depth
+      if (z > 0 && z < hit.depth_m) {
+        hit.part = part;
+        hit.depth_m = z;
+        hit.point_in_world = world_from_cam * (direction_in_cam * z);
+      }
+    }
+  }
+  return hit;
+}
+
+}  // namespace
+
+TEST_CASE("both GL backends make a 3.3 core context", "[render]") {
+  for (GlBackend backend : {GlBackend::kEgl, GlBackend::kOsMesa}) {
+    auto context = GlContext::Create(backend);
+    INFO(context->Description());
+    const std::string description = context->Description();
+    const size_t slash = description.find(" / ");
+    REQUIRE(slash != std::string::npos);
+    const double version = std::stod(description.substr(slash + 3));  // "4.5 (Core Profile) ..."
+    CHECK(version >= 3.3);
+    CHECK(description.find("Core Profile") != std::string::npos);
+    CHECK(context->backend() == backend);
+  }
+}
+
+TEST_CASE("part ids and depth agree with rays cast through the posed meshes; flow with moved points",
+          "[render]") {
+  const Camera camera = DefaultCamera();
+  BodyData pose, next_pose;
+  ForwardKinematics(Model(), SkiingPose(0.3), &pose);
+  ForwardKinematics(Model(), SkiingPose(0.45), &next_pose);
+  Renderer renderer(Model(), Options(DefaultGlBackend(), Background::kUniform));
+  RenderedFrame frame;
+  renderer.Render(camera, pose, &next_pose, true, &frame);
+
+  int body_pixels = 0, id_agree = 0, compared = 0;
+  double max_depth_error_m = 0, flow_square_sum = 0;
+  for (int r = 0; r < camera.height; r += 2) {
+    for (int c = 0; c < camera.width; c += 2) {
+      const int id = frame.part_id.at<std::uint8_t>(r, c);
+      if (id == 0) continue;
+      ++body_pixels;
+      const Hit hit = CastRay(camera, pose, c, r);
+      if (hit.part + 1 != id) continue;
+      ++id_agree;
+      max_depth_error_m = std::max(max_depth_error_m, std::abs(frame.depth_m.at<float>(r, c) - hit.depth_m));
+      // The same surface point one pose later, projected: the flow of a projected surface point.
+      const Eigen::Vector3d point_in_part = pose.world_from_part[hit.part].inverse() * hit.point_in_world;
+      const Eigen::Vector2d next_pixel = camera.Project(next_pose.world_from_part[hit.part] * point_in_part);
+      const cv::Vec2f flow = frame.flow_px.at<cv::Vec2f>(r, c);
+      flow_square_sum += (next_pixel - Eigen::Vector2d(c + flow[0], r + flow[1])).squaredNorm();
+      ++compared;
+    }
+  }
+  INFO("body pixels " << body_pixels << ", id agreement " << id_agree);
+  REQUIRE(body_pixels > 2000);
+  CHECK(id_agree >= 0.995 * body_pixels);  // disagreement only on exact triangle edges
+  CHECK(max_depth_error_m <= 1e-3);
+  CHECK(std::sqrt(flow_square_sum / compared) <= 0.05);
+  // And every background pixel that a ray says is body? The body is drawn where it should be.
+  int missed = 0;
+  for (int r = 1; r < camera.height; r += 8) {
+    for (int c = 1; c < camera.width; c += 8) {
+      if (frame.part_id.at<std::uint8_t>(r, c) == 0 && CastRay(camera, pose, c, r).part >= 0) ++missed;
+    }
+  }
+  CHECK(missed <= 2);
+}
+
+TEST_CASE("the same pose renders to the same bytes, and both backends agree", "[render]") {
+  const Camera camera = DefaultCamera();
+  BodyData pose;
+  ForwardKinematics(Model(), SkiingPose(1.0), &pose);
+  RenderedFrame egl_frame, egl_again, osmesa_frame;
+  {
+    Renderer renderer(Model(), Options(GlBackend::kEgl));
+    renderer.Render(camera, pose, nullptr, true, &egl_frame);
+    renderer.Render(camera, pose, nullptr, true, &egl_again);
+  }
+  {
+    Renderer renderer(Model(), Options(GlBackend::kOsMesa));
+    renderer.Render(camera, pose, nullptr, true, &osmesa_frame);
+  }
+  CHECK(cv::norm(egl_frame.grey, egl_again.grey, cv::NORM_INF) == 0);
+  CHECK(cv::norm(egl_frame.grey, osmesa_frame.grey, cv::NORM_INF) == 0);
+  CHECK(cv::norm(egl_frame.part_id, osmesa_frame.part_id, cv::NORM_INF) == 0);
+  CHECK(cv::norm(egl_frame.depth_m, osmesa_frame.depth_m, cv::NORM_INF) == 0);
+}
+
+TEST_CASE("the body is textured: the gradient method has something to see", "[render]") {
+  const Camera camera = DefaultCamera();
+  BodyData pose;
+  ForwardKinematics(Model(), SkiingPose(0.0), &pose);
+  Renderer renderer(Model(), Options(DefaultGlBackend()));
+  RenderedFrame frame;
+  renderer.Render(camera, pose, nullptr, true, &frame);
+  cv::Mat body_mask = frame.part_id > 0;
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(frame.grey, mean, stddev, body_mask);
+  CHECK(stddev[0] > 15);  // the default contrast is 40 grey levels before filtering to pixels
+  for (int part = 1; part <= kNumParts; ++part) CHECK(cv::countNonZero(frame.part_id == part) > 20);
+}
+
+TEST_CASE("bad render options are refused by name", "[render]") {
+  RenderOptions options;
+  options.ambient = 2;
+  std::string why;
+  CHECK_FALSE(options.Check(&why));
+  CHECK(why.find("ambient") != std::string::npos);
+  options = RenderOptions();
+  options.body_texture.feature_size_m = 0;
+  CHECK_FALSE(options.Check(&why));
+  CHECK(why.find("feature_size_m") != std::string::npos);
+}
