@@ -181,12 +181,12 @@ Renderer::Renderer(const BodyModel& model, const RenderOptions& options) : model
                &part_meshes_[i]);
   }
   if (options_.background == Background::kSnow) {
-    const double x_max = 14.0;  // in front of the default camera
+    const double x_max = 14.0;  // the slope ends just before the default camera
     const double tile_m = 8.0;
     scene_meshes_.resize(2);
     UploadMesh(SnowPlane(x_max, tile_m),
                MakeNoiseTexture(options_.snow_texture, tile_m, tile_m, options_.snow_texture.seed), &scene_meshes_[0]);
-    UploadMesh(Gates(options_.gate_spacing_m, options_.gate_height_m, x_max), cv::Mat(1, 1, CV_8U, cv::Scalar(60)),
+    UploadMesh(Gates(options_.gate_spacing_m, options_.gate_height_m, x_max - 6.0), cv::Mat(1, 1, CV_8U, cv::Scalar(60)),
                &scene_meshes_[1]);
   }
 }

@@ -101,7 +101,7 @@ TEST_CASE("both GL backends make a 3.3 core context", "[render]") {
   }
 }
 
-TEST_CASE("part ids and depth agree with rays cast through the posed meshes; flow with moved points",
+TEST_CASE("part ids and depth agree with rays cast through the posed meshes and flow with moved points",
           "[render]") {
   const Camera camera = DefaultCamera();
   BodyData pose, next_pose;

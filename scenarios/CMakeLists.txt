@@ -1,1 +1,4 @@
-# (nothing yet)
+skiskill_add_library(NAME skiskill_scenarios
+  SRCS scenario.cc generator.cc degrade.cc
+  DEPS skiskill_body ${OpenCV_LIBS})
+skiskill_add_test(NAME scenarios SRCS scenario_test.cc generator_test.cc DEPS skiskill_scenarios)

@@ -1,0 +1,137 @@
+// A scenario describes one synthetic skier: the slalom, every DOF's motion, the skill knobs that make
+// the skier good or bad on purpose, how the frames are rendered and degraded, and how wrong the
+// first pose handed to the tracker is. scenarios/README.md lists every key with its unit, default
+// and range.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "common/dof.h"
+
+namespace skiskill {
+
+// A term A·sin(order·θ + phase) of a DOF's motion, θ the slalom phase (2π per left + right turn).
+struct Harmonic {
+  int order = 1;         // multiple of the turn frequency, 1..20
+  double amplitude = 0;  // rad (m for trunk translations); relative where a knob says so
+  double phase_rad = 0;
+};
+
+struct DofMotion {
+  double mean = 0;                  // rad or m
+  std::vector<Harmonic> harmonics;  // each relative to the slalom phase
+};
+
+struct SlalomOptions {
+  double period_s = 1.6;     // one left + right turn, seconds
+  double speed_mps = 3.0;    // downhill (+x, toward the camera) speed, m/s
+  double amplitude_m = 0.45; // lateral amplitude of the pelvis (trunk.ty), m
+  double start_x_m = -5.0;   // trunk.tx at t = 0, m
+};
+
+// Band-limited noise: a sum of sinusoids with frequencies spread over [low_hz, high_hz] and random
+// phases, scaled to the given RMS. Smooth, so its velocity is exact.
+struct BandNoise {
+  double rms_rad = 0;  // on rotations
+  double rms_m = 0;    // on translations
+  double low_hz = 3;
+  double high_hz = 8;
+};
+
+struct AsymmetryOptions {
+  double phase_lag_rad = 0;       // the left leg lags the right by this much slalom phase
+  double amplitude_mismatch = 0;  // left amplitudes x (1 + this)
+  Harmonic right_only{3, 0, 0};   // a component in the right leg only (amplitude in rad)
+};
+
+struct HesitationOptions {
+  double depth = 0;         // 0 none .. 1 a full stop, at every turn change
+  double duration_s = 0.2;  // of each hesitation
+};
+
+struct JerkinessOptions {
+  std::vector<Harmonic> extra_harmonics;  // amplitude relative to each motion's own amplitude
+  BandNoise tremor;                       // on the 11 evaluated motions
+  HesitationOptions hesitation;
+  BandNoise jitter{0, 0, 0, 0};           // high-band noise, [0.25, 0.45] x fps (band fields unused)
+};
+
+struct TrunkStabilityOptions {
+  double wobble_rms_rad = 0;  // trunk rx, ry, rz noise in [0.5, 2.5] Hz, rad RMS
+  double sway_rms_m = 0;      // trunk ty noise in [0.3, 1.5] Hz, m RMS
+};
+
+struct StanceOptions {
+  double extra_width_m = 0;    // feet this much further apart than at zero pose, m
+  double variation_rms_m = 0;  // slow variation of that distance in [0.3, 1.5] Hz, m RMS
+};
+
+struct RenderSettings {
+  int width = 640, height = 480;  // pixels
+  double focal_px = 0;            // 0: 1600 x width / 640
+  std::vector<double> camera_position_m = {15, 0, 0.9};
+  std::vector<double> camera_look_at_m = {0, 0, 0.9};
+  double texture_mean_grey = 128;
+  double texture_contrast_grey = 40;
+  double texture_feature_size_m = 0.03;
+  int texture_seed = 1;
+  std::string texture_image;  // relative to the scenario file; empty: noise
+  bool lighting = false;
+  std::string background = "snow";  // snow | uniform
+  double background_grey = 90;
+};
+
+struct DegradeOptions {
+  double noise_sigma_grey = 0;  // Gaussian read noise, grey levels
+  double poisson_gain = 0;      // electrons per grey level (shot noise var = grey / gain); 0 off
+  double blur_sigma_px = 0;     // Gaussian optical blur, pixels
+  int motion_blur_samples = 1;  // temporal supersampling per frame; 1 off
+  double shutter_fraction = 0.5;
+  int frame_step = 1;           // keep every n-th frame: frame-rate reduction
+  int jpeg_quality = 0;         // 1..100 to pass frames through JPEG; 0 off
+  int seed = 7;
+};
+
+struct InitErrorOptions {
+  double sigma_rad = 0;  // Gaussian error on every joint angle and trunk rotation
+  double sigma_m = 0;    // on the trunk translations
+  int seed = 11;
+  std::array<double, kNumDofs> offsets{};  // added on top, per DOF
+};
+
+struct Scenario {
+  std::string name;
+  std::string path;  // the file it was read from ("" when built in code)
+  double duration_s = 3.0;
+  double fps = 30;
+  int seed = 1;
+  SlalomOptions slalom;
+  std::array<DofMotion, kNumDofs> dofs;  // trunk.tx / trunk.ty add to the slalom's own motion
+  AsymmetryOptions asymmetry;
+  JerkinessOptions jerkiness;
+  TrunkStabilityOptions trunk;
+  StanceOptions stance;
+  std::string arms = "quiet";  // quiet | moving
+  RenderSettings render;
+  DegradeOptions degrade;
+  InitErrorOptions init_error;
+
+  // Frames after frame_step: floor(duration x fps / frame_step) + 1... see NumFrames().
+  int NumFrames() const;
+  double EffectiveFps() const { return fps / degrade.frame_step; }
+};
+
+// The default skier every scenario starts from (a parallel, smooth, symmetric slalom).
+Scenario DefaultScenario();
+
+// Reads a scenario file over DefaultScenario(). Strict: an unknown key, a wrong type or an
+// out-of-range value throws InputError naming the file, the line and what is allowed.
+Scenario LoadScenario(const std::string& path);
+
+// Every field, defaults filled in (scenario.resolved.yaml); LoadScenario reads it back to the same
+// scenario.
+std::string ScenarioToYaml(const Scenario& scenario);
+
+}  // namespace skiskill
