@@ -1,0 +1,124 @@
+// Skill scores from motion series (section 8 of the paper, and the criteria of its Table 2 that it
+// left out), rankings and their agreement with an expected order. Knows nothing but DESIGN.md's
+// DOF names: the series may come from the truth, a tracker or motion capture.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/dof.h"
+#include "evaluator/ranking.h"
+
+namespace skiskill {
+
+// One skier's motion: velocities always, positions when they are known.
+struct SkierMotion {
+  std::string name;
+  std::string source;             // the file it came from, for messages
+  std::vector<double> t_s;        // uniformly sampled
+  Eigen::MatrixXd velocity;       // frames x kNumDofs: m/s, rad/s
+  Eigen::MatrixXd position;       // frames x kNumDofs, or empty when only velocities are known
+  double fps() const;
+};
+
+// velocity.csv as a motion. Throws InputError (the file, the line): see ReadTrajectoryCsv, plus
+// non-uniform t, which is refused (resample first), not silently resampled.
+SkierMotion MotionFromVelocityCsv(const std::string& path, const std::string& name);
+// A trajectory CSV: velocities by central differences (second-order one-sided at the ends).
+SkierMotion MotionFromTrajectoryCsv(const std::string& path, const std::string& name);
+SkierMotion MotionFromTrajectory(const std::vector<double>& t_s, const Eigen::MatrixXd& position,
+                                 const std::string& name, const std::string& source);
+
+struct EvaluationOptions {
+  double period_s = 0;             // slalom period, s; 0: found in the data
+  int harmonic_threshold = 3;      // main components k <= this (eq. 11)
+  int resampled_samples = 64;      // robust smoothness: samples per resampled period
+  int resampled_max_order = 10;    // robust smoothness: harmonics counted
+  double sparc_cutoff_hz = 10;     // SPARC fc, Hz
+  double sparc_amplitude_threshold = 0.05;
+  int sparc_padding = 4;           // SPARC zero-padding level (nfft = 2^(ceil(log2 n) + this))
+
+  bool Check(std::string* why) const;
+};
+
+inline constexpr int kNumCriteria = 7;
+// Table 2 of the paper, in order; each a score where higher is better (see evaluator/README.md).
+inline constexpr std::array<std::string_view, kNumCriteria> kCriterionNames = {
+    "legs_alike", "upper_body_stable", "body_axis_centred", "stance_constant",
+    "smooth_weight_transfer", "continuous_smooth", "left_right_symmetric"};
+
+struct LaggedSimilarity {
+  std::optional<double> correlation;
+  double lag_s = 0;  // positive: the left leg lags the right
+};
+
+struct SkierScores {
+  std::string name;
+  double period_s = 0;
+  bool period_estimated = false;
+  int periods_scored = 0;
+  std::array<std::optional<double>, 4> similarity;            // kLegPairs order (eq. 7)
+  std::array<std::optional<double>, 11> smoothness;           // kSmoothnessMotions order, mean over periods
+  std::array<double, 11> smoothness_spread{};                 // standard deviation over periods
+  std::array<LaggedSimilarity, 4> lagged_similarity;          // within +-T/4
+  std::array<std::optional<double>, 11> smoothness_resampled; // frame-rate independent
+  std::array<std::optional<double>, 11> sparc;
+  std::array<std::optional<double>, 11> ldlj;
+  std::array<std::optional<double>, kNumCriteria> criteria;
+  std::vector<std::string> warnings;
+};
+
+// Weights of eq. 12: total = sum alpha_i similarity_i + sum beta_i ratio_i.
+struct Weights {
+  std::array<double, 4> alpha{};
+  std::array<double, 11> beta{};
+};
+
+// "similarity" (alpha = 1/4), "smoothness" (beta = 1/11), "combined" (alpha = beta = 1/15).
+Weights PresetWeights(std::string_view preset);
+// A weights file (YAML or JSON): {alpha: {edging: ..}, beta: {trunk.rz: ..}}; absent terms are 0.
+Weights ReadWeightsFile(const std::string& path);
+
+// The presets every report ranks by.
+inline constexpr std::array<std::string_view, 6> kPresetNames = {
+    "similarity", "smoothness", "combined", "beginner_observer", "intermediate_observer", "expert_observer"};
+
+// Eq. 12. A null term (undefined correlation or ratio) counts 0; the skier's warnings say so.
+double TotalScore(const SkierScores& scores, const Weights& weights);
+// Mean of the criteria an observer preset names (Table 2): beginner 1, intermediate 1-3, expert
+// all 7. Null criteria are left out of the mean.
+double ObserverScore(const SkierScores& scores, std::string_view preset);
+// Any preset by name (the six above).
+double PresetScore(const SkierScores& scores, std::string_view preset);
+
+// Scores one skier. Throws InputError naming motion.source when the sequence holds less than one
+// slalom period, or no period can be found in it (give EvaluationOptions::period_s).
+SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& options);
+
+struct EvaluationReport {
+  std::vector<SkierScores> skiers;
+  std::vector<std::pair<std::string, std::vector<std::string>>> rankings;  // preset -> best first
+  std::vector<std::string> expected_order;                                 // empty when none
+  std::vector<std::pair<std::string, RankAgreement>> agreement;            // preset -> agreement
+  std::optional<Weights> custom_weights;                                   // ranked as "custom"
+  std::optional<FittedWeights> fitted;  // criteria weights fitted to expected_order (>= 2 skiers)
+};
+
+// Scores every skier, ranks by each preset (and custom weights), compares with expected_order
+// when given (it must name exactly the skiers), and fits criteria weights to it.
+EvaluationReport Evaluate(const std::vector<SkierMotion>& motions, const EvaluationOptions& options,
+                          const std::vector<std::string>& expected_order = {},
+                          const std::optional<Weights>& custom_weights = std::nullopt);
+
+const std::vector<std::string>* FindRanking(const EvaluationReport& report, std::string_view preset);
+
+// DESIGN.md's report shape (extra fields beside the required ones). Nulls, never NaN.
+nlohmann::ordered_json ReportToJson(const EvaluationReport& report);
+// One row per skier: name, the presets' scores, the 4 similarities, the 11 ratios, the 7 criteria.
+std::string ReportToCsv(const EvaluationReport& report);
+
+}  // namespace skiskill

@@ -1,0 +1,173 @@
+#include "evaluator/signal.h"
+
+#include <cmath>
+#include <complex>
+
+namespace skiskill {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Correlation of a[i] with b[i + lag] over their overlap.
+std::optional<double> OverlapCorrelation(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int lag) {
+  const int n = static_cast<int>(std::min(a.size(), b.size()));
+  const int begin = std::max(0, -lag), end = std::min(n, n - lag);
+  if (end - begin < 3) return std::nullopt;
+  return PearsonCorrelation(a.segment(begin, end - begin), b.segment(begin + lag, end - begin));
+}
+
+// Offset of the vertex of the parabola through (-1, y0), (0, y1), (1, y2).
+double ParabolaVertex(double y0, double y1, double y2) {
+  const double denominator = y0 - 2 * y1 + y2;
+  return std::abs(denominator) < 1e-15 ? 0.0 : std::clamp(0.5 * (y0 - y2) / denominator, -0.5, 0.5);
+}
+
+// Catmull-Rom interpolation of x at fractional index s (clamped at the ends).
+double Cubic(const Eigen::VectorXd& x, double s) {
+  const int n = static_cast<int>(x.size());
+  const int i = std::clamp(static_cast<int>(std::floor(s)), 0, n - 2);
+  const double u = s - i;
+  auto at = [&](int k) { return x[std::clamp(k, 0, n - 1)]; };
+  const double p0 = at(i - 1), p1 = at(i), p2 = at(i + 1), p3 = at(i + 2);
+  return 0.5 * (2 * p1 + (-p0 + p2) * u + (2 * p0 - 5 * p1 + 4 * p2 - p3) * u * u + (-p0 + 3 * p1 - 3 * p2 + p3) * u * u * u);
+}
+
+}  // namespace
+
+std::optional<double> PearsonCorrelation(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  if (a.size() != b.size() || a.size() < 2) return std::nullopt;
+  const Eigen::ArrayXd da = a.array() - a.mean(), db = b.array() - b.mean();
+  const double saa = (da * da).sum(), sbb = (db * db).sum();
+  // Constant within rounding: relative to the magnitude of the values.
+  const double scale_a = std::max(1e-300, a.cwiseAbs().maxCoeff()), scale_b = std::max(1e-300, b.cwiseAbs().maxCoeff());
+  if (saa <= 1e-24 * scale_a * scale_a * a.size() || sbb <= 1e-24 * scale_b * scale_b * b.size()) return std::nullopt;
+  return std::clamp((da * db).sum() / std::sqrt(saa * sbb), -1.0, 1.0);
+}
+
+std::optional<LaggedCorrelation> MaxCrossCorrelation(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+                                                     int max_lag_samples) {
+  std::optional<LaggedCorrelation> best;
+  std::vector<double> values(2 * max_lag_samples + 1, -2.0);
+  for (int lag = -max_lag_samples; lag <= max_lag_samples; ++lag) {
+    const std::optional<double> r = OverlapCorrelation(a, b, lag);
+    if (!r) continue;
+    values[lag + max_lag_samples] = *r;
+    if (!best || *r > best->correlation) best = LaggedCorrelation{*r, double(lag)};
+  }
+  if (!best) return best;
+  const int k = static_cast<int>(best->lag_samples) + max_lag_samples;
+  if (k > 0 && k + 1 < static_cast<int>(values.size()) && values[k - 1] > -2 && values[k + 1] > -2) {
+    best->lag_samples += ParabolaVertex(values[k - 1], values[k], values[k + 1]);
+  }
+  return best;
+}
+
+std::optional<double> EstimatePeriodSamples(const Eigen::VectorXd& x, double min_peak_correlation) {
+  const int n = static_cast<int>(x.size());
+  const int max_lag = n - std::max(6, n / 8);  // keep some overlap to correlate
+  std::vector<double> r(max_lag + 2, 0.0);
+  for (int lag = 0; lag <= max_lag + 1 && lag < n - 2; ++lag) r[lag] = OverlapCorrelation(x, x, lag).value_or(0.0);
+  int lag = 1;
+  while (lag <= max_lag && r[lag] >= 0) ++lag;  // past the first zero crossing
+  for (; lag <= max_lag; ++lag) {
+    if (r[lag] >= r[lag - 1] && r[lag] >= r[lag + 1] && r[lag] > 0) {
+      if (r[lag] < min_peak_correlation) return std::nullopt;
+      return lag + ParabolaVertex(r[lag - 1], r[lag], r[lag + 1]);
+    }
+  }
+  return std::nullopt;
+}
+
+Eigen::VectorXd HalfAmplitudeSpectrum(const Eigen::VectorXd& x, int k_max) {
+  const int n = static_cast<int>(x.size());
+  Eigen::VectorXd s(k_max + 1);
+  for (int k = 0; k <= k_max; ++k) {
+    double a = 0, b = 0;
+    for (int j = 0; j < n; ++j) {
+      const double angle = 2 * kPi * k * j / n;
+      a += x[j] * std::cos(angle);
+      b += x[j] * std::sin(angle);
+    }
+    a *= 2.0 / n;
+    b *= 2.0 / n;
+    s[k] = std::sqrt(a * a + b * b) / 2;
+  }
+  return s;
+}
+
+std::optional<double> MainComponentRatio(const Eigen::VectorXd& period, int threshold) {
+  const int k_max = static_cast<int>(period.size()) / 2;
+  if (k_max < threshold) return std::nullopt;
+  // The mean only moves S_0, which is excluded; removing it first makes a constant exactly zero.
+  const Eigen::VectorXd centred = period.array() - period.mean();
+  const Eigen::VectorXd s = HalfAmplitudeSpectrum(centred, k_max);
+  const double total = s.tail(k_max).sum();
+  if (total <= 1e-12 * std::max(1e-300, period.cwiseAbs().maxCoeff())) return std::nullopt;
+  return s.segment(1, threshold).sum() / total;
+}
+
+std::optional<double> ResampledMainComponentRatio(const Eigen::VectorXd& x, double start, double period_samples,
+                                                  int resampled, int max_order, int threshold) {
+  const double last = start + period_samples * (resampled - 1) / resampled;  // last resampled position
+  if (start < 0 || last > x.size() - 1 + 1e-9 || max_order < threshold || resampled < 2 * max_order + 1) {
+    return std::nullopt;
+  }
+  Eigen::VectorXd y(resampled);
+  for (int j = 0; j < resampled; ++j) y[j] = Cubic(x, start + period_samples * j / resampled);
+  const Eigen::VectorXd s = HalfAmplitudeSpectrum((y.array() - y.mean()).matrix(), max_order);
+  const double total = s.tail(max_order).sum();
+  if (total <= 1e-12 * std::max(1e-300, y.cwiseAbs().maxCoeff())) return std::nullopt;
+  return s.segment(1, threshold).sum() / total;
+}
+
+std::optional<double> Sparc(const Eigen::VectorXd& velocity, double fs_hz, double fc_hz, double amp_threshold,
+                            int pad_level) {
+  const int n = static_cast<int>(velocity.size());
+  if (n < 2 || velocity.cwiseAbs().maxCoeff() <= 0) return std::nullopt;
+  const int nfft = 1 << (static_cast<int>(std::ceil(std::log2(n))) + pad_level);
+  // Magnitude spectrum on [0, fs/2] (a real series' spectrum is symmetric, so its maximum is here).
+  const int half = nfft / 2;
+  std::vector<double> magnitude(half + 1);
+  for (int k = 0; k <= half; ++k) {
+    std::complex<double> sum = 0;
+    for (int j = 0; j < n; ++j) sum += velocity[j] * std::polar(1.0, -2 * kPi * double(k) * j / nfft);
+    magnitude[k] = std::abs(sum);
+  }
+  const double peak = *std::max_element(magnitude.begin(), magnitude.end());
+  if (peak <= 0) return std::nullopt;
+  const double df = fs_hz / nfft;
+  int last_below_cut = 0;
+  while (last_below_cut + 1 <= half && (last_below_cut + 1) * df <= fc_hz) ++last_below_cut;
+  int first = -1, last = -1;
+  for (int k = 0; k <= last_below_cut; ++k) {
+    if (magnitude[k] / peak >= amp_threshold) {
+      if (first < 0) first = k;
+      last = k;
+    }
+  }
+  if (first < 0 || last <= first) return std::nullopt;
+  const double span = (last - first) * df;
+  double length = 0;
+  for (int k = first; k < last; ++k) {
+    const double d_f = df / span, d_m = (magnitude[k + 1] - magnitude[k]) / peak;
+    length += std::sqrt(d_f * d_f + d_m * d_m);
+  }
+  return -length;
+}
+
+std::optional<double> LogDimensionlessJerk(const Eigen::VectorXd& v, double fs_hz) {
+  const int n = static_cast<int>(v.size());
+  const double peak = n > 0 ? v.cwiseAbs().maxCoeff() : 0.0;
+  if (n < 3 || peak <= 0) return std::nullopt;
+  const double dt = 1.0 / fs_hz, duration = n * dt;
+  double sum = 0;
+  for (int i = 0; i + 2 < n; ++i) {
+    const double jerk = (v[i + 2] - 2 * v[i + 1] + v[i]) / (dt * dt);
+    sum += jerk * jerk;
+  }
+  const double dimensionless = std::pow(duration, 3) / (peak * peak) * sum * dt;
+  if (dimensionless <= 0) return std::nullopt;
+  return -std::log(dimensionless);
+}
+
+}  // namespace skiskill
