@@ -12,7 +12,8 @@ option(SKISKILL_BUILD_TESTS "Build the Catch2 tests" ON)
 option(SKISKILL_BUILD_BENCH "Build the Google Benchmark programs" OFF)
 option(SKISKILL_WERROR "Treat warnings as errors (CI turns this on)" OFF)
 
-set(SKISKILL_WARNINGS -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+# -Wno-restrict: GCC 12 reports false positives inside std::string concatenation (GCC PR 105329).
+set(SKISKILL_WARNINGS -Wall -Wextra -Wpedantic -Wno-missing-field-initializers -Wno-restrict)
 if(SKISKILL_WERROR)
   list(APPEND SKISKILL_WARNINGS -Werror)
 endif()

@@ -69,13 +69,13 @@ std::optional<double> EstimatePeriodSamples(const Eigen::VectorXd& x, double min
   for (int lag = 0; lag <= max_lag + 1 && lag < n - 2; ++lag) r[lag] = OverlapCorrelation(x, x, lag).value_or(0.0);
   int lag = 1;
   while (lag <= max_lag && r[lag] >= 0) ++lag;  // past the first zero crossing
+  // The highest local maximum beyond it: harmonics and hesitations raise small early peaks.
+  int best = -1;
   for (; lag <= max_lag; ++lag) {
-    if (r[lag] >= r[lag - 1] && r[lag] >= r[lag + 1] && r[lag] > 0) {
-      if (r[lag] < min_peak_correlation) return std::nullopt;
-      return lag + ParabolaVertex(r[lag - 1], r[lag], r[lag + 1]);
-    }
+    if (r[lag] >= r[lag - 1] && r[lag] >= r[lag + 1] && (best < 0 || r[lag] > r[best])) best = lag;
   }
-  return std::nullopt;
+  if (best < 0 || r[best] < min_peak_correlation) return std::nullopt;
+  return best + ParabolaVertex(r[best - 1], r[best], r[best + 1]);
 }
 
 Eigen::VectorXd HalfAmplitudeSpectrum(const Eigen::VectorXd& x, int k_max) {

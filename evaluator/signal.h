@@ -20,7 +20,7 @@ struct LaggedCorrelation {
 std::optional<LaggedCorrelation> MaxCrossCorrelation(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
                                                      int max_lag_samples);
 
-// The period of a roughly periodic series, in samples: the first autocorrelation peak after the
+// The period of a roughly periodic series, in samples: the highest autocorrelation peak after the
 // autocorrelation first falls below zero, refined by a parabola through the peak and its
 // neighbours. nullopt when there is no such peak (less than one period, or no periodic motion),
 // or its correlation is under min_peak_correlation.

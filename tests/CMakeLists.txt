@@ -1,1 +1,21 @@
-# (nothing yet)
+# End-to-end tests of the CLI and the pipeline, and one test per scenario file.
+skiskill_add_test(NAME cli SRCS cli_test.cc DEPS skiskill_app)
+add_dependencies(test_cli skiskill)
+target_compile_definitions(test_cli PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>")
+
+# Every scenario under scenarios/ loads and renders: adding a file adds its test.
+file(GLOB_RECURSE scenario_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.yaml)
+foreach(scenario ${scenario_files})
+  file(READ ${scenario} scenario_text)
+  if(scenario_text MATCHES "expected_order")  # a ladder, not a scenario
+    continue()
+  endif()
+  file(RELATIVE_PATH relative ${PROJECT_SOURCE_DIR}/scenarios ${scenario})
+  string(REGEX REPLACE "\\.yaml$" "" test_name ${relative})
+  string(REPLACE "/" "_" out_name ${test_name})
+  add_test(NAME "scenario_file: ${test_name} loads and renders"
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:skiskill> -DSCENARIO=${scenario}
+                   -DOUT=${PROJECT_BINARY_DIR}/scenario_renders/${out_name}
+                   -P ${PROJECT_SOURCE_DIR}/tests/render_scenario.cmake)
+  set_tests_properties("scenario_file: ${test_name} loads and renders" PROPERTIES TIMEOUT 300)
+endforeach()

@@ -1,1 +1,9 @@
-# (nothing yet)
+find_package(CLI11 REQUIRED)
+skiskill_add_library(NAME skiskill_app
+  SRCS commands.cc progress.cc scenario_render.cc ladder.cc evaluate_command.cc
+  DEPS skiskill_render skiskill_scenarios skiskill_evaluator CLI11::CLI11)
+target_compile_definitions(skiskill_app PRIVATE SKISKILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(skiskill main.cc)
+target_link_libraries(skiskill PRIVATE skiskill_app)
+target_compile_options(skiskill PRIVATE ${SKISKILL_WARNINGS})
+set_target_properties(skiskill PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,8 @@
+# The paper's four skaters (section 6), best first. The built-in default ladder of `skiskill run`.
+name: paper-ladder
+expected_order: [expert_a, expert_b, intermediate, beginner]
+skiers:
+  - {name: expert_a, scenario: expert_a.yaml}
+  - {name: expert_b, scenario: expert_b.yaml}
+  - {name: intermediate, scenario: intermediate.yaml}
+  - {name: beginner, scenario: beginner.yaml}

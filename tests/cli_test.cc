@@ -1,0 +1,190 @@
+// The CLI end to end: exit statuses, messages that name the file, whole-or-nothing output, and the
+// evaluator on the scenario library's ground truth.
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "common/dof.h"
+#include "common/error.h"
+#include "common/files.h"
+#include "tools/evaluate_command.h"
+#include "tools/ladder.h"
+
+namespace fs = std::filesystem;
+using namespace skiskill;
+
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+// Runs the skiskill binary with `arguments` (a shell fragment).
+Result Skiskill(const std::string& arguments, const std::string& environment = "") {
+  static int counter = 0;
+  const fs::path dir = fs::temp_directory_path() / "skiskill_cli";
+  fs::create_directories(dir);
+  const fs::path out = dir / ("out" + std::to_string(counter)), err = dir / ("err" + std::to_string(counter++));
+  const std::string command = environment + " " + SKISKILL_EXE + " " + arguments + " >" + out.string() + " 2>" + err.string();
+  const int raw = std::system(command.c_str());
+  Result result;
+  result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  result.out = ReadFileOrThrow(out);
+  result.err = ReadFileOrThrow(err);
+  return result;
+}
+
+fs::path Scratch(const std::string& name) {
+  const fs::path path = fs::temp_directory_path() / "skiskill_cli" / name;
+  fs::remove_all(path);
+  fs::create_directories(path.parent_path());
+  return path;
+}
+
+std::string TrajectoryText(int rows, double knee = 0.3) {
+  std::string text = "t";
+  for (std::string_view name : kDofNames) text += "," + std::string(name);
+  text += "\n";
+  for (int i = 0; i < rows; ++i) {
+    std::ostringstream row;
+    row << i / 30.0;
+    for (int d = 0; d < kNumDofs; ++d) {
+      double v = 0;
+      if (kDofNames[d] == "trunk.tz") v = 0.85;
+      if (kDofNames[d].ends_with("lower_leg.ry")) v = knee;
+      row << "," << v;
+    }
+    text += row.str() + "\n";
+  }
+  return text;
+}
+
+std::string Write(const std::string& name, const std::string& text) {
+  const fs::path path = Scratch(name);
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+}  // namespace
+
+TEST_CASE("render --trajectory writes DESIGN.md's frames folder", "[cli]") {
+  const std::string trajectory = Write("walk.csv", TrajectoryText(3));
+  const fs::path out = Scratch("walk_out");
+  const Result r = Skiskill("render --trajectory " + trajectory + " --out " + out.string() + " --overlay-every 2 --quiet");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  for (const char* file : {"camera.json", "truth.csv", "frames/000002.png", "parts/000002.png", "depth/000002.tiff",
+                           "flow/000001.flo", "overlay/000000.png"}) {
+    CHECK(fs::exists(out / file));
+  }
+}
+
+TEST_CASE("bad trajectories exit 2, name the file and leave no output folder", "[cli]") {
+  std::string missing = TrajectoryText(3);
+  missing.replace(missing.find(",trunk.tx"), 9, "");
+  for (std::size_t pos = missing.find('\n') + 1; pos < missing.size(); pos = missing.find('\n', pos) + 1) {
+    missing.erase(pos + missing.substr(pos).find(','), 2);  // drop the first value after t
+  }
+  const struct {
+    const char* name;
+    std::string text;
+    const char* fragment;
+  } cases[] = {
+      {"missing.csv", missing, "missing column 'trunk.tx'"},
+      {"nan.csv", TrajectoryText(3).replace(TrajectoryText(3).rfind("0.85"), 4, "nan"), "finite"},
+      {"one_row.csv", TrajectoryText(1), "at least 2 rows"},
+      {"hyper.csv", TrajectoryText(3, -0.4), "joint limits"},
+  };
+  for (const auto& c : cases) {
+    const std::string path = Write(c.name, c.text);
+    const fs::path out = Scratch(std::string(c.name) + "_out");
+    const Result r = Skiskill("render --trajectory " + path + " --out " + out.string() + " --quiet");
+    INFO(c.name << ": " << r.err);
+    CHECK(r.status == 2);
+    CHECK(r.err.find(path) != std::string::npos);
+    CHECK(r.err.find(c.fragment) != std::string::npos);
+    CHECK_FALSE(fs::exists(out));
+  }
+}
+
+TEST_CASE("no GL context is exit 1 with no output folder", "[cli]") {
+  const std::string trajectory = Write("nogl.csv", TrajectoryText(2));
+  const fs::path out = Scratch("nogl_out");
+  const Result r = Skiskill("render --trajectory " + trajectory + " --out " + out.string() + " --backend egl --quiet",
+                            "LIBGL_DRIVERS_PATH=/nonexistent");
+  CHECK(r.status == 1);
+  CHECK(r.err.find("egl") != std::string::npos);
+  CHECK_FALSE(fs::exists(out));
+}
+
+TEST_CASE("render SCENARIO writes velocity, the resolved scenario and the first pose", "[cli]") {
+  const std::string scenario = Write("short.yaml", "name: short\nduration_s: 0.2\nfps: 15\n");
+  const fs::path out = Scratch("short_out");
+  const Result r = Skiskill("render " + scenario + " --out " + out.string() + " --quiet");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK(fs::exists(out / "frames/000003.png"));
+  CHECK_FALSE(fs::exists(out / "frames/000004.png"));
+  CHECK(fs::exists(out / "velocity.csv"));
+  CHECK(fs::exists(out / "init.csv"));
+  CHECK(ReadFileOrThrow(out / "scenario.resolved.yaml").find("period_s") != std::string::npos);
+  const Result bad = Skiskill("render " + Write("bad.yaml", "fps: 0\n") + " --out " + Scratch("bad_out").string());
+  CHECK(bad.status == 2);
+  CHECK(bad.err.find("field fps") != std::string::npos);
+}
+
+TEST_CASE("the paper ladder's ground truth ranks as expected by smoothness and combined", "[cli]") {
+  EvaluateRequest request;
+  request.ladder_path = DefaultLadderPath();
+  const EvaluationReport report = RunEvaluate(request);
+  const std::vector<std::string> expected = {"expert_a", "expert_b", "intermediate", "beginner"};
+  CHECK(*FindRanking(report, "smoothness") == expected);
+  CHECK(*FindRanking(report, "combined") == expected);
+  // And, as in the paper (eq. 13), similarity alone gets the groups right and the order within
+  // them wrong.
+  CHECK(*FindRanking(report, "similarity") == std::vector<std::string>{"expert_b", "expert_a", "beginner", "intermediate"});
+}
+
+TEST_CASE("evaluate takes skiers in command-line order and prints DESIGN.md's JSON", "[cli]") {
+  const Ladder ladder = LoadLadder(DefaultLadderPath());
+  std::string arguments = "evaluate";
+  for (const LadderSkier& skier : ladder.skiers) {
+    const fs::path out = Scratch(skier.name + "_truth");
+    REQUIRE(Skiskill("render " + skier.scenario_path + " --out " + out.string() + " --no-ground-truth --quiet").status == 0);
+    arguments += " --velocity " + (out / "velocity.csv").string() + " --name " + skier.name;
+  }
+  arguments += " --expected-order expert_a expert_b intermediate beginner";
+  const Result r = Skiskill(arguments);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const nlohmann::json json = nlohmann::json::parse(r.out);
+  CHECK(json["skiers"].size() == 4);
+  CHECK(json["skiers"][0]["name"] == "expert_a");
+  CHECK(json["ranking"]["combined"][0] == "expert_a");
+  CHECK(json["agreement"]["combined"]["kendall_tau"] == 1.0);
+  const Result csv = Skiskill(arguments + " --csv");
+  CHECK(csv.out.substr(0, 4) == "name");
+  CHECK(Skiskill("evaluate --velocity /nonexistent.csv").status == 2);
+  CHECK(Skiskill("evaluate --bogus").status == 2);
+}
+
+TEST_CASE("a ladder with a missing file, duplicate names or an unknown expected skier is refused", "[cli]") {
+  const std::string scenario = Write("l_a.yaml", "name: a\n");
+  auto expect = [&](const std::string& text, const std::string& fragment) {
+    const std::string path = Write("ladder.yaml", text);
+    try {
+      LoadLadder(path);
+      FAIL("expected an error with " << fragment);
+    } catch (const InputError& e) {
+      INFO(e.what());
+      CHECK(std::string(e.what()).find(fragment) != std::string::npos);
+    }
+  };
+  expect("skiers:\n  - {name: a, scenario: nowhere.yaml}\n", "no such file");
+  expect("skiers:\n  - {name: a, scenario: l_a.yaml}\n  - {name: a, scenario: l_a.yaml}\n", "duplicate skier name 'a'");
+  expect("expected_order: [a, b]\nskiers:\n  - {name: a, scenario: l_a.yaml}\n", "unknown skier 'b'");
+}

@@ -1,0 +1,11 @@
+# Renders one scenario file with the CLI and checks the frames folder it must produce.
+execute_process(COMMAND ${EXE} render ${SCENARIO} --out ${OUT} --no-ground-truth --quiet RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "skiskill render ${SCENARIO} exited with ${rc}")
+endif()
+foreach(file camera.json truth.csv velocity.csv scenario.resolved.yaml init.csv frames/000000.png)
+  if(NOT EXISTS ${OUT}/${file})
+    message(FATAL_ERROR "${OUT}/${file} is missing")
+  endif()
+endforeach()
+file(REMOVE_RECURSE ${OUT})

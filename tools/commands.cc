@@ -1,0 +1,81 @@
+#include "tools/commands.h"
+
+#include <iostream>
+#include <memory>
+
+#include "common/error.h"
+#include "tools/evaluate_command.h"
+#include "tools/scenario_render.h"
+
+namespace skiskill {
+
+std::function<int()> DefineRenderCommand(CLI::App* app) {
+  auto request = std::make_shared<RenderRequest>();
+  auto backend = std::make_shared<std::string>(std::string(GlBackendName(DefaultGlBackend())));
+  auto no_truth = std::make_shared<bool>(false);
+  auto quiet = std::make_shared<bool>(false);
+  app->add_option("scenario", request->scenario_path, "scenario file (YAML)");
+  app->add_option("--trajectory", request->trajectory_path, "trajectory CSV to render instead of a scenario");
+  app->add_option("--out", request->out_dir, "output frames folder")->required();
+  app->add_option("--camera", request->camera_path, "camera.json for --trajectory (default: DESIGN.md's camera)");
+  app->add_option("--body", request->body_model_path, "body model file")->capture_default_str();
+  app->add_option("--backend", *backend, "GL backend: egl or osmesa")->capture_default_str();
+  app->add_option("--overlay-every", request->overlay_every, "write overlay/ (model outline) every N frames");
+  app->add_flag("--no-ground-truth", *no_truth, "skip parts/, depth/ and flow/");
+  app->add_flag("--quiet", *quiet, "no progress lines");
+  return [=] {
+    request->backend = ParseGlBackend(*backend);
+    request->ground_truth = !*no_truth;
+    ProgressReporter progress(*quiet);
+    const RenderResult result = RunRender(*request, &progress);
+    progress.Message("rendered " + std::to_string(result.frames) + " frames into " + request->out_dir + " (" +
+                     std::to_string(result.render_ms / std::max(1, result.frames)) + " ms/frame rendering)");
+    return 0;
+  };
+}
+
+std::function<int()> DefineEvaluateCommand(CLI::App* app) {
+  auto request = std::make_shared<EvaluateRequest>();
+  auto csv = std::make_shared<bool>(false);
+  auto preset = std::make_shared<std::string>();
+  auto velocities = std::make_shared<std::vector<std::string>>();
+  auto trajectories = std::make_shared<std::vector<std::string>>();
+  auto names = std::make_shared<std::vector<std::string>>();
+  CLI::Option* velocity = app->add_option("--velocity", *velocities, "a skier's velocity CSV (repeatable)");
+  CLI::Option* trajectory = app->add_option("--trajectory", *trajectories, "a skier's trajectory CSV (repeatable)");
+  CLI::Option* name = app->add_option("--name", *names, "the name of the skier given just before (repeatable)");
+  app->add_option("--ladder", request->ladder_path, "a ladder: its skiers' true motion and expected order");
+  app->add_option("--expected-order", request->expected_order, "skier names, best first");
+  app->add_option("--weights", request->weights_path, "custom eq. 12 weights (YAML: alpha, beta)");
+  app->add_option("--period", request->options.period_s, "slalom period in seconds (default: found in the data)");
+  app->add_option("--preset", *preset, "print only this preset's ranking to stderr (similarity, smoothness, combined, ...)");
+  app->add_flag("--csv", *csv, "a CSV table instead of JSON");
+  return [=] {
+    // Inputs in command-line order; each --name names the input just before it.
+    size_t next_velocity = 0, next_trajectory = 0, next_name = 0;
+    for (const CLI::Option* option : app->parse_order()) {
+      if (option == velocity) {
+        request->inputs.push_back({(*velocities)[next_velocity++], false, ""});
+      } else if (option == trajectory) {
+        request->inputs.push_back({(*trajectories)[next_trajectory++], true, ""});
+      } else if (option == name) {
+        if (request->inputs.empty() || !request->inputs.back().name.empty()) {
+          throw InputError("", "--name", "each --name must follow its own --velocity or --trajectory");
+        }
+        request->inputs.back().name = (*names)[next_name++];
+      }
+    }
+    const EvaluationReport report = RunEvaluate(*request);
+    if (!preset->empty()) {
+      const std::vector<std::string>* ranking = FindRanking(report, *preset);
+      if (ranking == nullptr) throw InputError("", "--preset", "unknown preset '" + *preset + "'");
+      std::string line = *preset + ":";
+      for (const std::string& skier : *ranking) line += " " + skier;
+      std::cerr << line << "\n";
+    }
+    std::cout << (*csv ? ReportToCsv(report) : ReportToJson(report).dump(2) + "\n");
+    return 0;
+  };
+}
+
+}  // namespace skiskill

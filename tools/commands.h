@@ -1,0 +1,17 @@
+// The subcommands' command-line definitions. Each adds its options to a CLI11 subcommand and
+// returns the action to run once parsed (the exit status). The work itself is in the Run*
+// functions beside them.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace skiskill {
+
+std::function<int()> DefineRunCommand(CLI::App* app);
+std::function<int()> DefineRenderCommand(CLI::App* app);
+std::function<int()> DefineTrackCommand(CLI::App* app);
+std::function<int()> DefineEvaluateCommand(CLI::App* app);
+std::function<int()> DefineSweepCommand(CLI::App* app);
+
+}  // namespace skiskill

@@ -1,0 +1,29 @@
+// `skiskill evaluate`: scores and ranks skiers from velocity or trajectory files, or a ladder's
+// ground truth.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "evaluator/evaluator.h"
+
+namespace skiskill {
+
+struct EvaluateInput {
+  std::string path;
+  bool is_trajectory = false;  // positions, differentiated; else velocities
+  std::string name;            // default: the file's stem
+};
+
+struct EvaluateRequest {
+  std::vector<EvaluateInput> inputs;
+  std::string ladder_path;                  // or a ladder: its skiers' true motion
+  std::vector<std::string> expected_order;  // optional (a ladder brings its own)
+  std::string weights_path;                 // custom eq. 12 weights
+  EvaluationOptions options;
+};
+
+EvaluationReport RunEvaluate(const EvaluateRequest& request);
+
+}  // namespace skiskill

@@ -1,0 +1,38 @@
+// A ladder (DESIGN.md): skiers, each a scenario or a trajectory CSV, and the order expected of
+// them, best first.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "body/body_model.h"
+#include "evaluator/evaluator.h"
+
+namespace skiskill {
+
+struct LadderSkier {
+  std::string name;
+  std::string scenario_path;    // absolute or relative to the working folder; or
+  std::string trajectory_path;
+};
+
+struct Ladder {
+  std::string name;
+  std::string path;
+  std::vector<std::string> expected_order;
+  std::vector<LadderSkier> skiers;
+};
+
+// Reads and checks a ladder: every skier has a unique name and exactly one of scenario/trajectory,
+// whose file exists; expected_order names each skier once. Paths are made relative to the ladder
+// file. Throws InputError naming the file, the line and what was wrong.
+Ladder LoadLadder(const std::string& path);
+
+// The built-in default ladder: scenarios/paper/ladder.yaml in the source tree.
+std::string DefaultLadderPath();
+
+// A skier's true motion: the scenario's generated velocities (and positions), or the trajectory
+// file's positions differentiated.
+SkierMotion TrueMotion(const LadderSkier& skier, const BodyModel& model);
+
+}  // namespace skiskill

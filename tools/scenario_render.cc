@@ -1,0 +1,115 @@
+#include "tools/scenario_render.h"
+
+#include <filesystem>
+
+#include "common/error.h"
+#include "common/files.h"
+#include "scenarios/degrade.h"
+#include "scenarios/generator.h"
+
+namespace fs = std::filesystem;
+
+namespace skiskill {
+
+Camera ScenarioCamera(const Scenario& s) {
+  Camera camera = DefaultCamera();
+  const double scale = s.render.width / 640.0;
+  camera.width = s.render.width;
+  camera.height = s.render.height;
+  camera.fx = camera.fy = s.render.focal_px > 0 ? s.render.focal_px : 1600 * scale;
+  camera.cx = (s.render.width - 1) / 2.0;
+  camera.cy = (s.render.height - 1) / 2.0;
+  const auto& p = s.render.camera_position_m;
+  const auto& a = s.render.camera_look_at_m;
+  camera.cam_from_world = CamFromWorldLookAt({p[0], p[1], p[2]}, {a[0], a[1], a[2]});
+  camera.fps = s.EffectiveFps();
+  return camera;
+}
+
+RenderOptions ScenarioRenderOptions(const Scenario& s, GlBackend backend) {
+  RenderOptions options;
+  options.backend = backend;
+  options.lighting = s.render.lighting;
+  options.background = s.render.background == "snow" ? Background::kSnow : Background::kUniform;
+  options.background_grey = s.render.background_grey;
+  options.body_texture.mean_grey = s.render.texture_mean_grey;
+  options.body_texture.contrast_grey = s.render.texture_contrast_grey;
+  options.body_texture.feature_size_m = s.render.texture_feature_size_m;
+  options.body_texture.seed = static_cast<unsigned>(s.render.texture_seed);
+  options.body_texture.image_path = s.render.texture_image;
+  return options;
+}
+
+RenderResult RenderScenarioInto(const Scenario& scenario, const BodyModel& model, GlBackend backend,
+                                bool ground_truth, int overlay_every, const std::string& dir,
+                                const std::string& label, ProgressReporter* progress) {
+  const GeneratedMotion motion = Generate(scenario, model);
+  const MotionModel motion_model(scenario);
+  SequenceOptions options;
+  options.ground_truth = ground_truth;
+  options.overlay_every = overlay_every;
+  options.motion_blur_samples = scenario.degrade.motion_blur_samples;
+  options.shutter_fraction = scenario.degrade.shutter_fraction;
+  const DegradeOptions degrade = scenario.degrade;
+  const SequenceSummary summary = RenderSequence(
+      model, ScenarioCamera(scenario), ScenarioRenderOptions(scenario, backend), motion.position,
+      [&](double t) { return motion_model.Position(t); }, options,
+      [&](int frame, cv::Mat* grey) { DegradeFrame(degrade, frame, grey); }, dir,
+      [&](int done, int total) {
+        if (progress) progress->Update(label, "render", done, total);
+      });
+  WriteTrajectoryCsv(fs::path(dir) / "velocity.csv", motion.velocity);
+  WriteFileAtomically(fs::path(dir) / "scenario.resolved.yaml", ScenarioToYaml(scenario));
+  Trajectory init;
+  init.t_s = {0.0};
+  init.values = motion.initial_pose.transpose();
+  WriteTrajectoryCsv(fs::path(dir) / "init.csv", init);
+  return {summary.frames, summary.render_ms, summary.write_ms};
+}
+
+RenderResult RunRender(const RenderRequest& request, ProgressReporter* progress) {
+  if (request.scenario_path.empty() == request.trajectory_path.empty()) {
+    throw InputError("", "arguments", "give a SCENARIO.yaml or --trajectory T.csv (one of them)");
+  }
+  if (request.out_dir.empty()) throw InputError("", "--out", "an output folder is required");
+  const BodyModel model = LoadBodyModel(request.body_model_path);
+  if (!request.scenario_path.empty()) {
+    const Scenario scenario = LoadScenario(request.scenario_path);
+    Generate(scenario, model);  // bad input (a joint limit) fails before any folder is made
+    StagedDirectory out(request.out_dir);
+    const RenderResult result =
+        RenderScenarioInto(scenario, model, request.backend, request.ground_truth, request.overlay_every,
+                           out.path().string(), request.label.empty() ? scenario.name : request.label, progress);
+    out.Commit();
+    return result;
+  }
+  const Trajectory truth = ReadTrajectoryCsv(request.trajectory_path);
+  const int outside = [&] {
+    for (int i = 0; i < truth.num_frames(); ++i) {
+      if (FirstDofOutsideLimits(model, truth.values.row(i).transpose()) >= 0) return i;
+    }
+    return -1;
+  }();
+  if (outside >= 0) {
+    const int dof = FirstDofOutsideLimits(model, truth.values.row(outside).transpose());
+    throw InputError(request.trajectory_path, "line " + std::to_string(outside + 2) + ", column " + std::string(kDofNames[dof]),
+                     "outside the body model's joint limits");
+  }
+  Camera camera = request.camera_path.empty() ? DefaultCamera() : ReadCameraJson(request.camera_path);
+  camera.fps = FpsOfUniformTrajectory(truth, request.trajectory_path);
+  RenderOptions render_options;
+  render_options.backend = request.backend;
+  SequenceOptions options;
+  options.ground_truth = request.ground_truth;
+  options.overlay_every = request.overlay_every;
+  StagedDirectory out(request.out_dir);
+  const std::string label = request.label.empty() ? fs::path(request.trajectory_path).stem().string() : request.label;
+  const SequenceSummary summary = RenderSequence(model, camera, render_options, truth, {}, options, {}, out.path(),
+                                                 [&](int done, int total) {
+                                                   if (progress) progress->Update(label, "render", done, total);
+                                                 });
+  out.Commit();
+  return {summary.frames, summary.render_ms, summary.write_ms};
+}
+
+}  // namespace skiskill
