@@ -101,7 +101,7 @@ Mesh Gates(double spacing_m, double height_m, double x_max) {
   Mesh mesh;
   if (height_m <= 0 || spacing_m <= 0) return mesh;
   const int segments = 12;
-  const double radius = 0.25 * height_m;
+  const double radius = 0.12;
   for (double x = std::floor(-80 / spacing_m) * spacing_m; x < x_max - 1.0; x += spacing_m) {
     const auto apex = static_cast<std::uint32_t>(mesh.positions_in_part.size());
     mesh.positions_in_part.emplace_back(float(x), 0.f, float(height_m));

@@ -28,7 +28,7 @@ struct RenderOptions {
   double background_grey = 90;       // kUniform: the grey level of the background, 0..255
   TextureOptions snow_texture = {200, 12, 0.25, 101, ""};
   double gate_spacing_m = 6.0;       // markers along the slalom line (y = 0), every this many m
-  double gate_height_m = 0.35;       // metres; 0 for none
+  double gate_height_m = 0.04;       // flat marker cones, metres; 0 for none (taller ones hide feet)
   double near_m = 0.3, far_m = 300;  // clipping planes, metres
 
   bool Check(std::string* why) const;

@@ -6,6 +6,7 @@
 #include "common/error.h"
 #include "tools/evaluate_command.h"
 #include "tools/scenario_render.h"
+#include "tools/track_command.h"
 
 namespace skiskill {
 
@@ -30,6 +31,43 @@ std::function<int()> DefineRenderCommand(CLI::App* app) {
     const RenderResult result = RunRender(*request, &progress);
     progress.Message("rendered " + std::to_string(result.frames) + " frames into " + request->out_dir + " (" +
                      std::to_string(result.render_ms / std::max(1, result.frames)) + " ms/frame rendering)");
+    return 0;
+  };
+}
+
+std::function<int()> DefineTrackCommand(CLI::App* app) {
+  auto request = std::make_shared<TrackRequest>();
+  auto backend = std::make_shared<std::string>(std::string(GlBackendName(DefaultGlBackend())));
+  auto quiet = std::make_shared<bool>(false);
+  auto no_smooth = std::make_shared<bool>(false);
+  TrackerOptions& o = request->options;
+  app->add_option("input", request->input, "frames folder (DESIGN.md) or video file")->required();
+  app->add_option("--out", request->out_dir, "output folder")->required();
+  app->add_option("--init", request->init_path, "first pose: a trajectory CSV with one row (default: truth.csv's first row)");
+  app->add_option("--init-perturb", request->init_perturb_rad, "without --init: every angle of truth's first row off by this, rad");
+  app->add_option("--camera", request->camera_path, "camera.json for a video file");
+  app->add_option("--body", request->body_model_path, "body model file")->capture_default_str();
+  app->add_option("--backend", *backend, "GL backend: egl or osmesa")->capture_default_str();
+  app->add_option("--overlay-every", request->overlay_every, "write overlay/ every N frames");
+  app->add_option("--levels", o.pyramid_levels, "pyramid levels")->capture_default_str();
+  app->add_option("--iterations", o.iterations_per_level, "Gauss-Newton iterations per level")->capture_default_str();
+  app->add_option("--step", o.sample_step_px, "surface point grid step, pixels")->capture_default_str();
+  app->add_option("--anchor-weight", o.anchor_weight, "weight of the first-frame appearance")->capture_default_str();
+  app->add_option("--smoothing", o.smoother.strength, "Kalman smoothing strength (measurement variance x this)")->capture_default_str();
+  app->add_flag("--no-smooth", *no_smooth, "no Kalman / RTS smoothing: central differences of the raw track");
+  app->add_flag("--quiet", *quiet, "no progress lines");
+  return [=] {
+    request->options.backend = ParseGlBackend(*backend);
+    request->options.smooth = !*no_smooth;
+    ProgressReporter progress(*quiet);
+    const TrackResult result = RunTrack(*request, &progress);
+    if (result.lost) {
+      std::cerr << "skiskill track: failed: " << result.message << " (frames so far written to " << request->out_dir
+                << ", marked in diagnostics.csv)\n";
+      return 1;
+    }
+    progress.Message("tracked " + std::to_string(result.frames.size()) + " frames into " + request->out_dir + " (" +
+                     std::to_string(result.track_ms / std::max<size_t>(1, result.frames.size() - 1)) + " ms/frame)");
     return 0;
   };
 }

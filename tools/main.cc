@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "skiskill 0.1.0");
   const Command commands[] = {
       {"render", "frames and ground truth from a scenario or a trajectory", skiskill::DefineRenderCommand},
+      {"track", "track.csv and velocity.csv from a frames folder or a video file", skiskill::DefineTrackCommand},
       {"evaluate", "scores and ranking as JSON on stdout", skiskill::DefineEvaluateCommand},
   };
   std::map<CLI::App*, std::function<int()>> actions;

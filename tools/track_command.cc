@@ -1,0 +1,61 @@
+#include "tools/track_command.h"
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+
+#include "common/error.h"
+#include "common/files.h"
+#include "render/sequence.h"
+
+namespace fs = std::filesystem;
+
+namespace skiskill {
+
+DofVector InitialPose(const TrackRequest& request, const BodyModel& model) {
+  std::string path = request.init_path;
+  if (path.empty()) {
+    path = (fs::path(request.input) / "truth.csv").string();
+    if (!fs::is_regular_file(path)) {
+      throw InputError(request.input, "", "no --init POSE.csv given and no truth.csv to take the first pose from");
+    }
+  }
+  const Trajectory pose = ReadTrajectoryCsv(path, 1);
+  DofVector q = pose.values.row(0).transpose();
+  if (request.init_path.empty() && request.init_perturb_rad != 0) {
+    for (int d = 3; d < kNumDofs; ++d) q[d] += (d % 2 ? 1 : -1) * request.init_perturb_rad;
+  }
+  const int outside = FirstDofOutsideLimits(model, q, 1e-6);
+  if (outside >= 0 && !request.init_path.empty()) {
+    throw InputError(path, "column " + std::string(kDofNames[outside]), "the first pose is outside the joint limits");
+  }
+  return ClampToLimits(model, q);
+}
+
+TrackResult RunTrack(const TrackRequest& request, ProgressReporter* progress) {
+  if (request.out_dir.empty()) throw InputError("", "--out", "an output folder is required");
+  const BodyModel model = LoadBodyModel(request.body_model_path);
+  std::unique_ptr<FrameSource> source = OpenFrames(request.input, request.camera_path);
+  const DofVector initial = InitialPose(request, model);
+  StagedDirectory out(request.out_dir);
+  if (request.overlay_every > 0) fs::create_directories(out.path() / "overlay");
+  const std::string label = request.label.empty() ? fs::path(request.input).filename().string() : request.label;
+  TrackResult result = TrackFrames(
+      model, source.get(), initial, request.options,
+      [&](int done, int total) {
+        if (progress) progress->Update(label, "track", done, total);
+      },
+      [&](int frame, const cv::Mat& grey, Tracker* tracker) {
+        if (request.overlay_every > 0 && frame % request.overlay_every == 0) {
+          cv::imwrite((out.path() / "overlay" / FrameFileName(frame, ".png")).string(), tracker->Overlay(grey));
+        }
+      });
+  WriteTrajectoryCsv(out.path() / "track.csv", result.position);
+  WriteTrajectoryCsv(out.path() / "velocity.csv", result.velocity);
+  WriteTrajectoryCsv(out.path() / "track_raw.csv", result.raw);
+  WriteFileAtomically(out.path() / "diagnostics.csv", DiagnosticsCsv(result.frames));
+  WriteFileAtomically(out.path() / "camera.json", CameraToJson(source->camera()));
+  out.Commit();  // a lost track keeps what was tracked, marked in diagnostics.csv
+  return result;
+}
+
+}  // namespace skiskill

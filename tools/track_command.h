@@ -1,0 +1,33 @@
+// `skiskill track`: track.csv, velocity.csv, the per-frame diagnostics and overlays from a frames
+// folder or a video file.
+#pragma once
+
+#include <string>
+
+#include "tools/progress.h"
+#include "tracker/track_sequence.h"
+
+namespace skiskill {
+
+struct TrackRequest {
+  std::string input;            // a frames folder or a video file
+  std::string camera_path;      // for a video: camera.json (default: beside the video)
+  std::string init_path;        // POSE.csv: the trajectory header and one row
+  double init_perturb_rad = 0;  // without --init: truth.csv's first row, every angle off by this
+  std::string out_dir;
+  std::string body_model_path = DefaultBodyModelPath();
+  int overlay_every = 0;        // overlay/ every N frames; 0 none
+  TrackerOptions options;
+  std::string label;            // for progress lines
+};
+
+// The first pose: --init, or the first row of DIR/truth.csv (synthetic frames only) with every
+// angle off by init_perturb_rad (alternating signs per DOF). Throws InputError for a pose file with
+// the wrong columns or no row.
+DofVector InitialPose(const TrackRequest& request, const BodyModel& model);
+
+// Tracks into request.out_dir (whole or nothing for bad input; a lost track keeps and marks what
+// was tracked and returns with result.lost).
+TrackResult RunTrack(const TrackRequest& request, ProgressReporter* progress);
+
+}  // namespace skiskill

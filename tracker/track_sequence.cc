@@ -1,0 +1,86 @@
+#include "tracker/track_sequence.h"
+
+#include <chrono>
+#include <sstream>
+
+#include "common/error.h"
+
+namespace skiskill {
+
+TrackResult TrackFrames(const BodyModel& model, FrameSource* source, const DofVector& initial_pose,
+                        const TrackerOptions& options, const TrackProgress& progress,
+                        const TrackedFrameCallback& on_frame) {
+  TrackResult result;
+  cv::Mat grey;
+  if (!source->Next(&grey)) throw InputError(source->origin(), "", "no frames to track");
+  Tracker tracker(model, source->camera(), options);
+  std::vector<DofVector> poses;
+  std::vector<std::array<double, kNumDofs>> errors;
+  result.frames.push_back(tracker.Initialize(grey, initial_pose));
+  poses.push_back(tracker.pose());
+  errors.push_back(result.frames.back().standard_error);
+  if (on_frame) on_frame(0, grey, &tracker);
+  const int total = source->size();
+  if (progress) progress(1, total);
+  while (source->Next(&grey)) {
+    const auto start = std::chrono::steady_clock::now();
+    FrameSummary summary = tracker.Track(grey);
+    result.track_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    result.frames.push_back(summary);
+    if (summary.status == TrackStatus::kLost) {
+      result.lost = true;
+      result.message = "track lost at frame " + std::to_string(summary.frame) + ": " + summary.message;
+      break;
+    }
+    poses.push_back(tracker.pose());
+    errors.push_back(summary.standard_error);
+    if (on_frame) on_frame(summary.frame, grey, &tracker);
+    if (progress) progress(summary.frame + 1, total);
+  }
+
+  const int n = static_cast<int>(poses.size());
+  const double dt = 1.0 / source->camera().fps;
+  Eigen::MatrixXd q(n, kNumDofs), sigma(n, kNumDofs);
+  for (int i = 0; i < n; ++i) {
+    q.row(i) = poses[i].transpose();
+    for (int d = 0; d < kNumDofs; ++d) sigma(i, d) = errors[i][d];
+  }
+  result.raw.values = q;
+  for (int i = 0; i < n; ++i) result.raw.t_s.push_back(i * dt);
+  result.position.t_s = result.velocity.t_s = result.raw.t_s;
+  if (options.smooth && n >= 2) {
+    std::vector<bool> translation(kNumDofs);
+    for (int d = 0; d < kNumDofs; ++d) translation[d] = IsTranslationDof(d);
+    SmoothTrajectory(dt, q, sigma, translation, options.smoother, &result.position.values, &result.velocity.values);
+  } else {
+    result.position.values = q;
+    result.velocity.values = Eigen::MatrixXd::Zero(n, kNumDofs);
+    for (int i = 0; i < n && n >= 2; ++i) {
+      const int a = std::max(0, i - 1), b = std::min(n - 1, i + 1);
+      result.velocity.values.row(i) = (q.row(b) - q.row(a)) / ((b - a) * dt);
+    }
+  }
+  return result;
+}
+
+std::string DiagnosticsCsv(const std::vector<FrameSummary>& frames) {
+  std::ostringstream out;
+  out.precision(8);
+  out << "frame,t,status,points,anchor_points,residual_rms,condition_number,render_ms,solve_ms,message";
+  for (std::string_view name : kDofNames) out << ",se." << name;
+  out << "\n";
+  for (const FrameSummary& f : frames) {
+    std::string message = f.message;
+    for (char& c : message) {
+      if (c == ',' || c == '\n') c = ';';
+    }
+    out << f.frame << "," << f.t_s << "," << TrackStatusName(f.status) << "," << f.points_used << ","
+        << f.anchor_points << "," << f.residual_rms << "," << f.condition_number << "," << f.render_ms << ","
+        << f.solve_ms << "," << message;
+    for (double se : f.standard_error) out << "," << se;
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace skiskill

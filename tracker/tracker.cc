@@ -1,0 +1,413 @@
+#include "tracker/tracker.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "common/error.h"
+#include "render/overlay.h"
+
+namespace skiskill {
+namespace {
+
+constexpr int kMaxLevels = 7;
+constexpr double kDepthToleranceM = 0.02;  // an anchor is visible where the render's depth agrees
+
+double MsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Bilinear sample of a CV_32F image at (x, y); the caller keeps 0 <= x < cols-1, 0 <= y < rows-1.
+inline float Bilinear(const cv::Mat& image, double x, double y) {
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+  const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
+  const float* row0 = image.ptr<float>(y0) + x0;
+  const float* row1 = image.ptr<float>(y0 + 1) + x0;
+  return (1 - ay) * ((1 - ax) * row0[0] + ax * row0[1]) + ay * ((1 - ax) * row1[0] + ax * row1[1]);
+}
+
+double Median(std::vector<double>* values) {
+  if (values->empty()) return 0;
+  auto middle = values->begin() + values->size() / 2;
+  std::nth_element(values->begin(), middle, values->end());
+  return *middle;
+}
+
+}  // namespace
+
+const char* TrackStatusName(TrackStatus status) {
+  switch (status) {
+    case TrackStatus::kOk: return "ok";
+    case TrackStatus::kWeak: return "weak";
+    case TrackStatus::kLost: return "lost";
+  }
+  return "?";
+}
+
+bool TrackerOptions::Check(std::string* why) const {
+  if (pyramid_levels < 1 || pyramid_levels > kMaxLevels) return *why = "pyramid_levels must be in [1, 7]", false;
+  if (iterations_per_level < 1 || iterations_per_level > 50) return *why = "iterations_per_level must be in [1, 50]", false;
+  if (sample_step_px < 1 || sample_step_px > 16) return *why = "sample_step_px must be in [1, 16]", false;
+  if (edge_margin_px < 0 || edge_margin_px > 10) return *why = "edge_margin_px must be in [0, 10]", false;
+  if (!(huber_k > 0)) return *why = "huber_k must be positive", false;
+  if (!(min_scale_grey > 0)) return *why = "min_scale_grey must be positive", false;
+  if (!(prior_sigma_rad > 0 && prior_sigma_m > 0)) return *why = "prior sigmas must be positive", false;
+  if (!(damping >= 0)) return *why = "damping must be >= 0", false;
+  if (!(anchor_weight >= 0)) return *why = "anchor_weight must be >= 0", false;
+  if (!(lost_residual_grey > 0)) return *why = "lost_residual_grey must be positive", false;
+  if (min_points < 10) return *why = "min_points must be >= 10", false;
+  return smoother.Check(why);
+}
+
+// A frame as float images per pyramid level, with central-difference gradients.
+struct Tracker::Pyramid {
+  std::vector<cv::Mat> image, grad_x, grad_y;
+  std::vector<Camera> camera;  // the camera at each level
+};
+
+struct Tracker::SurfacePoint {
+  int part = 0;
+  Eigen::Vector3d point_in_part;
+  std::array<float, kMaxLevels> template_grey{};  // intensity where it was seen, per level
+};
+
+// The model rendered at a pose, in a region of interest around it.
+struct Tracker::Visibility {
+  int x0 = 0, y0 = 0;  // the region's top-left pixel in the image
+  Camera roi_camera;
+  cv::Mat part_id, depth_m, interior;  // interior: far enough from silhouette and occlusion edges
+  BodyData pose;
+  bool empty = true;
+};
+
+namespace {
+
+void BuildPyramid(const cv::Mat& grey, const Camera& camera, int levels, std::vector<cv::Mat>* image,
+                  std::vector<cv::Mat>* grad_x, std::vector<cv::Mat>* grad_y, std::vector<Camera>* cameras) {
+  image->resize(levels);
+  grad_x->resize(levels);
+  grad_y->resize(levels);
+  cameras->resize(levels);
+  grey.convertTo((*image)[0], CV_32F);
+  (*cameras)[0] = camera;
+  for (int l = 1; l < levels; ++l) {
+    cv::pyrDown((*image)[l - 1], (*image)[l]);
+    // pyrDown maps pixel centre i of the finer level to (i + 0.5) / 2 - 0.5 here, as Scaled does.
+    (*cameras)[l] = (*cameras)[l - 1].Scaled(0.5);
+    (*cameras)[l].width = (*image)[l].cols;
+    (*cameras)[l].height = (*image)[l].rows;
+  }
+  const cv::Mat kernel = (cv::Mat_<float>(1, 3) << -0.5f, 0.f, 0.5f);
+  for (int l = 0; l < levels; ++l) {
+    cv::filter2D((*image)[l], (*grad_x)[l], CV_32F, kernel, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+    cv::filter2D((*image)[l], (*grad_y)[l], CV_32F, kernel.t(), cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+  }
+}
+
+}  // namespace
+
+Tracker::Tracker(const BodyModel& model, const Camera& camera, const TrackerOptions& options)
+    : model_(model), camera_(camera), options_(options) {
+  std::string why;
+  if (!options_.Check(&why)) throw InputError("", "tracker options", why);
+  RenderOptions render_options;
+  render_options.backend = options_.backend;
+  render_options.background = Background::kUniform;
+  renderer_ = std::make_unique<Renderer>(model_, render_options);
+  for (int part = 0; part < kNumParts; ++part) {
+    for (int d = 0; d < kNumDofs; ++d) {
+      if (model_.parts[part].moved_by & (1u << d)) part_dofs_[part].push_back(d);
+    }
+  }
+  current_ = std::make_unique<Pyramid>();
+  visibility_ = std::make_unique<Visibility>();
+}
+
+Tracker::~Tracker() = default;
+
+void Tracker::RenderVisibility(const DofVector& q, Visibility* v) {
+  ForwardKinematics(model_, q, &v->pose);
+  // The region of interest: the projected mesh vertices' bounding box, with a margin, rounded to
+  // 32 pixels so the framebuffer is rarely reallocated.
+  double x_min = 1e9, y_min = 1e9, x_max = -1e9, y_max = -1e9;
+  for (int part = 0; part < kNumParts; ++part) {
+    const Eigen::Isometry3d cam_from_part = camera_.cam_from_world * v->pose.world_from_part[part];
+    for (const Eigen::Vector3f& vertex : model_.meshes[part].positions_in_part) {
+      const Eigen::Vector3d p = cam_from_part * vertex.cast<double>();
+      if (p.z() <= 0.1) continue;
+      const Eigen::Vector2d pixel = camera_.ProjectFromCam(p);
+      x_min = std::min(x_min, pixel.x());
+      x_max = std::max(x_max, pixel.x());
+      y_min = std::min(y_min, pixel.y());
+      y_max = std::max(y_max, pixel.y());
+    }
+  }
+  const int margin = 8;
+  const int x0 = std::max(0, static_cast<int>(std::floor(x_min)) - margin);
+  const int y0 = std::max(0, static_cast<int>(std::floor(y_min)) - margin);
+  const int x1 = std::min(camera_.width, static_cast<int>(std::ceil(x_max)) + margin);
+  const int y1 = std::min(camera_.height, static_cast<int>(std::ceil(y_max)) + margin);
+  v->empty = x1 - x0 < 4 || y1 - y0 < 4;
+  if (v->empty) return;
+  auto round_up = [](int size) { return (size + 31) / 32 * 32; };
+  v->x0 = x0;
+  v->y0 = y0;
+  v->roi_camera = camera_;
+  v->roi_camera.width = round_up(x1 - x0);
+  v->roi_camera.height = round_up(y1 - y0);
+  v->roi_camera.cx = camera_.cx - x0;
+  v->roi_camera.cy = camera_.cy - y0;
+  RenderedFrame frame;
+  renderer_->Render(v->roi_camera, v->pose, nullptr, true, &frame);
+  v->part_id = frame.part_id;
+  v->depth_m = frame.depth_m;
+  // Interior: every pixel within edge_margin_px carries the same part id.
+  const int size = 2 * options_.edge_margin_px + 1;
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(size, size));
+  cv::Mat low, high;
+  cv::erode(v->part_id, low, kernel, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, 0);
+  cv::dilate(v->part_id, high, kernel, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, 0);
+  v->interior = (low == high) & (v->part_id > 0);
+}
+
+void Tracker::CollectPoints(const Visibility& v, const Pyramid& pyramid, std::vector<SurfacePoint>* points) const {
+  points->clear();
+  if (v.empty) return;
+  const Eigen::Isometry3d world_from_cam = camera_.cam_from_world.inverse();
+  std::array<Eigen::Isometry3d, kNumParts> part_from_world;
+  for (int p = 0; p < kNumParts; ++p) part_from_world[p] = v.pose.world_from_part[p].inverse();
+  const int step = options_.sample_step_px;
+  for (int r = 0; r < v.part_id.rows; r += step) {
+    for (int c = 0; c < v.part_id.cols; c += step) {
+      if (!v.interior.at<std::uint8_t>(r, c)) continue;
+      const int u = c + v.x0, w = r + v.y0;  // image pixel
+      if (u < 1 || w < 1 || u >= camera_.width - 1 || w >= camera_.height - 1) continue;
+      const double z = v.depth_m.at<float>(r, c);
+      const Eigen::Vector3d point_in_cam((u - camera_.cx) / camera_.fx * z, (w - camera_.cy) / camera_.fy * z, z);
+      SurfacePoint point;
+      point.part = v.part_id.at<std::uint8_t>(r, c) - 1;
+      point.point_in_part = part_from_world[point.part] * (world_from_cam * point_in_cam);
+      bool inside = true;
+      for (int l = 0; l < options_.pyramid_levels; ++l) {
+        const Camera& camera = pyramid.camera[l];
+        const Eigen::Vector2d pixel = camera.ProjectFromCam(point_in_cam);
+        if (pixel.x() < 0 || pixel.y() < 0 || pixel.x() >= camera.width - 1 || pixel.y() >= camera.height - 1) {
+          inside = false;
+          break;
+        }
+        point.template_grey[l] = Bilinear(pyramid.image[l], pixel.x(), pixel.y());
+      }
+      if (inside) points->push_back(point);
+    }
+  }
+}
+
+void Tracker::SelectVisibleAnchors(const Visibility& v) {
+  visible_anchors_.clear();
+  if (v.empty || options_.anchor_weight <= 0) return;
+  for (int i = 0; i < static_cast<int>(anchors_.size()); ++i) {
+    const SurfacePoint& anchor = anchors_[i];
+    const Eigen::Vector3d point_in_cam = v.roi_camera.cam_from_world * (v.pose.world_from_part[anchor.part] * anchor.point_in_part);
+    if (point_in_cam.z() <= 0) continue;
+    const Eigen::Vector2d pixel = v.roi_camera.ProjectFromCam(point_in_cam);
+    const int c = static_cast<int>(std::lround(pixel.x())), r = static_cast<int>(std::lround(pixel.y()));
+    if (c < 0 || r < 0 || c >= v.part_id.cols || r >= v.part_id.rows) continue;
+    if (!v.interior.at<std::uint8_t>(r, c) || v.part_id.at<std::uint8_t>(r, c) != anchor.part + 1) continue;
+    if (std::abs(v.depth_m.at<float>(r, c) - point_in_cam.z()) > kDepthToleranceM) continue;
+    visible_anchors_.push_back(i);
+  }
+}
+
+FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_pose) {
+  pose_ = previous_pose_ = ClampToLimits(model_, initial_pose);
+  frame_ = 0;
+  BuildPyramid(grey, camera_, options_.pyramid_levels, &current_->image, &current_->grad_x, &current_->grad_y,
+               &current_->camera);
+  const auto start = std::chrono::steady_clock::now();
+  RenderVisibility(pose_, visibility_.get());
+  if (visibility_->empty) throw InputError("", "initial pose", "the camera does not see the model at the first pose");
+  CollectPoints(*visibility_, *current_, &frame_points_);
+  if (static_cast<int>(frame_points_.size()) < options_.min_points) {
+    throw InputError("", "initial pose", "the model at the first pose covers too few pixels to track (" +
+                                             std::to_string(frame_points_.size()) + " points)");
+  }
+  anchors_ = frame_points_;
+  SelectVisibleAnchors(*visibility_);
+  FrameSummary summary;
+  summary.frame = 0;
+  summary.t_s = 0;
+  summary.points_used = static_cast<int>(frame_points_.size());
+  summary.anchor_points = static_cast<int>(visible_anchors_.size());
+  summary.render_ms = MsSince(start);
+  summary.message = "hand-fitted pose";
+  return summary;
+}
+
+void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* q, FrameSummary* summary) {
+  struct Row {
+    int part;
+    float residual;
+    float weight_set;  // 1 for frame points, anchor_weight for anchors
+    std::array<double, kNumDofs> jacobian;
+  };
+  std::vector<const SurfacePoint*> points;
+  std::vector<float> set_weight;
+  for (const SurfacePoint& p : frame_points_) {
+    points.push_back(&p);
+    set_weight.push_back(1.f);
+  }
+  for (int i : visible_anchors_) {
+    points.push_back(&anchors_[i]);
+    set_weight.push_back(static_cast<float>(options_.anchor_weight));
+  }
+  DofVector prior_precision;
+  for (int d = 0; d < kNumDofs; ++d) {
+    const double sigma = IsTranslationDof(d) ? options_.prior_sigma_m : options_.prior_sigma_rad;
+    prior_precision[d] = 1 / (sigma * sigma);
+  }
+  std::vector<Row> rows;
+  rows.reserve(points.size());
+  BodyData data;
+  Eigen::Matrix<double, kNumDofs, kNumDofs> H;
+  Eigen::Matrix<double, kNumDofs, 1> b;
+  for (int level = options_.pyramid_levels - 1; level >= 0; --level) {
+    const Camera& camera = next.camera[level];
+    const cv::Mat& image = next.image[level];
+    const cv::Mat& gx = next.grad_x[level];
+    const cv::Mat& gy = next.grad_y[level];
+    // Coarse levels see the same surface through fewer pixels: use every stride-th point.
+    const int stride = std::max(1, (1 << level) / (2 * options_.sample_step_px));
+    for (int iteration = 0; iteration < options_.iterations_per_level; ++iteration) {
+      ForwardKinematics(model_, *q, &data);
+      rows.clear();
+      for (size_t i = 0; i < points.size(); i += stride) {
+        const SurfacePoint& point = *points[i];
+        const Eigen::Vector3d p = data.world_from_part[point.part] * point.point_in_part;
+        const Eigen::Vector3d pc = camera.cam_from_world * p;
+        if (pc.z() <= 0.1) continue;
+        const double inv_z = 1 / pc.z();
+        const double x = camera.fx * pc.x() * inv_z + camera.cx, y = camera.fy * pc.y() * inv_z + camera.cy;
+        if (x < 0 || y < 0 || x >= image.cols - 1 || y >= image.rows - 1) continue;
+        Row row;
+        row.part = point.part;
+        row.residual = Bilinear(image, x, y) - point.template_grey[level];
+        row.weight_set = set_weight[i];
+        const double ix = Bilinear(gx, x, y), iy = Bilinear(gy, x, y);
+        // Eq. 3: the image gradient times d(pixel)/d(point) gives the row in W ...
+        const Eigen::Vector3d g_cam(ix * camera.fx * inv_z, iy * camera.fy * inv_z,
+                                    -(ix * camera.fx * pc.x() + iy * camera.fy * pc.y()) * inv_z * inv_z);
+        const Eigen::Vector3d g = camera.cam_from_world.linear().transpose() * g_cam;
+        // ... and eq. 5's Jacobian takes it to the DOFs that move the part.
+        for (int d : part_dofs_[point.part]) {
+          row.jacobian[d] = IsTranslationDof(d) ? g.dot(data.axis_in_world[d])
+                                                : data.axis_in_world[d].dot((p - data.origin_in_world[d]).cross(g));
+        }
+        rows.push_back(row);
+      }
+      // Robust scale per part (a small part's points must not be judged by the trunk's).
+      std::array<double, kNumParts> scale;
+      std::array<std::vector<double>, kNumParts> magnitudes;
+      for (const Row& row : rows) magnitudes[row.part].push_back(std::abs(row.residual));
+      for (int part = 0; part < kNumParts; ++part) {
+        scale[part] = std::max(options_.min_scale_grey, 1.4826 * Median(&magnitudes[part]));
+      }
+      H.setZero();
+      b.setZero();
+      double inlier_square_sum = 0;
+      int inliers = 0;
+      for (const Row& row : rows) {
+        const double s = scale[row.part];
+        const double u = std::abs(row.residual) / s;
+        const double huber = u <= options_.huber_k ? 1.0 : options_.huber_k / u;
+        const double w = row.weight_set * huber / (s * s);
+        const std::vector<int>& dofs = part_dofs_[row.part];
+        for (size_t a = 0; a < dofs.size(); ++a) {
+          const double wa = w * row.jacobian[dofs[a]];
+          b[dofs[a]] += wa * row.residual;
+          for (size_t c = a; c < dofs.size(); ++c) H(dofs[a], dofs[c]) += wa * row.jacobian[dofs[c]];
+        }
+        if (u <= 3) {
+          inlier_square_sum += row.residual * row.residual;
+          ++inliers;
+        }
+      }
+      H.triangularView<Eigen::StrictlyLower>() = H.transpose().triangularView<Eigen::StrictlyLower>();
+      Eigen::Matrix<double, kNumDofs, kNumDofs> A = H;
+      A.diagonal() += prior_precision;
+      const Eigen::Matrix<double, kNumDofs, 1> gradient = b + prior_precision.cwiseProduct(*q - predicted);
+      Eigen::Matrix<double, kNumDofs, kNumDofs> damped = A;
+      damped.diagonal() += options_.damping * A.diagonal();
+      const Eigen::Matrix<double, kNumDofs, 1> step = -damped.ldlt().solve(gradient);
+      if (!step.allFinite()) break;
+      *q = ClampToLimits(model_, *q + step);
+      if (level == 0 && iteration + 1 == options_.iterations_per_level) {
+        summary->residual_rms = inliers ? std::sqrt(inlier_square_sum / inliers) : 0.0;
+        const Eigen::Matrix<double, kNumDofs, kNumDofs> covariance = A.inverse();
+        for (int d = 0; d < kNumDofs; ++d) summary->standard_error[d] = std::sqrt(std::max(0.0, covariance(d, d)));
+        const Eigen::Matrix<double, kNumDofs, 1> inv_sqrt_diag = A.diagonal().cwiseSqrt().cwiseInverse();
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, kNumDofs, kNumDofs>> eigen(
+            inv_sqrt_diag.asDiagonal() * A * inv_sqrt_diag.asDiagonal(), Eigen::EigenvaluesOnly);
+        summary->condition_number = eigen.eigenvalues().maxCoeff() / std::max(1e-300, eigen.eigenvalues().minCoeff());
+      }
+      const double largest = step.cwiseAbs().maxCoeff();
+      if (largest < 1e-6 && iteration > 0) break;
+    }
+  }
+}
+
+FrameSummary Tracker::Track(const cv::Mat& grey) {
+  FrameSummary summary;
+  summary.frame = ++frame_;
+  summary.t_s = frame_ / camera_.fps;
+  Pyramid next;
+  BuildPyramid(grey, camera_, options_.pyramid_levels, &next.image, &next.grad_x, &next.grad_y, &next.camera);
+  const DofVector predicted = ClampToLimits(model_, pose_ + (pose_ - previous_pose_));
+  DofVector q = predicted;
+  const auto solve_start = std::chrono::steady_clock::now();
+  Solve(next, predicted, &q, &summary);
+  summary.solve_ms = MsSince(solve_start);
+  summary.anchor_points = static_cast<int>(visible_anchors_.size());
+  summary.points_used = static_cast<int>(frame_points_.size());
+  previous_pose_ = pose_;
+  pose_ = q;
+  *current_ = std::move(next);
+
+  const auto render_start = std::chrono::steady_clock::now();
+  RenderVisibility(pose_, visibility_.get());
+  CollectPoints(*visibility_, *current_, &frame_points_);
+  SelectVisibleAnchors(*visibility_);
+  summary.render_ms = MsSince(render_start);
+
+  if (!pose_.allFinite()) {
+    summary.status = TrackStatus::kLost;
+    summary.message = "the solve diverged (non-finite pose)";
+  } else if (visibility_->empty) {
+    summary.status = TrackStatus::kLost;
+    summary.message = "the model left the image";
+  } else if (static_cast<int>(frame_points_.size()) < options_.min_points) {
+    summary.status = TrackStatus::kLost;
+    summary.message = "too few visible points (" + std::to_string(frame_points_.size()) + ")";
+  } else if (summary.residual_rms > options_.lost_residual_grey) {
+    summary.status = TrackStatus::kLost;
+    summary.message = "the residual blew up (" + std::to_string(summary.residual_rms) + " grey levels RMS)";
+  } else if (summary.condition_number > 1e10 || static_cast<int>(frame_points_.size()) < 3 * options_.min_points) {
+    summary.status = TrackStatus::kWeak;
+    summary.message = "poorly constrained (condition " + std::to_string(summary.condition_number) + ", " +
+                      std::to_string(frame_points_.size()) + " points)";
+  }
+  return summary;
+}
+
+cv::Mat Tracker::Overlay(const cv::Mat& grey) {
+  cv::Mat ids = cv::Mat::zeros(grey.size(), CV_8U);
+  if (!visibility_->empty) {
+    const int w = std::min(visibility_->part_id.cols, grey.cols - visibility_->x0);
+    const int h = std::min(visibility_->part_id.rows, grey.rows - visibility_->y0);
+    visibility_->part_id(cv::Rect(0, 0, w, h)).copyTo(ids(cv::Rect(visibility_->x0, visibility_->y0, w, h)));
+  }
+  return DrawModelOutline(grey, ids);
+}
+
+}  // namespace skiskill

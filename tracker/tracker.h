@@ -1,0 +1,98 @@
+// The tracker: the 22 motion parameters from pixels, by the paper's spatio-temporal gradient
+// method (eqs. 1-5) made to work on real motion. Per frame it renders the model at the current
+// pose to find each part's visible surface points, and solves for the pose of the next frame by
+// robust, damped Gauss-Newton on brightness constancy, coarse to fine over an image pyramid: each
+// linearised step is eq. 3 with the point's Jacobian of eq. 5. Two templates constrain it: the
+// previous frame (what is visible now) and the first frame (the appearance taken at the hand fit,
+// which anchors the drift of frame-to-frame integration).
+#pragma once
+
+#include <array>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "body/body_model.h"
+#include "body/camera.h"
+#include "render/renderer.h"
+#include "tracker/smoother.h"
+
+namespace skiskill {
+
+struct TrackerOptions {
+  int pyramid_levels = 5;           // coarsest level sees motions of ~2^levels px/frame
+  int iterations_per_level = 4;     // Gauss-Newton steps at each level
+  int sample_step_px = 2;           // grid step of the surface points, level-0 pixels
+  int edge_margin_px = 2;           // points this close to a silhouette or occlusion edge are dropped
+  double huber_k = 1.5;             // in units of each part's robust residual scale
+  double min_scale_grey = 0.5;      // floor on a part's robust residual scale, grey levels
+  double prior_sigma_rad = 0.03;    // constant-velocity prior, rad per frame
+  double prior_sigma_m = 0.01;      // constant-velocity prior, m per frame
+  double damping = 1e-3;            // Levenberg-Marquardt damping, relative to the diagonal
+  double anchor_weight = 1.0;       // weight of the first-frame appearance against the previous frame
+  double lost_residual_grey = 35;   // a frame whose inlier residual RMS exceeds this is lost
+  int min_points = 150;             // fewer usable points than this: lost
+  GlBackend backend = DefaultGlBackend();
+  SmootherOptions smoother;         // Kalman / RTS on (q, dq/dt)
+  bool smooth = true;               // false: velocities by central differences of the raw track
+
+  bool Check(std::string* why) const;
+};
+
+enum class TrackStatus { kOk, kWeak, kLost };
+const char* TrackStatusName(TrackStatus status);
+
+struct FrameSummary {
+  int frame = 0;
+  double t_s = 0;
+  int points_used = 0;              // frame-to-frame points at level 0
+  int anchor_points = 0;            // first-frame points at level 0
+  double residual_rms = 0;          // grey levels, inliers at level 0
+  double condition_number = 0;      // of the scaled normal matrix at level 0
+  std::array<double, kNumDofs> standard_error{};  // rad or m, from the solve's covariance
+  TrackStatus status = TrackStatus::kOk;
+  std::string message;              // why, when not kOk
+  double render_ms = 0, solve_ms = 0;
+};
+
+class Tracker {
+ public:
+  // Throws RunError when no GL context can be made, InputError for bad options.
+  Tracker(const BodyModel& model, const Camera& camera, const TrackerOptions& options);
+  ~Tracker();
+
+  // The first frame and its hand-fitted pose. A camera that does not see the model: InputError.
+  FrameSummary Initialize(const cv::Mat& grey, const DofVector& initial_pose);
+  // The next frame: its pose, and how the solve went.
+  FrameSummary Track(const cv::Mat& grey);
+
+  const DofVector& pose() const { return pose_; }
+  // The model's outline at the current pose over `grey` (BGR), as in the paper's Figs. 5-8.
+  cv::Mat Overlay(const cv::Mat& grey);
+
+ private:
+  struct Pyramid;
+  struct SurfacePoint;
+  struct Visibility;
+  void RenderVisibility(const DofVector& q, Visibility* visibility);
+  void CollectPoints(const Visibility& visibility, const Pyramid& pyramid, std::vector<SurfacePoint>* points) const;
+  void SelectVisibleAnchors(const Visibility& visibility);
+  void Solve(const Pyramid& next, const DofVector& predicted, DofVector* q, FrameSummary* summary);
+
+  const BodyModel& model_;
+  Camera camera_;
+  TrackerOptions options_;
+  std::unique_ptr<Renderer> renderer_;
+  std::array<std::vector<int>, kNumParts> part_dofs_;  // DOFs that move each part
+  std::unique_ptr<Pyramid> current_;
+  std::unique_ptr<Visibility> visibility_;
+  std::vector<SurfacePoint> frame_points_;   // visible at the current frame, its intensities
+  std::vector<SurfacePoint> anchors_;        // visible at the first frame, its intensities
+  std::vector<int> visible_anchors_;
+  DofVector pose_ = DofVector::Zero(), previous_pose_ = DofVector::Zero();
+  int frame_ = 0;
+  double first_residual_ = 0;
+};
+
+}  // namespace skiskill
