@@ -53,6 +53,7 @@ bool TrackerOptions::Check(std::string* why) const {
   if (edge_margin_px < 0 || edge_margin_px > 10) return *why = "edge_margin_px must be in [0, 10]", false;
   if (!(huber_k > 0)) return *why = "huber_k must be positive", false;
   if (!(min_scale_grey > 0)) return *why = "min_scale_grey must be positive", false;
+  if (!(min_part_width_px >= 0)) return *why = "min_part_width_px must be >= 0", false;
   if (!(prior_sigma_rad > 0 && prior_sigma_m > 0)) return *why = "prior sigmas must be positive", false;
   if (!(damping >= 0)) return *why = "damping must be >= 0", false;
   if (!(anchor_weight >= 0)) return *why = "anchor_weight must be >= 0", false;
@@ -120,6 +121,16 @@ Tracker::Tracker(const BodyModel& model, const Camera& camera, const TrackerOpti
     for (int d = 0; d < kNumDofs; ++d) {
       if (model_.parts[part].moved_by & (1u << d)) part_dofs_[part].push_back(d);
     }
+    for (int c = 0; c < kNumJointCoordinates; ++c) {
+      if (model_.parts[part].dof[c] >= 0) own_dofs_[part].push_back(model_.parts[part].dof[c]);
+    }
+    // A part's thickness: the smaller of its mesh's extents across its long axis.
+    Eigen::Vector3f low = Eigen::Vector3f::Constant(1e9f), high = -low;
+    for (const Eigen::Vector3f& v : model_.meshes[part].positions_in_part) {
+      low = low.cwiseMin(v);
+      high = high.cwiseMax(v);
+    }
+    part_width_m_[part] = std::min(high.x() - low.x(), high.y() - low.y());
   }
   current_ = std::make_unique<Pyramid>();
   visibility_ = std::make_unique<Visibility>();
@@ -279,11 +290,25 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
     const cv::Mat& gy = next.grad_y[level];
     // Coarse levels see the same surface through fewer pixels: use every stride-th point.
     const int stride = std::max(1, (1 << level) / (2 * options_.sample_step_px));
+    // A part thinner than min_part_width_px at this level is not resolved: its points would match
+    // a neighbour's (the other leg's) as well as its own. Its joint stays where finer levels
+    // will take it up; its parent carries it.
+    std::array<bool, kNumParts> resolved;
+    ForwardKinematics(model_, *q, &data);
+    for (int part = 0; part < kNumParts; ++part) {
+      const double z = (camera.cam_from_world * data.world_from_part[part].translation()).z();
+      resolved[part] = part == 0 || (z > 0 && camera.fx * part_width_m_[part] / z >= options_.min_part_width_px);
+    }
+    std::array<bool, kNumDofs> frozen{};
+    for (int part = 0; part < kNumParts; ++part) {
+      for (int d : own_dofs_[part]) frozen[d] = !resolved[part];
+    }
     for (int iteration = 0; iteration < options_.iterations_per_level; ++iteration) {
       ForwardKinematics(model_, *q, &data);
       rows.clear();
       for (size_t i = 0; i < points.size(); i += stride) {
         const SurfacePoint& point = *points[i];
+        if (!resolved[point.part]) continue;
         const Eigen::Vector3d p = data.world_from_part[point.part] * point.point_in_part;
         const Eigen::Vector3d pc = camera.cam_from_world * p;
         if (pc.z() <= 0.1) continue;
@@ -339,7 +364,15 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
       const Eigen::Matrix<double, kNumDofs, 1> gradient = b + prior_precision.cwiseProduct(*q - predicted);
       Eigen::Matrix<double, kNumDofs, kNumDofs> damped = A;
       damped.diagonal() += options_.damping * A.diagonal();
-      const Eigen::Matrix<double, kNumDofs, 1> step = -damped.ldlt().solve(gradient);
+      Eigen::Matrix<double, kNumDofs, 1> rhs = gradient;
+      for (int d = 0; d < kNumDofs; ++d) {
+        if (!frozen[d]) continue;
+        damped.row(d).setZero();
+        damped.col(d).setZero();
+        damped(d, d) = 1;
+        rhs[d] = 0;
+      }
+      const Eigen::Matrix<double, kNumDofs, 1> step = -damped.ldlt().solve(rhs);
       if (!step.allFinite()) break;
       *q = ClampToLimits(model_, *q + step);
       if (level == 0 && iteration + 1 == options_.iterations_per_level) {

@@ -25,6 +25,7 @@ struct TrackerOptions {
   int iterations_per_level = 4;     // Gauss-Newton steps at each level
   int sample_step_px = 2;           // grid step of the surface points, level-0 pixels
   int edge_margin_px = 2;           // points this close to a silhouette or occlusion edge are dropped
+  double min_part_width_px = 4;     // a level solves a part's joint only where the part is this wide
   double huber_k = 1.5;             // in units of each part's robust residual scale
   double min_scale_grey = 0.5;      // floor on a part's robust residual scale, grey levels
   double prior_sigma_rad = 0.03;    // constant-velocity prior, rad per frame
@@ -85,6 +86,8 @@ class Tracker {
   TrackerOptions options_;
   std::unique_ptr<Renderer> renderer_;
   std::array<std::vector<int>, kNumParts> part_dofs_;  // DOFs that move each part
+  std::array<std::vector<int>, kNumParts> own_dofs_;   // DOFs of each part's own joint
+  std::array<double, kNumParts> part_width_m_{};       // thickness of each part's mesh
   std::unique_ptr<Pyramid> current_;
   std::unique_ptr<Visibility> visibility_;
   std::vector<SurfacePoint> frame_points_;   // visible at the current frame, its intensities
