@@ -50,10 +50,17 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
   app->add_option("--backend", *backend, "GL backend: egl or osmesa")->capture_default_str();
   app->add_option("--overlay-every", request->overlay_every, "write overlay/ every N frames");
   app->add_option("--levels", o.pyramid_levels, "pyramid levels")->capture_default_str();
-  app->add_option("--iterations", o.iterations_per_level, "Gauss-Newton iterations per level")->capture_default_str();
+  app->add_option("--iterations", o.iterations_per_level, "Gauss-Newton iterations per coarse level")->capture_default_str();
+  app->add_option("--fine-iterations", o.fine_iterations, "Gauss-Newton iterations at the two finest levels")->capture_default_str();
   app->add_option("--step", o.sample_step_px, "surface point grid step, pixels")->capture_default_str();
   app->add_option("--anchor-weight", o.anchor_weight, "weight of the first-frame appearance")->capture_default_str();
+  app->add_option("--edge-margin", o.edge_margin_px, "drop points this close to a silhouette, pixels")->capture_default_str();
+  app->add_option("--huber", o.huber_k, "Huber threshold in robust scales")->capture_default_str();
   app->add_option("--smoothing", o.smoother.strength, "Kalman smoothing strength (measurement variance x this)")->capture_default_str();
+  app->add_option("--accel-sigma", o.smoother.accel_sigma_rad, "Kalman process noise on rotations, rad/s^2/sqrt(Hz)")->capture_default_str();
+  app->add_option("--accel-sigma-m", o.smoother.accel_sigma_m, "Kalman process noise on translations, m/s^2/sqrt(Hz)")->capture_default_str();
+  app->add_option("--prior", o.prior_sigma_rad, "constant-velocity prior, rad per frame")->capture_default_str();
+  app->add_option("--prior-m", o.prior_sigma_m, "constant-velocity prior, m per frame")->capture_default_str();
   app->add_flag("--no-smooth", *no_smooth, "no Kalman / RTS smoothing: central differences of the raw track");
   app->add_flag("--quiet", *quiet, "no progress lines");
   return [=] {

@@ -9,8 +9,8 @@
 namespace skiskill {
 
 struct SmootherOptions {
-  double accel_sigma_rad = 60;     // process noise: white acceleration, rad/s² per sqrt(Hz)
-  double accel_sigma_m = 15;       // the same for translations, m/s²
+  double accel_sigma_rad = 3;      // process noise: white acceleration, rad/s² per sqrt(Hz)
+  double accel_sigma_m = 1;        // the same for translations, m/s² per sqrt(Hz)
   double strength = 1.0;           // measurement variance x this: > 1 smooths more, < 1 less
   double min_sigma_rad = 0.002;    // floor on a measurement's standard error, rad
   double min_sigma_m = 0.001;      // m

@@ -14,6 +14,7 @@ namespace {
 
 constexpr int kMaxLevels = 7;
 constexpr double kDepthToleranceM = 0.02;  // an anchor is visible where the render's depth agrees
+constexpr double kFirstStepPriorScale = 0.01;  // prior precision on the first step (no velocity yet)
 
 double MsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -49,6 +50,7 @@ const char* TrackStatusName(TrackStatus status) {
 bool TrackerOptions::Check(std::string* why) const {
   if (pyramid_levels < 1 || pyramid_levels > kMaxLevels) return *why = "pyramid_levels must be in [1, 7]", false;
   if (iterations_per_level < 1 || iterations_per_level > 50) return *why = "iterations_per_level must be in [1, 50]", false;
+  if (fine_iterations < 1 || fine_iterations > 50) return *why = "fine_iterations must be in [1, 50]", false;
   if (sample_step_px < 1 || sample_step_px > 16) return *why = "sample_step_px must be in [1, 16]", false;
   if (edge_margin_px < 0 || edge_margin_px > 10) return *why = "edge_margin_px must be in [0, 10]", false;
   if (!(huber_k > 0)) return *why = "huber_k must be positive", false;
@@ -278,6 +280,8 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
     const double sigma = IsTranslationDof(d) ? options_.prior_sigma_m : options_.prior_sigma_rad;
     prior_precision[d] = 1 / (sigma * sigma);
   }
+  // The first step has no velocity to predict with: the prior would hold the skier still.
+  if (frame_ == 1) prior_precision *= kFirstStepPriorScale;
   std::vector<Row> rows;
   rows.reserve(points.size());
   BodyData data;
@@ -303,7 +307,8 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
     for (int part = 0; part < kNumParts; ++part) {
       for (int d : own_dofs_[part]) frozen[d] = !resolved[part];
     }
-    for (int iteration = 0; iteration < options_.iterations_per_level; ++iteration) {
+    const int iterations = level <= 1 ? options_.fine_iterations : options_.iterations_per_level;
+    for (int iteration = 0; iteration < iterations; ++iteration) {
       ForwardKinematics(model_, *q, &data);
       rows.clear();
       for (size_t i = 0; i < points.size(); i += stride) {
@@ -375,7 +380,9 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
       const Eigen::Matrix<double, kNumDofs, 1> step = -damped.ldlt().solve(rhs);
       if (!step.allFinite()) break;
       *q = ClampToLimits(model_, *q + step);
-      if (level == 0 && iteration + 1 == options_.iterations_per_level) {
+      const double largest = step.cwiseAbs().maxCoeff();
+      const bool last = iteration + 1 == iterations || (largest < 1e-5 && iteration > 0);
+      if (level == 0 && last) {
         summary->residual_rms = inliers ? std::sqrt(inlier_square_sum / inliers) : 0.0;
         const Eigen::Matrix<double, kNumDofs, kNumDofs> covariance = A.inverse();
         for (int d = 0; d < kNumDofs; ++d) summary->standard_error[d] = std::sqrt(std::max(0.0, covariance(d, d)));
@@ -384,8 +391,7 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
             inv_sqrt_diag.asDiagonal() * A * inv_sqrt_diag.asDiagonal(), Eigen::EigenvaluesOnly);
         summary->condition_number = eigen.eigenvalues().maxCoeff() / std::max(1e-300, eigen.eigenvalues().minCoeff());
       }
-      const double largest = step.cwiseAbs().maxCoeff();
-      if (largest < 1e-6 && iteration > 0) break;
+      if (last) break;
     }
   }
 }

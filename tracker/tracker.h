@@ -22,16 +22,17 @@ namespace skiskill {
 
 struct TrackerOptions {
   int pyramid_levels = 5;           // coarsest level sees motions of ~2^levels px/frame
-  int iterations_per_level = 4;     // Gauss-Newton steps at each level
-  int sample_step_px = 2;           // grid step of the surface points, level-0 pixels
-  int edge_margin_px = 2;           // points this close to a silhouette or occlusion edge are dropped
+  int iterations_per_level = 4;     // Gauss-Newton steps at each coarse level
+  int fine_iterations = 10;         // Gauss-Newton steps at the two finest levels (where limbs are solved)
+  int sample_step_px = 1;           // grid step of the surface points, level-0 pixels
+  int edge_margin_px = 1;           // points this close to a silhouette or occlusion edge are dropped
   double min_part_width_px = 4;     // a level solves a part's joint only where the part is this wide
   double huber_k = 1.5;             // in units of each part's robust residual scale
   double min_scale_grey = 0.5;      // floor on a part's robust residual scale, grey levels
   double prior_sigma_rad = 0.03;    // constant-velocity prior, rad per frame
   double prior_sigma_m = 0.01;      // constant-velocity prior, m per frame
   double damping = 1e-3;            // Levenberg-Marquardt damping, relative to the diagonal
-  double anchor_weight = 1.0;       // weight of the first-frame appearance against the previous frame
+  double anchor_weight = 3.0;       // weight of the first-frame appearance against the previous frame
   double lost_residual_grey = 35;   // a frame whose inlier residual RMS exceeds this is lost
   int min_points = 150;             // fewer usable points than this: lost
   GlBackend backend = DefaultGlBackend();
