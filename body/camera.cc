@@ -31,6 +31,17 @@ Camera Camera::Scaled(double factor) const {
   return scaled;
 }
 
+Camera Camera::HalvedForPyramid() const {
+  Camera half = *this;
+  half.width = (width + 1) / 2;
+  half.height = (height + 1) / 2;
+  half.fx = fx / 2;
+  half.fy = fy / 2;
+  half.cx = cx / 2;
+  half.cy = cy / 2;
+  return half;
+}
+
 Eigen::Isometry3d CamFromWorldLookAt(const Eigen::Vector3d& centre_in_world,
                                      const Eigen::Vector3d& target_in_world) {
   const Eigen::Vector3d forward = (target_in_world - centre_in_world).normalized();

@@ -28,8 +28,10 @@ struct Camera {
                                       Eigen::Matrix<double, 2, 3>* d_pixel_d_point_in_world) const;
   // Camera centre in W.
   Eigen::Vector3d CentreInWorld() const { return cam_from_world.inverse().translation(); }
-  // Scales intrinsics and image size (a resolution change).
+  // Scales intrinsics and image size (a resolution change: the image's continuous extent scales).
   Camera Scaled(double factor) const;
+  // The camera of the next level of cv::pyrDown: pixel i there is centred on pixel 2i here.
+  Camera HalvedForPyramid() const;
 };
 
 // DESIGN.md's default: at W (15, 0, 0.9), looking along -x; 640x480, f = 1600 px.

@@ -14,7 +14,7 @@ namespace {
 
 constexpr int kMaxLevels = 7;
 constexpr double kDepthToleranceM = 0.02;  // an anchor is visible where the render's depth agrees
-constexpr double kFirstStepPriorScale = 0.01;  // prior precision on the first step (no velocity yet)
+constexpr double kFirstStepPriorScale = 0.01;  // on the pelvis translation, first step (no velocity yet)
 
 double MsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -97,10 +97,7 @@ void BuildPyramid(const cv::Mat& grey, const Camera& camera, int levels, std::ve
   (*cameras)[0] = camera;
   for (int l = 1; l < levels; ++l) {
     cv::pyrDown((*image)[l - 1], (*image)[l]);
-    // pyrDown maps pixel centre i of the finer level to (i + 0.5) / 2 - 0.5 here, as Scaled does.
-    (*cameras)[l] = (*cameras)[l - 1].Scaled(0.5);
-    (*cameras)[l].width = (*image)[l].cols;
-    (*cameras)[l].height = (*image)[l].rows;
+    (*cameras)[l] = (*cameras)[l - 1].HalvedForPyramid();
   }
   const cv::Mat kernel = (cv::Mat_<float>(1, 3) << -0.5f, 0.f, 0.5f);
   for (int l = 0; l < levels; ++l) {
@@ -280,8 +277,9 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
     const double sigma = IsTranslationDof(d) ? options_.prior_sigma_m : options_.prior_sigma_rad;
     prior_precision[d] = 1 / (sigma * sigma);
   }
-  // The first step has no velocity to predict with: the prior would hold the skier still.
-  if (frame_ == 1) prior_precision *= kFirstStepPriorScale;
+  // The first step has no velocity to predict with: the prior would hold the gliding skier still.
+  // (Joints move a prior sigma a frame at most; the pelvis ten times that.)
+  if (frame_ == 1) prior_precision.head<3>() *= kFirstStepPriorScale;
   std::vector<Row> rows;
   rows.reserve(points.size());
   BodyData data;
