@@ -19,3 +19,5 @@ foreach(scenario ${scenario_files})
                    -P ${PROJECT_SOURCE_DIR}/tests/render_scenario.cmake)
   set_tests_properties("scenario_file: ${test_name} loads and renders" PROPERTIES TIMEOUT 300)
 endforeach()
+
+skiskill_add_test(NAME tracking SRCS tracking_test.cc DEPS skiskill_app)

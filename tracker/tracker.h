@@ -27,7 +27,7 @@ struct TrackerOptions {
   int sample_step_px = 1;           // grid step of the surface points, level-0 pixels
   int edge_margin_px = 1;           // points this close to a silhouette or occlusion edge are dropped
   double min_part_width_px = 4;     // a level solves a part's joint only where the part is this wide
-  double huber_k = 1.5;             // in units of each part's robust residual scale
+  double huber_k = 0.7;             // in units of each part's robust residual scale
   double min_scale_grey = 0.5;      // floor on a part's robust residual scale, grey levels
   double prior_sigma_rad = 0.03;    // constant-velocity prior, rad per frame
   double prior_sigma_m = 0.01;      // constant-velocity prior, m per frame

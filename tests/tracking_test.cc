@@ -1,0 +1,72 @@
+// Fly tests: render the paper ladder, track it from the pixels, and hold the result to the
+// accuracy bounds against the ground truth.
+#include <catch2/catch.hpp>
+#include <filesystem>
+
+#include "scenarios/generator.h"
+#include "tools/accuracy.h"
+#include "tools/ladder.h"
+#include "tools/scenario_render.h"
+#include "tools/track_command.h"
+
+namespace fs = std::filesystem;
+using namespace skiskill;
+
+namespace {
+
+const BodyModel& Model() {
+  static const BodyModel model = LoadBodyModel(DefaultBodyModelPath());
+  return model;
+}
+
+// Renders `scenario` (frames only) and tracks it from its init.csv; returns the accuracy.
+TrackAccuracy RenderAndTrack(const Scenario& scenario, const std::string& tag) {
+  const fs::path frames = fs::temp_directory_path() / ("skiskill_fly_" + tag);
+  const fs::path track = fs::temp_directory_path() / ("skiskill_fly_" + tag + "_track");
+  fs::remove_all(frames);
+  fs::create_directories(frames);
+  RenderScenarioInto(scenario, Model(), DefaultGlBackend(), false, 0, frames.string(), scenario.name, nullptr);
+  TrackRequest request;
+  request.input = frames.string();
+  request.init_path = (frames / "init.csv").string();
+  request.out_dir = track.string();
+  const TrackResult result = RunTrack(request, nullptr);
+  REQUIRE_FALSE(result.lost);
+  const GeneratedMotion truth = Generate(scenario, Model());
+  return CompareToTruth(truth.position, truth.velocity, result.position, result.velocity);
+}
+
+}  // namespace
+
+TEST_CASE("the paper ladder tracked noise-free meets the accuracy bounds", "[tracking]") {
+  const Ladder ladder = LoadLadder(DefaultLadderPath());
+  for (const LadderSkier& skier : ladder.skiers) {
+    const TrackAccuracy a = RenderAndTrack(LoadScenario(skier.scenario_path), skier.name);
+    INFO(skier.name << ": min correlation " << a.min_evaluated_correlation << ", joint RMSE mean "
+                    << a.mean_joint_rmse_rad * 180 / M_PI << " deg, max " << a.max_joint_rmse_rad * 180 / M_PI
+                    << " deg, pelvis " << a.pelvis_rmse_m << " m");
+    for (std::string_view dof : kSmoothnessMotions) {
+      INFO(dof);
+      CHECK(a.velocity_correlation[DofIndexOrDie(dof)].value_or(0) >= 0.98);
+    }
+    CHECK(a.mean_joint_rmse_rad <= 2 * M_PI / 180);
+    CHECK(a.max_joint_rmse_rad <= 5 * M_PI / 180);
+    CHECK(a.pelvis_rmse_m <= 0.03);
+  }
+}
+
+TEST_CASE("with sensor noise of 3 grey levels and a first pose 3 degrees off, velocities still correlate",
+          "[tracking]") {
+  const Ladder ladder = LoadLadder(DefaultLadderPath());
+  for (const LadderSkier& skier : ladder.skiers) {
+    Scenario scenario = LoadScenario(skier.scenario_path);
+    scenario.degrade.noise_sigma_grey = 3;
+    for (int d = 3; d < kNumDofs; ++d) scenario.init_error.offsets[d] = (d % 2 ? 1 : -1) * 3 * M_PI / 180;
+    const TrackAccuracy a = RenderAndTrack(scenario, skier.name + "_noisy");
+    INFO(skier.name << ": min correlation " << a.min_evaluated_correlation);
+    for (std::string_view dof : kSmoothnessMotions) {
+      INFO(dof);
+      CHECK(a.velocity_correlation[DofIndexOrDie(dof)].value_or(0) >= 0.9);
+    }
+  }
+}
