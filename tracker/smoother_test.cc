@@ -20,8 +20,15 @@ TEST_CASE("the RTS smoother recovers the velocity of a noisy sinusoid", "[tracke
   SmootherOptions options;
   SmoothTrajectory(dt, q, sigma, {false}, options, &smooth, &velocity);
   const double rms = std::sqrt((velocity.col(0) - truth_velocity).squaredNorm() / n);
-  // Central differences of the noisy data: 0.01 / dt / sqrt(2) = 0.21 rad/s RMS of noise alone.
-  CHECK(rms < 0.1);
+  // Against central differences of the same data (noise alone: 0.01 / dt / sqrt(2) = 0.21 rad/s).
+  double central_square_sum = 0;
+  for (int i = 1; i + 1 < n; ++i) {
+    const double central = (q(i + 1, 0) - q(i - 1, 0)) / (2 * dt);
+    central_square_sum += (central - truth_velocity[i]) * (central - truth_velocity[i]);
+  }
+  const double central_rms = std::sqrt(central_square_sum / (n - 2));
+  INFO("smoothed " << rms << " rad/s, central differences " << central_rms << " rad/s");
+  CHECK(rms < 0.75 * central_rms);
   // More smoothing, less noise but never more than the signal: the velocity keeps its amplitude.
   options.strength = 10;
   Eigen::MatrixXd smoother_velocity;

@@ -1,1 +1,130 @@
+#include "tracker/tracker.h"
+
 #include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+
+#include "common/error.h"
+#include "common/files.h"
+#include "render/sequence.h"
+#include "scenarios/generator.h"
+#include "tracker/frame_source.h"
+#include "tracker/track_sequence.h"
+
+namespace fs = std::filesystem;
+using namespace skiskill;
+
+namespace {
+
+const BodyModel& Model() {
+  static const BodyModel model = LoadBodyModel(DefaultBodyModelPath());
+  return model;
+}
+
+// A short sequence of the default skier, with its truth and ground truth.
+struct Short {
+  fs::path dir;
+  GeneratedMotion motion;
+};
+
+Short RenderShort(const std::string& name, int frames) {
+  Scenario scenario = DefaultScenario();
+  scenario.duration_s = (frames - 1) / scenario.fps;
+  Short s{fs::temp_directory_path() / ("skiskill_tracker_" + name), Generate(scenario, Model())};
+  fs::remove_all(s.dir);
+  fs::create_directories(s.dir);
+  Camera camera = DefaultCamera();
+  camera.fps = scenario.fps;
+  RenderSequence(Model(), camera, RenderOptions(), s.motion.position, {}, SequenceOptions(), {}, s.dir);
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("tracking reads nothing of the ground truth", "[tracker]") {
+  const Short s = RenderShort("no_truth", 12);
+  TrackerOptions options;
+  auto track = [&]() {
+    auto source = OpenFramesFolder(s.dir.string());
+    const TrackResult result = TrackFrames(Model(), source.get(), s.motion.initial_pose, options);
+    REQUIRE_FALSE(result.lost);
+    return TrajectoryToCsv(result.position) + TrajectoryToCsv(result.velocity);
+  };
+  const std::string with_truth = track();
+  for (const char* extra : {"truth.csv", "parts", "depth", "flow"}) fs::remove_all(s.dir / extra);
+  CHECK(track() == with_truth);
+}
+
+TEST_CASE("a track that loses the skier stops cleanly and keeps what was tracked", "[tracker]") {
+  const Short s = RenderShort("lost", 10);
+  // From frame 6 on the camera sees only snow: the skier is gone.
+  for (int i = 6; i < 10; ++i) {
+    cv::imwrite((s.dir / "frames" / FrameFileName(i, ".png")).string(), cv::Mat(480, 640, CV_8U, cv::Scalar(200)));
+  }
+  auto source = OpenFramesFolder(s.dir.string());
+  const TrackResult result = TrackFrames(Model(), source.get(), s.motion.initial_pose, TrackerOptions());
+  CHECK(result.lost);
+  CHECK(result.message.find("frame 6") != std::string::npos);
+  CHECK(result.position.num_frames() == 6);
+  CHECK(result.frames.back().status == TrackStatus::kLost);
+  CHECK(DiagnosticsCsv(result.frames).find(",lost,") != std::string::npos);
+}
+
+TEST_CASE("bad frames are refused with the file named", "[tracker]") {
+  const Short s = RenderShort("bad", 3);
+  SECTION("frames of different sizes") {
+    cv::imwrite((s.dir / "frames" / "000001.png").string(), cv::Mat(240, 320, CV_8U, cv::Scalar(0)));
+    auto source = OpenFramesFolder(s.dir.string());
+    cv::Mat grey;
+    CHECK(source->Next(&grey));
+    CHECK_THROWS_WITH(source->Next(&grey), Catch::Contains("000001.png") && Catch::Contains("320x240"));
+  }
+  SECTION("an unreadable image") {
+    std::ofstream(s.dir / "frames" / "000001.png") << "not a png";
+    auto source = OpenFramesFolder(s.dir.string());
+    cv::Mat grey;
+    source->Next(&grey);
+    CHECK_THROWS_WITH(source->Next(&grey), Catch::Contains("000001.png") && Catch::Contains("cannot read"));
+  }
+  SECTION("an empty folder, no camera, no video") {
+    for (const auto& entry : fs::directory_iterator(s.dir / "frames")) fs::remove(entry.path());
+    CHECK_THROWS_WITH(OpenFramesFolder(s.dir.string()), Catch::Contains("empty"));
+    fs::remove(s.dir / "camera.json");
+    CHECK_THROWS_WITH(OpenFramesFolder(s.dir.string()), Catch::Contains("camera.json"));
+    CHECK_THROWS_AS(OpenFrames((s.dir / "missing.avi").string(), ""), InputError);
+  }
+  SECTION("a camera that does not see the model") {
+    auto source = OpenFramesFolder(s.dir.string());
+    cv::Mat grey;
+    source->Next(&grey);
+    Tracker tracker(Model(), source->camera(), TrackerOptions());
+    DofVector behind = s.motion.initial_pose;
+    behind[DofIndexOrDie("trunk.tx")] = 30;  // behind the camera at x = 15
+    CHECK_THROWS_WITH(tracker.Initialize(grey, behind), Catch::Contains("does not see the model"));
+  }
+}
+
+TEST_CASE("a video file is tracked like a frames folder", "[tracker]") {
+  const Short s = RenderShort("video", 8);
+  const fs::path video = s.dir / "clip.avi";
+  {
+    cv::VideoWriter writer(video.string(), cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 30, cv::Size(640, 480), false);
+    REQUIRE(writer.isOpened());
+    for (int i = 0; i < 8; ++i) writer.write(cv::imread((s.dir / "frames" / FrameFileName(i, ".png")).string(), cv::IMREAD_GRAYSCALE));
+  }
+  auto folder = OpenFramesFolder(s.dir.string());
+  auto clip = OpenFrames(video.string(), (s.dir / "camera.json").string());
+  const TrackResult a = TrackFrames(Model(), folder.get(), s.motion.initial_pose, TrackerOptions());
+  const TrackResult b = TrackFrames(Model(), clip.get(), s.motion.initial_pose, TrackerOptions());
+  REQUIRE(b.position.num_frames() == 8);
+  CHECK((a.position.values - b.position.values).cwiseAbs().maxCoeff() < 1e-9);  // FFV1 is lossless
+}
+
+TEST_CASE("bad tracker options are refused by name", "[tracker]") {
+  TrackerOptions options;
+  options.pyramid_levels = 9;
+  std::string why;
+  CHECK_FALSE(options.Check(&why));
+  CHECK(why.find("pyramid_levels") != std::string::npos);
+}
