@@ -7,8 +7,39 @@
 #include "tools/evaluate_command.h"
 #include "tools/scenario_render.h"
 #include "tools/track_command.h"
+#include "tools/run_command.h"
+#include "tools/ladder.h"
 
 namespace skiskill {
+
+std::function<int()> DefineRunCommand(CLI::App* app) {
+  auto request = std::make_shared<RunRequest>();
+  auto backend = std::make_shared<std::string>(std::string(GlBackendName(DefaultGlBackend())));
+  auto quiet = std::make_shared<bool>(false);
+  auto no_figures = std::make_shared<bool>(false);
+  app->add_option("ladder", request->ladder_path, "ladder file (default: the built-in paper ladder)");
+  app->add_option("--out", request->out_dir, "output folder")->capture_default_str();
+  app->add_option("--jobs", request->jobs, "skiers in parallel (default: the number of cores)");
+  app->add_option("--backend", *backend, "GL backend: egl or osmesa")->capture_default_str();
+  app->add_flag("--keep-frames", request->keep_frames, "keep each skier's rendered frames");
+  app->add_flag("--no-figures", *no_figures, "skip the PNG figures and report.html");
+  app->add_flag("--quiet", *quiet, "no progress lines");
+  return [=] {
+    request->backend = ParseGlBackend(*backend);
+    request->figures = !*no_figures;
+    ProgressReporter progress(*quiet);
+    const RunReport report = RunPipeline(*request, &progress);
+    std::string summary = "ranking from tracked data (best first):";
+    for (const std::string& preset : report.check_presets) {
+      summary += "\n  " + preset + ":";
+      for (const std::string& name : *FindRanking(report.tracked, preset)) summary += " " + name;
+      summary += *FindRanking(report.tracked, preset) == report.tracked.expected_order ? "  (as expected)" : "  (NOT as expected)";
+    }
+    progress.Message(summary + "\nreport: " + request->out_dir + "/report.html, " + request->out_dir + "/report.json (" +
+                     std::to_string(report.wall_s) + " s)");
+    return report.agrees ? 0 : 3;
+  };
+}
 
 std::function<int()> DefineRenderCommand(CLI::App* app) {
   auto request = std::make_shared<RenderRequest>();

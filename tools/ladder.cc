@@ -16,7 +16,7 @@ std::string DefaultLadderPath() { return std::string(SKISKILL_SOURCE_DIR) + "/sc
 
 Ladder LoadLadder(const std::string& path) {
   const YamlMap root(LoadYamlFile(path), path, "");
-  root.AllowOnly({"name", "expected_order", "skiers", "description"});
+  root.AllowOnly({"name", "expected_order", "skiers", "description", "check"});
   Ladder ladder;
   ladder.path = path;
   ladder.name = root.String("name", fs::path(path).stem().string());
@@ -43,6 +43,18 @@ Ladder LoadLadder(const std::string& path) {
     ladder.skiers.push_back(skier);
   }
   if (ladder.skiers.empty()) throw InputError(path, "field skiers", "the ladder lists no skiers");
+  if (root.Has("check")) {
+    const YAML::Node check = root.node()["check"];
+    if (!check.IsSequence()) throw InputError(path, root.Where("check"), "expected a list of presets");
+    ladder.check_presets.clear();
+    for (const YAML::Node& item : check) {
+      const std::string preset = item.as<std::string>();
+      if (std::find(kPresetNames.begin(), kPresetNames.end(), preset) == kPresetNames.end()) {
+        throw InputError(path, root.Where("check"), "unknown preset '" + preset + "'");
+      }
+      ladder.check_presets.push_back(preset);
+    }
+  }
   if (root.Has("expected_order")) {
     const YAML::Node order = root.node()["expected_order"];
     if (!order.IsSequence()) throw InputError(path, root.Where("expected_order"), "expected a list of skier names");

@@ -21,6 +21,9 @@ struct Ladder {
   std::string path;
   std::vector<std::string> expected_order;
   std::vector<LadderSkier> skiers;
+  // The presets whose ranking must equal expected_order (key `check`; default smoothness and
+  // combined, the paper's observer-matching scores).
+  std::vector<std::string> check_presets = {"smoothness", "combined"};
 };
 
 // Reads and checks a ladder: every skier has a unique name and exactly one of scenario/trajectory,

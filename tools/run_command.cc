@@ -1,0 +1,236 @@
+#include "tools/run_command.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <thread>
+
+#include "common/error.h"
+#include "common/files.h"
+#include "render/sequence.h"
+#include "scenarios/generator.h"
+#include "tools/ladder.h"
+#include "tools/scenario_render.h"
+#include "tracker/frame_source.h"
+#include "tracker/track_sequence.h"
+
+namespace fs = std::filesystem;
+
+namespace skiskill {
+namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// What one skier's run leaves for the evaluation.
+struct SkierOutcome {
+  SkierRun run;
+  SkierMotion tracked, truth;
+};
+
+SkierOutcome RunSkier(const LadderSkier& skier, const BodyModel& model, const RunRequest& request,
+                      const fs::path& skier_dir, ProgressReporter* progress) {
+  SkierOutcome outcome;
+  outcome.run.name = skier.name;
+  fs::create_directories(skier_dir / "overlay");
+  const fs::path frames_dir = skier_dir / "frames_folder";
+  fs::create_directories(frames_dir);
+
+  // 1. The true motion and the frames.
+  auto start = std::chrono::steady_clock::now();
+  Trajectory truth_position, truth_velocity;
+  DofVector initial_pose;
+  if (!skier.scenario_path.empty()) {
+    Scenario scenario = LoadScenario(skier.scenario_path);
+    if (request.adjust_scenario) request.adjust_scenario(&scenario);
+    const GeneratedMotion motion = Generate(scenario, model);
+    RenderScenarioInto(scenario, model, request.backend, false, 0, frames_dir.string(), skier.name, progress);
+    truth_position = motion.position;
+    truth_velocity = motion.velocity;
+    initial_pose = motion.initial_pose;
+  } else {
+    truth_position = ReadTrajectoryCsv(skier.trajectory_path, 3);
+    Camera camera = DefaultCamera();
+    camera.fps = FpsOfUniformTrajectory(truth_position, skier.trajectory_path);
+    RenderOptions render_options;
+    render_options.backend = request.backend;
+    SequenceOptions sequence;
+    sequence.ground_truth = false;
+    RenderSequence(model, camera, render_options, truth_position, {}, sequence, {}, frames_dir,
+                   [&](int done, int total) {
+                     if (progress) progress->Update(skier.name, "render", done, total);
+                   });
+    const SkierMotion differentiated =
+        MotionFromTrajectory(truth_position.t_s, truth_position.values, skier.name, skier.trajectory_path);
+    truth_velocity.t_s = truth_position.t_s;
+    truth_velocity.values = differentiated.velocity;
+    initial_pose = truth_position.values.row(0).transpose();
+  }
+  outcome.run.times.render_s = SecondsSince(start);
+
+  // 2. Track from the pixels: the frames folder, camera.json and the first pose, nothing else.
+  start = std::chrono::steady_clock::now();
+  TrackerOptions options = request.tracker;
+  options.backend = request.backend;
+  auto source = OpenFramesFolder(frames_dir.string());
+  const int n = source->size();
+  const std::vector<int> overlay_frames = {0, n / 3, 2 * n / 3, n - 1};
+  const TrackResult result = TrackFrames(
+      model, source.get(), initial_pose, options,
+      [&](int done, int total) {
+        if (progress) progress->Update(skier.name, "track", done, total);
+      },
+      [&](int frame, const cv::Mat& grey, Tracker* tracker) {
+        if (std::find(overlay_frames.begin(), overlay_frames.end(), frame) != overlay_frames.end()) {
+          cv::imwrite((skier_dir / "overlay" / FrameFileName(frame, ".png")).string(), tracker->Overlay(grey));
+        }
+      });
+  outcome.run.times.track_s = SecondsSince(start);
+  outcome.run.frames = result.position.num_frames();
+  WriteFileAtomically(skier_dir / "diagnostics.csv", DiagnosticsCsv(result.frames));
+  if (result.lost) {
+    throw RunError("skier '" + skier.name + "': " + result.message);
+  }
+  WriteTrajectoryCsv(skier_dir / "track.csv", result.position);
+  WriteTrajectoryCsv(skier_dir / "velocity.csv", result.velocity);
+  WriteTrajectoryCsv(skier_dir / "track_raw.csv", result.raw);
+  WriteTrajectoryCsv(skier_dir / "truth.csv", truth_position);
+  WriteTrajectoryCsv(skier_dir / "truth_velocity.csv", truth_velocity);
+  outcome.run.accuracy = CompareToTruth(truth_position, truth_velocity, result.position, result.velocity);
+  WriteFileAtomically(skier_dir / "accuracy.csv", AccuracyCsv(outcome.run.accuracy));
+  if (!request.keep_frames) fs::remove_all(frames_dir);
+
+  outcome.tracked.name = outcome.truth.name = skier.name;
+  outcome.tracked.source = (skier_dir / "velocity.csv").string();
+  outcome.truth.source = skier.scenario_path.empty() ? skier.trajectory_path : skier.scenario_path;
+  outcome.tracked.t_s = result.position.t_s;
+  outcome.tracked.velocity = result.velocity.values;
+  outcome.tracked.position = result.position.values;
+  outcome.truth.t_s = truth_position.t_s;
+  outcome.truth.velocity = truth_velocity.values;
+  outcome.truth.position = truth_position.values;
+  return outcome;
+}
+
+}  // namespace
+
+RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
+  const auto start = std::chrono::steady_clock::now();
+  const Ladder ladder = LoadLadder(request.ladder_path.empty() ? DefaultLadderPath() : request.ladder_path);
+  const BodyModel model = LoadBodyModel(DefaultBodyModelPath());
+  // Bad input is found before any work: every scenario loads and stays within the joint limits.
+  for (const LadderSkier& skier : ladder.skiers) {
+    if (!skier.scenario_path.empty()) {
+      Scenario scenario = LoadScenario(skier.scenario_path);
+      if (request.adjust_scenario) request.adjust_scenario(&scenario);
+      Generate(scenario, model);
+    } else {
+      ReadTrajectoryCsv(skier.trajectory_path, 3);
+    }
+  }
+  StagedDirectory out(request.out_dir);
+  const int n = static_cast<int>(ladder.skiers.size());
+  std::vector<SkierOutcome> outcomes(n);
+  std::vector<std::exception_ptr> errors(n);
+  std::atomic<int> next{0};
+  auto worker = [&] {
+    for (int i; (i = next++) < n;) {
+      try {
+        outcomes[i] = RunSkier(ladder.skiers[i], model, request, out.path() / "skiers" / ladder.skiers[i].name, progress);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  };
+  const int jobs = std::clamp(request.jobs > 0 ? request.jobs : static_cast<int>(std::thread::hardware_concurrency()), 1, n);
+  std::vector<std::thread> threads;
+  for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
+  for (std::thread& thread : threads) thread.join();
+  for (const std::exception_ptr& error : errors) {
+    if (error) std::rethrow_exception(error);
+  }
+
+  RunReport report;
+  report.check_presets = ladder.check_presets;
+  std::vector<SkierMotion> tracked, truth;
+  for (SkierOutcome& outcome : outcomes) {
+    report.skiers.push_back(outcome.run);
+    tracked.push_back(std::move(outcome.tracked));
+    truth.push_back(std::move(outcome.truth));
+  }
+  const auto evaluate_start = std::chrono::steady_clock::now();
+  report.tracked = Evaluate(tracked, EvaluationOptions(), ladder.expected_order);
+  report.truth = Evaluate(truth, EvaluationOptions(), ladder.expected_order);
+  const double evaluate_s = SecondsSince(evaluate_start);
+  for (SkierRun& run : report.skiers) run.times.evaluate_s = evaluate_s / n;
+  report.agrees = !ladder.expected_order.empty();
+  report.matches_truth = true;
+  for (const std::string& preset : ladder.check_presets) {
+    const std::vector<std::string>& found = *FindRanking(report.tracked, preset);
+    report.agrees = report.agrees && found == ladder.expected_order;
+    report.matches_truth = report.matches_truth && found == *FindRanking(report.truth, preset);
+  }
+  WriteFileAtomically(out.path() / "scores.csv", ReportToCsv(report.tracked));
+  WriteFileAtomically(out.path() / "scores_truth.csv", ReportToCsv(report.truth));
+  report.wall_s = SecondsSince(start);
+  WriteFileAtomically(out.path() / "report.json", RunReportToJson(report).dump(2) + "\n");
+
+  if (request.figures) {
+    const auto figures_start = std::chrono::steady_clock::now();
+    if (progress) progress->Message("drawing figures and report.html");
+    const std::string command = "/usr/bin/python3 '" + std::string(SKISKILL_SOURCE_DIR) + "/tools/plot_report.py' '" +
+                                out.path().string() + "'";
+    const int status = std::system(command.c_str());
+    if (status != 0) {
+      if (progress) {
+        progress->Message("warning: the figures could not be drawn (tools/plot_report.py needs /usr/bin/python3 with "
+                          "matplotlib: apt-get install python3-matplotlib); report.json and scores.csv are complete");
+      }
+    }
+    report.figures_s = SecondsSince(figures_start);
+  }
+  report.wall_s = SecondsSince(start);
+  WriteFileAtomically(out.path() / "report.json", RunReportToJson(report).dump(2) + "\n");
+  out.Commit();
+  return report;
+}
+
+nlohmann::ordered_json RunReportToJson(const RunReport& report) {
+  using Json = nlohmann::ordered_json;
+  Json json = ReportToJson(report.tracked);
+  json["source"] = "tracked";
+  json["check_presets"] = report.check_presets;
+  json["agrees_with_expected_order"] = report.agrees;
+  json["matches_truth_ranking"] = report.matches_truth;
+  Json truth = ReportToJson(report.truth);
+  json["truth"] = {{"skiers", truth["skiers"]}, {"ranking", truth["ranking"]}, {"agreement", truth["agreement"]}};
+  Json tracking = Json::array();
+  for (const SkierRun& run : report.skiers) {
+    const TrackAccuracy& a = run.accuracy;
+    Json correlation;
+    for (std::string_view dof : kSmoothnessMotions) {
+      const auto& value = a.velocity_correlation[DofIndexOrDie(dof)];
+      correlation[std::string(dof)] = value ? Json(*value) : Json(nullptr);
+    }
+    tracking.push_back({{"name", run.name},
+                        {"frames", run.frames},
+                        {"min_velocity_correlation", a.min_evaluated_correlation},
+                        {"mean_joint_rmse_deg", a.mean_joint_rmse_rad * 180 / M_PI},
+                        {"max_joint_rmse_deg", a.max_joint_rmse_rad * 180 / M_PI},
+                        {"pelvis_rmse_m", a.pelvis_rmse_m},
+                        {"velocity_correlation", correlation},
+                        {"seconds", {{"render", run.times.render_s}, {"track", run.times.track_s},
+                                     {"evaluate", run.times.evaluate_s}}}});
+  }
+  json["tracking"] = tracking;
+  json["wall_s"] = report.wall_s;
+  json["figures_s"] = report.figures_s;
+  return json;
+}
+
+}  // namespace skiskill

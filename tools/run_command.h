@@ -1,0 +1,64 @@
+// `skiskill run`: the whole pipeline for every skier of a ladder (make or load the trajectory,
+// render, track, evaluate), then the ranking from tracked data against the ladder's expected order
+// and against the ranking from the ground truth; a report people want to read.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "evaluator/evaluator.h"
+#include <functional>
+
+#include "render/gl_context.h"
+#include "scenarios/scenario.h"
+#include "tools/accuracy.h"
+#include "tools/progress.h"
+#include "tracker/tracker.h"
+
+namespace skiskill {
+
+struct RunRequest {
+  std::string ladder_path;       // empty: the built-in paper ladder
+  std::string out_dir = "out";
+  int jobs = 0;                  // skiers in parallel; 0: the number of cores
+  GlBackend backend = DefaultGlBackend();
+  TrackerOptions tracker;        // (its backend is set from `backend`)
+  bool keep_frames = false;      // keep each skier's rendered frames in the output
+  bool figures = true;           // draw the PNG figures and report.html (tools/plot_report.py)
+  // Applied to every scenario skier before rendering (a sweep's degradations); identity if empty.
+  std::function<void(Scenario*)> adjust_scenario;
+};
+
+struct StageTimes {
+  double render_s = 0, track_s = 0, evaluate_s = 0;
+};
+
+struct SkierRun {
+  std::string name;
+  int frames = 0;
+  bool lost = false;
+  std::string message;
+  TrackAccuracy accuracy;
+  StageTimes times;
+};
+
+struct RunReport {
+  std::vector<SkierRun> skiers;
+  EvaluationReport tracked;  // from the tracked velocities and positions
+  EvaluationReport truth;    // from the true ones
+  std::vector<std::string> check_presets;
+  bool agrees = false;       // every checked preset's tracked ranking equals expected_order
+  bool matches_truth = false;  // ... and equals the ranking from the truth
+  double wall_s = 0;
+  double figures_s = 0;
+};
+
+// Runs the ladder into request.out_dir (whole or nothing). Throws InputError for a bad ladder,
+// RunError when a stage fails for a reason other than a lost track (a lost track is reported).
+RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress);
+
+// report.json: DESIGN.md's shape from the tracked data, with the truth's scores and rankings,
+// per-skier tracking accuracy and the time each stage took.
+nlohmann::ordered_json RunReportToJson(const RunReport& report);
+
+}  // namespace skiskill
