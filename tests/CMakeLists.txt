@@ -8,6 +8,7 @@ file(GLOB_RECURSE scenario_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenari
 foreach(scenario ${scenario_files})
   file(READ ${scenario} scenario_text)
   if(scenario_text MATCHES "expected_order")  # a ladder, not a scenario
+    list(APPEND ladder_files ${scenario})
     continue()
   endif()
   file(RELATIVE_PATH relative ${PROJECT_SOURCE_DIR}/scenarios ${scenario})
@@ -21,3 +22,16 @@ foreach(scenario ${scenario_files})
 endforeach()
 
 skiskill_add_test(NAME tracking SRCS tracking_test.cc DEPS skiskill_app)
+
+# Every ladder under scenarios/ runs end to end from the pixels (render, track, evaluate) and must
+# rank its skiers as expected and as the ground truth does: adding a ladder adds its test.
+foreach(ladder ${ladder_files})
+  file(RELATIVE_PATH relative ${PROJECT_SOURCE_DIR}/scenarios ${ladder})
+  string(REGEX REPLACE "\\.yaml$" "" test_name ${relative})
+  string(REPLACE "/" "_" out_name ${test_name})
+  add_test(NAME "ladder: ${test_name} ranks from pixels as expected and as the truth"
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:skiskill> -DLADDER=${ladder}
+                   -DOUT=${PROJECT_BINARY_DIR}/ladder_runs/${out_name}
+                   -DPYTHON=/usr/bin/python3 -P ${PROJECT_SOURCE_DIR}/tests/run_ladder.cmake)
+  set_tests_properties("ladder: ${test_name} ranks from pixels as expected and as the truth" PROPERTIES TIMEOUT 900)
+endforeach()

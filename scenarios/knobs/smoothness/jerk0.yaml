@@ -1,0 +1,9 @@
+# One-knob ladder 'smoothness', level jerk0: the default smooth, symmetric skier with one knob turned.
+name: jerk0
+duration_s: 3.0
+fps: 30
+seed: 300
+jerkiness:
+  extra_harmonics: [{order: 5, amplitude: 0.0, phase_rad: 0.3}]
+  tremor: {rms_rad: 0.0, rms_m: 0.0, low_hz: 3, high_hz: 8}
+  hesitation: {depth: 0.0, duration_s: 0.2}

@@ -1,0 +1,9 @@
+# One-knob ladder 'smoothness', level jerk2: the default smooth, symmetric skier with one knob turned.
+name: jerk2
+duration_s: 3.0
+fps: 30
+seed: 302
+jerkiness:
+  extra_harmonics: [{order: 5, amplitude: 0.06, phase_rad: 0.3}]
+  tremor: {rms_rad: 0.004, rms_m: 0.0, low_hz: 3, high_hz: 8}
+  hesitation: {depth: 0.2, duration_s: 0.2}

@@ -1,0 +1,6 @@
+# One-knob ladder 'stance', level stance3: the default smooth, symmetric skier with one knob turned.
+name: stance3
+duration_s: 3.0
+fps: 30
+seed: 503
+stance: {extra_width_m: 0.03, variation_rms_m: 0.035}
