@@ -32,6 +32,30 @@ double Cubic(const Eigen::VectorXd& x, double s) {
   return 0.5 * (2 * p1 + (-p0 + p2) * u + (2 * p0 - 5 * p1 + 4 * p2 - p3) * u * u + (-p0 + 3 * p1 - 3 * p2 + p3) * u * u * u);
 }
 
+// In-place radix-2 FFT (size a power of two), forward: X_k = sum_j x_j exp(-2 pi i j k / n).
+void Fft(std::vector<std::complex<double>>* data) {
+  std::vector<std::complex<double>>& a = *data;
+  const int n = static_cast<int>(a.size());
+  for (int i = 1, j = 0; i < n; ++i) {
+    int bit = n >> 1;
+    for (; j & bit; bit >>= 1) j ^= bit;
+    j ^= bit;
+    if (i < j) std::swap(a[i], a[j]);
+  }
+  for (int length = 2; length <= n; length <<= 1) {
+    const std::complex<double> root = std::polar(1.0, -2 * kPi / length);
+    for (int start = 0; start < n; start += length) {
+      std::complex<double> w = 1;
+      for (int k = 0; k < length / 2; ++k) {
+        const std::complex<double> even = a[start + k], odd = a[start + k + length / 2] * w;
+        a[start + k] = even + odd;
+        a[start + k + length / 2] = even - odd;
+        w *= root;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::optional<double> PearsonCorrelation(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
@@ -82,14 +106,14 @@ Eigen::VectorXd HalfAmplitudeSpectrum(const Eigen::VectorXd& x, int k_max) {
   const int n = static_cast<int>(x.size());
   Eigen::VectorXd s(k_max + 1);
   for (int k = 0; k <= k_max; ++k) {
-    double a = 0, b = 0;
+    // sum_j x_j exp(i 2 pi k j / n) by rotating a unit phasor: a_k its real part, b_k its imaginary.
+    const std::complex<double> step = std::polar(1.0, 2 * kPi * k / n);
+    std::complex<double> phasor = 1, sum = 0;
     for (int j = 0; j < n; ++j) {
-      const double angle = 2 * kPi * k * j / n;
-      a += x[j] * std::cos(angle);
-      b += x[j] * std::sin(angle);
+      sum += x[j] * phasor;
+      phasor *= step;
     }
-    a *= 2.0 / n;
-    b *= 2.0 / n;
+    const double a = sum.real() * 2.0 / n, b = sum.imag() * 2.0 / n;
     s[k] = std::sqrt(a * a + b * b) / 2;
   }
   return s;
@@ -127,12 +151,11 @@ std::optional<double> Sparc(const Eigen::VectorXd& velocity, double fs_hz, doubl
   const int nfft = 1 << (static_cast<int>(std::ceil(std::log2(n))) + pad_level);
   // Magnitude spectrum on [0, fs/2] (a real series' spectrum is symmetric, so its maximum is here).
   const int half = nfft / 2;
+  std::vector<std::complex<double>> spectrum(nfft, 0.0);
+  for (int j = 0; j < n; ++j) spectrum[j] = velocity[j];
+  Fft(&spectrum);
   std::vector<double> magnitude(half + 1);
-  for (int k = 0; k <= half; ++k) {
-    std::complex<double> sum = 0;
-    for (int j = 0; j < n; ++j) sum += velocity[j] * std::polar(1.0, -2 * kPi * double(k) * j / nfft);
-    magnitude[k] = std::abs(sum);
-  }
+  for (int k = 0; k <= half; ++k) magnitude[k] = std::abs(spectrum[k]);
   const double peak = *std::max_element(magnitude.begin(), magnitude.end());
   if (peak <= 0) return std::nullopt;
   const double df = fs_hz / nfft;

@@ -64,10 +64,12 @@ bool TrackerOptions::Check(std::string* why) const {
   return smoother.Check(why);
 }
 
-// A frame as float images per pyramid level, with central-difference gradients.
+// A frame as float images per pyramid level, with central-difference gradients, interleaved as
+// (I, dI/dx, dI/dy) so that one bilinear lookup reads all three.
 struct Tracker::Pyramid {
-  std::vector<cv::Mat> image, grad_x, grad_y;
-  std::vector<Camera> camera;  // the camera at each level
+  std::vector<cv::Mat> image;                // CV_32F
+  std::vector<cv::Mat> image_and_gradient;   // CV_32FC3
+  std::vector<Camera> camera;                // the camera at each level
 };
 
 struct Tracker::SurfacePoint {
@@ -87,11 +89,20 @@ struct Tracker::Visibility {
 
 namespace {
 
+// Bilinear sample of the three channels of a CV_32FC3 image at (x, y), same bounds as Bilinear.
+inline void Bilinear3(const cv::Mat& image, double x, double y, float out[3]) {
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+  const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
+  const float* row0 = image.ptr<float>(y0) + 3 * x0;
+  const float* row1 = image.ptr<float>(y0 + 1) + 3 * x0;
+  const float w00 = (1 - ax) * (1 - ay), w01 = ax * (1 - ay), w10 = (1 - ax) * ay, w11 = ax * ay;
+  for (int c = 0; c < 3; ++c) out[c] = w00 * row0[c] + w01 * row0[3 + c] + w10 * row1[c] + w11 * row1[3 + c];
+}
+
 void BuildPyramid(const cv::Mat& grey, const Camera& camera, int levels, std::vector<cv::Mat>* image,
-                  std::vector<cv::Mat>* grad_x, std::vector<cv::Mat>* grad_y, std::vector<Camera>* cameras) {
+                  std::vector<cv::Mat>* image_and_gradient, std::vector<Camera>* cameras) {
   image->resize(levels);
-  grad_x->resize(levels);
-  grad_y->resize(levels);
+  image_and_gradient->resize(levels);
   cameras->resize(levels);
   grey.convertTo((*image)[0], CV_32F);
   (*cameras)[0] = camera;
@@ -101,8 +112,11 @@ void BuildPyramid(const cv::Mat& grey, const Camera& camera, int levels, std::ve
   }
   const cv::Mat kernel = (cv::Mat_<float>(1, 3) << -0.5f, 0.f, 0.5f);
   for (int l = 0; l < levels; ++l) {
-    cv::filter2D((*image)[l], (*grad_x)[l], CV_32F, kernel, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
-    cv::filter2D((*image)[l], (*grad_y)[l], CV_32F, kernel.t(), cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+    cv::Mat channels[3];
+    channels[0] = (*image)[l];
+    cv::filter2D((*image)[l], channels[1], CV_32F, kernel, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+    cv::filter2D((*image)[l], channels[2], CV_32F, kernel.t(), cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+    cv::merge(channels, 3, (*image_and_gradient)[l]);
   }
 }
 
@@ -233,7 +247,7 @@ void Tracker::SelectVisibleAnchors(const Visibility& v) {
 FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_pose) {
   pose_ = previous_pose_ = ClampToLimits(model_, initial_pose);
   frame_ = 0;
-  BuildPyramid(grey, camera_, options_.pyramid_levels, &current_->image, &current_->grad_x, &current_->grad_y,
+  BuildPyramid(grey, camera_, options_.pyramid_levels, &current_->image, &current_->image_and_gradient,
                &current_->camera);
   const auto start = std::chrono::steady_clock::now();
   RenderVisibility(pose_, visibility_.get());
@@ -256,11 +270,12 @@ FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_p
 }
 
 void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* q, FrameSummary* summary) {
+  constexpr int kMaxPartDofs = 10;  // trunk 6 + hip 3 + knee 1
   struct Row {
     int part;
     float residual;
     float weight_set;  // 1 for frame points, anchor_weight for anchors
-    std::array<double, kNumDofs> jacobian;
+    std::array<double, kMaxPartDofs> jacobian;  // over part_dofs_[part], in that order
   };
   std::vector<const SurfacePoint*> points;
   std::vector<float> set_weight;
@@ -287,11 +302,9 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
   Eigen::Matrix<double, kNumDofs, 1> b;
   for (int level = options_.pyramid_levels - 1; level >= 0; --level) {
     const Camera& camera = next.camera[level];
-    const cv::Mat& image = next.image[level];
-    const cv::Mat& gx = next.grad_x[level];
-    const cv::Mat& gy = next.grad_y[level];
+    const cv::Mat& image = next.image_and_gradient[level];
     // Coarse levels see the same surface through fewer pixels: use every stride-th point.
-    const int stride = std::max(1, (1 << level) / (2 * options_.sample_step_px));
+    const int stride = std::max(1, (1 << (2 * level)) / (2 * options_.sample_step_px * options_.sample_step_px));
     // A part thinner than min_part_width_px at this level is not resolved: its points would match
     // a neighbour's (the other leg's) as well as its own. Its joint stays where finer levels
     // will take it up; its parent carries it.
@@ -308,6 +321,8 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
     const int iterations = level <= 1 ? options_.fine_iterations : options_.iterations_per_level;
     for (int iteration = 0; iteration < iterations; ++iteration) {
       ForwardKinematics(model_, *q, &data);
+      std::array<Eigen::Vector3d, kNumDofs> moment;  // o x a per rotational DOF
+      for (int d = 0; d < kNumDofs; ++d) moment[d] = data.origin_in_world[d].cross(data.axis_in_world[d]);
       rows.clear();
       for (size_t i = 0; i < points.size(); i += stride) {
         const SurfacePoint& point = *points[i];
@@ -320,17 +335,23 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
         if (x < 0 || y < 0 || x >= image.cols - 1 || y >= image.rows - 1) continue;
         Row row;
         row.part = point.part;
-        row.residual = Bilinear(image, x, y) - point.template_grey[level];
+        float sample[3];
+        Bilinear3(image, x, y, sample);
+        row.residual = sample[0] - point.template_grey[level];
         row.weight_set = set_weight[i];
-        const double ix = Bilinear(gx, x, y), iy = Bilinear(gy, x, y);
+        const double ix = sample[1], iy = sample[2];
         // Eq. 3: the image gradient times d(pixel)/d(point) gives the row in W ...
         const Eigen::Vector3d g_cam(ix * camera.fx * inv_z, iy * camera.fy * inv_z,
                                     -(ix * camera.fx * pc.x() + iy * camera.fy * pc.y()) * inv_z * inv_z);
         const Eigen::Vector3d g = camera.cam_from_world.linear().transpose() * g_cam;
-        // ... and eq. 5's Jacobian takes it to the DOFs that move the part.
-        for (int d : part_dofs_[point.part]) {
-          row.jacobian[d] = IsTranslationDof(d) ? g.dot(data.axis_in_world[d])
-                                                : data.axis_in_world[d].dot((p - data.origin_in_world[d]).cross(g));
+        // ... and eq. 5's Jacobian takes it to the DOFs that move the part: for a rotation about
+        // axis a through o, g·(a x (p - o)) = a·(p x g) + (o x a)·g.
+        const Eigen::Vector3d p_cross_g = p.cross(g);
+        const std::vector<int>& dofs = part_dofs_[point.part];
+        for (size_t k = 0; k < dofs.size(); ++k) {
+          const int d = dofs[k];
+          row.jacobian[k] = IsTranslationDof(d) ? g.dot(data.axis_in_world[d])
+                                                : data.axis_in_world[d].dot(p_cross_g) + moment[d].dot(g);
         }
         rows.push_back(row);
       }
@@ -352,9 +373,9 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
         const double w = row.weight_set * huber / (s * s);
         const std::vector<int>& dofs = part_dofs_[row.part];
         for (size_t a = 0; a < dofs.size(); ++a) {
-          const double wa = w * row.jacobian[dofs[a]];
+          const double wa = w * row.jacobian[a];
           b[dofs[a]] += wa * row.residual;
-          for (size_t c = a; c < dofs.size(); ++c) H(dofs[a], dofs[c]) += wa * row.jacobian[dofs[c]];
+          for (size_t c = a; c < dofs.size(); ++c) H(dofs[a], dofs[c]) += wa * row.jacobian[c];
         }
         if (u <= 3) {
           inlier_square_sum += row.residual * row.residual;
@@ -379,7 +400,7 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
       if (!step.allFinite()) break;
       *q = ClampToLimits(model_, *q + step);
       const double largest = step.cwiseAbs().maxCoeff();
-      const bool last = iteration + 1 == iterations || (largest < 1e-5 && iteration > 0);
+      const bool last = iteration + 1 == iterations || (largest < 1e-4 && iteration > 0);
       if (level == 0 && last) {
         summary->residual_rms = inliers ? std::sqrt(inlier_square_sum / inliers) : 0.0;
         const Eigen::Matrix<double, kNumDofs, kNumDofs> covariance = A.inverse();
@@ -399,7 +420,7 @@ FrameSummary Tracker::Track(const cv::Mat& grey) {
   summary.frame = ++frame_;
   summary.t_s = frame_ / camera_.fps;
   Pyramid next;
-  BuildPyramid(grey, camera_, options_.pyramid_levels, &next.image, &next.grad_x, &next.grad_y, &next.camera);
+  BuildPyramid(grey, camera_, options_.pyramid_levels, &next.image, &next.image_and_gradient, &next.camera);
   const DofVector predicted = ClampToLimits(model_, pose_ + (pose_ - previous_pose_));
   DofVector q = predicted;
   const auto solve_start = std::chrono::steady_clock::now();
