@@ -32,25 +32,42 @@ double Cubic(const Eigen::VectorXd& x, double s) {
   return 0.5 * (2 * p1 + (-p0 + p2) * u + (2 * p0 - 5 * p1 + 4 * p2 - p3) * u * u + (-p0 + 3 * p1 - 3 * p2 + p3) * u * u * u);
 }
 
-// In-place radix-2 FFT (size a power of two), forward: X_k = sum_j x_j exp(-2 pi i j k / n).
-void Fft(std::vector<std::complex<double>>* data) {
-  std::vector<std::complex<double>>& a = *data;
-  const int n = static_cast<int>(a.size());
+// In-place radix-2 FFT (size a power of two), forward: X_k = sum_j x_j exp(-2 pi i j k / n), on
+// separate real and imaginary arrays (std::complex multiplication pays for NaN-safe semantics).
+void Fft(std::vector<double>* re, std::vector<double>* im) {
+  double* a = re->data();
+  double* b = im->data();
+  const int n = static_cast<int>(re->size());
   for (int i = 1, j = 0; i < n; ++i) {
     int bit = n >> 1;
     for (; j & bit; bit >>= 1) j ^= bit;
     j ^= bit;
-    if (i < j) std::swap(a[i], a[j]);
+    if (i < j) {
+      std::swap(a[i], a[j]);
+      std::swap(b[i], b[j]);
+    }
+  }
+  // Twiddle factors, kept per thread for the last size used (the evaluator uses one size a run).
+  thread_local std::vector<double> cos_table, sin_table;
+  if (static_cast<int>(cos_table.size()) != n / 2) {
+    cos_table.resize(n / 2);
+    sin_table.resize(n / 2);
+    for (int k = 0; k < n / 2; ++k) {
+      cos_table[k] = std::cos(2 * kPi * k / n);
+      sin_table[k] = -std::sin(2 * kPi * k / n);
+    }
   }
   for (int length = 2; length <= n; length <<= 1) {
-    const std::complex<double> root = std::polar(1.0, -2 * kPi / length);
+    const int half = length / 2, table_step = n / length;
     for (int start = 0; start < n; start += length) {
-      std::complex<double> w = 1;
-      for (int k = 0; k < length / 2; ++k) {
-        const std::complex<double> even = a[start + k], odd = a[start + k + length / 2] * w;
-        a[start + k] = even + odd;
-        a[start + k + length / 2] = even - odd;
-        w *= root;
+      for (int k = 0; k < half; ++k) {
+        const double wr = cos_table[k * table_step], wi = sin_table[k * table_step];
+        const int top = start + k, bottom = top + half;
+        const double odd_re = a[bottom] * wr - b[bottom] * wi, odd_im = a[bottom] * wi + b[bottom] * wr;
+        a[bottom] = a[top] - odd_re;
+        b[bottom] = b[top] - odd_im;
+        a[top] += odd_re;
+        b[top] += odd_im;
       }
     }
   }
@@ -107,13 +124,16 @@ Eigen::VectorXd HalfAmplitudeSpectrum(const Eigen::VectorXd& x, int k_max) {
   Eigen::VectorXd s(k_max + 1);
   for (int k = 0; k <= k_max; ++k) {
     // sum_j x_j exp(i 2 pi k j / n) by rotating a unit phasor: a_k its real part, b_k its imaginary.
-    const std::complex<double> step = std::polar(1.0, 2 * kPi * k / n);
-    std::complex<double> phasor = 1, sum = 0;
+    const double step_re = std::cos(2 * kPi * k / n), step_im = std::sin(2 * kPi * k / n);
+    double phasor_re = 1, phasor_im = 0, sum_re = 0, sum_im = 0;
     for (int j = 0; j < n; ++j) {
-      sum += x[j] * phasor;
-      phasor *= step;
+      sum_re += x[j] * phasor_re;
+      sum_im += x[j] * phasor_im;
+      const double next_re = phasor_re * step_re - phasor_im * step_im;
+      phasor_im = phasor_re * step_im + phasor_im * step_re;
+      phasor_re = next_re;
     }
-    const double a = sum.real() * 2.0 / n, b = sum.imag() * 2.0 / n;
+    const double a = sum_re * 2.0 / n, b = sum_im * 2.0 / n;
     s[k] = std::sqrt(a * a + b * b) / 2;
   }
   return s;
@@ -151,11 +171,11 @@ std::optional<double> Sparc(const Eigen::VectorXd& velocity, double fs_hz, doubl
   const int nfft = 1 << (static_cast<int>(std::ceil(std::log2(n))) + pad_level);
   // Magnitude spectrum on [0, fs/2] (a real series' spectrum is symmetric, so its maximum is here).
   const int half = nfft / 2;
-  std::vector<std::complex<double>> spectrum(nfft, 0.0);
-  for (int j = 0; j < n; ++j) spectrum[j] = velocity[j];
-  Fft(&spectrum);
+  std::vector<double> re(nfft, 0.0), im(nfft, 0.0);
+  for (int j = 0; j < n; ++j) re[j] = velocity[j];
+  Fft(&re, &im);
   std::vector<double> magnitude(half + 1);
-  for (int k = 0; k <= half; ++k) magnitude[k] = std::abs(spectrum[k]);
+  for (int k = 0; k <= half; ++k) magnitude[k] = std::sqrt(re[k] * re[k] + im[k] * im[k]);
   const double peak = *std::max_element(magnitude.begin(), magnitude.end());
   if (peak <= 0) return std::nullopt;
   const double df = fs_hz / nfft;
