@@ -180,6 +180,9 @@ double ObserverScore(const SkierScores& s, std::string_view preset) {
 
 double PresetScore(const SkierScores& s, std::string_view preset) {
   if (preset.ends_with("_observer")) return ObserverScore(s, preset);
+  if (preset == "smoothness_resampled") {
+    return Mean(std::vector<std::optional<double>>(s.smoothness_resampled.begin(), s.smoothness_resampled.end())).value_or(0.0);
+  }
   return TotalScore(s, PresetWeights(preset));
 }
 

@@ -84,15 +84,19 @@ Weights PresetWeights(std::string_view preset);
 Weights ReadWeightsFile(const std::string& path);
 
 // The presets every report ranks by.
-inline constexpr std::array<std::string_view, 6> kPresetNames = {
-    "similarity", "smoothness", "combined", "beginner_observer", "intermediate_observer", "expert_observer"};
+// smoothness_resampled ranks by the mean frame-rate-independent ratio (a robust variant, beside
+// the paper's presets).
+inline constexpr std::array<std::string_view, 7> kPresetNames = {
+    "similarity",        "smoothness",          "combined",
+    "beginner_observer", "intermediate_observer", "expert_observer",
+    "smoothness_resampled"};
 
 // Eq. 12. A null term (undefined correlation or ratio) counts 0; the skier's warnings say so.
 double TotalScore(const SkierScores& scores, const Weights& weights);
 // Mean of the criteria an observer preset names (Table 2): beginner 1, intermediate 1-3, expert
 // all 7. Null criteria are left out of the mean.
 double ObserverScore(const SkierScores& scores, std::string_view preset);
-// Any preset by name (the six above).
+// Any preset by name (the seven above).
 double PresetScore(const SkierScores& scores, std::string_view preset);
 
 // Scores one skier. Throws InputError naming motion.source when the sequence holds less than one

@@ -35,3 +35,5 @@ foreach(ladder ${ladder_files})
                    -DPYTHON=/usr/bin/python3 -P ${PROJECT_SOURCE_DIR}/tests/run_ladder.cmake)
   set_tests_properties("ladder: ${test_name} ranks from pixels as expected and as the truth" PROPERTIES TIMEOUT 900)
 endforeach()
+
+skiskill_add_test(NAME sweep SRCS sweep_test.cc DEPS skiskill_app)

@@ -9,6 +9,7 @@
 #include "tools/track_command.h"
 #include "tools/run_command.h"
 #include "tools/ladder.h"
+#include "tools/sweep_command.h"
 
 namespace skiskill {
 
@@ -38,6 +39,51 @@ std::function<int()> DefineRunCommand(CLI::App* app) {
     progress.Message(summary + "\nreport: " + request->out_dir + "/report.html, " + request->out_dir + "/report.json (" +
                      std::to_string(report.wall_s) + " s)");
     return report.agrees ? 0 : 3;
+  };
+}
+
+std::function<int()> DefineSweepCommand(CLI::App* app) {
+  auto request = std::make_shared<SweepRequest>();
+  auto shard = std::make_shared<std::string>("0/1");
+  auto quiet = std::make_shared<bool>(false);
+  auto no_figures = std::make_shared<bool>(false);
+  auto merge_dirs = std::make_shared<std::vector<std::string>>();
+  auto merge_sweep = std::make_shared<std::string>();
+  auto merge_out = std::make_shared<std::string>();
+  app->add_option("sweep", request->sweep_path, "sweep file (YAML)");
+  app->add_option("--out", request->out_dir, "output folder (a finished cell there is not run again)");
+  app->add_option("--jobs", request->jobs, "cells in parallel (default: the number of cores)");
+  app->add_option("--shard", *shard, "i/N: run every N-th cell from cell i (for a job array)")->capture_default_str();
+  app->add_flag("--no-figures", *no_figures, "skip the PNG figures");
+  app->add_flag("--quiet", *quiet, "no progress lines");
+  CLI::App* merge = app->add_subcommand("merge", "join the output folders of a sharded sweep");
+  merge->add_option("sweep", *merge_sweep, "sweep file (YAML)")->required();
+  merge->add_option("shards", *merge_dirs, "the shards' output folders")->required();
+  merge->add_option("--out", *merge_out, "merged output folder")->required();
+  return [=] {
+    ProgressReporter progress(*quiet);
+    if (merge->parsed()) {
+      MergeSweep(*merge_sweep, *merge_dirs, *merge_out, !*no_figures, &progress);
+      progress.Message("merged " + std::to_string(merge_dirs->size()) + " shards into " + *merge_out);
+      return 0;
+    }
+    if (request->sweep_path.empty() || request->out_dir.empty()) {
+      throw InputError("", "arguments", "usage: skiskill sweep SWEEP.yaml --out DIR  (or: skiskill sweep merge ...)");
+    }
+    const size_t slash = shard->find('/');
+    try {
+      if (slash == std::string::npos) throw std::invalid_argument("no /");
+      request->shard_index = std::stoi(shard->substr(0, slash));
+      request->shard_count = std::stoi(shard->substr(slash + 1));
+    } catch (const std::exception&) {
+      throw InputError("", "--shard", "expected i/N, found '" + *shard + "'");
+    }
+    request->figures = !*no_figures;
+    const SweepSummary summary = RunSweep(*request, &progress);
+    progress.Message("sweep: " + std::to_string(summary.cells_run) + " cells run, " + std::to_string(summary.cells_skipped) +
+                     " already done, " + std::to_string(summary.cells_failed) + " failed; " + request->out_dir +
+                     "/sweep.csv, summary.json (" + std::to_string(summary.wall_s) + " s)");
+    return 0;
   };
 }
 

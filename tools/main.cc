@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
       {"render", "frames and ground truth from a scenario or a trajectory", skiskill::DefineRenderCommand},
       {"track", "track.csv and velocity.csv from a frames folder or a video file", skiskill::DefineTrackCommand},
       {"evaluate", "scores and ranking as JSON on stdout", skiskill::DefineEvaluateCommand},
+      {"sweep", "a sensitivity study over a grid of options", skiskill::DefineSweepCommand},
   };
   std::map<CLI::App*, std::function<int()>> actions;
   for (const Command& command : commands) {

@@ -1,0 +1,67 @@
+// `skiskill sweep`: a sensitivity study. A grid (or list) of cells over scenario, render and
+// tracker options, each cell the whole pipeline on a ladder; per cell the ranking agreement for
+// each preset, per-DOF tracked-vs-true velocity correlation and RMSE, tracking failures and the
+// time taken. Cells run in parallel, resume, and shard for a cluster scheduler.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "tools/progress.h"
+
+namespace skiskill {
+
+// One factor's value in a cell.
+struct FactorValue {
+  std::string factor;
+  double value = 0;
+};
+
+struct SweepCell {
+  int index = 0;
+  std::string id;  // "c007"
+  std::vector<FactorValue> values;
+};
+
+struct Sweep {
+  std::string name;
+  std::string path;
+  std::string ladder_path;                   // absolute, or relative to the working folder
+  std::vector<std::string> factors;          // in the file's order
+  std::vector<std::vector<double>> levels;   // per factor, in the file's order (grid)
+  std::vector<SweepCell> cells;
+};
+
+// The factor names a sweep may vary (see scenarios/README.md, "Sweeps").
+const std::vector<std::string>& SweepFactorNames();
+
+// Reads a sweep file: `ladder:`, and `grid:` (factor: [values], every combination) or `cells:` (a
+// list of {factor: value}). Throws InputError naming the file, line and what is allowed.
+Sweep LoadSweep(const std::string& path);
+
+struct SweepRequest {
+  std::string sweep_path;
+  std::string out_dir;
+  int jobs = 0;         // cells in parallel; 0: the number of cores
+  int shard_index = 0;  // run cells with index % shard_count == shard_index
+  int shard_count = 1;
+  bool figures = true;
+};
+
+struct SweepSummary {
+  int cells_run = 0, cells_skipped = 0, cells_failed = 0;
+  double wall_s = 0;
+};
+
+// Runs the sweep's cells into out_dir/cells/ID/ (a finished cell, with its cell.json, is not run
+// again), then writes out_dir/sweep.csv (tidy: cell, factors, skier, metric, value),
+// timings.csv, summary.json and, unless sharded, the figures (tools/plot_sweep.py).
+SweepSummary RunSweep(const SweepRequest& request, ProgressReporter* progress);
+
+// Joins shards: every cells/*/cell.json under the given folders into out_dir (as RunSweep does
+// after its cells).
+void MergeSweep(const std::string& sweep_path, const std::vector<std::string>& shard_dirs, const std::string& out_dir,
+                bool figures, ProgressReporter* progress);
+
+}  // namespace skiskill
