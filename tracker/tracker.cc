@@ -14,6 +14,7 @@ namespace {
 
 constexpr int kMaxLevels = 7;
 constexpr double kDepthToleranceM = 0.02;  // an anchor is visible where the render's depth agrees
+constexpr size_t kNoiseFloorFrames = 5;    // first frames whose residual sets the noise floor
 constexpr double kFirstStepPriorScale = 0.01;  // on the pelvis translation, first step (no velocity yet)
 
 double MsSince(std::chrono::steady_clock::time_point start) {
@@ -60,6 +61,7 @@ bool TrackerOptions::Check(std::string* why) const {
   if (!(damping >= 0)) return *why = "damping must be >= 0", false;
   if (!(anchor_weight >= 0)) return *why = "anchor_weight must be >= 0", false;
   if (!(lost_residual_grey > 0)) return *why = "lost_residual_grey must be positive", false;
+  if (!(lost_residual_factor > 1)) return *why = "lost_residual_factor must exceed 1", false;
   if (min_points < 10) return *why = "min_points must be >= 10", false;
   return smoother.Check(why);
 }
@@ -247,6 +249,7 @@ void Tracker::SelectVisibleAnchors(const Visibility& v) {
 FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_pose) {
   pose_ = previous_pose_ = ClampToLimits(model_, initial_pose);
   frame_ = 0;
+  early_residuals_.clear();
   BuildPyramid(grey, camera_, options_.pyramid_levels, &current_->image, &current_->image_and_gradient,
                &current_->camera);
   const auto start = std::chrono::steady_clock::now();
@@ -415,6 +418,13 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
   }
 }
 
+double Tracker::LostResidual(double residual) {
+  // The residual of a good track is the sensor noise: a loss is a residual far above that floor.
+  if (early_residuals_.size() < kNoiseFloorFrames) early_residuals_.push_back(residual);
+  std::vector<double> early = early_residuals_;
+  return std::max(options_.lost_residual_grey, options_.lost_residual_factor * Median(&early));
+}
+
 FrameSummary Tracker::Track(const cv::Mat& grey) {
   FrameSummary summary;
   summary.frame = ++frame_;
@@ -447,7 +457,7 @@ FrameSummary Tracker::Track(const cv::Mat& grey) {
   } else if (static_cast<int>(frame_points_.size()) < options_.min_points) {
     summary.status = TrackStatus::kLost;
     summary.message = "too few visible points (" + std::to_string(frame_points_.size()) + ")";
-  } else if (summary.residual_rms > options_.lost_residual_grey) {
+  } else if (summary.residual_rms > LostResidual(summary.residual_rms)) {
     summary.status = TrackStatus::kLost;
     summary.message = "the residual blew up (" + std::to_string(summary.residual_rms) + " grey levels RMS)";
   } else if (summary.condition_number > 1e10 || static_cast<int>(frame_points_.size()) < 3 * options_.min_points) {

@@ -33,7 +33,8 @@ struct TrackerOptions {
   double prior_sigma_m = 0.01;      // constant-velocity prior, m per frame
   double damping = 1e-3;            // Levenberg-Marquardt damping, relative to the diagonal
   double anchor_weight = 3.0;       // weight of the first-frame appearance against the previous frame
-  double lost_residual_grey = 35;   // a frame whose inlier residual RMS exceeds this is lost
+  double lost_residual_grey = 35;   // a frame is lost when its inlier residual RMS exceeds this ...
+  double lost_residual_factor = 3;  // ... and this many times the median of the first frames' (noise)
   int min_points = 150;             // fewer usable points than this: lost
   GlBackend backend = DefaultGlBackend();
   SmootherOptions smoother;         // Kalman / RTS on (q, dq/dt)
@@ -81,6 +82,8 @@ class Tracker {
   void CollectPoints(const Visibility& visibility, const Pyramid& pyramid, std::vector<SurfacePoint>* points) const;
   void SelectVisibleAnchors(const Visibility& visibility);
   void Solve(const Pyramid& next, const DofVector& predicted, DofVector* q, FrameSummary* summary);
+  // The residual RMS above which the frame with this residual is lost.
+  double LostResidual(double residual);
 
   const BodyModel& model_;
   Camera camera_;
@@ -96,7 +99,7 @@ class Tracker {
   std::vector<int> visible_anchors_;
   DofVector pose_ = DofVector::Zero(), previous_pose_ = DofVector::Zero();
   int frame_ = 0;
-  double first_residual_ = 0;
+  std::vector<double> early_residuals_;  // of the first frames: the noise floor
 };
 
 }  // namespace skiskill
