@@ -6,6 +6,7 @@
 #include <set>
 
 #include "common/error.h"
+#include "common/yaml_reader.h"
 
 namespace fs = std::filesystem;
 
@@ -52,21 +53,8 @@ int PartIndex(std::string_view name) {
 }
 
 BodyModel LoadBodyModel(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError(path, "", "cannot open the body model file");
-  } catch (const YAML::Exception& e) {
-    throw InputError(path, "line " + std::to_string(e.mark.line + 1), "not valid YAML: " + e.msg);
-  }
-  if (!root.IsMap()) throw InputError(path, "", "expected a map with 'parts' and 'limits'");
-  for (const auto& entry : root) {
-    const std::string key = entry.first.as<std::string>();
-    if (key != "name" && key != "parts" && key != "limits") {
-      throw InputError(path, Where(entry.first, key), "unknown key (allowed: name, parts, limits)");
-    }
-  }
+  const YAML::Node root = LoadYamlFile(path);
+  YamlMap(root, path, "").AllowOnly({"name", "parts", "limits"});
   BodyModel model;
   model.name = root["name"] ? root["name"].as<std::string>() : fs::path(path).stem().string();
   const YAML::Node parts = root["parts"];

@@ -6,22 +6,18 @@
 #include <random>
 
 #include "common/error.h"
+#include "tests/test_support.h"
 
 namespace fs = std::filesystem;
 using namespace skiskill;
 
 namespace {
 
-const BodyModel& Model() {
-  static const BodyModel model = LoadBodyModel(DefaultBodyModelPath());
-  return model;
-}
-
 DofVector RandomPose(std::mt19937* rng) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   DofVector q;
   for (int d = 0; d < kNumDofs; ++d) {
-    const JointLimit& limit = Model().limits[d];
+    const JointLimit& limit = DefaultModelForTests().limits[d];
     const double lower = std::max(limit.lower, -2.0), upper = std::min(limit.upper, 2.0);
     q[d] = lower + (upper - lower) * unit(*rng);
   }
@@ -30,7 +26,7 @@ DofVector RandomPose(std::mt19937* rng) {
 
 Eigen::Vector3d PartPointInWorld(const DofVector& q, int part, const Eigen::Vector3d& point_in_part) {
   BodyData data;
-  ForwardKinematics(Model(), q, &data);
+  ForwardKinematics(DefaultModelForTests(), q, &data);
   return data.world_from_part[part] * point_in_part;
 }
 
@@ -41,7 +37,7 @@ Eigen::Vector3d FootInWorld(const DofVector& q, const char* lower_leg) {
 }  // namespace
 
 TEST_CASE("the default model has DESIGN.md's parts, DOFs and a few thousand triangles", "[body]") {
-  const BodyModel& model = Model();
+  const BodyModel& model = DefaultModelForTests();
   CHECK(model.parts[PartIndex("r_lower_leg")].parent == PartIndex("r_upper_leg"));
   CHECK(model.parts[PartIndex("l_upper_arm")].joint_in_parent.isApprox(Eigen::Vector3d(0, 0.19, 0.5)));
   CHECK(model.total_triangles() > 2000);
@@ -101,11 +97,11 @@ TEST_CASE("point Jacobians match central differences at random poses", "[body]")
   BodyData data;
   for (int trial = 0; trial < 20; ++trial) {
     const DofVector q = RandomPose(&rng);
-    ForwardKinematics(Model(), q, &data);
+    ForwardKinematics(DefaultModelForTests(), q, &data);
     for (int part = 0; part < kNumParts; ++part) {
       const Eigen::Vector3d point_in_part(offset(rng), offset(rng), offset(rng) - 0.2);
       PointJacobianMatrix jacobian;
-      PointJacobian(Model(), data, part, data.world_from_part[part] * point_in_part, &jacobian);
+      PointJacobian(DefaultModelForTests(), data, part, data.world_from_part[part] * point_in_part, &jacobian);
       PointJacobianMatrix numeric;
       const double h = 1e-6;
       for (int d = 0; d < kNumDofs; ++d) {
@@ -123,10 +119,10 @@ TEST_CASE("point Jacobians match central differences at random poses", "[body]")
 
 TEST_CASE("limits are checked and clamped per DOF", "[body]") {
   DofVector q = DofVector::Zero();
-  CHECK(FirstDofOutsideLimits(Model(), q) == -1);
+  CHECK(FirstDofOutsideLimits(DefaultModelForTests(), q) == -1);
   q[DofIndexOrDie("l_lower_leg.ry")] = -0.2;  // a hyper-extended knee
-  CHECK(FirstDofOutsideLimits(Model(), q) == DofIndexOrDie("l_lower_leg.ry"));
-  CHECK(ClampToLimits(Model(), q)[DofIndexOrDie("l_lower_leg.ry")] == 0.0);
+  CHECK(FirstDofOutsideLimits(DefaultModelForTests(), q) == DofIndexOrDie("l_lower_leg.ry"));
+  CHECK(ClampToLimits(DefaultModelForTests(), q)[DofIndexOrDie("l_lower_leg.ry")] == 0.0);
 }
 
 TEST_CASE("a malformed body model file is refused with file and field", "[body]") {

@@ -5,15 +5,11 @@
 #include <limits>
 
 #include "common/dof.h"
+#include "tests/test_support.h"
 
 using namespace skiskill;
 
 namespace {
-
-const BodyModel& Model() {
-  static const BodyModel model = LoadBodyModel(DefaultBodyModelPath());
-  return model;
-}
 
 DofVector SkiingPose(double phase) {
   DofVector q = DofVector::Zero();
@@ -57,7 +53,7 @@ Hit CastRay(const Camera& camera, const BodyData& pose, double c, double r) {
   Hit hit;
   const Eigen::Isometry3d world_from_cam = camera.cam_from_world.inverse();
   for (int part = 0; part < kNumParts; ++part) {
-    const Mesh& mesh = Model().meshes[part];
+    const Mesh& mesh = DefaultModelForTests().meshes[part];
     const Eigen::Isometry3d cam_from_part = camera.cam_from_world * pose.world_from_part[part];
     for (size_t t = 0; t < mesh.indices.size(); t += 3) {
       const Eigen::Vector3d a = cam_from_part * mesh.positions_in_part[mesh.indices[t]].cast<double>();
@@ -105,9 +101,9 @@ TEST_CASE("part ids and depth agree with rays cast through the posed meshes and 
           "[render]") {
   const Camera camera = DefaultCamera();
   BodyData pose, next_pose;
-  ForwardKinematics(Model(), SkiingPose(0.3), &pose);
-  ForwardKinematics(Model(), SkiingPose(0.45), &next_pose);
-  Renderer renderer(Model(), Options(DefaultGlBackend(), Background::kUniform));
+  ForwardKinematics(DefaultModelForTests(), SkiingPose(0.3), &pose);
+  ForwardKinematics(DefaultModelForTests(), SkiingPose(0.45), &next_pose);
+  Renderer renderer(DefaultModelForTests(), Options(DefaultGlBackend(), Background::kUniform));
   RenderedFrame frame;
   renderer.Render(camera, pose, &next_pose, true, &frame);
 
@@ -131,7 +127,7 @@ TEST_CASE("part ids and depth agree with rays cast through the posed meshes and 
     }
   }
   INFO("body pixels " << body_pixels << ", id agreement " << id_agree);
-  REQUIRE(body_pixels > 2000);
+  REQUIRE(body_pixels > 1000);  // the skier covers ~6000 pixels at 15 m; every 4th is compared
   CHECK(id_agree >= 0.995 * body_pixels);  // disagreement only on exact triangle edges
   CHECK(max_depth_error_m <= 1e-3);
   CHECK(std::sqrt(flow_square_sum / compared) <= 0.05);
@@ -148,15 +144,15 @@ TEST_CASE("part ids and depth agree with rays cast through the posed meshes and 
 TEST_CASE("the same pose renders to the same bytes, and both backends agree", "[render]") {
   const Camera camera = DefaultCamera();
   BodyData pose;
-  ForwardKinematics(Model(), SkiingPose(1.0), &pose);
+  ForwardKinematics(DefaultModelForTests(), SkiingPose(1.0), &pose);
   RenderedFrame egl_frame, egl_again, osmesa_frame;
   {
-    Renderer renderer(Model(), Options(GlBackend::kEgl));
+    Renderer renderer(DefaultModelForTests(), Options(GlBackend::kEgl));
     renderer.Render(camera, pose, nullptr, true, &egl_frame);
     renderer.Render(camera, pose, nullptr, true, &egl_again);
   }
   {
-    Renderer renderer(Model(), Options(GlBackend::kOsMesa));
+    Renderer renderer(DefaultModelForTests(), Options(GlBackend::kOsMesa));
     renderer.Render(camera, pose, nullptr, true, &osmesa_frame);
   }
   CHECK(cv::norm(egl_frame.grey, egl_again.grey, cv::NORM_INF) == 0);
@@ -168,8 +164,8 @@ TEST_CASE("the same pose renders to the same bytes, and both backends agree", "[
 TEST_CASE("the body is textured: the gradient method has something to see", "[render]") {
   const Camera camera = DefaultCamera();
   BodyData pose;
-  ForwardKinematics(Model(), SkiingPose(0.0), &pose);
-  Renderer renderer(Model(), Options(DefaultGlBackend()));
+  ForwardKinematics(DefaultModelForTests(), SkiingPose(0.0), &pose);
+  Renderer renderer(DefaultModelForTests(), Options(DefaultGlBackend()));
   RenderedFrame frame;
   renderer.Render(camera, pose, nullptr, true, &frame);
   cv::Mat body_mask = frame.part_id > 0;

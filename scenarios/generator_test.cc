@@ -6,15 +6,11 @@
 
 #include "common/error.h"
 #include "scenarios/degrade.h"
+#include "tests/test_support.h"
 
 using namespace skiskill;
 
 namespace {
-
-const BodyModel& Model() {
-  static const BodyModel model = LoadBodyModel(DefaultBodyModelPath());
-  return model;
-}
 
 // |DFT coefficient k| x 2 / n of a series: the amplitude of harmonic k over exactly one period.
 double HarmonicAmplitude(const Eigen::VectorXd& x, int k) {
@@ -52,7 +48,7 @@ TEST_CASE("the velocity is the derivative of the position", "[scenarios]") {
 }
 
 TEST_CASE("a symmetric scenario gives identical left and right leg series", "[scenarios]") {
-  const GeneratedMotion motion = Generate(DefaultScenario(), Model());
+  const GeneratedMotion motion = Generate(DefaultScenario(), DefaultModelForTests());
   for (const LegPair& pair : kLegPairs) {
     CHECK(motion.position.Column(pair.right) == motion.position.Column(pair.left));
     CHECK(motion.velocity.Column(pair.right) == motion.velocity.Column(pair.left));
@@ -77,7 +73,7 @@ TEST_CASE("a jerky scenario has the spectrum it asked for", "[scenarios]") {
   s.fps = 30;
   s.slalom.period_s = 1.6;  // exactly 48 frames
   s.jerkiness.extra_harmonics = {{5, 0.2, 0.0}, {7, 0.1, 1.0}};
-  const GeneratedMotion motion = Generate(s, Model());
+  const GeneratedMotion motion = Generate(s, DefaultModelForTests());
   const Eigen::VectorXd knee = motion.position.Column("r_lower_leg.ry").head(48);
   const double own = 0.15;  // the default knee amplitude, at twice the turn frequency
   CHECK(HarmonicAmplitude(knee, 2) == Approx(own).margin(1e-9));
@@ -88,10 +84,10 @@ TEST_CASE("a jerky scenario has the spectrum it asked for", "[scenarios]") {
 
 TEST_CASE("the same seed gives the same bytes and another seed another motion", "[scenarios]") {
   Scenario s = Busy();
-  const std::string a = TrajectoryToCsv(Generate(s, Model()).position);
-  CHECK(TrajectoryToCsv(Generate(s, Model()).position) == a);
+  const std::string a = TrajectoryToCsv(Generate(s, DefaultModelForTests()).position);
+  CHECK(TrajectoryToCsv(Generate(s, DefaultModelForTests()).position) == a);
   s.seed = 2;
-  CHECK(TrajectoryToCsv(Generate(s, Model()).position) != a);
+  CHECK(TrajectoryToCsv(Generate(s, DefaultModelForTests()).position) != a);
 }
 
 TEST_CASE("hesitations slow the motion at each turn change", "[scenarios]") {
@@ -110,7 +106,7 @@ TEST_CASE("a scenario that exceeds a joint limit is an error, not a clamp", "[sc
   s.path = "too_straight.yaml";
   s.dofs[DofIndexOrDie("l_lower_leg.ry")].mean = 0.1;  // the knee swings to -0.05: hyper-extended
   try {
-    Generate(s, Model());
+    Generate(s, DefaultModelForTests());
     FAIL("expected an InputError");
   } catch (const InputError& e) {
     INFO(e.what());
@@ -122,8 +118,8 @@ TEST_CASE("a scenario that exceeds a joint limit is an error, not a clamp", "[sc
 TEST_CASE("the initial-fit error is the one asked for", "[scenarios]") {
   Scenario s = DefaultScenario();
   s.init_error.offsets[DofIndexOrDie("trunk.rz")] = 0.05;
-  const GeneratedMotion exact = Generate(DefaultScenario(), Model());
-  const GeneratedMotion off = Generate(s, Model());
+  const GeneratedMotion exact = Generate(DefaultScenario(), DefaultModelForTests());
+  const GeneratedMotion off = Generate(s, DefaultModelForTests());
   const DofVector difference = off.initial_pose - exact.position.values.row(0).transpose();
   CHECK(difference[DofIndexOrDie("trunk.rz")] == Approx(0.05));
   CHECK(difference.norm() == Approx(0.05));

@@ -8,16 +8,12 @@
 #include "tools/ladder.h"
 #include "tools/scenario_render.h"
 #include "tools/track_command.h"
+#include "tests/test_support.h"
 
 namespace fs = std::filesystem;
 using namespace skiskill;
 
 namespace {
-
-const BodyModel& Model() {
-  static const BodyModel model = LoadBodyModel(DefaultBodyModelPath());
-  return model;
-}
 
 // Renders `scenario` (frames only) and tracks it from its init.csv; returns the accuracy.
 TrackAccuracy RenderAndTrack(const Scenario& scenario, const std::string& tag) {
@@ -25,14 +21,14 @@ TrackAccuracy RenderAndTrack(const Scenario& scenario, const std::string& tag) {
   const fs::path track = fs::temp_directory_path() / ("skiskill_fly_" + tag + "_track");
   fs::remove_all(frames);
   fs::create_directories(frames);
-  RenderScenarioInto(scenario, Model(), DefaultGlBackend(), false, 0, frames.string(), scenario.name, nullptr);
+  RenderScenarioInto(scenario, DefaultModelForTests(), DefaultGlBackend(), false, 0, frames.string(), scenario.name, nullptr);
   TrackRequest request;
   request.input = frames.string();
   request.init_path = (frames / "init.csv").string();
   request.out_dir = track.string();
   const TrackResult result = RunTrack(request, nullptr);
   REQUIRE_FALSE(result.lost);
-  const GeneratedMotion truth = Generate(scenario, Model());
+  const GeneratedMotion truth = Generate(scenario, DefaultModelForTests());
   return CompareToTruth(truth.position, truth.velocity, result.position, result.velocity);
 }
 

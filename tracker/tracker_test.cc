@@ -11,16 +11,12 @@
 #include "scenarios/generator.h"
 #include "tracker/frame_source.h"
 #include "tracker/track_sequence.h"
+#include "tests/test_support.h"
 
 namespace fs = std::filesystem;
 using namespace skiskill;
 
 namespace {
-
-const BodyModel& Model() {
-  static const BodyModel model = LoadBodyModel(DefaultBodyModelPath());
-  return model;
-}
 
 // A short sequence of the default skier, with its truth and ground truth.
 struct Short {
@@ -31,12 +27,12 @@ struct Short {
 Short RenderShort(const std::string& name, int frames) {
   Scenario scenario = DefaultScenario();
   scenario.duration_s = (frames - 1) / scenario.fps;
-  Short s{fs::temp_directory_path() / ("skiskill_tracker_" + name), Generate(scenario, Model())};
+  Short s{fs::temp_directory_path() / ("skiskill_tracker_" + name), Generate(scenario, DefaultModelForTests())};
   fs::remove_all(s.dir);
   fs::create_directories(s.dir);
   Camera camera = DefaultCamera();
   camera.fps = scenario.fps;
-  RenderSequence(Model(), camera, RenderOptions(), s.motion.position, {}, SequenceOptions(), {}, s.dir);
+  RenderSequence(DefaultModelForTests(), camera, RenderOptions(), s.motion.position, {}, SequenceOptions(), {}, s.dir);
   return s;
 }
 
@@ -47,7 +43,7 @@ TEST_CASE("tracking reads nothing of the ground truth", "[tracker]") {
   TrackerOptions options;
   auto track = [&]() {
     auto source = OpenFramesFolder(s.dir.string());
-    const TrackResult result = TrackFrames(Model(), source.get(), s.motion.initial_pose, options);
+    const TrackResult result = TrackFrames(DefaultModelForTests(), source.get(), s.motion.initial_pose, options);
     REQUIRE_FALSE(result.lost);
     return TrajectoryToCsv(result.position) + TrajectoryToCsv(result.velocity);
   };
@@ -63,7 +59,7 @@ TEST_CASE("a track that loses the skier stops cleanly and keeps what was tracked
     cv::imwrite((s.dir / "frames" / FrameFileName(i, ".png")).string(), cv::Mat(480, 640, CV_8U, cv::Scalar(200)));
   }
   auto source = OpenFramesFolder(s.dir.string());
-  const TrackResult result = TrackFrames(Model(), source.get(), s.motion.initial_pose, TrackerOptions());
+  const TrackResult result = TrackFrames(DefaultModelForTests(), source.get(), s.motion.initial_pose, TrackerOptions());
   CHECK(result.lost);
   CHECK(result.message.find("frame 6") != std::string::npos);
   CHECK(result.position.num_frames() == 6);
@@ -98,7 +94,7 @@ TEST_CASE("bad frames are refused with the file named", "[tracker]") {
     auto source = OpenFramesFolder(s.dir.string());
     cv::Mat grey;
     source->Next(&grey);
-    Tracker tracker(Model(), source->camera(), TrackerOptions());
+    Tracker tracker(DefaultModelForTests(), source->camera(), TrackerOptions());
     DofVector behind = s.motion.initial_pose;
     behind[DofIndexOrDie("trunk.tx")] = 30;  // behind the camera at x = 15
     CHECK_THROWS_WITH(tracker.Initialize(grey, behind), Catch::Contains("does not see the model"));
@@ -115,8 +111,8 @@ TEST_CASE("a video file is tracked like a frames folder", "[tracker]") {
   }
   auto folder = OpenFramesFolder(s.dir.string());
   auto clip = OpenFrames(video.string(), (s.dir / "camera.json").string());
-  const TrackResult a = TrackFrames(Model(), folder.get(), s.motion.initial_pose, TrackerOptions());
-  const TrackResult b = TrackFrames(Model(), clip.get(), s.motion.initial_pose, TrackerOptions());
+  const TrackResult a = TrackFrames(DefaultModelForTests(), folder.get(), s.motion.initial_pose, TrackerOptions());
+  const TrackResult b = TrackFrames(DefaultModelForTests(), clip.get(), s.motion.initial_pose, TrackerOptions());
   REQUIRE(b.position.num_frames() == 8);
   CHECK((a.position.values - b.position.values).cwiseAbs().maxCoeff() < 1e-9);  // FFV1 is lossless
 }
