@@ -39,7 +39,7 @@ TEST_CASE("known harmonic mixtures give known ratios", "[evaluator]") {
   CHECK_FALSE(MainComponentRatio(Eigen::VectorXd::Constant(48, 2.0)).has_value());
 }
 
-TEST_CASE("the resampled ratio does not change with the frame rate; the paper's falls", "[evaluator]") {
+TEST_CASE("the resampled ratio does not change with the frame rate but the paper's falls", "[evaluator]") {
   // The same motion (fundamental + a little broadband wobble) sampled at 15, 30 and 60 samples a
   // period over a non-whole number of samples.
   auto motion = [](double t) { return std::sin(t) + 0.3 * std::sin(2 * t) + 0.05 * std::sin(7 * t) + 0.03 * std::sin(13 * t); };

@@ -187,8 +187,9 @@ void WriteResults(const Sweep& sweep, const std::vector<Json>& cells, const fs::
   WriteFileAtomically(out / "sweep.csv", tidy.str());
   WriteFileAtomically(out / "timings.csv", timings.str());
 
-  // For each factor, with every other factor at its first level: the first level at which each
-  // preset's ranking from tracked data disagrees with the expected order.
+  // For each factor, with every other factor at its first level (the baseline: list levels from the
+  // least degraded), the first level at which each preset's ranking from tracked data disagrees with
+  // the expected order (the baseline level itself when the preset disagrees even there).
   Json summary;
   summary["name"] = sweep.name;
   summary["cells"] = cells.size();
@@ -214,6 +215,8 @@ void WriteResults(const Sweep& sweep, const std::vector<Json>& cells, const fs::
     breaks[sweep.factors[f]] = per_preset;
   }
   summary["first_disagreement"] = breaks;
+  summary["baseline"] = Json::object();
+  for (size_t f = 0; f < sweep.factors.size(); ++f) summary["baseline"][sweep.factors[f]] = sweep.levels[f].front();
   int failed = 0;
   for (const Json& cell : cells) failed += cell["failed"].get<bool>();
   summary["cells_failed"] = failed;
