@@ -136,8 +136,8 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
   app->add_option("--smoothing", o.smoother.strength, "Kalman smoothing strength (measurement variance x this)")->capture_default_str();
   app->add_option("--accel-sigma", o.smoother.accel_sigma_rad, "Kalman process noise on rotations, rad/s^2/sqrt(Hz)")->capture_default_str();
   app->add_option("--accel-sigma-m", o.smoother.accel_sigma_m, "Kalman process noise on translations, m/s^2/sqrt(Hz)")->capture_default_str();
-  app->add_option("--prior", o.prior_sigma_rad, "constant-velocity prior, rad per frame")->capture_default_str();
-  app->add_option("--prior-m", o.prior_sigma_m, "constant-velocity prior, m per frame")->capture_default_str();
+  app->add_option("--prior", o.prior_accel_rad, "constant-velocity prior on rotations, rad/s^2")->capture_default_str();
+  app->add_option("--prior-m", o.prior_accel_m, "constant-velocity prior on translations, m/s^2")->capture_default_str();
   app->add_flag("--no-smooth", *no_smooth, "no Kalman / RTS smoothing: central differences of the raw track");
   app->add_flag("--quiet", *quiet, "no progress lines");
   return [=] {

@@ -57,7 +57,7 @@ bool TrackerOptions::Check(std::string* why) const {
   if (!(huber_k > 0)) return *why = "huber_k must be positive", false;
   if (!(min_scale_grey > 0)) return *why = "min_scale_grey must be positive", false;
   if (!(min_part_width_px >= 0)) return *why = "min_part_width_px must be >= 0", false;
-  if (!(prior_sigma_rad > 0 && prior_sigma_m > 0)) return *why = "prior sigmas must be positive", false;
+  if (!(prior_accel_rad > 0 && prior_accel_m > 0)) return *why = "prior accelerations must be positive", false;
   if (!(damping >= 0)) return *why = "damping must be >= 0", false;
   if (!(anchor_weight >= 0)) return *why = "anchor_weight must be >= 0", false;
   if (!(lost_residual_grey > 0)) return *why = "lost_residual_grey must be positive", false;
@@ -292,7 +292,8 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
   }
   DofVector prior_precision;
   for (int d = 0; d < kNumDofs; ++d) {
-    const double sigma = IsTranslationDof(d) ? options_.prior_sigma_m : options_.prior_sigma_rad;
+    const double dt = 1 / camera_.fps;
+    const double sigma = (IsTranslationDof(d) ? options_.prior_accel_m : options_.prior_accel_rad) * dt * dt;
     prior_precision[d] = 1 / (sigma * sigma);
   }
   // The first step has no velocity to predict with: the prior would hold the gliding skier still.

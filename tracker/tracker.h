@@ -29,8 +29,10 @@ struct TrackerOptions {
   double min_part_width_px = 4;     // a level solves a part's joint only where the part is this wide
   double huber_k = 0.7;             // in units of each part's robust residual scale
   double min_scale_grey = 0.5;      // floor on a part's robust residual scale, grey levels
-  double prior_sigma_rad = 0.03;    // constant-velocity prior, rad per frame
-  double prior_sigma_m = 0.01;      // constant-velocity prior, m per frame
+  // Constant-velocity prior: the prediction misses by acceleration x dt², so its sigma is an
+  // acceleration (0.03 rad and 0.01 m a frame at 30 fps).
+  double prior_accel_rad = 27;      // rad/s²
+  double prior_accel_m = 9;         // m/s²
   double damping = 1e-3;            // Levenberg-Marquardt damping, relative to the diagonal
   double anchor_weight = 3.0;       // weight of the first-frame appearance against the previous frame
   double lost_residual_grey = 35;   // a frame is lost when its inlier residual RMS exceeds this ...
