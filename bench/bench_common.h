@@ -16,6 +16,8 @@ inline const BodyModel& BenchModel() {
   return model;
 }
 
-inline Scenario BenchScenario() { return LoadScenario(std::string(SKISKILL_SOURCE_DIR) + "/scenarios/paper/expert_a.yaml"); }
+inline Scenario BenchScenario() {
+  return LoadScenario(std::string(SKISKILL_SOURCE_DIR) + "/scenarios/paper/expert_a.yaml");
+}
 
 }  // namespace skiskill

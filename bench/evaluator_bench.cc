@@ -28,7 +28,8 @@ void BM_EvaluatePaperLadder(benchmark::State& state) {
   const Ladder ladder = LoadLadder(DefaultLadderPath());
   std::vector<SkierMotion> motions;
   for (const LadderSkier& skier : ladder.skiers) motions.push_back(TrueMotion(skier, BenchModel()));
-  for (auto _ : state) benchmark::DoNotOptimize(Evaluate(motions, EvaluationOptions(), ladder.expected_order));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(Evaluate(motions, EvaluationOptions(), ladder.expected_order));
 }
 
 BENCHMARK(BM_ScoreOneSkier100Frames)->Unit(benchmark::kMicrosecond);

@@ -37,7 +37,9 @@ void Render(benchmark::State& state, bool ground_truth, GlBackend backend) {
 void BM_RenderColour_Egl(benchmark::State& state) { Render(state, false, GlBackend::kEgl); }
 void BM_RenderColourAndTruth_Egl(benchmark::State& state) { Render(state, true, GlBackend::kEgl); }
 void BM_RenderColour_OsMesa(benchmark::State& state) { Render(state, false, GlBackend::kOsMesa); }
-void BM_RenderColourAndTruth_OsMesa(benchmark::State& state) { Render(state, true, GlBackend::kOsMesa); }
+void BM_RenderColourAndTruth_OsMesa(benchmark::State& state) {
+  Render(state, true, GlBackend::kOsMesa);
+}
 
 BENCHMARK(BM_RenderColour_Egl)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderColourAndTruth_Egl)->Unit(benchmark::kMillisecond)->UseRealTime();

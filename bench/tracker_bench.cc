@@ -39,7 +39,8 @@ const Frames& BenchFrames() {
 
 void BM_DisUltrafast(benchmark::State& state) {
   const Frames& f = BenchFrames();
-  cv::Ptr<cv::DISOpticalFlow> dis = cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_ULTRAFAST);
+  cv::Ptr<cv::DISOpticalFlow> dis =
+      cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_ULTRAFAST);
   cv::Mat flow;
   size_t i = 0;
   for (auto _ : state) {

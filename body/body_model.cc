@@ -14,13 +14,14 @@ namespace skiskill {
 namespace {
 
 constexpr std::array<std::string_view, kNumJointCoordinates> kCoordinateNames = {"tx", "ty", "tz",
-                                                                                  "rx", "ry", "rz"};
+                                                                                 "rx", "ry", "rz"};
 
 std::string Where(const YAML::Node& node, const std::string& field) {
   return "line " + std::to_string(node.Mark().line + 1) + ", field " + field;
 }
 
-Eigen::Vector3d ReadVector3(const std::string& path, const YAML::Node& node, const std::string& field) {
+Eigen::Vector3d ReadVector3(const std::string& path, const YAML::Node& node,
+                            const std::string& field) {
   if (!node || !node.IsSequence() || node.size() != 3) {
     throw InputError(path, Where(node, field), "expected a list of 3 numbers");
   }
@@ -43,7 +44,9 @@ int BodyModel::total_triangles() const {
   return total;
 }
 
-std::string DefaultBodyModelPath() { return std::string(SKISKILL_SOURCE_DIR) + "/body/model/skier.yaml"; }
+std::string DefaultBodyModelPath() {
+  return std::string(SKISKILL_SOURCE_DIR) + "/body/model/skier.yaml";
+}
 
 int PartIndex(std::string_view name) {
   for (int i = 0; i < kNumParts; ++i) {
@@ -58,21 +61,25 @@ BodyModel LoadBodyModel(const std::string& path) {
   BodyModel model;
   model.name = root["name"] ? root["name"].as<std::string>() : fs::path(path).stem().string();
   const YAML::Node parts = root["parts"];
-  if (!parts || !parts.IsSequence()) throw InputError(path, "field parts", "expected a list of parts");
+  if (!parts || !parts.IsSequence())
+    throw InputError(path, "field parts", "expected a list of parts");
 
   std::array<bool, kNumParts> defined{};
   std::array<bool, kNumDofs> dof_defined{};
   std::array<std::string, kNumParts> parent_names;
   for (const YAML::Node& node : parts) {
-    if (!node.IsMap() || !node["name"]) throw InputError(path, Where(node, "parts"), "each part needs a name");
+    if (!node.IsMap() || !node["name"])
+      throw InputError(path, Where(node, "parts"), "each part needs a name");
     const std::string name = node["name"].as<std::string>();
     const int index = PartIndex(name);
     if (index < 0) throw InputError(path, Where(node, "name"), "unknown part '" + name + "'");
-    if (defined[index]) throw InputError(path, Where(node, "name"), "part '" + name + "' defined twice");
+    if (defined[index])
+      throw InputError(path, Where(node, "name"), "part '" + name + "' defined twice");
     defined[index] = true;
     for (const auto& entry : node) {
       const std::string key = entry.first.as<std::string>();
-      if (key != "name" && key != "parent" && key != "joint_in_parent" && key != "dofs" && key != "mesh") {
+      if (key != "name" && key != "parent" && key != "joint_in_parent" && key != "dofs" &&
+          key != "mesh") {
         throw InputError(path, Where(entry.first, key),
                          "unknown key (allowed: name, parent, joint_in_parent, dofs, mesh)");
       }
@@ -80,7 +87,8 @@ BodyModel LoadBodyModel(const std::string& path) {
     Part& part = model.parts[index];
     part.name = name;
     part.dof.fill(-1);
-    parent_names[index] = node["parent"] && !node["parent"].IsNull() ? node["parent"].as<std::string>() : "";
+    parent_names[index] =
+        node["parent"] && !node["parent"].IsNull() ? node["parent"].as<std::string>() : "";
     part.joint_in_parent = ReadVector3(path, node["joint_in_parent"], name + ".joint_in_parent");
     if (!node["dofs"] || !node["dofs"].IsSequence()) {
       throw InputError(path, Where(node, name + ".dofs"), "expected a list such as [rx, ry]");
@@ -91,8 +99,9 @@ BodyModel LoadBodyModel(const std::string& path) {
       while (c < kNumJointCoordinates && kCoordinateNames[c] != coordinate) ++c;
       const std::optional<int> dof = DofIndex(name + "." + coordinate);
       if (c == kNumJointCoordinates || !dof) {
-        throw InputError(path, Where(dof_node, name + ".dofs"),
-                         "'" + coordinate + "' is not one of DESIGN.md's 22 parameters for " + name);
+        throw InputError(
+            path, Where(dof_node, name + ".dofs"),
+            "'" + coordinate + "' is not one of DESIGN.md's 22 parameters for " + name);
       }
       part.dof[c] = *dof;
       dof_defined[*dof] = true;
@@ -101,17 +110,20 @@ BodyModel LoadBodyModel(const std::string& path) {
     part.mesh_path = (fs::path(path).parent_path() / node["mesh"].as<std::string>()).string();
   }
   for (int i = 0; i < kNumParts; ++i) {
-    if (!defined[i]) throw InputError(path, "field parts", "missing part '" + std::string(kPartNames[i]) + "'");
+    if (!defined[i])
+      throw InputError(path, "field parts", "missing part '" + std::string(kPartNames[i]) + "'");
   }
   for (int d = 0; d < kNumDofs; ++d) {
     if (!dof_defined[d]) {
-      throw InputError(path, "field parts", "no part declares the DOF '" + std::string(kDofNames[d]) + "'");
+      throw InputError(path, "field parts",
+                       "no part declares the DOF '" + std::string(kDofNames[d]) + "'");
     }
   }
   // Parents: the root is the trunk; every other parent must precede its child in kPartNames.
   for (int i = 0; i < kNumParts; ++i) {
     if (i == 0) {
-      if (!parent_names[0].empty()) throw InputError(path, "field trunk.parent", "the trunk is the root: parent must be ~");
+      if (!parent_names[0].empty())
+        throw InputError(path, "field trunk.parent", "the trunk is the root: parent must be ~");
       continue;
     }
     const int parent = PartIndex(parent_names[i]);
@@ -130,7 +142,8 @@ BodyModel LoadBodyModel(const std::string& path) {
   }
 
   const YAML::Node limits = root["limits"];
-  if (!limits || !limits.IsMap()) throw InputError(path, "field limits", "expected a map of DOF: [lower, upper]");
+  if (!limits || !limits.IsMap())
+    throw InputError(path, "field limits", "expected a map of DOF: [lower, upper]");
   std::array<bool, kNumDofs> limit_defined{};
   for (const auto& entry : limits) {
     const std::string name = entry.first.as<std::string>();
@@ -141,14 +154,16 @@ BodyModel LoadBodyModel(const std::string& path) {
     }
     JointLimit limit{entry.second[0].as<double>(), entry.second[1].as<double>()};
     if (!(limit.lower <= limit.upper)) {
-      throw InputError(path, Where(entry.second, "limits." + name), "lower limit above upper limit");
+      throw InputError(path, Where(entry.second, "limits." + name),
+                       "lower limit above upper limit");
     }
     model.limits[*dof] = limit;
     limit_defined[*dof] = true;
   }
   for (int d = 0; d < kNumDofs; ++d) {
     if (!limit_defined[d]) {
-      throw InputError(path, "field limits", "missing limits for '" + std::string(kDofNames[d]) + "'");
+      throw InputError(path, "field limits",
+                       "missing limits for '" + std::string(kDofNames[d]) + "'");
     }
   }
   for (int i = 0; i < kNumParts; ++i) model.meshes[i] = LoadMesh(model.parts[i].mesh_path);
@@ -156,7 +171,8 @@ BodyModel LoadBodyModel(const std::string& path) {
 }
 
 Eigen::Matrix3d RotationZyx(double rz, double ry, double rx) {
-  return (Eigen::AngleAxisd(rz, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(ry, Eigen::Vector3d::UnitY()) *
+  return (Eigen::AngleAxisd(rz, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(ry, Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(rx, Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
 }
@@ -176,9 +192,12 @@ void ForwardKinematics(const BodyModel& model, const DofVector& q, BodyData* dat
       data->origin_in_world[part.dof[c]] = world_from_joint.translation();
     }
     const Eigen::Vector3d origin = world_from_joint.translation();
-    const Eigen::Matrix3d r_z = Eigen::AngleAxisd(value(kRz), Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    const Eigen::Matrix3d r_y = Eigen::AngleAxisd(value(kRy), Eigen::Vector3d::UnitY()).toRotationMatrix();
-    const Eigen::Matrix3d r_x = Eigen::AngleAxisd(value(kRx), Eigen::Vector3d::UnitX()).toRotationMatrix();
+    const Eigen::Matrix3d r_z =
+        Eigen::AngleAxisd(value(kRz), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Matrix3d r_y =
+        Eigen::AngleAxisd(value(kRy), Eigen::Vector3d::UnitY()).toRotationMatrix();
+    const Eigen::Matrix3d r_x =
+        Eigen::AngleAxisd(value(kRx), Eigen::Vector3d::UnitX()).toRotationMatrix();
     const Eigen::Matrix3d world_r_joint = world_from_joint.linear();
     const Eigen::Matrix3d world_r_after_z = world_r_joint * r_z;
     const Eigen::Matrix3d world_r_after_y = world_r_after_z * r_y;
@@ -212,7 +231,8 @@ void PointJacobian(const BodyModel& model, const BodyData& data, int part,
 
 int FirstDofOutsideLimits(const BodyModel& model, const DofVector& q, double tolerance) {
   for (int d = 0; d < kNumDofs; ++d) {
-    if (q[d] < model.limits[d].lower - tolerance || q[d] > model.limits[d].upper + tolerance) return d;
+    if (q[d] < model.limits[d].lower - tolerance || q[d] > model.limits[d].upper + tolerance)
+      return d;
   }
   return -1;
 }

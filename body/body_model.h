@@ -31,10 +31,10 @@ using PointJacobianMatrix = Eigen::Matrix<double, 3, kNumDofs>;
 
 struct Part {
   std::string name;
-  int parent = -1;                                    // index into parts, -1 for the root
+  int parent = -1;                                            // index into parts, -1 for the root
   Eigen::Vector3d joint_in_parent = Eigen::Vector3d::Zero();  // metres, parent frame
-  std::array<int, kNumJointCoordinates> dof;          // DOF index per coordinate, -1 if inactive
-  std::uint32_t moved_by = 0;                         // bit d set when DOF d moves this part
+  std::array<int, kNumJointCoordinates> dof;  // DOF index per coordinate, -1 if inactive
+  std::uint32_t moved_by = 0;                 // bit d set when DOF d moves this part
   std::string mesh_path;
 };
 

@@ -24,7 +24,8 @@ DofVector RandomPose(std::mt19937* rng) {
   return q;
 }
 
-Eigen::Vector3d PartPointInWorld(const DofVector& q, int part, const Eigen::Vector3d& point_in_part) {
+Eigen::Vector3d PartPointInWorld(const DofVector& q, int part,
+                                 const Eigen::Vector3d& point_in_part) {
   BodyData data;
   ForwardKinematics(DefaultModelForTests(), q, &data);
   return data.world_from_part[part] * point_in_part;
@@ -39,7 +40,8 @@ Eigen::Vector3d FootInWorld(const DofVector& q, const char* lower_leg) {
 TEST_CASE("the default model has DESIGN.md's parts, DOFs and a few thousand triangles", "[body]") {
   const BodyModel& model = DefaultModelForTests();
   CHECK(model.parts[PartIndex("r_lower_leg")].parent == PartIndex("r_upper_leg"));
-  CHECK(model.parts[PartIndex("l_upper_arm")].joint_in_parent.isApprox(Eigen::Vector3d(0, 0.19, 0.5)));
+  CHECK(model.parts[PartIndex("l_upper_arm")].joint_in_parent.isApprox(
+      Eigen::Vector3d(0, 0.19, 0.5)));
   CHECK(model.total_triangles() > 2000);
   CHECK(model.total_triangles() < 6000);
   for (const Mesh& mesh : model.meshes) CHECK(mesh.uvs.size() == mesh.positions_in_part.size());
@@ -101,15 +103,17 @@ TEST_CASE("point Jacobians match central differences at random poses", "[body]")
     for (int part = 0; part < kNumParts; ++part) {
       const Eigen::Vector3d point_in_part(offset(rng), offset(rng), offset(rng) - 0.2);
       PointJacobianMatrix jacobian;
-      PointJacobian(DefaultModelForTests(), data, part, data.world_from_part[part] * point_in_part, &jacobian);
+      PointJacobian(DefaultModelForTests(), data, part, data.world_from_part[part] * point_in_part,
+                    &jacobian);
       PointJacobianMatrix numeric;
       const double h = 1e-6;
       for (int d = 0; d < kNumDofs; ++d) {
         DofVector plus = q, minus = q;
         plus[d] += h;
         minus[d] -= h;
-        numeric.col(d) =
-            (PartPointInWorld(plus, part, point_in_part) - PartPointInWorld(minus, part, point_in_part)) / (2 * h);
+        numeric.col(d) = (PartPointInWorld(plus, part, point_in_part) -
+                          PartPointInWorld(minus, part, point_in_part)) /
+                         (2 * h);
       }
       INFO("trial " << trial << " part " << kPartNames[part]);
       CHECK((jacobian - numeric).norm() <= 1e-6 * std::max(1.0, numeric.norm()));
@@ -149,7 +153,8 @@ TEST_CASE("a malformed body model file is refused with file and field", "[body]"
     return copy;
   };
   expect_error(replaced("dofs: [ry]", "dofs: [ry, rx]"), "not one of DESIGN.md's 22");
-  expect_error(replaced("l_lower_leg.ry: [0.0, 2.5]", "l_lower_leg.ry: [2.5, 0.0]"), "lower limit above upper");
+  expect_error(replaced("l_lower_leg.ry: [0.0, 2.5]", "l_lower_leg.ry: [2.5, 0.0]"),
+               "lower limit above upper");
   expect_error(replaced("name: r_upper_arm", "name: r_wing"), "unknown part 'r_wing'");
   expect_error(text, "cannot read the mesh", "meshes/trunk.obj");  // no meshes/ beside the copy
   expect_error("parts: [", "not valid YAML");

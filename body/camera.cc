@@ -8,8 +8,9 @@
 
 namespace skiskill {
 
-Eigen::Vector2d Camera::ProjectWithJacobian(const Eigen::Vector3d& point_in_world,
-                                            Eigen::Matrix<double, 2, 3>* d_pixel_d_point_in_world) const {
+Eigen::Vector2d Camera::ProjectWithJacobian(
+    const Eigen::Vector3d& point_in_world,
+    Eigen::Matrix<double, 2, 3>* d_pixel_d_point_in_world) const {
   const Eigen::Vector3d p = cam_from_world * point_in_world;
   const double inv_z = 1.0 / p.z();
   Eigen::Matrix<double, 2, 3> d_pixel_d_point_in_cam;
@@ -78,7 +79,8 @@ std::string CameraToJson(const Camera& camera) {
   json["fps"] = camera.fps;
   nlohmann::ordered_json rotation = nlohmann::json::array();
   for (int r = 0; r < 3; ++r) {
-    rotation.push_back({world_from_cam.linear()(r, 0), world_from_cam.linear()(r, 1), world_from_cam.linear()(r, 2)});
+    rotation.push_back({world_from_cam.linear()(r, 0), world_from_cam.linear()(r, 1),
+                        world_from_cam.linear()(r, 2)});
   }
   const Eigen::Vector3d t = world_from_cam.translation();
   json["world_from_cam"] = {{"rotation", rotation}, {"translation", {t.x(), t.y(), t.z()}}};
@@ -100,7 +102,8 @@ Camera CameraFromJsonText(const std::string& text, const std::string& path) {
     return value;
   };
   auto required = [&](const std::string& field) -> const nlohmann::json& {
-    if (!json.is_object() || !json.contains(field)) throw InputError(path, "field " + field, "missing");
+    if (!json.is_object() || !json.contains(field))
+      throw InputError(path, "field " + field, "missing");
     return json.at(field);
   };
   Camera camera;
@@ -113,26 +116,31 @@ Camera CameraFromJsonText(const std::string& text, const std::string& path) {
   camera.height = static_cast<int>(height);
   camera.fx = number(required("fx"), "fx");
   camera.fy = number(required("fy"), "fy");
-  if (camera.fx <= 0 || camera.fy <= 0) throw InputError(path, "field fx/fy", "expected positive focal lengths (pixels)");
+  if (camera.fx <= 0 || camera.fy <= 0)
+    throw InputError(path, "field fx/fy", "expected positive focal lengths (pixels)");
   camera.cx = number(required("cx"), "cx");
   camera.cy = number(required("cy"), "cy");
   camera.fps = number(required("fps"), "fps");
   if (camera.fps <= 0) throw InputError(path, "field fps", "expected a positive frame rate");
   const nlohmann::json& pose = required("world_from_cam");
   if (!pose.is_object() || !pose.contains("rotation") || !pose.contains("translation")) {
-    throw InputError(path, "field world_from_cam", "expected {\"rotation\": 3x3, \"translation\": [x, y, z]}");
+    throw InputError(path, "field world_from_cam",
+                     "expected {\"rotation\": 3x3, \"translation\": [x, y, z]}");
   }
   const nlohmann::json& rotation = pose.at("rotation");
   const nlohmann::json& translation = pose.at("translation");
-  if (!rotation.is_array() || rotation.size() != 3 || !translation.is_array() || translation.size() != 3) {
-    throw InputError(path, "field world_from_cam", "expected a 3x3 rotation and a 3-vector translation");
+  if (!rotation.is_array() || rotation.size() != 3 || !translation.is_array() ||
+      translation.size() != 3) {
+    throw InputError(path, "field world_from_cam",
+                     "expected a 3x3 rotation and a 3-vector translation");
   }
   Eigen::Isometry3d world_from_cam = Eigen::Isometry3d::Identity();
   for (int r = 0; r < 3; ++r) {
     if (!rotation[r].is_array() || rotation[r].size() != 3) {
       throw InputError(path, "field world_from_cam.rotation", "expected 3 rows of 3 numbers");
     }
-    for (int c = 0; c < 3; ++c) world_from_cam.linear()(r, c) = number(rotation[r][c], "world_from_cam.rotation");
+    for (int c = 0; c < 3; ++c)
+      world_from_cam.linear()(r, c) = number(rotation[r][c], "world_from_cam.rotation");
     world_from_cam.translation()[r] = number(translation[r], "world_from_cam.translation");
   }
   const Eigen::Matrix3d& r = world_from_cam.linear();
@@ -143,6 +151,8 @@ Camera CameraFromJsonText(const std::string& text, const std::string& path) {
   return camera;
 }
 
-Camera ReadCameraJson(const std::string& path) { return CameraFromJsonText(ReadFileOrThrow(path), path); }
+Camera ReadCameraJson(const std::string& path) {
+  return CameraFromJsonText(ReadFileOrThrow(path), path);
+}
 
 }  // namespace skiskill

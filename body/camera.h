@@ -9,8 +9,8 @@
 namespace skiskill {
 
 struct Camera {
-  int width = 640;   // pixels
-  int height = 480;  // pixels
+  int width = 640;                // pixels
+  int height = 480;               // pixels
   double fx = 1600, fy = 1600;    // focal lengths, pixels
   double cx = 319.5, cy = 239.5;  // principal point, pixels (pixel centres at integers)
   double fps = 30;                // frames per second: frame i is at t = i / fps
@@ -18,7 +18,8 @@ struct Camera {
 
   // Pixel of a point given in the camera frame (z > 0).
   Eigen::Vector2d ProjectFromCam(const Eigen::Vector3d& point_in_cam) const {
-    return {fx * point_in_cam.x() / point_in_cam.z() + cx, fy * point_in_cam.y() / point_in_cam.z() + cy};
+    return {fx * point_in_cam.x() / point_in_cam.z() + cx,
+            fy * point_in_cam.y() / point_in_cam.z() + cy};
   }
   Eigen::Vector2d Project(const Eigen::Vector3d& point_in_world) const {
     return ProjectFromCam(cam_from_world * point_in_world);

@@ -57,14 +57,18 @@ TEST_CASE("camera.json round-trips and bad fields are named", "[body]") {
   expect("{", "not valid JSON");
   expect(text.replace(text.find("\"fx\""), 4, "\"fq\""), "field fx");
   expect(R"({"width":640,"height":480,"fx":-1,"fy":1,"cx":0,"cy":0,"fps":30,
-             "world_from_cam":{"rotation":[[1,0,0],[0,1,0],[0,0,1]],"translation":[0,0,0]}})", "focal");
+             "world_from_cam":{"rotation":[[1,0,0],[0,1,0],[0,0,1]],"translation":[0,0,0]}})",
+         "focal");
   expect(R"({"width":640,"height":480,"fx":1,"fy":1,"cx":0,"cy":0,"fps":30,
-             "world_from_cam":{"rotation":[[2,0,0],[0,1,0],[0,0,1]],"translation":[0,0,0]}})", "not a rotation");
+             "world_from_cam":{"rotation":[[2,0,0],[0,1,0],[0,0,1]],"translation":[0,0,0]}})",
+         "not a rotation");
 }
 
 TEST_CASE("scaling a camera keeps the image of a point at the same relative place", "[body]") {
   const Camera camera = DefaultCamera();
   const Camera half = camera.Scaled(0.5);
   const Eigen::Vector3d p(0, 0.3, 1.2);
-  CHECK((camera.Project(p).array() + 0.5).matrix().isApprox((half.Project(p).array() + 0.5).matrix() * 2, 1e-12));
+  CHECK((camera.Project(p).array() + 0.5)
+            .matrix()
+            .isApprox((half.Project(p).array() + 0.5).matrix() * 2, 1e-12));
 }

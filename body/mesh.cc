@@ -19,8 +19,10 @@ Eigen::Vector2f EstimateUvExtent(const Mesh& mesh) {
     const auto& p0 = mesh.positions_in_part[mesh.indices[t]];
     const auto& p1 = mesh.positions_in_part[mesh.indices[t + 1]];
     const auto& p2 = mesh.positions_in_part[mesh.indices[t + 2]];
-    const Eigen::Vector2d d1 = (mesh.uvs[mesh.indices[t + 1]] - mesh.uvs[mesh.indices[t]]).cast<double>();
-    const Eigen::Vector2d d2 = (mesh.uvs[mesh.indices[t + 2]] - mesh.uvs[mesh.indices[t]]).cast<double>();
+    const Eigen::Vector2d d1 =
+        (mesh.uvs[mesh.indices[t + 1]] - mesh.uvs[mesh.indices[t]]).cast<double>();
+    const Eigen::Vector2d d2 =
+        (mesh.uvs[mesh.indices[t + 2]] - mesh.uvs[mesh.indices[t]]).cast<double>();
     const double det = d1.x() * d2.y() - d2.x() * d1.y();
     if (std::abs(det) < 1e-12) continue;
     const Eigen::Vector3d e1 = (p1 - p0).cast<double>(), e2 = (p2 - p0).cast<double>();
@@ -32,16 +34,17 @@ Eigen::Vector2f EstimateUvExtent(const Mesh& mesh) {
     weight += area;
   }
   if (weight <= 0) return Eigen::Vector2f::Ones();
-  return Eigen::Vector2f(static_cast<float>(extent_u / weight), static_cast<float>(extent_v / weight));
+  return Eigen::Vector2f(static_cast<float>(extent_u / weight),
+                         static_cast<float>(extent_v / weight));
 }
 
 }  // namespace
 
 Mesh LoadMesh(const std::string& path) {
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_JoinIdenticalVertices |
-                aiProcess_PreTransformVertices);
+  const aiScene* scene =
+      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_GenSmoothNormals |
+                                  aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);
   if (scene == nullptr || scene->mNumMeshes == 0) {
     throw InputError(path, "", std::string("cannot read the mesh: ") + importer.GetErrorString());
   }

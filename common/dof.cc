@@ -17,6 +17,4 @@ int DofIndexOrDie(std::string_view name) {
   return *index;
 }
 
-bool IsTranslationDof(int dof) { return dof >= 0 && dof < 3; }
-
 }  // namespace skiskill

@@ -27,7 +27,7 @@ std::optional<int> DofIndex(std::string_view name);
 int DofIndexOrDie(std::string_view name);
 
 // True for the three trunk translations (metres), false for rotations (radians).
-bool IsTranslationDof(int dof);
+constexpr bool IsTranslationDof(int dof) { return dof >= 0 && dof < 3; }
 
 // A right/left pair of leg parameters whose velocities the paper correlates (eq. 7).
 struct LegPair {
@@ -43,8 +43,8 @@ inline constexpr std::array<LegPair, 4> kLegPairs = {{
     {"knee_flexion", "r_lower_leg.ry", "l_lower_leg.ry"},
 }};
 
-// The 11 motions whose smoothness the paper scores (eqs. 8-11). They include every DOF of kLegPairs,
-// so these are also the parameters the evaluator reads at all.
+// The 11 motions whose smoothness the paper scores (eqs. 8-11). They include every DOF of
+// kLegPairs, so these are also the parameters the evaluator reads at all.
 inline constexpr std::array<std::string_view, 11> kSmoothnessMotions = {
     "r_upper_leg.rx", "r_upper_leg.ry", "r_upper_leg.rz", "r_lower_leg.ry",
     "l_upper_leg.rx", "l_upper_leg.ry", "l_upper_leg.rz", "l_lower_leg.ry",

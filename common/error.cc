@@ -17,6 +17,8 @@ std::string Compose(const std::string& file, const std::string& where, const std
 }  // namespace
 
 InputError::InputError(std::string file, std::string where, const std::string& what)
-    : std::runtime_error(Compose(file, where, what)), file_(std::move(file)), where_(std::move(where)) {}
+    : std::runtime_error(Compose(file, where, what)),
+      file_(std::move(file)),
+      where_(std::move(where)) {}
 
 }  // namespace skiskill

@@ -48,8 +48,8 @@ StagedDirectory::StagedDirectory(fs::path final_path) : final_path_(std::move(fi
   if (parent.empty()) parent = ".";
   std::error_code error;
   fs::create_directories(parent, error);
-  staging_path_ = parent / ("." + final_path_.filename().string() + ".partial-" +
-                            std::to_string(getpid()));
+  staging_path_ =
+      parent / ("." + final_path_.filename().string() + ".partial-" + std::to_string(getpid()));
   fs::remove_all(staging_path_, error);
   if (!fs::create_directories(staging_path_, error) || error) {
     throw RunError("cannot create the output folder " + staging_path_.string());
@@ -68,7 +68,8 @@ void StagedDirectory::Commit() {
   if (fs::exists(final_path_)) fs::remove_all(final_path_, error);
   if (error) throw RunError("cannot replace " + final_path_.string() + ": " + error.message());
   fs::rename(staging_path_, final_path_, error);
-  if (error) throw RunError("cannot move output into " + final_path_.string() + ": " + error.message());
+  if (error)
+    throw RunError("cannot move output into " + final_path_.string() + ": " + error.message());
   committed_ = true;
 }
 

@@ -56,7 +56,8 @@ Trajectory ReadTrajectoryCsv(const std::string& path, int min_rows) {
     column_dof[c] = *dof;
   }
   for (int d = 0; d < kNumDofs; ++d) {
-    if (!seen[d]) throw InputError(path, "line 1", "missing column '" + std::string(kDofNames[d]) + "'");
+    if (!seen[d])
+      throw InputError(path, "line 1", "missing column '" + std::string(kDofNames[d]) + "'");
   }
 
   std::vector<double> t_s;
@@ -99,8 +100,9 @@ Trajectory ReadTrajectoryCsv(const std::string& path, int min_rows) {
     rows.push_back(row);
   }
   if (static_cast<int>(rows.size()) < min_rows) {
-    throw InputError(path, "", "expected at least " + std::to_string(min_rows) + " rows, found " +
-                                   std::to_string(rows.size()));
+    throw InputError(path, "",
+                     "expected at least " + std::to_string(min_rows) + " rows, found " +
+                         std::to_string(rows.size()));
   }
   Trajectory trajectory;
   trajectory.t_s = std::move(t_s);

@@ -30,7 +30,8 @@ std::string Row(double t, int fields = kNumDofs, const std::string& value = "0.5
 
 std::string WriteTemp(const std::string& text) {
   static int counter = 0;
-  const fs::path path = fs::temp_directory_path() / ("skiskill_traj_" + std::to_string(counter++) + ".csv");
+  const fs::path path =
+      fs::temp_directory_path() / ("skiskill_traj_" + std::to_string(counter++) + ".csv");
   std::ofstream(path) << text;
   return path.string();
 }
@@ -65,7 +66,8 @@ TEST_CASE("columns are matched by name, not position", "[common]") {
   for (int d = kNumDofs - 1; d >= 0; --d) header += "," + std::string(kDofNames[d]);
   std::string row = "0";
   for (int d = kNumDofs - 1; d >= 0; --d) row += "," + std::to_string(d);
-  const Trajectory read = ReadTrajectoryCsv(WriteTemp(header + "\n" + row + "\n" + "1" + row.substr(1) + "\n"));
+  const Trajectory read =
+      ReadTrajectoryCsv(WriteTemp(header + "\n" + row + "\n" + "1" + row.substr(1) + "\n"));
   for (int d = 0; d < kNumDofs; ++d) CHECK(read.values(0, d) == d);
 }
 

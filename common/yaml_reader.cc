@@ -56,13 +56,16 @@ void YamlMap::AllowOnly(std::initializer_list<const char*> allowed) const {
     }
     if (!known) {
       const std::string field = prefix_.empty() ? key : prefix_ + "." + key;
-      throw InputError(path_, "line " + std::to_string(entry.first.Mark().line + 1) + ", field " + field,
+      throw InputError(path_,
+                       "line " + std::to_string(entry.first.Mark().line + 1) + ", field " + field,
                        "unknown key (allowed here: " + list + ")");
     }
   }
 }
 
-bool YamlMap::Has(const char* key) const { return node_ && node_.IsMap() && node_[key] && !node_[key].IsNull(); }
+bool YamlMap::Has(const char* key) const {
+  return node_ && node_.IsMap() && node_[key] && !node_[key].IsNull();
+}
 
 std::vector<std::string> YamlMap::Keys() const {
   std::vector<std::string> keys;
@@ -81,8 +84,9 @@ double YamlMap::Number(const char* key, double fallback, double lower, double up
     throw InputError(path_, Where(key), "expected a number in " + Range(lower, upper));
   }
   if (!std::isfinite(value) || value < lower || value > upper) {
-    throw InputError(path_, Where(key), "expected a number in " + Range(lower, upper) + ", found " +
-                                            node_[key].as<std::string>());
+    throw InputError(
+        path_, Where(key),
+        "expected a number in " + Range(lower, upper) + ", found " + node_[key].as<std::string>());
   }
   return value;
 }
@@ -96,8 +100,9 @@ int YamlMap::Integer(const char* key, int fallback, int lower, int upper) const 
     throw InputError(path_, Where(key), "expected a whole number in " + Range(lower, upper));
   }
   if (value < lower || value > upper) {
-    throw InputError(path_, Where(key), "expected a whole number in " + Range(lower, upper) + ", found " +
-                                            std::to_string(value));
+    throw InputError(
+        path_, Where(key),
+        "expected a whole number in " + Range(lower, upper) + ", found " + std::to_string(value));
   }
   return value;
 }
@@ -128,13 +133,14 @@ std::string YamlMap::Choice(const char* key, const std::string& fallback,
   throw InputError(path_, Where(key), "expected one of " + list + ", found '" + value + "'");
 }
 
-std::vector<double> YamlMap::Numbers(const char* key, std::vector<double> fallback, size_t size, double lower,
-                                     double upper) const {
+std::vector<double> YamlMap::Numbers(const char* key, std::vector<double> fallback, size_t size,
+                                     double lower, double upper) const {
   if (!Has(key)) return fallback;
   const YAML::Node list = node_[key];
   if (!list.IsSequence() || (size > 0 && list.size() != size)) {
-    throw InputError(path_, Where(key), "expected a list of " + (size > 0 ? std::to_string(size) + " " : "") +
-                                            "numbers in " + Range(lower, upper));
+    throw InputError(path_, Where(key),
+                     "expected a list of " + (size > 0 ? std::to_string(size) + " " : "") +
+                         "numbers in " + Range(lower, upper));
   }
   std::vector<double> values;
   for (const YAML::Node& item : list) {
@@ -153,7 +159,8 @@ std::vector<double> YamlMap::Numbers(const char* key, std::vector<double> fallba
 }
 
 YamlMap YamlMap::Map(const char* key) const {
-  return YamlMap(Has(key) ? node_[key] : YAML::Node(), path_, prefix_.empty() ? key : prefix_ + "." + key);
+  return YamlMap(Has(key) ? node_[key] : YAML::Node(), path_,
+                 prefix_.empty() ? key : prefix_ + "." + key);
 }
 
 std::vector<YamlMap> YamlMap::MapList(const char* key) const {
@@ -162,7 +169,8 @@ std::vector<YamlMap> YamlMap::MapList(const char* key) const {
   const YAML::Node list = node_[key];
   if (!list.IsSequence()) throw InputError(path_, Where(key), "expected a list");
   const std::string field = prefix_.empty() ? key : prefix_ + "." + key;
-  for (size_t i = 0; i < list.size(); ++i) maps.emplace_back(list[i], path_, field + "[" + std::to_string(i) + "]");
+  for (size_t i = 0; i < list.size(); ++i)
+    maps.emplace_back(list[i], path_, field + "[" + std::to_string(i) + "]");
   return maps;
 }
 

@@ -26,9 +26,10 @@ class YamlMap {
   bool Boolean(const char* key, bool fallback) const;
   std::string String(const char* key, const std::string& fallback) const;
   // One of `choices`.
-  std::string Choice(const char* key, const std::string& fallback, std::initializer_list<const char*> choices) const;
-  std::vector<double> Numbers(const char* key, std::vector<double> fallback, size_t size, double lower,
-                              double upper) const;
+  std::string Choice(const char* key, const std::string& fallback,
+                     std::initializer_list<const char*> choices) const;
+  std::vector<double> Numbers(const char* key, std::vector<double> fallback, size_t size,
+                              double lower, double upper) const;
   YamlMap Map(const char* key) const;
   // A list of maps (absent: empty).
   std::vector<YamlMap> MapList(const char* key) const;

@@ -32,13 +32,15 @@ void CheckUniform(const std::vector<double>& t, const std::string& path) {
     if (std::abs(dt[i] - median) > 0.01 * median) {
       throw InputError(path, "line " + std::to_string(i + 3),
                        "t is not uniformly sampled (step " + std::to_string(dt[i]) + " s against " +
-                           std::to_string(median) + " s): resample the series to a constant frame rate first");
+                           std::to_string(median) +
+                           " s): resample the series to a constant frame rate first");
     }
   }
 }
 
 Eigen::Matrix3d Rzyx(double rz, double ry, double rx) {
-  return (Eigen::AngleAxisd(rz, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(ry, Eigen::Vector3d::UnitY()) *
+  return (Eigen::AngleAxisd(rz, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(ry, Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(rx, Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
 }
@@ -49,11 +51,13 @@ Eigen::Vector3d SoleInPelvis(const Eigen::RowVectorXd& q, bool right) {
   const Eigen::Matrix3d hip = Rzyx(q[Dof(side + "_upper_leg.rz")], q[Dof(side + "_upper_leg.ry")],
                                    q[Dof(side + "_upper_leg.rx")]);
   const Eigen::Matrix3d knee = Rzyx(0, q[Dof(side + "_lower_leg.ry")], 0);
-  return Eigen::Vector3d(0, right ? -kHipHalfWidth_m : kHipHalfWidth_m, 0) + hip * Eigen::Vector3d(0, 0, -kThigh_m) +
-         hip * knee * Eigen::Vector3d(0, 0, -kShank_m);
+  return Eigen::Vector3d(0, right ? -kHipHalfWidth_m : kHipHalfWidth_m, 0) +
+         hip * Eigen::Vector3d(0, 0, -kThigh_m) + hip * knee * Eigen::Vector3d(0, 0, -kShank_m);
 }
 
-double Rms(const Eigen::VectorXd& x) { return x.size() ? std::sqrt(x.squaredNorm() / x.size()) : 0.0; }
+double Rms(const Eigen::VectorXd& x) {
+  return x.size() ? std::sqrt(x.squaredNorm() / x.size()) : 0.0;
+}
 
 std::optional<double> Mean(const std::vector<std::optional<double>>& values) {
   double sum = 0;
@@ -68,7 +72,8 @@ std::optional<double> Mean(const std::vector<std::optional<double>>& values) {
 }
 
 nlohmann::ordered_json Nullable(const std::optional<double>& value) {
-  return value && std::isfinite(*value) ? nlohmann::ordered_json(*value) : nlohmann::ordered_json(nullptr);
+  return value && std::isfinite(*value) ? nlohmann::ordered_json(*value)
+                                        : nlohmann::ordered_json(nullptr);
 }
 
 }  // namespace
@@ -100,9 +105,12 @@ SkierMotion MotionFromTrajectory(const std::vector<double>& t_s, const Eigen::Ma
   motion.t_s = t_s;
   motion.position = position;
   motion.velocity.resize(n, position.cols());
-  for (int i = 1; i + 1 < n; ++i) motion.velocity.row(i) = (position.row(i + 1) - position.row(i - 1)) / (2 * dt);
-  motion.velocity.row(0) = (-3 * position.row(0) + 4 * position.row(1) - position.row(2)) / (2 * dt);
-  motion.velocity.row(n - 1) = (3 * position.row(n - 1) - 4 * position.row(n - 2) + position.row(n - 3)) / (2 * dt);
+  for (int i = 1; i + 1 < n; ++i)
+    motion.velocity.row(i) = (position.row(i + 1) - position.row(i - 1)) / (2 * dt);
+  motion.velocity.row(0) =
+      (-3 * position.row(0) + 4 * position.row(1) - position.row(2)) / (2 * dt);
+  motion.velocity.row(n - 1) =
+      (3 * position.row(n - 1) - 4 * position.row(n - 2) + position.row(n - 3)) / (2 * dt);
   return motion;
 }
 
@@ -114,9 +122,12 @@ SkierMotion MotionFromTrajectoryCsv(const std::string& path, const std::string& 
 bool EvaluationOptions::Check(std::string* why) const {
   if (period_s < 0) return *why = "period_s must be >= 0 (0: found in the data)", false;
   if (harmonic_threshold < 1) return *why = "harmonic_threshold must be >= 1", false;
-  if (resampled_max_order < harmonic_threshold) return *why = "resampled_max_order must be >= harmonic_threshold", false;
-  if (resampled_samples < 2 * resampled_max_order + 1) return *why = "resampled_samples must exceed 2 x resampled_max_order", false;
-  if (sparc_cutoff_hz <= 0 || sparc_amplitude_threshold <= 0 || sparc_amplitude_threshold >= 1 || sparc_padding < 0) {
+  if (resampled_max_order < harmonic_threshold)
+    return *why = "resampled_max_order must be >= harmonic_threshold", false;
+  if (resampled_samples < 2 * resampled_max_order + 1)
+    return *why = "resampled_samples must exceed 2 x resampled_max_order", false;
+  if (sparc_cutoff_hz <= 0 || sparc_amplitude_threshold <= 0 || sparc_amplitude_threshold >= 1 ||
+      sparc_padding < 0) {
     return *why = "SPARC needs cutoff > 0, 0 < threshold < 1, padding >= 0", false;
   }
   return true;
@@ -132,7 +143,9 @@ Weights PresetWeights(std::string_view preset) {
     w.alpha.fill(1.0 / 15);
     w.beta.fill(1.0 / 15);
   } else {
-    throw InputError("", "preset", "'" + std::string(preset) + "' has no eq. 12 weights (similarity, smoothness, combined)");
+    throw InputError(
+        "", "preset",
+        "'" + std::string(preset) + "' has no eq. 12 weights (similarity, smoothness, combined)");
   }
   return w;
 }
@@ -147,7 +160,9 @@ Weights ReadWeightsFile(const std::string& path) {
     for (int i = 0; i < 4; ++i) {
       if (kLegPairs[i].motion == key) index = i;
     }
-    if (index < 0) throw InputError(path, alpha.Where(key.c_str()), "unknown motion (edging, hip_flexion, hip_twist, knee_flexion)");
+    if (index < 0)
+      throw InputError(path, alpha.Where(key.c_str()),
+                       "unknown motion (edging, hip_flexion, hip_twist, knee_flexion)");
     w.alpha[index] = alpha.Number(key.c_str(), 0, -100, 100);
   }
   const YamlMap beta = root.Map("beta");
@@ -156,7 +171,8 @@ Weights ReadWeightsFile(const std::string& path) {
     for (int i = 0; i < 11; ++i) {
       if (kSmoothnessMotions[i] == key) index = i;
     }
-    if (index < 0) throw InputError(path, beta.Where(key.c_str()), "not one of the 11 smoothness motions");
+    if (index < 0)
+      throw InputError(path, beta.Where(key.c_str()), "not one of the 11 smoothness motions");
     w.beta[index] = beta.Number(key.c_str(), 0, -100, 100);
   }
   return w;
@@ -174,14 +190,18 @@ double ObserverScore(const SkierScores& s, std::string_view preset) {
   if (preset == "beginner_observer") count = 1;
   if (preset == "intermediate_observer") count = 3;
   if (preset == "expert_observer") count = kNumCriteria;
-  if (count == 0) throw InputError("", "preset", "unknown observer preset '" + std::string(preset) + "'");
-  return Mean(std::vector<std::optional<double>>(s.criteria.begin(), s.criteria.begin() + count)).value_or(0.0);
+  if (count == 0)
+    throw InputError("", "preset", "unknown observer preset '" + std::string(preset) + "'");
+  return Mean(std::vector<std::optional<double>>(s.criteria.begin(), s.criteria.begin() + count))
+      .value_or(0.0);
 }
 
 double PresetScore(const SkierScores& s, std::string_view preset) {
   if (preset.ends_with("_observer")) return ObserverScore(s, preset);
   if (preset == "smoothness_resampled") {
-    return Mean(std::vector<std::optional<double>>(s.smoothness_resampled.begin(), s.smoothness_resampled.end())).value_or(0.0);
+    return Mean(std::vector<std::optional<double>>(s.smoothness_resampled.begin(),
+                                                   s.smoothness_resampled.end()))
+        .value_or(0.0);
   }
   return TotalScore(s, PresetWeights(preset));
 }
@@ -193,8 +213,11 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
   s.name = motion.name;
   const int n = static_cast<int>(motion.t_s.size());
   const double fps = motion.fps();
-  if (n < 4 || fps <= 0) throw InputError(motion.source, "", "too few frames to score (" + std::to_string(n) + ")");
-  auto velocity = [&](std::string_view dof) { return Eigen::VectorXd(motion.velocity.col(Dof(dof))); };
+  if (n < 4 || fps <= 0)
+    throw InputError(motion.source, "", "too few frames to score (" + std::to_string(n) + ")");
+  auto velocity = [&](std::string_view dof) {
+    return Eigen::VectorXd(motion.velocity.col(Dof(dof)));
+  };
 
   // The slalom period: given, or the autocorrelation of the trunk's lateral velocity.
   double period_samples = 0;
@@ -203,9 +226,10 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
   } else {
     const std::optional<double> estimated = EstimatePeriodSamples(velocity("trunk.ty"));
     if (!estimated) {
-      throw InputError(motion.source, "column trunk.ty",
-                       "no slalom period found in the lateral velocity (the sequence may hold less than one "
-                       "period, or no lateral motion): give the period explicitly");
+      throw InputError(
+          motion.source, "column trunk.ty",
+          "no slalom period found in the lateral velocity (the sequence may hold less than one "
+          "period, or no lateral motion): give the period explicitly");
     }
     period_samples = *estimated;
     s.period_estimated = true;
@@ -214,14 +238,16 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
   const int period_n = static_cast<int>(std::lround(period_samples));
   if (period_n > n) {
     std::ostringstream message;
-    message << "the sequence holds " << n << " frames, less than one slalom period (" << period_samples
-            << " frames = " << s.period_s << " s): smoothness needs a whole period";
+    message << "the sequence holds " << n << " frames, less than one slalom period ("
+            << period_samples << " frames = " << s.period_s
+            << " s): smoothness needs a whole period";
     throw InputError(motion.source, "", message.str());
   }
   if (period_n < 2 * options.harmonic_threshold + 1) {
-    throw InputError(motion.source, "", "a slalom period of " + std::to_string(period_n) +
-                                            " frames is too short to resolve " +
-                                            std::to_string(options.harmonic_threshold) + " harmonics");
+    throw InputError(motion.source, "",
+                     "a slalom period of " + std::to_string(period_n) +
+                         " frames is too short to resolve " +
+                         std::to_string(options.harmonic_threshold) + " harmonics");
   }
 
   // Leg similarity (eq. 7) and its lag-aware variant.
@@ -231,7 +257,8 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
     s.similarity[i] = PearsonCorrelation(right, left);
     if (!s.similarity[i]) {
       s.warnings.push_back("similarity." + std::string(kLegPairs[i].motion) +
-                           ": a leg's velocity is constant, the correlation is undefined (null; counts 0 in totals)");
+                           ": a leg's velocity is constant, the correlation is undefined (null; "
+                           "counts 0 in totals)");
     }
     if (const auto lagged = MaxCrossCorrelation(right, left, max_lag)) {
       s.lagged_similarity[i] = {lagged->correlation, lagged->lag_samples / fps};
@@ -252,34 +279,41 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
     const Eigen::VectorXd v = velocity(kSmoothnessMotions[m]);
     std::vector<double> ratios, resampled;
     for (size_t k = 0; k < starts.size(); ++k) {
-      if (auto r = MainComponentRatio(v.segment(starts[k], period_n), options.harmonic_threshold)) ratios.push_back(*r);
-      if (auto r = ResampledMainComponentRatio(v, k * period_samples, period_samples,
-                                               options.resampled_samples, options.resampled_max_order,
-                                               options.harmonic_threshold)) {
+      if (auto r = MainComponentRatio(v.segment(starts[k], period_n), options.harmonic_threshold))
+        ratios.push_back(*r);
+      if (auto r = ResampledMainComponentRatio(
+              v, k * period_samples, period_samples, options.resampled_samples,
+              options.resampled_max_order, options.harmonic_threshold)) {
         resampled.push_back(*r);
       }
     }
     if (!ratios.empty()) {
-      const Eigen::Map<const Eigen::VectorXd> r(ratios.data(), static_cast<Eigen::Index>(ratios.size()));
+      const Eigen::Map<const Eigen::VectorXd> r(ratios.data(),
+                                                static_cast<Eigen::Index>(ratios.size()));
       s.smoothness[m] = r.mean();
       s.smoothness_spread[m] = std::sqrt((r.array() - r.mean()).square().sum() / r.size());
     } else {
-      s.warnings.push_back("smoothness." + std::string(kSmoothnessMotions[m]) +
-                           ": no motion within the period, the ratio is undefined (null; counts 0 in totals)");
+      s.warnings.push_back(
+          "smoothness." + std::string(kSmoothnessMotions[m]) +
+          ": no motion within the period, the ratio is undefined (null; counts 0 in totals)");
     }
     if (!resampled.empty()) {
-      s.smoothness_resampled[m] = Eigen::Map<const Eigen::VectorXd>(resampled.data(), resampled.size()).mean();
+      s.smoothness_resampled[m] =
+          Eigen::Map<const Eigen::VectorXd>(resampled.data(), resampled.size()).mean();
     }
-    s.sparc[m] = Sparc(v, fps, options.sparc_cutoff_hz, options.sparc_amplitude_threshold, options.sparc_padding);
+    s.sparc[m] = Sparc(v, fps, options.sparc_cutoff_hz, options.sparc_amplitude_threshold,
+                       options.sparc_padding);
     s.ldlj[m] = LogDimensionlessJerk(v, fps);
   }
 
   // The criteria of Table 2.
-  s.criteria[0] = Mean(std::vector<std::optional<double>>(s.similarity.begin(), s.similarity.end()));
+  s.criteria[0] =
+      Mean(std::vector<std::optional<double>>(s.similarity.begin(), s.similarity.end()));
   {
     Eigen::VectorXd trunk(3 * n), legs(8 * n);
     int k = 0;
-    for (const char* dof : {"trunk.rx", "trunk.ry", "trunk.rz"}) trunk.segment(n * k++, n) = velocity(dof);
+    for (const char* dof : {"trunk.rx", "trunk.ry", "trunk.rz"})
+      trunk.segment(n * k++, n) = velocity(dof);
     k = 0;
     for (const LegPair& pair : kLegPairs) {
       legs.segment(n * k++, n) = velocity(pair.right);
@@ -294,8 +328,10 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
       const Eigen::RowVectorXd q = motion.position.row(i);
       const Eigen::Vector3d right = SoleInPelvis(q, true), left = SoleInPelvis(q, false);
       distance[i] = (right - left).norm();
-      const Eigen::Matrix3d world_r_pelvis = Rzyx(q[Dof("trunk.rz")], q[Dof("trunk.ry")], q[Dof("trunk.rx")]);
-      offset[i] = -(world_r_pelvis * (0.5 * (right + left))).y();  // pelvis minus feet midpoint, lateral
+      const Eigen::Matrix3d world_r_pelvis =
+          Rzyx(q[Dof("trunk.rz")], q[Dof("trunk.ry")], q[Dof("trunk.rx")]);
+      offset[i] =
+          -(world_r_pelvis * (0.5 * (right + left))).y();  // pelvis minus feet midpoint, lateral
     }
     s.criteria[2] = 1 / (1 + Rms(offset) / kCentringScale_m);
     const double mean_distance = distance.mean();
@@ -304,20 +340,24 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
       s.criteria[3] = std::clamp(1 - spread / mean_distance, 0.0, 1.0);
     }
   } else {
-    s.warnings.push_back("criteria body_axis_centred and stance_constant need positions (a trajectory), not velocities only");
+    s.warnings.push_back(
+        "criteria body_axis_centred and stance_constant need positions (a trajectory), not "
+        "velocities only");
   }
   {
     // Share of the lateral velocity's energy (k >= 1) in the turn frequency, per period.
     std::vector<std::optional<double>> shares;
     const Eigen::VectorXd lateral = velocity("trunk.ty");
     for (int start : starts) {
-      const Eigen::VectorXd spectrum = HalfAmplitudeSpectrum(lateral.segment(start, period_n), period_n / 2);
+      const Eigen::VectorXd spectrum =
+          HalfAmplitudeSpectrum(lateral.segment(start, period_n), period_n / 2);
       const double energy = spectrum.tail(period_n / 2).squaredNorm();
       if (energy > 0) shares.push_back(spectrum[1] * spectrum[1] / energy);
     }
     s.criteria[4] = Mean(shares);
   }
-  s.criteria[5] = Mean(std::vector<std::optional<double>>(s.smoothness.begin(), s.smoothness.end()));
+  s.criteria[5] =
+      Mean(std::vector<std::optional<double>>(s.smoothness.begin(), s.smoothness.end()));
   {
     // Left turn against the mirrored right turn: the first half of each period against the
     // second, with y mirrored (right and left legs swap; rx, rz, ty change sign), per motion
@@ -327,8 +367,10 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
     for (int m = 0; m < 11; ++m) {
       const std::string_view dof = kSmoothnessMotions[m];
       std::string partner(dof);
-      if (dof.starts_with("r_")) partner[0] = 'l';
-      else if (dof.starts_with("l_")) partner[0] = 'r';
+      if (dof.starts_with("r_"))
+        partner[0] = 'l';
+      else if (dof.starts_with("l_"))
+        partner[0] = 'r';
       const bool flips = dof.ends_with(".rx") || dof.ends_with(".rz") || dof == "trunk.ty";
       const Eigen::VectorXd a = velocity(dof), b = velocity(partner);
       const double scale = std::max(Rms(a), 1e-12);
@@ -340,15 +382,17 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
       }
     }
     if (!first.empty()) {
-      s.criteria[6] = PearsonCorrelation(Eigen::Map<Eigen::VectorXd>(first.data(), first.size()),
-                                         Eigen::Map<Eigen::VectorXd>(mirrored.data(), mirrored.size()));
+      s.criteria[6] =
+          PearsonCorrelation(Eigen::Map<Eigen::VectorXd>(first.data(), first.size()),
+                             Eigen::Map<Eigen::VectorXd>(mirrored.data(), mirrored.size()));
     }
   }
   return s;
 }
 
 EvaluationReport Evaluate(const std::vector<SkierMotion>& motions, const EvaluationOptions& options,
-                          const std::vector<std::string>& expected_order, const std::optional<Weights>& custom_weights) {
+                          const std::vector<std::string>& expected_order,
+                          const std::optional<Weights>& custom_weights) {
   EvaluationReport report;
   std::vector<std::string> names;
   for (const SkierMotion& motion : motions) {
@@ -362,7 +406,8 @@ EvaluationReport Evaluate(const std::vector<SkierMotion>& motions, const Evaluat
     std::vector<std::string> a = expected_order, b = names;
     std::sort(a.begin(), a.end());
     std::sort(b.begin(), b.end());
-    if (a != b) throw InputError("", "expected_order", "must name exactly the skiers evaluated, once each");
+    if (a != b)
+      throw InputError("", "expected_order", "must name exactly the skiers evaluated, once each");
     report.expected_order = expected_order;
   }
   report.custom_weights = custom_weights;
@@ -371,11 +416,13 @@ EvaluationReport Evaluate(const std::vector<SkierMotion>& motions, const Evaluat
   for (const std::string& preset : presets) {
     std::vector<double> scores;
     for (const SkierScores& s : report.skiers) {
-      scores.push_back(preset == "custom" ? TotalScore(s, *custom_weights) : PresetScore(s, preset));
+      scores.push_back(preset == "custom" ? TotalScore(s, *custom_weights)
+                                          : PresetScore(s, preset));
     }
     report.rankings.emplace_back(preset, RankByScore(names, scores));
     if (!report.expected_order.empty()) {
-      if (const auto agreement = CompareRankings(report.rankings.back().second, report.expected_order)) {
+      if (const auto agreement =
+              CompareRankings(report.rankings.back().second, report.expected_order)) {
         report.agreement.emplace_back(preset, *agreement);
       }
     }
@@ -392,7 +439,8 @@ EvaluationReport Evaluate(const std::vector<SkierMotion>& motions, const Evaluat
   return report;
 }
 
-const std::vector<std::string>* FindRanking(const EvaluationReport& report, std::string_view preset) {
+const std::vector<std::string>* FindRanking(const EvaluationReport& report,
+                                            std::string_view preset) {
   for (const auto& [name, ranking] : report.rankings) {
     if (name == preset) return &ranking;
   }
@@ -409,7 +457,8 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
     for (int i = 0; i < 4; ++i) {
       const std::string motion(kLegPairs[i].motion);
       similarity[motion] = Nullable(s.similarity[i]);
-      lagged[motion] = {{"correlation", Nullable(s.lagged_similarity[i].correlation)}, {"lag_s", s.lagged_similarity[i].lag_s}};
+      lagged[motion] = {{"correlation", Nullable(s.lagged_similarity[i].correlation)},
+                        {"lag_s", s.lagged_similarity[i].lag_s}};
     }
     for (int m = 0; m < 11; ++m) {
       const std::string dof(kSmoothnessMotions[m]);
@@ -419,18 +468,23 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
       sparc[dof] = Nullable(s.sparc[m]);
       ldlj[dof] = Nullable(s.ldlj[m]);
     }
-    for (int c = 0; c < kNumCriteria; ++c) criteria[std::string(kCriterionNames[c])] = Nullable(s.criteria[c]);
+    for (int c = 0; c < kNumCriteria; ++c)
+      criteria[std::string(kCriterionNames[c])] = Nullable(s.criteria[c]);
     skier["similarity"] = similarity;
     skier["smoothness"] = smoothness;
     Json scores;
-    for (std::string_view preset : kPresetNames) scores[std::string(preset)] = PresetScore(s, preset);
+    for (std::string_view preset : kPresetNames)
+      scores[std::string(preset)] = PresetScore(s, preset);
     if (report.custom_weights) scores["custom"] = TotalScore(s, *report.custom_weights);
     skier["scores"] = scores;
     skier["period_s"] = s.period_s;
     skier["period_estimated"] = s.period_estimated;
     skier["periods_scored"] = s.periods_scored;
     skier["smoothness_spread"] = spread;
-    skier["robust"] = {{"lagged_similarity", lagged}, {"smoothness_resampled", resampled}, {"sparc", sparc}, {"ldlj", ldlj}};
+    skier["robust"] = {{"lagged_similarity", lagged},
+                       {"smoothness_resampled", resampled},
+                       {"sparc", sparc},
+                       {"ldlj", ldlj}};
     skier["criteria"] = criteria;
     skier["warnings"] = s.warnings;
     skiers.push_back(skier);
@@ -443,13 +497,17 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
   json["expected_order"] = report.expected_order;
   Json agreement = Json::object();
   for (const auto& [preset, a] : report.agreement) {
-    agreement[preset] = {{"kendall_tau", a.kendall_tau}, {"spearman_rho", a.spearman_rho}, {"kendall_p", a.kendall_p},
-                         {"spearman_p", a.spearman_p}, {"exact_p", a.exact}};
+    agreement[preset] = {{"kendall_tau", a.kendall_tau},
+                         {"spearman_rho", a.spearman_rho},
+                         {"kendall_p", a.kendall_p},
+                         {"spearman_p", a.spearman_p},
+                         {"exact_p", a.exact}};
   }
   json["agreement"] = agreement;
   if (report.fitted) {
     Json weights;
-    for (int c = 0; c < kNumCriteria; ++c) weights[std::string(kCriterionNames[c])] = report.fitted->weights[c];
+    for (int c = 0; c < kNumCriteria; ++c)
+      weights[std::string(kCriterionNames[c])] = report.fitted->weights[c];
     json["fitted_criteria_weights"] = {
         {"weights", weights},
         {"margin", report.fitted->margin},

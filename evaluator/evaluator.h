@@ -18,10 +18,10 @@ namespace skiskill {
 // One skier's motion: velocities always, positions when they are known.
 struct SkierMotion {
   std::string name;
-  std::string source;             // the file it came from, for messages
-  std::vector<double> t_s;        // uniformly sampled
-  Eigen::MatrixXd velocity;       // frames x kNumDofs: m/s, rad/s
-  Eigen::MatrixXd position;       // frames x kNumDofs, or empty when only velocities are known
+  std::string source;        // the file it came from, for messages
+  std::vector<double> t_s;   // uniformly sampled
+  Eigen::MatrixXd velocity;  // frames x kNumDofs: m/s, rad/s
+  Eigen::MatrixXd position;  // frames x kNumDofs, or empty when only velocities are known
   double fps() const;
 };
 
@@ -34,13 +34,13 @@ SkierMotion MotionFromTrajectory(const std::vector<double>& t_s, const Eigen::Ma
                                  const std::string& name, const std::string& source);
 
 struct EvaluationOptions {
-  double period_s = 0;             // slalom period, s; 0: found in the data
-  int harmonic_threshold = 3;      // main components k <= this (eq. 11)
-  int resampled_samples = 64;      // robust smoothness: samples per resampled period
-  int resampled_max_order = 10;    // robust smoothness: harmonics counted
-  double sparc_cutoff_hz = 10;     // SPARC fc, Hz
+  double period_s = 0;           // slalom period, s; 0: found in the data
+  int harmonic_threshold = 3;    // main components k <= this (eq. 11)
+  int resampled_samples = 64;    // robust smoothness: samples per resampled period
+  int resampled_max_order = 10;  // robust smoothness: harmonics counted
+  double sparc_cutoff_hz = 10;   // SPARC fc, Hz
   double sparc_amplitude_threshold = 0.05;
-  int sparc_padding = 4;           // SPARC zero-padding level (nfft = 2^(ceil(log2 n) + this))
+  int sparc_padding = 4;  // SPARC zero-padding level (nfft = 2^(ceil(log2 n) + this))
 
   bool Check(std::string* why) const;
 };
@@ -48,8 +48,9 @@ struct EvaluationOptions {
 inline constexpr int kNumCriteria = 7;
 // Table 2 of the paper, in order; each a score where higher is better (see evaluator/README.md).
 inline constexpr std::array<std::string_view, kNumCriteria> kCriterionNames = {
-    "legs_alike", "upper_body_stable", "body_axis_centred", "stance_constant",
-    "smooth_weight_transfer", "continuous_smooth", "left_right_symmetric"};
+    "legs_alike",          "upper_body_stable",      "body_axis_centred",
+    "stance_constant",     "smooth_weight_transfer", "continuous_smooth",
+    "left_right_symmetric"};
 
 struct LaggedSimilarity {
   std::optional<double> correlation;
@@ -61,11 +62,11 @@ struct SkierScores {
   double period_s = 0;
   bool period_estimated = false;
   int periods_scored = 0;
-  std::array<std::optional<double>, 4> similarity;            // kLegPairs order (eq. 7)
-  std::array<std::optional<double>, 11> smoothness;           // kSmoothnessMotions order, mean over periods
-  std::array<double, 11> smoothness_spread{};                 // standard deviation over periods
-  std::array<LaggedSimilarity, 4> lagged_similarity;          // within +-T/4
-  std::array<std::optional<double>, 11> smoothness_resampled; // frame-rate independent
+  std::array<std::optional<double>, 4> similarity;    // kLegPairs order (eq. 7)
+  std::array<std::optional<double>, 11> smoothness;   // kSmoothnessMotions order, mean over periods
+  std::array<double, 11> smoothness_spread{};         // standard deviation over periods
+  std::array<LaggedSimilarity, 4> lagged_similarity;  // within +-T/4
+  std::array<std::optional<double>, 11> smoothness_resampled;  // frame-rate independent
   std::array<std::optional<double>, 11> sparc;
   std::array<std::optional<double>, 11> ldlj;
   std::array<std::optional<double>, kNumCriteria> criteria;
@@ -86,10 +87,13 @@ Weights ReadWeightsFile(const std::string& path);
 // The presets every report ranks by.
 // smoothness_resampled ranks by the mean frame-rate-independent ratio (a robust variant, beside
 // the paper's presets).
-inline constexpr std::array<std::string_view, 7> kPresetNames = {
-    "similarity",        "smoothness",          "combined",
-    "beginner_observer", "intermediate_observer", "expert_observer",
-    "smoothness_resampled"};
+inline constexpr std::array<std::string_view, 7> kPresetNames = {"similarity",
+                                                                 "smoothness",
+                                                                 "combined",
+                                                                 "beginner_observer",
+                                                                 "intermediate_observer",
+                                                                 "expert_observer",
+                                                                 "smoothness_resampled"};
 
 // Eq. 12. A null term (undefined correlation or ratio) counts 0; the skier's warnings say so.
 double TotalScore(const SkierScores& scores, const Weights& weights);
@@ -118,7 +122,8 @@ EvaluationReport Evaluate(const std::vector<SkierMotion>& motions, const Evaluat
                           const std::vector<std::string>& expected_order = {},
                           const std::optional<Weights>& custom_weights = std::nullopt);
 
-const std::vector<std::string>* FindRanking(const EvaluationReport& report, std::string_view preset);
+const std::vector<std::string>* FindRanking(const EvaluationReport& report,
+                                            std::string_view preset);
 
 // DESIGN.md's report shape (extra fields beside the required ones). Nulls, never NaN.
 nlohmann::ordered_json ReportToJson(const EvaluationReport& report);

@@ -15,7 +15,8 @@ namespace {
 // A skier whose every evaluated DOF moves as a sinusoid of the slalom phase (period 1.6 s at
 // 30 fps, 91 frames), plus `jerk` times a 5th harmonic, and the left leg `lag` radians behind.
 // Velocities are analytic unless `differentiate`.
-SkierMotion Synthetic(const std::string& name, double jerk, double lag, int frames = 91, bool differentiate = true) {
+SkierMotion Synthetic(const std::string& name, double jerk, double lag, int frames = 91,
+                      bool differentiate = true) {
   Trajectory position;
   position.values = Eigen::MatrixXd::Zero(frames, kNumDofs);
   Eigen::MatrixXd velocity = Eigen::MatrixXd::Zero(frames, kNumDofs);
@@ -25,8 +26,10 @@ SkierMotion Synthetic(const std::string& name, double jerk, double lag, int fram
     position.t_s.push_back(t);
     auto set = [&](std::string_view dof, double amplitude, int order, double phase_lag) {
       const double th = theta - phase_lag;
-      position.values(i, DofIndexOrDie(dof)) = amplitude * (std::sin(order * th) + jerk * std::sin(5 * th));
-      velocity(i, DofIndexOrDie(dof)) = amplitude * omega * (order * std::cos(order * th) + 5 * jerk * std::cos(5 * th));
+      position.values(i, DofIndexOrDie(dof)) =
+          amplitude * (std::sin(order * th) + jerk * std::sin(5 * th));
+      velocity(i, DofIndexOrDie(dof)) =
+          amplitude * omega * (order * std::cos(order * th) + 5 * jerk * std::cos(5 * th));
     };
     set("trunk.ty", 0.45, 1, 0);
     set("trunk.tz", 0.02, 2, 0);
@@ -77,18 +80,22 @@ TEST_CASE("a given period is used as it is", "[evaluator]") {
   for (const auto& ratio : s.smoothness) CHECK(*ratio == Approx(1).margin(1e-9));
 }
 
-TEST_CASE("jerk lowers smoothness and a lag lowers similarity, and the ranking follows", "[evaluator]") {
+TEST_CASE("jerk lowers smoothness and a lag lowers similarity, and the ranking follows",
+          "[evaluator]") {
   EvaluationOptions options;
   options.period_s = 1.6;
   const std::vector<SkierMotion> skiers = {Synthetic("jerky", 0.2, 0.6), Synthetic("smooth", 0, 0),
                                            Synthetic("lagging", 0.05, 0.6)};
   const EvaluationReport report = Evaluate(skiers, options, {"smooth", "lagging", "jerky"});
-  CHECK(*FindRanking(report, "smoothness") == std::vector<std::string>{"smooth", "lagging", "jerky"});
+  CHECK(*FindRanking(report, "smoothness") ==
+        std::vector<std::string>{"smooth", "lagging", "jerky"});
   CHECK(*FindRanking(report, "combined") == std::vector<std::string>{"smooth", "lagging", "jerky"});
   const SkierScores& lagging = report.skiers[2];
   // The lag-aware similarity sees through the lag: 0.6 rad of a 48-frame period is 4.58 frames.
-  // Velocity cos(th) + 0.25 cos(5 th) against its copy 0.6 rad later: (cos 0.6 + 0.0625 cos 3) / 1.0625.
-  CHECK(*lagging.similarity[0] == Approx((std::cos(0.6) + 0.0625 * std::cos(3.0)) / 1.0625).margin(0.01));
+  // Velocity cos(th) + 0.25 cos(5 th) against its copy 0.6 rad later: (cos 0.6 + 0.0625 cos 3)
+  // / 1.0625.
+  CHECK(*lagging.similarity[0] ==
+        Approx((std::cos(0.6) + 0.0625 * std::cos(3.0)) / 1.0625).margin(0.01));
   CHECK(*lagging.lagged_similarity[0].correlation > 0.99);
   CHECK(lagging.lagged_similarity[0].lag_s == Approx(0.6 / (2 * M_PI) * 1.6).margin(0.01));
   const nlohmann::ordered_json json = ReportToJson(report);
@@ -133,7 +140,8 @@ TEST_CASE("velocity files: non-uniform t is refused, a missing column named", "[
                     Catch::Contains("not uniformly sampled") && Catch::Contains("line 42"));
   const fs::path path = fs::temp_directory_path() / "skiskill_v3.csv";
   std::ofstream(path) << "t,trunk.tx\n0,1\n0.1,2\n";
-  CHECK_THROWS_WITH(MotionFromVelocityCsv(path.string(), "v"), Catch::Contains("missing column 'trunk.ty'"));
+  CHECK_THROWS_WITH(MotionFromVelocityCsv(path.string(), "v"),
+                    Catch::Contains("missing column 'trunk.ty'"));
 }
 
 TEST_CASE("presets weigh eq. 12 as the paper does", "[evaluator]") {

@@ -45,7 +45,8 @@ Eigen::VectorXd MaxMinWeights(const Eigen::MatrixXd& gaps, double* margin) {
   for (int iteration = 1; iteration <= 20000; ++iteration) {
     Eigen::Index worst = 0;
     (gaps * w).minCoeff(&worst);
-    w = ProjectToSimplex(w + (0.5 / scale / std::sqrt(double(iteration))) * gaps.row(worst).transpose());
+    w = ProjectToSimplex(w + (0.5 / scale / std::sqrt(double(iteration))) *
+                                 gaps.row(worst).transpose());
     const double value = (gaps * w).minCoeff();
     if (value > best_value) {
       best_value = value;
@@ -76,7 +77,8 @@ double KendallTauB(const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
       }
     }
   }
-  const double denominator = std::sqrt((concordant + discordant + ties_x) * (concordant + discordant + ties_y));
+  const double denominator =
+      std::sqrt((concordant + discordant + ties_x) * (concordant + discordant + ties_y));
   return denominator > 0 ? (concordant - discordant) / denominator : 0.0;
 }
 
@@ -109,8 +111,10 @@ std::optional<RankAgreement> CompareRankings(const std::vector<std::string>& fou
     Eigen::VectorXd permuted(n);
     for (int i = 0; i < n; ++i) permuted[i] = p[i];
     ++total;
-    if (std::abs(KendallTauB(x, permuted)) >= std::abs(agreement.kendall_tau) - 1e-12) ++kendall_extreme;
-    if (std::abs(SpearmanRho(x, permuted)) >= std::abs(agreement.spearman_rho) - 1e-12) ++spearman_extreme;
+    if (std::abs(KendallTauB(x, permuted)) >= std::abs(agreement.kendall_tau) - 1e-12)
+      ++kendall_extreme;
+    if (std::abs(SpearmanRho(x, permuted)) >= std::abs(agreement.spearman_rho) - 1e-12)
+      ++spearman_extreme;
   };
   if (n <= 9) {
     do count(permutation);
@@ -128,7 +132,8 @@ std::optional<RankAgreement> CompareRankings(const std::vector<std::string>& fou
   return agreement;
 }
 
-std::vector<std::string> RankByScore(const std::vector<std::string>& names, const std::vector<double>& scores) {
+std::vector<std::string> RankByScore(const std::vector<std::string>& names,
+                                     const std::vector<double>& scores) {
   std::vector<int> order(names.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int a, int b) {
@@ -144,12 +149,14 @@ FittedWeights FitWeights(const Eigen::MatrixXd& features) {
   const int n = static_cast<int>(features.rows());
   FittedWeights fitted;
   if (n < 2) {
-    fitted.weights = Eigen::VectorXd::Constant(features.cols(), 1.0 / std::max<Eigen::Index>(1, features.cols()));
+    fitted.weights = Eigen::VectorXd::Constant(features.cols(),
+                                               1.0 / std::max<Eigen::Index>(1, features.cols()));
     return fitted;
   }
   auto fit = [&](const std::vector<int>& skiers, double* margin) {
     Eigen::MatrixXd gaps(static_cast<int>(skiers.size()) - 1, features.cols());
-    for (size_t i = 0; i + 1 < skiers.size(); ++i) gaps.row(i) = features.row(skiers[i]) - features.row(skiers[i + 1]);
+    for (size_t i = 0; i + 1 < skiers.size(); ++i)
+      gaps.row(i) = features.row(skiers[i]) - features.row(skiers[i + 1]);
     return MaxMinWeights(gaps, margin);
   };
   std::vector<int> all(n);

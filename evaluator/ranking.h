@@ -10,11 +10,11 @@
 namespace skiskill {
 
 struct RankAgreement {
-  double kendall_tau = 0;   // tau-b
+  double kendall_tau = 0;  // tau-b
   double spearman_rho = 0;
-  double kendall_p = 1;     // two-sided: share of permutations with |tau| >= |observed|
+  double kendall_p = 1;  // two-sided: share of permutations with |tau| >= |observed|
   double spearman_p = 1;
-  bool exact = true;        // p from all n! permutations (n <= 9), else 200000 seeded samples
+  bool exact = true;  // p from all n! permutations (n <= 9), else 200000 seeded samples
 };
 
 // Agreement of two orders (best first) of the same names. Returns nullopt when they are not the
@@ -27,11 +27,13 @@ double KendallTauB(const Eigen::VectorXd& x, const Eigen::VectorXd& y);
 double SpearmanRho(const Eigen::VectorXd& x, const Eigen::VectorXd& y);
 
 // Names sorted by score, highest first; ties broken by name.
-std::vector<std::string> RankByScore(const std::vector<std::string>& names, const std::vector<double>& scores);
+std::vector<std::string> RankByScore(const std::vector<std::string>& names,
+                                     const std::vector<double>& scores);
 
 struct FittedWeights {
   Eigen::VectorXd weights;  // non-negative, sum 1, one per feature
-  double margin = 0;        // smallest score gap between consecutive skiers of the order (> 0: reproduced)
+  double margin =
+      0;  // smallest score gap between consecutive skiers of the order (> 0: reproduced)
   bool reproduces_order = false;
   // Leave-one-skier-out: the share of pairs (held-out skier, other skier) that weights fitted
   // without the held-out skier order correctly. nullopt for fewer than 3 skiers.

@@ -14,7 +14,7 @@ TEST_CASE("rank agreement: identical, reversed and one swap, with exact p-values
   CHECK(same->exact);
   CHECK(CompareRankings({"d", "c", "b", "a"}, expected)->kendall_tau == Approx(-1));
   const auto swap = CompareRankings({"a", "b", "d", "c"}, expected);
-  CHECK(swap->kendall_tau == Approx(4.0 / 6));        // 5 concordant, 1 discordant pair
+  CHECK(swap->kendall_tau == Approx(4.0 / 6));  // 5 concordant, 1 discordant pair
   CHECK(swap->spearman_rho == Approx(1 - 6.0 * 2 / (4 * 15)));
   CHECK_FALSE(CompareRankings({"a", "b", "x", "c"}, expected).has_value());
 }
@@ -22,7 +22,8 @@ TEST_CASE("rank agreement: identical, reversed and one swap, with exact p-values
 TEST_CASE("tau-b and rho handle ties", "[evaluator]") {
   // Hand-computed: x = (1,2,3,4), y = (1,1,2,3): 5 concordant, 0 discordant, 1 tie in y:
   // tau-b = 5 / sqrt(6 * 5).
-  CHECK(KendallTauB(Eigen::Vector4d(1, 2, 3, 4), Eigen::Vector4d(1, 1, 2, 3)) == Approx(5 / std::sqrt(30.0)));
+  CHECK(KendallTauB(Eigen::Vector4d(1, 2, 3, 4), Eigen::Vector4d(1, 1, 2, 3)) ==
+        Approx(5 / std::sqrt(30.0)));
   CHECK(SpearmanRho(Eigen::Vector4d(1, 2, 3, 4), Eigen::Vector4d(10, 20, 30, 40)) == Approx(1));
 }
 

@@ -9,7 +9,8 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 // Correlation of a[i] with b[i + lag] over their overlap.
-std::optional<double> OverlapCorrelation(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int lag) {
+std::optional<double> OverlapCorrelation(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+                                         int lag) {
   const int n = static_cast<int>(std::min(a.size(), b.size()));
   const int begin = std::max(0, -lag), end = std::min(n, n - lag);
   if (end - begin < 3) return std::nullopt;
@@ -29,7 +30,8 @@ double Cubic(const Eigen::VectorXd& x, double s) {
   const double u = s - i;
   auto at = [&](int k) { return x[std::clamp(k, 0, n - 1)]; };
   const double p0 = at(i - 1), p1 = at(i), p2 = at(i + 1), p3 = at(i + 2);
-  return 0.5 * (2 * p1 + (-p0 + p2) * u + (2 * p0 - 5 * p1 + 4 * p2 - p3) * u * u + (-p0 + 3 * p1 - 3 * p2 + p3) * u * u * u);
+  return 0.5 * (2 * p1 + (-p0 + p2) * u + (2 * p0 - 5 * p1 + 4 * p2 - p3) * u * u +
+                (-p0 + 3 * p1 - 3 * p2 + p3) * u * u * u);
 }
 
 // In-place radix-2 FFT (size a power of two), forward: X_k = sum_j x_j exp(-2 pi i j k / n), on
@@ -63,7 +65,8 @@ void Fft(std::vector<double>* re, std::vector<double>* im) {
       for (int k = 0; k < half; ++k) {
         const double wr = cos_table[k * table_step], wi = sin_table[k * table_step];
         const int top = start + k, bottom = top + half;
-        const double odd_re = a[bottom] * wr - b[bottom] * wi, odd_im = a[bottom] * wi + b[bottom] * wr;
+        const double odd_re = a[bottom] * wr - b[bottom] * wi,
+                     odd_im = a[bottom] * wi + b[bottom] * wr;
         a[bottom] = a[top] - odd_re;
         b[bottom] = b[top] - odd_im;
         a[top] += odd_re;
@@ -80,12 +83,15 @@ std::optional<double> PearsonCorrelation(const Eigen::VectorXd& a, const Eigen::
   const Eigen::ArrayXd da = a.array() - a.mean(), db = b.array() - b.mean();
   const double saa = (da * da).sum(), sbb = (db * db).sum();
   // Constant within rounding: relative to the magnitude of the values.
-  const double scale_a = std::max(1e-300, a.cwiseAbs().maxCoeff()), scale_b = std::max(1e-300, b.cwiseAbs().maxCoeff());
-  if (saa <= 1e-24 * scale_a * scale_a * a.size() || sbb <= 1e-24 * scale_b * scale_b * b.size()) return std::nullopt;
+  const double scale_a = std::max(1e-300, a.cwiseAbs().maxCoeff()),
+               scale_b = std::max(1e-300, b.cwiseAbs().maxCoeff());
+  if (saa <= 1e-24 * scale_a * scale_a * a.size() || sbb <= 1e-24 * scale_b * scale_b * b.size())
+    return std::nullopt;
   return std::clamp((da * db).sum() / std::sqrt(saa * sbb), -1.0, 1.0);
 }
 
-std::optional<LaggedCorrelation> MaxCrossCorrelation(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+std::optional<LaggedCorrelation> MaxCrossCorrelation(const Eigen::VectorXd& a,
+                                                     const Eigen::VectorXd& b,
                                                      int max_lag_samples) {
   std::optional<LaggedCorrelation> best;
   std::vector<double> values(2 * max_lag_samples + 1, -2.0);
@@ -97,7 +103,8 @@ std::optional<LaggedCorrelation> MaxCrossCorrelation(const Eigen::VectorXd& a, c
   }
   if (!best) return best;
   const int k = static_cast<int>(best->lag_samples) + max_lag_samples;
-  if (k > 0 && k + 1 < static_cast<int>(values.size()) && values[k - 1] > -2 && values[k + 1] > -2) {
+  if (k > 0 && k + 1 < static_cast<int>(values.size()) && values[k - 1] > -2 &&
+      values[k + 1] > -2) {
     best->lag_samples += ParabolaVertex(values[k - 1], values[k], values[k + 1]);
   }
   return best;
@@ -107,7 +114,8 @@ std::optional<double> EstimatePeriodSamples(const Eigen::VectorXd& x, double min
   const int n = static_cast<int>(x.size());
   const int max_lag = n - std::max(6, n / 8);  // keep some overlap to correlate
   std::vector<double> r(max_lag + 2, 0.0);
-  for (int lag = 0; lag <= max_lag + 1 && lag < n - 2; ++lag) r[lag] = OverlapCorrelation(x, x, lag).value_or(0.0);
+  for (int lag = 0; lag <= max_lag + 1 && lag < n - 2; ++lag)
+    r[lag] = OverlapCorrelation(x, x, lag).value_or(0.0);
   int lag = 1;
   while (lag <= max_lag && r[lag] >= 0) ++lag;  // past the first zero crossing
   // The highest local maximum beyond it: harmonics and hesitations raise small early peaks.
@@ -123,7 +131,8 @@ Eigen::VectorXd HalfAmplitudeSpectrum(const Eigen::VectorXd& x, int k_max) {
   const int n = static_cast<int>(x.size());
   Eigen::VectorXd s(k_max + 1);
   for (int k = 0; k <= k_max; ++k) {
-    // sum_j x_j exp(i 2 pi k j / n) by rotating a unit phasor: a_k its real part, b_k its imaginary.
+    // sum_j x_j exp(i 2 pi k j / n) by rotating a unit phasor: a_k its real part, b_k its
+    // imaginary.
     const double step_re = std::cos(2 * kPi * k / n), step_im = std::sin(2 * kPi * k / n);
     double phasor_re = 1, phasor_im = 0, sum_re = 0, sum_im = 0;
     for (int j = 0; j < n; ++j) {
@@ -150,10 +159,13 @@ std::optional<double> MainComponentRatio(const Eigen::VectorXd& period, int thre
   return s.segment(1, threshold).sum() / total;
 }
 
-std::optional<double> ResampledMainComponentRatio(const Eigen::VectorXd& x, double start, double period_samples,
-                                                  int resampled, int max_order, int threshold) {
-  const double last = start + period_samples * (resampled - 1) / resampled;  // last resampled position
-  if (start < 0 || last > x.size() - 1 + 1e-9 || max_order < threshold || resampled < 2 * max_order + 1) {
+std::optional<double> ResampledMainComponentRatio(const Eigen::VectorXd& x, double start,
+                                                  double period_samples, int resampled,
+                                                  int max_order, int threshold) {
+  const double last =
+      start + period_samples * (resampled - 1) / resampled;  // last resampled position
+  if (start < 0 || last > x.size() - 1 + 1e-9 || max_order < threshold ||
+      resampled < 2 * max_order + 1) {
     return std::nullopt;
   }
   Eigen::VectorXd y(resampled);
@@ -164,8 +176,8 @@ std::optional<double> ResampledMainComponentRatio(const Eigen::VectorXd& x, doub
   return s.segment(1, threshold).sum() / total;
 }
 
-std::optional<double> Sparc(const Eigen::VectorXd& velocity, double fs_hz, double fc_hz, double amp_threshold,
-                            int pad_level) {
+std::optional<double> Sparc(const Eigen::VectorXd& velocity, double fs_hz, double fc_hz,
+                            double amp_threshold, int pad_level) {
   const int n = static_cast<int>(velocity.size());
   if (n < 2 || velocity.cwiseAbs().maxCoeff() <= 0) return std::nullopt;
   const int nfft = 1 << (static_cast<int>(std::ceil(std::log2(n))) + pad_level);

@@ -18,7 +18,8 @@ Eigen::VectorXd Series(int n, const std::function<double(double)>& f_of_theta, d
 
 TEST_CASE("a sinusoid over an exact period has main-component ratio 1", "[evaluator]") {
   for (int n : {16, 47, 48, 100}) {
-    const Eigen::VectorXd x = Series(n, [](double t) { return 2 * std::sin(t) + 0.3 * std::cos(2 * t + 0.4) + 1.5; });
+    const Eigen::VectorXd x =
+        Series(n, [](double t) { return 2 * std::sin(t) + 0.3 * std::cos(2 * t + 0.4) + 1.5; });
     REQUIRE(MainComponentRatio(x).has_value());
     CHECK(*MainComponentRatio(x) == Approx(1.0).margin(1e-12));
   }
@@ -26,12 +27,13 @@ TEST_CASE("a sinusoid over an exact period has main-component ratio 1", "[evalua
 
 TEST_CASE("known harmonic mixtures give known ratios", "[evaluator]") {
   // S_k is half the amplitude of harmonic k: S1 = 0.5, S5 = 0.25 -> 0.5 / 0.75.
-  CHECK(*MainComponentRatio(Series(48, [](double t) { return std::sin(t) + 0.5 * std::sin(5 * t); })) ==
-        Approx(2.0 / 3).margin(1e-12));
+  CHECK(*MainComponentRatio(Series(48, [](double t) {
+    return std::sin(t) + 0.5 * std::sin(5 * t);
+  })) == Approx(2.0 / 3).margin(1e-12));
   // S = 0.5, 0.5, 0, 0.25, 0, 0.125 -> 1 / 1.375.
   CHECK(*MainComponentRatio(Series(48, [](double t) {
-          return std::sin(t) + std::cos(2 * t) + 0.5 * std::sin(4 * t) + 0.25 * std::sin(6 * t + 1);
-        })) == Approx(1 / 1.375).margin(1e-12));
+    return std::sin(t) + std::cos(2 * t) + 0.5 * std::sin(4 * t) + 0.25 * std::sin(6 * t + 1);
+  })) == Approx(1 / 1.375).margin(1e-12));
   // The sum runs to floor(n/2) and counts the Nyquist term as eq. 10 gives it: for n = 8,
   // x_j = (-1)^j has a_4 = 2, S_4 = 1; with sin(2 pi j / 8) (S_1 = 0.5) the ratio is 0.5 / 1.5.
   CHECK(*MainComponentRatio(Series(8, [](double t) { return std::sin(t) + std::cos(4 * t); })) ==
@@ -39,10 +41,13 @@ TEST_CASE("known harmonic mixtures give known ratios", "[evaluator]") {
   CHECK_FALSE(MainComponentRatio(Eigen::VectorXd::Constant(48, 2.0)).has_value());
 }
 
-TEST_CASE("the resampled ratio does not change with the frame rate but the paper's falls", "[evaluator]") {
+TEST_CASE("the resampled ratio does not change with the frame rate but the paper's falls",
+          "[evaluator]") {
   // The same motion (fundamental + a little broadband wobble) sampled at 15, 30 and 60 samples a
   // period over a non-whole number of samples.
-  auto motion = [](double t) { return std::sin(t) + 0.3 * std::sin(2 * t) + 0.05 * std::sin(7 * t) + 0.03 * std::sin(13 * t); };
+  auto motion = [](double t) {
+    return std::sin(t) + 0.3 * std::sin(2 * t) + 0.05 * std::sin(7 * t) + 0.03 * std::sin(13 * t);
+  };
   std::vector<double> resampled, paper;
   for (double period : {15.3, 30.6, 61.2}) {
     const Eigen::VectorXd x = Series(static_cast<int>(period * 1.5), motion, period);
@@ -55,19 +60,24 @@ TEST_CASE("the resampled ratio does not change with the frame rate but the paper
   CHECK(resampled[2] == Approx(0.65 / 0.675).margin(0.005));
 }
 
-TEST_CASE("a series correlates 1 with itself, -1 with its negation, and null when constant", "[evaluator]") {
-  const Eigen::VectorXd x = Series(50, [](double t) { return std::sin(t) + 0.2 * std::cos(3 * t); });
+TEST_CASE("a series correlates 1 with itself, -1 with its negation, and null when constant",
+          "[evaluator]") {
+  const Eigen::VectorXd x =
+      Series(50, [](double t) { return std::sin(t) + 0.2 * std::cos(3 * t); });
   CHECK(*PearsonCorrelation(x, x) == Approx(1.0).margin(1e-12));
   CHECK(*PearsonCorrelation(x, -x) == Approx(-1.0).margin(1e-12));
-  CHECK(*PearsonCorrelation(x, 3 * x + Eigen::VectorXd::Constant(50, 7)) == Approx(1.0).margin(1e-12));
+  CHECK(*PearsonCorrelation(x, 3 * x + Eigen::VectorXd::Constant(50, 7)) ==
+        Approx(1.0).margin(1e-12));
   CHECK_FALSE(PearsonCorrelation(x, Eigen::VectorXd::Constant(50, 0.3)).has_value());
   // Hand-computed: (1,2,3) against (1,3,2): r = 0.5.
-  CHECK(*PearsonCorrelation(Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1, 3, 2)) == Approx(0.5).margin(1e-12));
+  CHECK(*PearsonCorrelation(Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1, 3, 2)) ==
+        Approx(0.5).margin(1e-12));
 }
 
 TEST_CASE("the lag-aware similarity finds the lag between the legs", "[evaluator]") {
   const double period = 48, lag = 3.4;
-  const Eigen::VectorXd right = Series(96, [](double t) { return std::sin(t) + 0.3 * std::sin(2 * t); }, period);
+  const Eigen::VectorXd right = Series(
+      96, [](double t) { return std::sin(t) + 0.3 * std::sin(2 * t); }, period);
   Eigen::VectorXd left(96);
   for (int j = 0; j < 96; ++j) {
     const double t = 2 * M_PI * (j - lag) / period;
@@ -82,7 +92,8 @@ TEST_CASE("the lag-aware similarity finds the lag between the legs", "[evaluator
 
 TEST_CASE("the period is found below one sample from the autocorrelation", "[evaluator]") {
   const double period = 47.3;
-  const Eigen::VectorXd x = Series(91, [](double t) { return std::cos(t) + 0.1 * std::sin(3 * t); }, period);
+  const Eigen::VectorXd x = Series(
+      91, [](double t) { return std::cos(t) + 0.1 * std::sin(3 * t); }, period);
   const auto found = EstimatePeriodSamples(x);
   REQUIRE(found.has_value());
   CHECK(*found == Approx(period).margin(0.25));

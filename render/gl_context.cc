@@ -15,8 +15,8 @@ namespace {
 
 template <typename GetProc>
 void LoadFunctions(GetProc get_proc, const std::string& backend, GlFunctions* gl) {
-#define SKISKILL_GL_LOAD(type, name)                                                       \
-  gl->name = reinterpret_cast<type>(get_proc("gl" #name));                                 \
+#define SKISKILL_GL_LOAD(type, name)                       \
+  gl->name = reinterpret_cast<type>(get_proc("gl" #name)); \
   if (gl->name == nullptr) throw RunError(backend + ": OpenGL function gl" #name " is missing");
   SKISKILL_GL_FUNCTIONS(SKISKILL_GL_LOAD)
 #undef SKISKILL_GL_LOAD
@@ -25,14 +25,27 @@ void LoadFunctions(GetProc get_proc, const std::string& backend, GlFunctions* gl
 class OsMesaContext final : public GlContext {
  public:
   OsMesaContext() {
-    const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
-                              OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                              OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+    const int attributes[] = {OSMESA_FORMAT,
+                              OSMESA_RGBA,
+                              OSMESA_DEPTH_BITS,
+                              24,
+                              OSMESA_STENCIL_BITS,
+                              0,
+                              OSMESA_ACCUM_BITS,
+                              0,
+                              OSMESA_PROFILE,
+                              OSMESA_CORE_PROFILE,
+                              OSMESA_CONTEXT_MAJOR_VERSION,
+                              3,
+                              OSMESA_CONTEXT_MINOR_VERSION,
+                              3,
+                              0};
     context_ = OSMesaCreateContextAttribs(attributes, nullptr);
     if (context_ == nullptr) throw RunError("osmesa: cannot create an OpenGL 3.3 core context");
     MakeCurrent();
-    LoadFunctions([](const char* name) { return reinterpret_cast<void*>(OSMesaGetProcAddress(name)); },
-                  "osmesa", &gl_);
+    LoadFunctions(
+        [](const char* name) { return reinterpret_cast<void*>(OSMesaGetProcAddress(name)); },
+        "osmesa", &gl_);
   }
   ~OsMesaContext() override { OSMesaDestroyContext(context_); }
   void MakeCurrent() override {
@@ -57,21 +70,25 @@ class EglContext final : public GlContext {
       throw RunError("egl: no display on the surfaceless or device platform");
     }
     if (!eglBindAPI(EGL_OPENGL_API)) throw RunError("egl: the OpenGL API is not supported");
-    const EGLint config_attributes[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_SURFACE_TYPE, EGL_PBUFFER_BIT,
-                                        EGL_NONE};
+    const EGLint config_attributes[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_SURFACE_TYPE,
+                                        EGL_PBUFFER_BIT, EGL_NONE};
     EGLConfig config = nullptr;
     EGLint count = 0;
     if (!eglChooseConfig(display_, config_attributes, &config, 1, &count) || count == 0) {
       config = nullptr;  // EGL_KHR_no_config_context: surfaceless platforms may offer no config
     }
-    const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
-                                         EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+    const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                         3,
+                                         EGL_CONTEXT_MINOR_VERSION,
+                                         3,
+                                         EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                                         EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
                                          EGL_NONE};
     context_ = eglCreateContext(display_, config, EGL_NO_CONTEXT, context_attributes);
     if (context_ == EGL_NO_CONTEXT) throw RunError("egl: cannot create an OpenGL 3.3 core context");
     MakeCurrent();
-    LoadFunctions([](const char* name) { return reinterpret_cast<void*>(eglGetProcAddress(name)); }, "egl",
-                  &gl_);
+    LoadFunctions([](const char* name) { return reinterpret_cast<void*>(eglGetProcAddress(name)); },
+                  "egl", &gl_);
   }
   ~EglContext() override {
     eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
@@ -88,14 +105,16 @@ class EglContext final : public GlContext {
 
  private:
   static EGLDisplay OpenDisplay() {
-    auto get_platform_display =
-        reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+    auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
+        eglGetProcAddress("eglGetPlatformDisplayEXT"));
     if (get_platform_display == nullptr) return EGL_NO_DISPLAY;
-    EGLDisplay display = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+    EGLDisplay display =
+        get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     EGLint major = 0, minor = 0;
     if (display != EGL_NO_DISPLAY && eglInitialize(display, &major, &minor)) return display;
     // GPU drivers without Mesa's surfaceless platform (NVIDIA): the first EGL device.
-    auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+    auto query_devices =
+        reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
     if (query_devices == nullptr) return EGL_NO_DISPLAY;
     EGLDeviceEXT devices[8];
     EGLint num_devices = 0;
@@ -109,12 +128,15 @@ class EglContext final : public GlContext {
 
 }  // namespace
 
-std::string_view GlBackendName(GlBackend backend) { return backend == GlBackend::kEgl ? "egl" : "osmesa"; }
+std::string_view GlBackendName(GlBackend backend) {
+  return backend == GlBackend::kEgl ? "egl" : "osmesa";
+}
 
 GlBackend ParseGlBackend(std::string_view name) {
   if (name == "egl") return GlBackend::kEgl;
   if (name == "osmesa") return GlBackend::kOsMesa;
-  throw InputError("", "field backend", "expected 'egl' or 'osmesa', found '" + std::string(name) + "'");
+  throw InputError("", "field backend",
+                   "expected 'egl' or 'osmesa', found '" + std::string(name) + "'");
 }
 
 GlBackend DefaultGlBackend() {

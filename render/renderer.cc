@@ -63,7 +63,8 @@ void main() {
 )";
 
 double MsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
 }
 
 void ToGl(const Eigen::Isometry3d& transform, float out[16]) {
@@ -109,11 +110,13 @@ Mesh Gates(double spacing_m, double height_m, double x_max) {
     mesh.uvs.emplace_back(0.5f, 0.5f);
     for (int s = 0; s <= segments; ++s) {
       const double a = 2 * M_PI * s / segments;
-      mesh.positions_in_part.emplace_back(float(x + radius * std::cos(a)), float(radius * std::sin(a)), 0.f);
+      mesh.positions_in_part.emplace_back(float(x + radius * std::cos(a)),
+                                          float(radius * std::sin(a)), 0.f);
       mesh.normals_in_part.emplace_back(float(std::cos(a)), float(std::sin(a)), 0.5f);
       mesh.uvs.emplace_back(float(s) / segments, 0.f);
     }
-    for (int s = 0; s < segments; ++s) mesh.indices.insert(mesh.indices.end(), {apex, apex + 1 + s, apex + 2 + s});
+    for (int s = 0; s < segments; ++s)
+      mesh.indices.insert(mesh.indices.end(), {apex, apex + 1 + s, apex + 2 + s});
   }
   return mesh;
 }
@@ -127,7 +130,8 @@ struct Renderer::GpuMesh {
 
 bool RenderOptions::Check(std::string* why) const {
   if (!(ambient >= 0 && ambient <= 1)) return *why = "ambient must be in [0, 1]", false;
-  if (!(background_grey >= 0 && background_grey <= 255)) return *why = "background_grey must be in [0, 255]", false;
+  if (!(background_grey >= 0 && background_grey <= 255))
+    return *why = "background_grey must be in [0, 255]", false;
   if (!(near_m > 0 && far_m > near_m)) return *why = "need 0 < near_m < far_m", false;
   if (light_in_world.norm() < 1e-9) return *why = "light_in_world must not be zero", false;
   if (!body_texture.Check(why)) return *why = "body_texture: " + *why, false;
@@ -135,7 +139,8 @@ bool RenderOptions::Check(std::string* why) const {
   return true;
 }
 
-Renderer::Renderer(const BodyModel& model, const RenderOptions& options) : model_(model), options_(options) {
+Renderer::Renderer(const BodyModel& model, const RenderOptions& options)
+    : model_(model), options_(options) {
   std::string why;
   if (!options_.Check(&why)) throw InputError("", "render options", why);
   context_ = GlContext::Create(options_.backend);
@@ -166,8 +171,9 @@ Renderer::Renderer(const BodyModel& model, const RenderOptions& options) : model
   gl.DeleteShader(fragment);
   if (!linked) throw RunError("shader program failed to link");
 
-  const cv::Mat image = options_.body_texture.image_path.empty() ? cv::Mat()
-                                                                 : LoadTextureImage(options_.body_texture.image_path);
+  const cv::Mat image = options_.body_texture.image_path.empty()
+                            ? cv::Mat()
+                            : LoadTextureImage(options_.body_texture.image_path);
   part_meshes_.resize(kNumParts);
   for (int i = 0; i < kNumParts; ++i) {
     const Mesh& mesh = model_.meshes[i];
@@ -175,9 +181,10 @@ Renderer::Renderer(const BodyModel& model, const RenderOptions& options) : model
     // Parts differ a little in mean brightness, as clothes do; the noise is what the tracker uses.
     static constexpr double kMeanOffset[kNumParts] = {12, -8, 4, -8, 4, -16, 0, -16, 0};
     texture.mean_grey = std::clamp(texture.mean_grey + kMeanOffset[i], 0.0, 255.0);
-    UploadMesh(mesh, image.empty() ? MakeNoiseTexture(texture, mesh.uv_extent_m.x(), mesh.uv_extent_m.y(),
-                                                      texture.seed + 17u * i)
-                                   : image,
+    UploadMesh(mesh,
+               image.empty() ? MakeNoiseTexture(texture, mesh.uv_extent_m.x(), mesh.uv_extent_m.y(),
+                                                texture.seed + 17u * i)
+                             : image,
                &part_meshes_[i]);
   }
   if (options_.background == Background::kSnow) {
@@ -185,9 +192,10 @@ Renderer::Renderer(const BodyModel& model, const RenderOptions& options) : model
     const double tile_m = 8.0;
     scene_meshes_.resize(2);
     UploadMesh(SnowPlane(x_max, tile_m),
-               MakeNoiseTexture(options_.snow_texture, tile_m, tile_m, options_.snow_texture.seed), &scene_meshes_[0]);
-    UploadMesh(Gates(options_.gate_spacing_m, options_.gate_height_m, x_max - 6.0), cv::Mat(1, 1, CV_8U, cv::Scalar(60)),
-               &scene_meshes_[1]);
+               MakeNoiseTexture(options_.snow_texture, tile_m, tile_m, options_.snow_texture.seed),
+               &scene_meshes_[0]);
+    UploadMesh(Gates(options_.gate_spacing_m, options_.gate_height_m, x_max - 6.0),
+               cv::Mat(1, 1, CV_8U, cv::Scalar(60)), &scene_meshes_[1]);
   }
 }
 
@@ -220,23 +228,26 @@ void Renderer::UploadMesh(const Mesh& mesh, const cv::Mat& texture, GpuMesh* gpu
     const auto& p = mesh.positions_in_part[v];
     const auto& n = mesh.normals_in_part[v];
     const auto& uv = mesh.uvs[v];
-    interleaved.insert(interleaved.end(), {p.x(), p.y(), p.z(), n.x(), n.y(), n.z(), uv.x(), uv.y()});
+    interleaved.insert(interleaved.end(),
+                       {p.x(), p.y(), p.z(), n.x(), n.y(), n.z(), uv.x(), uv.y()});
   }
   gl.GenVertexArrays(1, &gpu->vao);
   gl.BindVertexArray(gpu->vao);
   gl.GenBuffers(1, &gpu->vbo);
   gl.BindBuffer(GL_ARRAY_BUFFER, gpu->vbo);
-  gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(interleaved.size() * sizeof(float)), interleaved.data(),
-                GL_STATIC_DRAW);
+  gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(interleaved.size() * sizeof(float)),
+                interleaved.data(), GL_STATIC_DRAW);
   gl.GenBuffers(1, &gpu->ebo);
   gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, gpu->ebo);
-  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(std::uint32_t)),
+  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER,
+                static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(std::uint32_t)),
                 mesh.indices.data(), GL_STATIC_DRAW);
   const GLsizei stride = 8 * sizeof(float);
   for (int attribute = 0; attribute < 3; ++attribute) {
     gl.EnableVertexAttribArray(attribute);
-    gl.VertexAttribPointer(attribute, attribute == 2 ? 2 : 3, GL_FLOAT, GL_FALSE, stride,
-                           reinterpret_cast<const void*>(static_cast<std::uintptr_t>(attribute * 3 * sizeof(float))));
+    gl.VertexAttribPointer(
+        attribute, attribute == 2 ? 2 : 3, GL_FLOAT, GL_FALSE, stride,
+        reinterpret_cast<const void*>(static_cast<std::uintptr_t>(attribute * 3 * sizeof(float))));
   }
   gl.BindVertexArray(0);
   gpu->index_count = static_cast<int>(mesh.indices.size());
@@ -245,7 +256,8 @@ void Renderer::UploadMesh(const Mesh& mesh, const cv::Mat& texture, GpuMesh* gpu
   gl.GenTextures(1, &gpu->texture);
   gl.BindTexture(GL_TEXTURE_2D, gpu->texture);
   gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  gl.TexImage2D(GL_TEXTURE_2D, 0, GL_R8, pixels.cols, pixels.rows, 0, GL_RED, GL_UNSIGNED_BYTE, pixels.data);
+  gl.TexImage2D(GL_TEXTURE_2D, 0, GL_R8, pixels.cols, pixels.rows, 0, GL_RED, GL_UNSIGNED_BYTE,
+                pixels.data);
   gl.GenerateMipmap(GL_TEXTURE_2D);
   gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -283,8 +295,8 @@ void Renderer::EnsureFramebuffer(int width, int height) {
   geometry_pixels_.resize(static_cast<size_t>(width) * height * 4);
 }
 
-void Renderer::Render(const Camera& camera, const BodyData& pose, const BodyData* next_pose, bool ground_truth,
-                      RenderedFrame* frame) {
+void Renderer::Render(const Camera& camera, const BodyData& pose, const BodyData* next_pose,
+                      bool ground_truth, RenderedFrame* frame) {
   const auto start = std::chrono::steady_clock::now();
   context_->MakeCurrent();
   const GlFunctions& gl = context_->gl();
@@ -304,12 +316,15 @@ void Renderer::Render(const Camera& camera, const BodyData& pose, const BodyData
 
   gl.UseProgram(program_);
   auto location = [&](const char* name) { return gl.GetUniformLocation(program_, name); };
-  gl.Uniform4f(location("intrinsics"), float(camera.fx), float(camera.fy), float(camera.cx), float(camera.cy));
+  gl.Uniform4f(location("intrinsics"), float(camera.fx), float(camera.fy), float(camera.cx),
+               float(camera.cy));
   gl.Uniform2f(location("image_size"), float(camera.width), float(camera.height));
   gl.Uniform2f(location("near_far"), float(options_.near_m), float(options_.far_m));
   gl.Uniform1i(location("lighting"), options_.lighting ? 1 : 0);
-  const Eigen::Vector3d light_in_cam = (camera.cam_from_world.linear() * options_.light_in_world).normalized();
-  gl.Uniform3f(location("light_in_cam"), float(light_in_cam.x()), float(light_in_cam.y()), float(light_in_cam.z()));
+  const Eigen::Vector3d light_in_cam =
+      (camera.cam_from_world.linear() * options_.light_in_world).normalized();
+  gl.Uniform3f(location("light_in_cam"), float(light_in_cam.x()), float(light_in_cam.y()),
+               float(light_in_cam.z()));
   gl.Uniform1f(location("ambient"), float(options_.ambient));
   gl.Uniform1i(location("surface_texture"), 0);
   gl.ActiveTexture(GL_TEXTURE0);
@@ -335,7 +350,8 @@ void Renderer::Render(const Camera& camera, const BodyData& pose, const BodyData
     draw(part_meshes_[i], camera.cam_from_world * pose.world_from_part[i],
          camera.cam_from_world * next.world_from_part[i], float(i + 1));
   }
-  for (const GpuMesh& mesh : scene_meshes_) draw(mesh, camera.cam_from_world, camera.cam_from_world, 0.f);
+  for (const GpuMesh& mesh : scene_meshes_)
+    draw(mesh, camera.cam_from_world, camera.cam_from_world, 0.f);
   gl.BindVertexArray(0);
   gl.Finish();
   timings_.draw_ms = MsSince(start);

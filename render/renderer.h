@@ -20,15 +20,15 @@ enum class Background { kUniform, kSnow };
 
 struct RenderOptions {
   GlBackend backend = DefaultGlBackend();
-  bool lighting = false;             // Lambert + ambient; off keeps brightness constant
-  double ambient = 0.35;             // share of light that is ambient when lighting is on, 0..1
+  bool lighting = false;  // Lambert + ambient; off keeps brightness constant
+  double ambient = 0.35;  // share of light that is ambient when lighting is on, 0..1
   Eigen::Vector3d light_in_world = Eigen::Vector3d(0.6, 0.3, 1.0);  // direction toward the light
-  TextureOptions body_texture;       // every part; part i uses seed + i and its own mean
+  TextureOptions body_texture;  // every part; part i uses seed + i and its own mean
   Background background = Background::kSnow;
-  double background_grey = 90;       // kUniform: the grey level of the background, 0..255
+  double background_grey = 90;  // kUniform: the grey level of the background, 0..255
   TextureOptions snow_texture = {200, 12, 0.25, 101, ""};
-  double gate_spacing_m = 6.0;       // markers along the slalom line (y = 0), every this many m
-  double gate_height_m = 0.04;       // flat marker cones, metres; 0 for none (taller ones hide feet)
+  double gate_spacing_m = 6.0;  // markers along the slalom line (y = 0), every this many m
+  double gate_height_m = 0.04;  // flat marker cones, metres; 0 for none (taller ones hide feet)
   double near_m = 0.3, far_m = 300;  // clipping planes, metres
 
   bool Check(std::string* why) const;
@@ -44,9 +44,9 @@ struct RenderedFrame {
 };
 
 struct RenderTimings {
-  double draw_ms = 0;       // uploading uniforms, drawing, glFinish
-  double read_grey_ms = 0;  // reading back the colour frame
-  double read_truth_ms = 0; // reading back ids, depth and flow and splitting them
+  double draw_ms = 0;        // uploading uniforms, drawing, glFinish
+  double read_grey_ms = 0;   // reading back the colour frame
+  double read_truth_ms = 0;  // reading back ids, depth and flow and splitting them
 };
 
 class Renderer {
@@ -60,8 +60,8 @@ class Renderer {
 
   // Draws `pose` as seen by `camera`. With ground_truth, also fills part_id, depth_m and flow_px,
   // the flow toward next_pose (nullptr: the same pose, zero flow).
-  void Render(const Camera& camera, const BodyData& pose, const BodyData* next_pose, bool ground_truth,
-              RenderedFrame* frame);
+  void Render(const Camera& camera, const BodyData& pose, const BodyData* next_pose,
+              bool ground_truth, RenderedFrame* frame);
 
   const RenderTimings& last_timings() const { return timings_; }
   std::string Description() const { return context_->Description(); }

@@ -49,16 +49,20 @@ struct Hit {
 };
 
 Hit CastRay(const Camera& camera, const BodyData& pose, double c, double r) {
-  const Eigen::Vector3d direction_in_cam((c - camera.cx) / camera.fx, (r - camera.cy) / camera.fy, 1.0);
+  const Eigen::Vector3d direction_in_cam((c - camera.cx) / camera.fx, (r - camera.cy) / camera.fy,
+                                         1.0);
   Hit hit;
   const Eigen::Isometry3d world_from_cam = camera.cam_from_world.inverse();
   for (int part = 0; part < kNumParts; ++part) {
     const Mesh& mesh = DefaultModelForTests().meshes[part];
     const Eigen::Isometry3d cam_from_part = camera.cam_from_world * pose.world_from_part[part];
     for (size_t t = 0; t < mesh.indices.size(); t += 3) {
-      const Eigen::Vector3d a = cam_from_part * mesh.positions_in_part[mesh.indices[t]].cast<double>();
-      const Eigen::Vector3d b = cam_from_part * mesh.positions_in_part[mesh.indices[t + 1]].cast<double>();
-      const Eigen::Vector3d d = cam_from_part * mesh.positions_in_part[mesh.indices[t + 2]].cast<double>();
+      const Eigen::Vector3d a =
+          cam_from_part * mesh.positions_in_part[mesh.indices[t]].cast<double>();
+      const Eigen::Vector3d b =
+          cam_from_part * mesh.positions_in_part[mesh.indices[t + 1]].cast<double>();
+      const Eigen::Vector3d d =
+          cam_from_part * mesh.positions_in_part[mesh.indices[t + 2]].cast<double>();
       // Moller-Trumbore from the camera centre.
       const Eigen::Vector3d e1 = b - a, e2 = d - a;
       const Eigen::Vector3d p = direction_in_cam.cross(e2);
@@ -97,8 +101,9 @@ TEST_CASE("both GL backends make a 3.3 core context", "[render]") {
   }
 }
 
-TEST_CASE("part ids and depth agree with rays cast through the posed meshes and flow with moved points",
-          "[render]") {
+TEST_CASE(
+    "part ids and depth agree with rays cast through the posed meshes and flow with moved points",
+    "[render]") {
   const Camera camera = DefaultCamera();
   BodyData pose, next_pose;
   ForwardKinematics(DefaultModelForTests(), SkiingPose(0.3), &pose);
@@ -117,10 +122,13 @@ TEST_CASE("part ids and depth agree with rays cast through the posed meshes and 
       const Hit hit = CastRay(camera, pose, c, r);
       if (hit.part + 1 != id) continue;
       ++id_agree;
-      max_depth_error_m = std::max(max_depth_error_m, std::abs(frame.depth_m.at<float>(r, c) - hit.depth_m));
+      max_depth_error_m =
+          std::max(max_depth_error_m, std::abs(frame.depth_m.at<float>(r, c) - hit.depth_m));
       // The same surface point one pose later, projected: the flow of a projected surface point.
-      const Eigen::Vector3d point_in_part = pose.world_from_part[hit.part].inverse() * hit.point_in_world;
-      const Eigen::Vector2d next_pixel = camera.Project(next_pose.world_from_part[hit.part] * point_in_part);
+      const Eigen::Vector3d point_in_part =
+          pose.world_from_part[hit.part].inverse() * hit.point_in_world;
+      const Eigen::Vector2d next_pixel =
+          camera.Project(next_pose.world_from_part[hit.part] * point_in_part);
       const cv::Vec2f flow = frame.flow_px.at<cv::Vec2f>(r, c);
       flow_square_sum += (next_pixel - Eigen::Vector2d(c + flow[0], r + flow[1])).squaredNorm();
       ++compared;
@@ -135,7 +143,8 @@ TEST_CASE("part ids and depth agree with rays cast through the posed meshes and 
   int missed = 0;
   for (int r = 1; r < camera.height; r += 8) {
     for (int c = 1; c < camera.width; c += 8) {
-      if (frame.part_id.at<std::uint8_t>(r, c) == 0 && CastRay(camera, pose, c, r).part >= 0) ++missed;
+      if (frame.part_id.at<std::uint8_t>(r, c) == 0 && CastRay(camera, pose, c, r).part >= 0)
+        ++missed;
     }
   }
   CHECK(missed <= 2);

@@ -15,7 +15,8 @@ namespace skiskill {
 namespace {
 
 double MsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
 }
 
 // cv::imwrite to a temporary name, then rename: whole or not at all.
@@ -29,8 +30,10 @@ void WriteImageAtomically(const fs::path& path, const cv::Mat& image) {
 
 bool SequenceOptions::Check(std::string* why) const {
   if (overlay_every < 0) return *why = "overlay_every must be >= 0", false;
-  if (motion_blur_samples < 1 || motion_blur_samples > 64) return *why = "motion_blur_samples must be in [1, 64]", false;
-  if (!(shutter_fraction > 0 && shutter_fraction <= 1)) return *why = "shutter_fraction must be in (0, 1]", false;
+  if (motion_blur_samples < 1 || motion_blur_samples > 64)
+    return *why = "motion_blur_samples must be in [1, 64]", false;
+  if (!(shutter_fraction > 0 && shutter_fraction <= 1))
+    return *why = "shutter_fraction must be in (0, 1]", false;
   return true;
 }
 
@@ -46,9 +49,10 @@ double FpsOfUniformTrajectory(const Trajectory& trajectory, const std::string& p
   const double fps = (n - 1) / (trajectory.t_s[n - 1] - trajectory.t_s[0]);
   for (int i = 0; i < n; ++i) {
     if (std::abs(trajectory.t_s[i] - i / fps) > 1e-6) {
-      throw InputError(path, "line " + std::to_string(i + 2),
-                       "frames must be uniformly spaced from t = 0 (frame i at t = i / fps); found t = " +
-                           std::to_string(trajectory.t_s[i]) + ", expected " + std::to_string(i / fps));
+      throw InputError(
+          path, "line " + std::to_string(i + 2),
+          "frames must be uniformly spaced from t = 0 (frame i at t = i / fps); found t = " +
+              std::to_string(trajectory.t_s[i]) + ", expected " + std::to_string(i / fps));
     }
   }
   return fps;
@@ -64,14 +68,17 @@ DofVector InterpolateTrajectory(const Trajectory& trajectory, double t_s) {
   return ((1 - w) * trajectory.values.row(i) + w * trajectory.values.row(i + 1)).transpose();
 }
 
-SequenceSummary RenderSequence(const BodyModel& model, const Camera& camera, const RenderOptions& render_options,
-                               const Trajectory& truth, const PoseAt& pose_at, const SequenceOptions& options,
-                               const FrameHook& degrade, const fs::path& out_dir, const Progress& progress) {
+SequenceSummary RenderSequence(const BodyModel& model, const Camera& camera,
+                               const RenderOptions& render_options, const Trajectory& truth,
+                               const PoseAt& pose_at, const SequenceOptions& options,
+                               const FrameHook& degrade, const fs::path& out_dir,
+                               const Progress& progress) {
   std::string why;
   if (!options.Check(&why)) throw InputError("", "sequence options", why);
   const int n = truth.num_frames();
   for (const char* folder : {"frames", "parts", "depth", "flow", "overlay"}) {
-    const bool wanted = std::string(folder) == "frames" || (options.ground_truth && std::string(folder) != "overlay") ||
+    const bool wanted = std::string(folder) == "frames" ||
+                        (options.ground_truth && std::string(folder) != "overlay") ||
                         (std::string(folder) == "overlay" && options.overlay_every > 0);
     if (wanted) fs::create_directories(out_dir / folder);
   }
@@ -82,7 +89,8 @@ SequenceSummary RenderSequence(const BodyModel& model, const Camera& camera, con
   SequenceSummary summary;
   BodyData pose, next_pose, blur_pose;
   RenderedFrame frame, blur_frame;
-  const PoseAt sample = pose_at ? pose_at : PoseAt([&](double t) { return InterpolateTrajectory(truth, t); });
+  const PoseAt sample =
+      pose_at ? pose_at : PoseAt([&](double t) { return InterpolateTrajectory(truth, t); });
   for (int i = 0; i < n; ++i) {
     const auto render_start = std::chrono::steady_clock::now();
     ForwardKinematics(model, truth.values.row(i).transpose(), &pose);
@@ -114,7 +122,8 @@ SequenceSummary RenderSequence(const BodyModel& model, const Camera& camera, con
       if (has_next) {
         const fs::path flow_path = out_dir / "flow" / FrameFileName(i, ".flo");
         const fs::path temporary = out_dir / "flow" / (".tmp-" + FrameFileName(i, ".flo"));
-        if (!cv::writeOpticalFlow(temporary.string(), frame.flow_px)) throw RunError("cannot write " + flow_path.string());
+        if (!cv::writeOpticalFlow(temporary.string(), frame.flow_px))
+          throw RunError("cannot write " + flow_path.string());
         fs::rename(temporary, flow_path);
       }
     }
@@ -122,7 +131,8 @@ SequenceSummary RenderSequence(const BodyModel& model, const Camera& camera, con
       // The outline over the frame as written (degraded, if it was).
       if (!options.ground_truth) renderer.Render(camera, pose, nullptr, true, &blur_frame);
       const cv::Mat& ids = options.ground_truth ? frame.part_id : blur_frame.part_id;
-      WriteImageAtomically(out_dir / "overlay" / FrameFileName(i, ".png"), DrawModelOutline(frame.grey, ids));
+      WriteImageAtomically(out_dir / "overlay" / FrameFileName(i, ".png"),
+                           DrawModelOutline(frame.grey, ids));
     }
     summary.write_ms += MsSince(write_start);
     ++summary.frames;

@@ -21,9 +21,9 @@
 namespace skiskill {
 
 struct SequenceOptions {
-  bool ground_truth = true;     // write parts/, depth/, flow/
-  int overlay_every = 0;        // write overlay/i.png every this many frames; 0: none
-  int motion_blur_samples = 1;  // poses averaged per frame across the shutter; 1: no motion blur
+  bool ground_truth = true;       // write parts/, depth/, flow/
+  int overlay_every = 0;          // write overlay/i.png every this many frames; 0: none
+  int motion_blur_samples = 1;    // poses averaged per frame across the shutter; 1: no motion blur
   double shutter_fraction = 0.5;  // open shutter as a share of the frame interval, (0, 1]
 
   bool Check(std::string* why) const;
@@ -48,8 +48,9 @@ double FpsOfUniformTrajectory(const Trajectory& trajectory, const std::string& p
 
 // Renders every row of `truth` (its pose at t = i / camera.fps) into `out_dir`, which must exist.
 // pose_at may be empty when motion_blur_samples is 1.
-SequenceSummary RenderSequence(const BodyModel& model, const Camera& camera, const RenderOptions& render_options,
-                               const Trajectory& truth, const PoseAt& pose_at, const SequenceOptions& options,
+SequenceSummary RenderSequence(const BodyModel& model, const Camera& camera,
+                               const RenderOptions& render_options, const Trajectory& truth,
+                               const PoseAt& pose_at, const SequenceOptions& options,
                                const FrameHook& degrade, const std::filesystem::path& out_dir,
                                const Progress& progress = {});
 

@@ -28,7 +28,8 @@ Trajectory Walk(int frames, double fps) {
 
 }  // namespace
 
-TEST_CASE("a rendered sequence has DESIGN.md's folder and files, the same bytes twice", "[render]") {
+TEST_CASE("a rendered sequence has DESIGN.md's folder and files, the same bytes twice",
+          "[render]") {
   const BodyModel model = LoadBodyModel(DefaultBodyModelPath());
   Camera camera = DefaultCamera();
   camera.fps = 30;
@@ -57,11 +58,14 @@ TEST_CASE("a rendered sequence has DESIGN.md's folder and files, the same bytes 
     const cv::Mat flow = cv::readOpticalFlow((dir / "flow/000000.flo").string());
     CHECK(flow.type() == CV_32FC2);
     std::string bytes;
-    for (const char* file : {"frames/000001.png", "parts/000001.png", "depth/000001.tiff", "flow/000001.flo"}) {
+    for (const char* file :
+         {"frames/000001.png", "parts/000001.png", "depth/000001.tiff", "flow/000001.flo"}) {
       bytes += ReadFileOrThrow(dir / file);
     }
-    if (run == 0) first_bytes = bytes;
-    else CHECK(bytes == first_bytes);
+    if (run == 0)
+      first_bytes = bytes;
+    else
+      CHECK(bytes == first_bytes);
   }
 }
 
@@ -83,7 +87,8 @@ TEST_CASE("motion blur averages poses across the shutter", "[render]") {
     q[DofIndexOrDie("trunk.ty")] = 3.0 * t;
     return q;
   };
-  const fs::path sharp = fs::temp_directory_path() / "skiskill_sharp", blurred = fs::temp_directory_path() / "skiskill_blur";
+  const fs::path sharp = fs::temp_directory_path() / "skiskill_sharp",
+                 blurred = fs::temp_directory_path() / "skiskill_blur";
   for (const fs::path& dir : {sharp, blurred}) {
     fs::remove_all(dir);
     fs::create_directories(dir);

@@ -15,7 +15,8 @@ cv::Mat BlurRowsPeriodic(const cv::Mat& in, double sigma) {
   const int radius = std::max(1, static_cast<int>(std::ceil(3 * sigma)));
   std::vector<float> kernel(2 * radius + 1);
   float sum = 0;
-  for (int k = -radius; k <= radius; ++k) sum += kernel[k + radius] = std::exp(-0.5f * k * k / float(sigma * sigma));
+  for (int k = -radius; k <= radius; ++k)
+    sum += kernel[k + radius] = std::exp(-0.5f * k * k / float(sigma * sigma));
   for (float& w : kernel) w /= sum;
   cv::Mat out(in.size(), CV_32F);
   const int cols = in.cols;
@@ -24,7 +25,8 @@ cv::Mat BlurRowsPeriodic(const cv::Mat& in, double sigma) {
     float* dst = out.ptr<float>(r);
     for (int c = 0; c < cols; ++c) {
       float acc = 0;
-      for (int k = -radius; k <= radius; ++k) acc += kernel[k + radius] * src[((c + k) % cols + cols) % cols];
+      for (int k = -radius; k <= radius; ++k)
+        acc += kernel[k + radius] * src[((c + k) % cols + cols) % cols];
       dst[c] = acc;
     }
   }
@@ -35,12 +37,15 @@ cv::Mat BlurRowsPeriodic(const cv::Mat& in, double sigma) {
 
 bool TextureOptions::Check(std::string* why) const {
   if (!(mean_grey >= 0 && mean_grey <= 255)) return *why = "mean_grey must be in [0, 255]", false;
-  if (!(contrast_grey >= 0 && contrast_grey <= 128)) return *why = "contrast_grey must be in [0, 128]", false;
-  if (!(feature_size_m >= 0.002 && feature_size_m <= 1.0)) return *why = "feature_size_m must be in [0.002, 1] m", false;
+  if (!(contrast_grey >= 0 && contrast_grey <= 128))
+    return *why = "contrast_grey must be in [0, 128]", false;
+  if (!(feature_size_m >= 0.002 && feature_size_m <= 1.0))
+    return *why = "feature_size_m must be in [0.002, 1] m", false;
   return true;
 }
 
-cv::Mat MakeNoiseTexture(const TextureOptions& options, double extent_u_m, double extent_v_m, unsigned seed) {
+cv::Mat MakeNoiseTexture(const TextureOptions& options, double extent_u_m, double extent_v_m,
+                         unsigned seed) {
   const double texel_m = options.feature_size_m / 3.0;
   auto texels = [&](double extent) {
     return std::clamp(static_cast<int>(std::lround(extent / texel_m)), 8, 1024);
@@ -60,8 +65,9 @@ cv::Mat MakeNoiseTexture(const TextureOptions& options, double extent_u_m, doubl
   cv::Scalar mean, stddev;
   cv::meanStdDev(blurred, mean, stddev);
   cv::Mat grey;
-  blurred.convertTo(grey, CV_8U, options.contrast_grey / std::max(1e-9, stddev[0]),
-                    options.mean_grey - mean[0] * options.contrast_grey / std::max(1e-9, stddev[0]));
+  blurred.convertTo(
+      grey, CV_8U, options.contrast_grey / std::max(1e-9, stddev[0]),
+      options.mean_grey - mean[0] * options.contrast_grey / std::max(1e-9, stddev[0]));
   return grey;
 }
 

@@ -20,7 +20,8 @@ struct TextureOptions {
 
 // A periodic noise texture covering a surface of extent_u_m x extent_v_m metres (u and v wrap), as
 // 8-bit grey. Texel size is feature_size_m / 3, at most 1024 texels a side. Deterministic in seed.
-cv::Mat MakeNoiseTexture(const TextureOptions& options, double extent_u_m, double extent_v_m, unsigned seed);
+cv::Mat MakeNoiseTexture(const TextureOptions& options, double extent_u_m, double extent_v_m,
+                         unsigned seed);
 
 // The options' image file as 8-bit grey; throws InputError naming the file when unreadable.
 cv::Mat LoadTextureImage(const std::string& path);

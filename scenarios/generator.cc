@@ -12,8 +12,12 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kLegLength_m = 0.87;  // hip to sole, for turning foot distance into hip abduction
 
-bool IsLeftLeg(int dof) { return kDofNames[dof].starts_with("l_upper_leg") || kDofNames[dof].starts_with("l_lower_leg"); }
-bool IsRightLeg(int dof) { return kDofNames[dof].starts_with("r_upper_leg") || kDofNames[dof].starts_with("r_lower_leg"); }
+bool IsLeftLeg(int dof) {
+  return kDofNames[dof].starts_with("l_upper_leg") || kDofNames[dof].starts_with("l_lower_leg");
+}
+bool IsRightLeg(int dof) {
+  return kDofNames[dof].starts_with("r_upper_leg") || kDofNames[dof].starts_with("r_lower_leg");
+}
 bool IsSmoothnessMotion(int dof) {
   for (std::string_view name : kSmoothnessMotions) {
     if (kDofNames[dof] == name) return true;
@@ -45,29 +49,33 @@ std::uint32_t Seed(int base, int dof, int kind) {
 
 MotionModel::MotionModel(const Scenario& scenario) : scenario_(scenario) {
   for (int d = 0; d < kNumDofs; ++d) {
-    for (const Harmonic& h : scenario_.dofs[d].harmonics) own_amplitude_[d] = std::max(own_amplitude_[d], std::abs(h.amplitude));
+    for (const Harmonic& h : scenario_.dofs[d].harmonics)
+      own_amplitude_[d] = std::max(own_amplitude_[d], std::abs(h.amplitude));
   }
-  own_amplitude_[DofIndexOrDie("trunk.ty")] = std::max(own_amplitude_[DofIndexOrDie("trunk.ty")], scenario_.slalom.amplitude_m);
+  own_amplitude_[DofIndexOrDie("trunk.ty")] =
+      std::max(own_amplitude_[DofIndexOrDie("trunk.ty")], scenario_.slalom.amplitude_m);
 
   const double fps = scenario_.EffectiveFps();
   for (int d = 0; d < kNumDofs; ++d) {
     const bool translation = IsTranslationDof(d);
     if (IsSmoothnessMotion(d)) {
       const BandNoise& tremor = scenario_.jerkiness.tremor;
-      AddBandNoise(translation ? tremor.rms_m : tremor.rms_rad, tremor.low_hz, tremor.high_hz, Seed(scenario_.seed, d, 1),
-                   &noise_[d]);
+      AddBandNoise(translation ? tremor.rms_m : tremor.rms_rad, tremor.low_hz, tremor.high_hz,
+                   Seed(scenario_.seed, d, 1), &noise_[d]);
       const BandNoise& jitter = scenario_.jerkiness.jitter;
-      AddBandNoise(translation ? jitter.rms_m : jitter.rms_rad, 0.25 * fps, 0.45 * fps, Seed(scenario_.seed, d, 2),
-                   &noise_[d]);
+      AddBandNoise(translation ? jitter.rms_m : jitter.rms_rad, 0.25 * fps, 0.45 * fps,
+                   Seed(scenario_.seed, d, 2), &noise_[d]);
     }
   }
   for (const char* name : {"trunk.rx", "trunk.ry", "trunk.rz"}) {
     const int d = DofIndexOrDie(name);
     AddBandNoise(scenario_.trunk.wobble_rms_rad, 0.5, 2.5, Seed(scenario_.seed, d, 3), &noise_[d]);
   }
-  AddBandNoise(scenario_.trunk.sway_rms_m, 0.3, 1.5, Seed(scenario_.seed, DofIndexOrDie("trunk.ty"), 4),
+  AddBandNoise(scenario_.trunk.sway_rms_m, 0.3, 1.5,
+               Seed(scenario_.seed, DofIndexOrDie("trunk.ty"), 4),
                &noise_[DofIndexOrDie("trunk.ty")]);
-  AddBandNoise(scenario_.stance.variation_rms_m, 0.3, 1.5, Seed(scenario_.seed, 0, 5), &stance_noise_);
+  AddBandNoise(scenario_.stance.variation_rms_m, 0.3, 1.5, Seed(scenario_.seed, 0, 5),
+               &stance_noise_);
 
   // Hesitation k starts when the slalom time reaches k·T/2 - d/4, so that its slowest moment falls
   // on the k-th turn change; each one puts the motion depth·d/2 seconds behind.
@@ -96,7 +104,8 @@ void MotionModel::WarpedTime(double t_s, double* tau_s, double* tau_rate) const 
     const double u = t_s - window.t_start_s;
     if (u < d) {
       const double s = u / d;
-      *tau_s = window.tau_start_s + u - hesitation.depth * (u - d / (2 * kPi) * std::sin(2 * kPi * s)) / 2;
+      *tau_s = window.tau_start_s + u -
+               hesitation.depth * (u - d / (2 * kPi) * std::sin(2 * kPi * s)) / 2;
       *tau_rate = 1 - hesitation.depth * (1 - std::cos(2 * kPi * s)) / 2;
       return;
     }
@@ -125,7 +134,8 @@ void MotionModel::Evaluate(double t, DofVector* q, DofVector* q_dot) const {
     value[d] += s.dofs[d].mean;
     for (const Harmonic& h : s.dofs[d].harmonics) add_harmonic(d, h, scale * h.amplitude, lag);
     if (IsSmoothnessMotion(d)) {
-      for (const Harmonic& h : s.jerkiness.extra_harmonics) add_harmonic(d, h, scale * h.amplitude * own_amplitude_[d], lag);
+      for (const Harmonic& h : s.jerkiness.extra_harmonics)
+        add_harmonic(d, h, scale * h.amplitude * own_amplitude_[d], lag);
     }
     if (IsRightLeg(d)) add_harmonic(d, s.asymmetry.right_only, s.asymmetry.right_only.amplitude, 0);
     for (const Sinusoid& n : noise_[d]) {
@@ -156,7 +166,8 @@ void MotionModel::Evaluate(double t, DofVector* q, DofVector* q_dot) const {
   if (width != 0 || width_rate != 0) {
     const double u = width / 2 / kLegLength_m;
     const double abduction = std::asin(std::clamp(u, -0.99, 0.99));
-    const double abduction_rate = width_rate / 2 / kLegLength_m / std::sqrt(1 - std::min(u * u, 0.98));
+    const double abduction_rate =
+        width_rate / 2 / kLegLength_m / std::sqrt(1 - std::min(u * u, 0.98));
     value[DofIndexOrDie("r_upper_leg.rx")] -= abduction;
     rate[DofIndexOrDie("r_upper_leg.rx")] -= abduction_rate;
     value[DofIndexOrDie("l_upper_leg.rx")] += abduction;
@@ -188,11 +199,12 @@ GeneratedMotion Generate(const Scenario& scenario, const BodyModel& model) {
     const int outside = FirstDofOutsideLimits(model, q);
     if (outside >= 0) {
       std::ostringstream message;
-      message << kDofNames[outside] << " = " << q[outside] << " is outside the body model's limits ["
-              << model.limits[outside].lower << ", " << model.limits[outside].upper
-              << "]; reduce that DOF's mean, harmonics or noise";
+      message << kDofNames[outside] << " = " << q[outside]
+              << " is outside the body model's limits [" << model.limits[outside].lower << ", "
+              << model.limits[outside].upper << "]; reduce that DOF's mean, harmonics or noise";
       throw InputError(scenario.path.empty() ? scenario.name : scenario.path,
-                       "frame " + std::to_string(i) + " (t = " + std::to_string(t) + " s)", message.str());
+                       "frame " + std::to_string(i) + " (t = " + std::to_string(t) + " s)",
+                       message.str());
     }
     out.position.t_s[i] = out.velocity.t_s[i] = t;
     out.position.values.row(i) = q.transpose();
@@ -203,7 +215,8 @@ GeneratedMotion Generate(const Scenario& scenario, const BodyModel& model) {
   std::mt19937 rng(static_cast<std::uint32_t>(scenario.init_error.seed));
   std::normal_distribution<double> normal(0.0, 1.0);
   for (int d = 0; d < kNumDofs; ++d) {
-    const double sigma = IsTranslationDof(d) ? scenario.init_error.sigma_m : scenario.init_error.sigma_rad;
+    const double sigma =
+        IsTranslationDof(d) ? scenario.init_error.sigma_m : scenario.init_error.sigma_rad;
     const double noise = normal(rng);  // drawn for every DOF, so one sigma does not shift another's
     initial[d] += sigma * noise + scenario.init_error.offsets[d];
   }

@@ -13,7 +13,8 @@ namespace skiskill {
 struct GeneratedMotion {
   Trajectory position;  // truth.csv: metres, radians
   Trajectory velocity;  // velocity.csv: m/s, rad/s
-  DofVector initial_pose;  // the first pose with the scenario's init_error: what the tracker is handed
+  DofVector
+      initial_pose;  // the first pose with the scenario's init_error: what the tracker is handed
 };
 
 // A scenario's motion as a function of time (seconds).

@@ -63,7 +63,8 @@ TEST_CASE("an asymmetric scenario has the lag it asked for", "[scenarios]") {
   for (double t = 0.5; t < 3.0; t += 0.1) {
     const DofVector now = motion.Position(t), before = motion.Position(t - lag_s);
     for (const LegPair& pair : kLegPairs) {
-      CHECK(now[DofIndexOrDie(pair.left)] == Approx(before[DofIndexOrDie(pair.right)]).margin(1e-12));
+      CHECK(now[DofIndexOrDie(pair.left)] ==
+            Approx(before[DofIndexOrDie(pair.right)]).margin(1e-12));
     }
   }
 }

@@ -15,7 +15,8 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-void SetDof(Scenario* scenario, const char* name, double mean, std::vector<Harmonic> harmonics = {}) {
+void SetDof(Scenario* scenario, const char* name, double mean,
+            std::vector<Harmonic> harmonics = {}) {
   scenario->dofs[DofIndexOrDie(name)] = DofMotion{mean, std::move(harmonics)};
 }
 
@@ -28,11 +29,12 @@ Harmonic ReadHarmonic(const YamlMap& map, Harmonic fallback, double max_amplitud
   return h;
 }
 
-std::vector<Harmonic> ReadHarmonics(const YamlMap& map, const char* key, std::vector<Harmonic> fallback,
-                                    double max_amplitude) {
+std::vector<Harmonic> ReadHarmonics(const YamlMap& map, const char* key,
+                                    std::vector<Harmonic> fallback, double max_amplitude) {
   if (!map.Has(key)) return fallback;
   std::vector<Harmonic> harmonics;
-  for (const YamlMap& item : map.MapList(key)) harmonics.push_back(ReadHarmonic(item, Harmonic{}, max_amplitude));
+  for (const YamlMap& item : map.MapList(key))
+    harmonics.push_back(ReadHarmonic(item, Harmonic{}, max_amplitude));
   return harmonics;
 }
 
@@ -114,9 +116,9 @@ Scenario DefaultScenario() {
   SetDof(&s, "l_lower_arm.ry", -0.7);
   for (const char* side : {"r", "l"}) {
     const std::string p = side;
-    SetDof(&s, (p + "_upper_leg.rx").c_str(), 0, {{1, 0.25, kPi}});          // edging
+    SetDof(&s, (p + "_upper_leg.rx").c_str(), 0, {{1, 0.25, kPi}});                   // edging
     SetDof(&s, (p + "_upper_leg.ry").c_str(), -0.55, {{2, 0.10, flex_phase + kPi}});  // hip flexion
-    SetDof(&s, (p + "_upper_leg.rz").c_str(), 0, {{1, 0.15, kPi / 2}});      // hip twist
+    SetDof(&s, (p + "_upper_leg.rz").c_str(), 0, {{1, 0.15, kPi / 2}});               // hip twist
     SetDof(&s, (p + "_lower_leg.ry").c_str(), 0.75, {{2, 0.15, flex_phase}});  // knee flexion
   }
   return s;
@@ -124,8 +126,8 @@ Scenario DefaultScenario() {
 
 Scenario LoadScenario(const std::string& path) {
   const YamlMap root(LoadYamlFile(path), path, "");
-  root.AllowOnly({"name", "duration_s", "fps", "seed", "slalom", "dofs", "asymmetry", "jerkiness", "trunk",
-                  "stance", "arms", "render", "degrade", "init_error"});
+  root.AllowOnly({"name", "duration_s", "fps", "seed", "slalom", "dofs", "asymmetry", "jerkiness",
+                  "trunk", "stance", "arms", "render", "degrade", "init_error"});
   Scenario s = DefaultScenario();
   s.path = path;
   s.name = root.String("name", fs::path(path).stem().string());
@@ -143,31 +145,40 @@ Scenario LoadScenario(const std::string& path) {
   const YamlMap dofs = root.Map("dofs");
   for (const std::string& name : dofs.Keys()) {
     const std::optional<int> dof = DofIndex(name);
-    if (!dof) throw InputError(path, dofs.Where(name.c_str()), "unknown DOF '" + name + "' (DESIGN.md's 22 names)");
+    if (!dof)
+      throw InputError(path, dofs.Where(name.c_str()),
+                       "unknown DOF '" + name + "' (DESIGN.md's 22 names)");
     const YamlMap motion = dofs.Map(name.c_str());
     motion.AllowOnly({"mean", "harmonics"});
     const double range = IsTranslationDof(*dof) ? 200.0 : 3.2;
     s.dofs[*dof].mean = motion.Number("mean", s.dofs[*dof].mean, -range, range);
-    s.dofs[*dof].harmonics = ReadHarmonics(motion, "harmonics", s.dofs[*dof].harmonics, IsTranslationDof(*dof) ? 5 : 3.2);
+    s.dofs[*dof].harmonics = ReadHarmonics(motion, "harmonics", s.dofs[*dof].harmonics,
+                                           IsTranslationDof(*dof) ? 5 : 3.2);
   }
 
   const YamlMap asymmetry = root.Map("asymmetry");
   asymmetry.AllowOnly({"phase_lag_rad", "amplitude_mismatch", "right_only"});
-  s.asymmetry.phase_lag_rad = asymmetry.Number("phase_lag_rad", s.asymmetry.phase_lag_rad, -3.2, 3.2);
-  s.asymmetry.amplitude_mismatch = asymmetry.Number("amplitude_mismatch", s.asymmetry.amplitude_mismatch, -0.9, 2);
-  if (asymmetry.Has("right_only")) s.asymmetry.right_only = ReadHarmonic(asymmetry.Map("right_only"), s.asymmetry.right_only, 1.0);
+  s.asymmetry.phase_lag_rad =
+      asymmetry.Number("phase_lag_rad", s.asymmetry.phase_lag_rad, -3.2, 3.2);
+  s.asymmetry.amplitude_mismatch =
+      asymmetry.Number("amplitude_mismatch", s.asymmetry.amplitude_mismatch, -0.9, 2);
+  if (asymmetry.Has("right_only"))
+    s.asymmetry.right_only = ReadHarmonic(asymmetry.Map("right_only"), s.asymmetry.right_only, 1.0);
 
   const YamlMap jerk = root.Map("jerkiness");
   jerk.AllowOnly({"extra_harmonics", "tremor", "hesitation", "jitter"});
-  s.jerkiness.extra_harmonics = ReadHarmonics(jerk, "extra_harmonics", s.jerkiness.extra_harmonics, 1.0);
+  s.jerkiness.extra_harmonics =
+      ReadHarmonics(jerk, "extra_harmonics", s.jerkiness.extra_harmonics, 1.0);
   s.jerkiness.tremor = ReadBandNoise(jerk.Map("tremor"), s.jerkiness.tremor, true);
   s.jerkiness.jitter = ReadBandNoise(jerk.Map("jitter"), s.jerkiness.jitter, false);
   const YamlMap hesitation = jerk.Map("hesitation");
   hesitation.AllowOnly({"depth", "duration_s"});
   s.jerkiness.hesitation.depth = hesitation.Number("depth", s.jerkiness.hesitation.depth, 0, 1);
-  s.jerkiness.hesitation.duration_s = hesitation.Number("duration_s", s.jerkiness.hesitation.duration_s, 0.02, 2);
+  s.jerkiness.hesitation.duration_s =
+      hesitation.Number("duration_s", s.jerkiness.hesitation.duration_s, 0.02, 2);
   if (s.jerkiness.hesitation.duration_s > 0.45 * s.slalom.period_s) {
-    throw InputError(path, hesitation.Where("duration_s"), "a hesitation must be shorter than 0.45 x slalom.period_s");
+    throw InputError(path, hesitation.Where("duration_s"),
+                     "a hesitation must be shorter than 0.45 x slalom.period_s");
   }
 
   const YamlMap trunk = root.Map("trunk");
@@ -182,8 +193,8 @@ Scenario LoadScenario(const std::string& path) {
   s.arms = root.Choice("arms", s.arms, {"quiet", "moving"});
 
   const YamlMap render = root.Map("render");
-  render.AllowOnly({"width", "height", "focal_px", "camera_position_m", "camera_look_at_m", "texture", "lighting",
-                    "background", "background_grey"});
+  render.AllowOnly({"width", "height", "focal_px", "camera_position_m", "camera_look_at_m",
+                    "texture", "lighting", "background", "background_grey"});
   RenderSettings& r = s.render;
   r.width = render.Integer("width", r.width, 16, 8192);
   r.height = render.Integer("height", r.height, 16, 8192);
@@ -205,8 +216,8 @@ Scenario LoadScenario(const std::string& path) {
   r.background_grey = render.Number("background_grey", r.background_grey, 0, 255);
 
   const YamlMap degrade = root.Map("degrade");
-  degrade.AllowOnly({"noise_sigma_grey", "poisson_gain", "blur_sigma_px", "motion_blur_samples", "shutter_fraction",
-                     "frame_step", "jpeg_quality", "seed"});
+  degrade.AllowOnly({"noise_sigma_grey", "poisson_gain", "blur_sigma_px", "motion_blur_samples",
+                     "shutter_fraction", "frame_step", "jpeg_quality", "seed"});
   DegradeOptions& d = s.degrade;
   d.noise_sigma_grey = degrade.Number("noise_sigma_grey", d.noise_sigma_grey, 0, 100);
   d.poisson_gain = degrade.Number("poisson_gain", d.poisson_gain, 0, 1000);
@@ -228,7 +239,8 @@ Scenario LoadScenario(const std::string& path) {
     if (!dof) throw InputError(path, offsets.Where(name.c_str()), "unknown DOF '" + name + "'");
     s.init_error.offsets[*dof] = offsets.Number(name.c_str(), 0, -1, 1);
   }
-  if (s.NumFrames() < 2) throw InputError(path, "field duration_s", "the scenario must have at least 2 frames");
+  if (s.NumFrames() < 2)
+    throw InputError(path, "field duration_s", "the scenario must have at least 2 frames");
   return s;
 }
 
@@ -289,13 +301,15 @@ std::string ScenarioToYaml(const Scenario& s) {
   root["init_error"]["seed"] = s.init_error.seed;
   YAML::Node offsets(YAML::NodeType::Map);
   for (int dof = 0; dof < kNumDofs; ++dof) {
-    if (s.init_error.offsets[dof] != 0) offsets[std::string(kDofNames[dof])] = s.init_error.offsets[dof];
+    if (s.init_error.offsets[dof] != 0)
+      offsets[std::string(kDofNames[dof])] = s.init_error.offsets[dof];
   }
   root["init_error"]["offsets"] = offsets;
   YAML::Emitter out;
   out.SetDoublePrecision(17);
   out << root;
-  return "# scenario '" + s.name + "', every default filled in (skiskill render)\n" + std::string(out.c_str()) + "\n";
+  return "# scenario '" + s.name + "', every default filled in (skiskill render)\n" +
+         std::string(out.c_str()) + "\n";
 }
 
 }  // namespace skiskill

@@ -1,7 +1,7 @@
-// A scenario describes one synthetic skier: the slalom, every DOF's motion, the skill knobs that make
-// the skier good or bad on purpose, how the frames are rendered and degraded, and how wrong the
-// first pose handed to the tracker is. scenarios/README.md lists every key with its unit, default
-// and range.
+// A scenario describes one synthetic skier: the slalom, every DOF's motion, the skill knobs that
+// make the skier good or bad on purpose, how the frames are rendered and degraded, and how wrong
+// the first pose handed to the tracker is. scenarios/README.md lists every key with its unit,
+// default and range.
 #pragma once
 
 #include <array>
@@ -25,10 +25,10 @@ struct DofMotion {
 };
 
 struct SlalomOptions {
-  double period_s = 1.6;     // one left + right turn, seconds
-  double speed_mps = 3.0;    // downhill (+x, toward the camera) speed, m/s
-  double amplitude_m = 0.45; // lateral amplitude of the pelvis (trunk.ty), m
-  double start_x_m = -5.0;   // trunk.tx at t = 0, m
+  double period_s = 1.6;      // one left + right turn, seconds
+  double speed_mps = 3.0;     // downhill (+x, toward the camera) speed, m/s
+  double amplitude_m = 0.45;  // lateral amplitude of the pelvis (trunk.ty), m
+  double start_x_m = -5.0;    // trunk.tx at t = 0, m
 };
 
 // Band-limited noise: a sum of sinusoids with frequencies spread over [low_hz, high_hz] and random
@@ -55,7 +55,7 @@ struct JerkinessOptions {
   std::vector<Harmonic> extra_harmonics;  // amplitude relative to each motion's own amplitude
   BandNoise tremor;                       // on the 11 evaluated motions
   HesitationOptions hesitation;
-  BandNoise jitter{0, 0, 0, 0};           // high-band noise, [0.25, 0.45] x fps (band fields unused)
+  BandNoise jitter{0, 0, 0, 0};  // high-band noise, [0.25, 0.45] x fps (band fields unused)
 };
 
 struct TrunkStabilityOptions {
@@ -89,8 +89,8 @@ struct DegradeOptions {
   double blur_sigma_px = 0;     // Gaussian optical blur, pixels
   int motion_blur_samples = 1;  // temporal supersampling per frame; 1 off
   double shutter_fraction = 0.5;
-  int frame_step = 1;           // keep every n-th frame: frame-rate reduction
-  int jpeg_quality = 0;         // 1..100 to pass frames through JPEG; 0 off
+  int frame_step = 1;    // keep every n-th frame: frame-rate reduction
+  int jpeg_quality = 0;  // 1..100 to pass frames through JPEG; 0 off
   int seed = 7;
 };
 

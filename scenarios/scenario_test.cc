@@ -13,7 +13,8 @@ namespace {
 
 std::string WriteScenario(const std::string& text) {
   static int counter = 0;
-  const fs::path path = fs::temp_directory_path() / ("skiskill_scenario_" + std::to_string(counter++) + ".yaml");
+  const fs::path path =
+      fs::temp_directory_path() / ("skiskill_scenario_" + std::to_string(counter++) + ".yaml");
   std::ofstream(path) << text;
   return path.string();
 }
@@ -53,7 +54,8 @@ dofs:
 
 TEST_CASE("unknown keys, wrong types and out-of-range values name file, line and what is allowed",
           "[scenarios]") {
-  ExpectError("slalom:\n  period: 2\n", "line 2, field slalom.period: unknown key (allowed here: period_s");
+  ExpectError("slalom:\n  period: 2\n",
+              "line 2, field slalom.period: unknown key (allowed here: period_s");
   ExpectError("fps: fast\n", "line 1, field fps: expected a number in [1, 1000]");
   ExpectError("fps: 0\n", "expected a number in [1, 1000], found 0");
   ExpectError("dofs:\n  knee: {mean: 1}\n", "unknown DOF 'knee'");

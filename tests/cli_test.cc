@@ -28,8 +28,10 @@ Result Skiskill(const std::string& arguments, const std::string& environment = "
   static int counter = 0;
   const fs::path dir = fs::temp_directory_path() / "skiskill_cli";
   fs::create_directories(dir);
-  const fs::path out = dir / ("out" + std::to_string(counter)), err = dir / ("err" + std::to_string(counter++));
-  const std::string command = environment + " " + SKISKILL_EXE + " " + arguments + " >" + out.string() + " 2>" + err.string();
+  const fs::path out = dir / ("out" + std::to_string(counter)),
+                 err = dir / ("err" + std::to_string(counter++));
+  const std::string command = environment + " " + SKISKILL_EXE + " " + arguments + " >" +
+                              out.string() + " 2>" + err.string();
   const int raw = std::system(command.c_str());
   Result result;
   result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -74,11 +76,12 @@ std::string Write(const std::string& name, const std::string& text) {
 TEST_CASE("render --trajectory writes DESIGN.md's frames folder", "[cli]") {
   const std::string trajectory = Write("walk.csv", TrajectoryText(3));
   const fs::path out = Scratch("walk_out");
-  const Result r = Skiskill("render --trajectory " + trajectory + " --out " + out.string() + " --overlay-every 2 --quiet");
+  const Result r = Skiskill("render --trajectory " + trajectory + " --out " + out.string() +
+                            " --overlay-every 2 --quiet");
   INFO(r.err);
   REQUIRE(r.status == 0);
-  for (const char* file : {"camera.json", "truth.csv", "frames/000002.png", "parts/000002.png", "depth/000002.tiff",
-                           "flow/000001.flo", "overlay/000000.png"}) {
+  for (const char* file : {"camera.json", "truth.csv", "frames/000002.png", "parts/000002.png",
+                           "depth/000002.tiff", "flow/000001.flo", "overlay/000000.png"}) {
     CHECK(fs::exists(out / file));
   }
 }
@@ -86,7 +89,8 @@ TEST_CASE("render --trajectory writes DESIGN.md's frames folder", "[cli]") {
 TEST_CASE("bad trajectories exit 2, name the file and leave no output folder", "[cli]") {
   std::string missing = TrajectoryText(3);
   missing.replace(missing.find(",trunk.tx"), 9, "");
-  for (std::size_t pos = missing.find('\n') + 1; pos < missing.size(); pos = missing.find('\n', pos) + 1) {
+  for (std::size_t pos = missing.find('\n') + 1; pos < missing.size();
+       pos = missing.find('\n', pos) + 1) {
     missing.erase(pos + missing.substr(pos).find(','), 2);  // drop the first value after t
   }
   const struct {
@@ -102,7 +106,8 @@ TEST_CASE("bad trajectories exit 2, name the file and leave no output folder", "
   for (const auto& c : cases) {
     const std::string path = Write(c.name, c.text);
     const fs::path out = Scratch(std::string(c.name) + "_out");
-    const Result r = Skiskill("render --trajectory " + path + " --out " + out.string() + " --quiet");
+    const Result r =
+        Skiskill("render --trajectory " + path + " --out " + out.string() + " --quiet");
     INFO(c.name << ": " << r.err);
     CHECK(r.status == 2);
     CHECK(r.err.find(path) != std::string::npos);
@@ -114,8 +119,9 @@ TEST_CASE("bad trajectories exit 2, name the file and leave no output folder", "
 TEST_CASE("no GL context is exit 1 with no output folder", "[cli]") {
   const std::string trajectory = Write("nogl.csv", TrajectoryText(2));
   const fs::path out = Scratch("nogl_out");
-  const Result r = Skiskill("render --trajectory " + trajectory + " --out " + out.string() + " --backend egl --quiet",
-                            "LIBGL_DRIVERS_PATH=/nonexistent");
+  const Result r = Skiskill(
+      "render --trajectory " + trajectory + " --out " + out.string() + " --backend egl --quiet",
+      "LIBGL_DRIVERS_PATH=/nonexistent");
   CHECK(r.status == 1);
   CHECK(r.err.find("egl") != std::string::npos);
   CHECK_FALSE(fs::exists(out));
@@ -132,7 +138,8 @@ TEST_CASE("render SCENARIO writes velocity, the resolved scenario and the first 
   CHECK(fs::exists(out / "velocity.csv"));
   CHECK(fs::exists(out / "init.csv"));
   CHECK(ReadFileOrThrow(out / "scenario.resolved.yaml").find("period_s") != std::string::npos);
-  const Result bad = Skiskill("render " + Write("bad.yaml", "fps: 0\n") + " --out " + Scratch("bad_out").string());
+  const Result bad =
+      Skiskill("render " + Write("bad.yaml", "fps: 0\n") + " --out " + Scratch("bad_out").string());
   CHECK(bad.status == 2);
   CHECK(bad.err.find("field fps") != std::string::npos);
 }
@@ -146,7 +153,8 @@ TEST_CASE("the paper ladder's ground truth ranks as expected by smoothness and c
   CHECK(*FindRanking(report, "combined") == expected);
   // And, as in the paper (eq. 13), similarity alone gets the groups right and the order within
   // them wrong.
-  CHECK(*FindRanking(report, "similarity") == std::vector<std::string>{"expert_b", "expert_a", "beginner", "intermediate"});
+  CHECK(*FindRanking(report, "similarity") ==
+        std::vector<std::string>{"expert_b", "expert_a", "beginner", "intermediate"});
 }
 
 TEST_CASE("evaluate takes skiers in command-line order and prints DESIGN.md's JSON", "[cli]") {
@@ -154,7 +162,9 @@ TEST_CASE("evaluate takes skiers in command-line order and prints DESIGN.md's JS
   std::string arguments = "evaluate";
   for (const LadderSkier& skier : ladder.skiers) {
     const fs::path out = Scratch(skier.name + "_truth");
-    REQUIRE(Skiskill("render " + skier.scenario_path + " --out " + out.string() + " --no-ground-truth --quiet").status == 0);
+    REQUIRE(Skiskill("render " + skier.scenario_path + " --out " + out.string() +
+                     " --no-ground-truth --quiet")
+                .status == 0);
     arguments += " --velocity " + (out / "velocity.csv").string() + " --name " + skier.name;
   }
   arguments += " --expected-order expert_a expert_b intermediate beginner";
@@ -172,7 +182,8 @@ TEST_CASE("evaluate takes skiers in command-line order and prints DESIGN.md's JS
   CHECK(Skiskill("evaluate --bogus").status == 2);
 }
 
-TEST_CASE("a ladder with a missing file, duplicate names or an unknown expected skier is refused", "[cli]") {
+TEST_CASE("a ladder with a missing file, duplicate names or an unknown expected skier is refused",
+          "[cli]") {
   const std::string scenario = Write("l_a.yaml", "name: a\n");
   auto expect = [&](const std::string& text, const std::string& fragment) {
     const std::string path = Write("ladder.yaml", text);
@@ -185,6 +196,8 @@ TEST_CASE("a ladder with a missing file, duplicate names or an unknown expected 
     }
   };
   expect("skiers:\n  - {name: a, scenario: nowhere.yaml}\n", "no such file");
-  expect("skiers:\n  - {name: a, scenario: l_a.yaml}\n  - {name: a, scenario: l_a.yaml}\n", "duplicate skier name 'a'");
-  expect("expected_order: [a, b]\nskiers:\n  - {name: a, scenario: l_a.yaml}\n", "unknown skier 'b'");
+  expect("skiers:\n  - {name: a, scenario: l_a.yaml}\n  - {name: a, scenario: l_a.yaml}\n",
+         "duplicate skier name 'a'");
+  expect("expected_order: [a, b]\nskiers:\n  - {name: a, scenario: l_a.yaml}\n",
+         "unknown skier 'b'");
 }

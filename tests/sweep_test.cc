@@ -62,13 +62,16 @@ TEST_CASE("a small sweep: the noise-free cell agrees and a rerun is identical", 
 
 TEST_CASE("a sweep with an unknown factor is refused with the allowed ones", "[sweep]") {
   const fs::path path = fs::temp_directory_path() / "skiskill_bad_sweep.yaml";
-  std::ofstream(path) << "ladder: " << SKISKILL_SOURCE_DIR << "/scenarios/paper/ladder.yaml\ngrid:\n  noise: [1]\n";
-  CHECK_THROWS_WITH(LoadSweep(path.string()), Catch::Contains("unknown factor 'noise'") && Catch::Contains("noise_sigma_grey"));
+  std::ofstream(path) << "ladder: " << SKISKILL_SOURCE_DIR
+                      << "/scenarios/paper/ladder.yaml\ngrid:\n  noise: [1]\n";
+  CHECK_THROWS_WITH(LoadSweep(path.string()), Catch::Contains("unknown factor 'noise'") &&
+                                                  Catch::Contains("noise_sigma_grey"));
 }
 
 TEST_CASE("a grid makes every combination, the last factor fastest", "[sweep]") {
   const fs::path path = fs::temp_directory_path() / "skiskill_grid_sweep.yaml";
-  std::ofstream(path) << "ladder: " << SKISKILL_SOURCE_DIR << "/scenarios/paper/ladder.yaml\ngrid:\n"
+  std::ofstream(path) << "ladder: " << SKISKILL_SOURCE_DIR
+                      << "/scenarios/paper/ladder.yaml\ngrid:\n"
                       << "  noise_sigma_grey: [0, 4]\n  fps: [15, 30, 60]\n";
   const Sweep sweep = LoadSweep(path.string());
   REQUIRE(sweep.cells.size() == 6);

@@ -4,11 +4,11 @@
 #include <filesystem>
 
 #include "scenarios/generator.h"
+#include "tests/test_support.h"
 #include "tools/accuracy.h"
 #include "tools/ladder.h"
 #include "tools/scenario_render.h"
 #include "tools/track_command.h"
-#include "tests/test_support.h"
 
 namespace fs = std::filesystem;
 using namespace skiskill;
@@ -21,7 +21,8 @@ TrackAccuracy RenderAndTrack(const Scenario& scenario, const std::string& tag) {
   const fs::path track = fs::temp_directory_path() / ("skiskill_fly_" + tag + "_track");
   fs::remove_all(frames);
   fs::create_directories(frames);
-  RenderScenarioInto(scenario, DefaultModelForTests(), DefaultGlBackend(), false, 0, frames.string(), scenario.name, nullptr);
+  RenderScenarioInto(scenario, DefaultModelForTests(), DefaultGlBackend(), false, 0,
+                     frames.string(), scenario.name, nullptr);
   TrackRequest request;
   request.input = frames.string();
   request.init_path = (frames / "init.csv").string();
@@ -39,8 +40,9 @@ TEST_CASE("the paper ladder tracked noise-free meets the accuracy bounds", "[tra
   for (const LadderSkier& skier : ladder.skiers) {
     const TrackAccuracy a = RenderAndTrack(LoadScenario(skier.scenario_path), skier.name);
     INFO(skier.name << ": min correlation " << a.min_evaluated_correlation << ", joint RMSE mean "
-                    << a.mean_joint_rmse_rad * 180 / M_PI << " deg, max " << a.max_joint_rmse_rad * 180 / M_PI
-                    << " deg, pelvis " << a.pelvis_rmse_m << " m");
+                    << a.mean_joint_rmse_rad * 180 / M_PI << " deg, max "
+                    << a.max_joint_rmse_rad * 180 / M_PI << " deg, pelvis " << a.pelvis_rmse_m
+                    << " m");
     for (std::string_view dof : kSmoothnessMotions) {
       INFO(dof);
       CHECK(a.velocity_correlation[DofIndexOrDie(dof)].value_or(0) >= 0.98);
@@ -51,13 +53,15 @@ TEST_CASE("the paper ladder tracked noise-free meets the accuracy bounds", "[tra
   }
 }
 
-TEST_CASE("with sensor noise of 3 grey levels and a first pose 3 degrees off, velocities still correlate",
-          "[tracking]") {
+TEST_CASE(
+    "with sensor noise of 3 grey levels and a first pose 3 degrees off, velocities still correlate",
+    "[tracking]") {
   const Ladder ladder = LoadLadder(DefaultLadderPath());
   for (const LadderSkier& skier : ladder.skiers) {
     Scenario scenario = LoadScenario(skier.scenario_path);
     scenario.degrade.noise_sigma_grey = 3;
-    for (int d = 3; d < kNumDofs; ++d) scenario.init_error.offsets[d] = (d % 2 ? 1 : -1) * 3 * M_PI / 180;
+    for (int d = 3; d < kNumDofs; ++d)
+      scenario.init_error.offsets[d] = (d % 2 ? 1 : -1) * 3 * M_PI / 180;
     const TrackAccuracy a = RenderAndTrack(scenario, skier.name + "_noisy");
     INFO(skier.name << ": min correlation " << a.min_evaluated_correlation);
     for (std::string_view dof : kSmoothnessMotions) {

@@ -8,22 +8,26 @@
 namespace skiskill {
 
 TrackAccuracy CompareToTruth(const Trajectory& truth_position, const Trajectory& truth_velocity,
-                             const Trajectory& tracked_position, const Trajectory& tracked_velocity) {
+                             const Trajectory& tracked_position,
+                             const Trajectory& tracked_velocity) {
   TrackAccuracy a;
-  const int n = std::min({truth_position.num_frames(), truth_velocity.num_frames(), tracked_position.num_frames(),
-                          tracked_velocity.num_frames()});
+  const int n = std::min({truth_position.num_frames(), truth_velocity.num_frames(),
+                          tracked_position.num_frames(), tracked_velocity.num_frames()});
   a.frames = n;
   if (n < 2) return a;
   for (int d = 0; d < kNumDofs; ++d) {
-    const Eigen::VectorXd tv = truth_velocity.values.col(d).head(n), kv = tracked_velocity.values.col(d).head(n);
-    const Eigen::VectorXd tq = truth_position.values.col(d).head(n), kq = tracked_position.values.col(d).head(n);
+    const Eigen::VectorXd tv = truth_velocity.values.col(d).head(n),
+                          kv = tracked_velocity.values.col(d).head(n);
+    const Eigen::VectorXd tq = truth_position.values.col(d).head(n),
+                          kq = tracked_position.values.col(d).head(n);
     a.velocity_correlation[d] = PearsonCorrelation(tv, kv);
     a.velocity_rmse[d] = std::sqrt((tv - kv).squaredNorm() / n);
     a.position_rmse[d] = std::sqrt((tq - kq).squaredNorm() / n);
   }
   a.min_evaluated_correlation = 1;
   for (std::string_view dof : kSmoothnessMotions) {
-    a.min_evaluated_correlation = std::min(a.min_evaluated_correlation, a.velocity_correlation[DofIndexOrDie(dof)].value_or(0.0));
+    a.min_evaluated_correlation = std::min(
+        a.min_evaluated_correlation, a.velocity_correlation[DofIndexOrDie(dof)].value_or(0.0));
   }
   double sum = 0;
   int joints = 0;
@@ -33,8 +37,9 @@ TrackAccuracy CompareToTruth(const Trajectory& truth_position, const Trajectory&
     ++joints;
   }
   a.mean_joint_rmse_rad = sum / joints;
-  a.pelvis_rmse_m = std::sqrt(a.position_rmse[0] * a.position_rmse[0] + a.position_rmse[1] * a.position_rmse[1] +
-                              a.position_rmse[2] * a.position_rmse[2]);
+  a.pelvis_rmse_m =
+      std::sqrt(a.position_rmse[0] * a.position_rmse[0] + a.position_rmse[1] * a.position_rmse[1] +
+                a.position_rmse[2] * a.position_rmse[2]);
   return a;
 }
 
@@ -45,7 +50,8 @@ std::string AccuracyCsv(const TrackAccuracy& a) {
   for (int d = 0; d < kNumDofs; ++d) {
     out << kDofNames[d] << ",";
     if (a.velocity_correlation[d]) out << *a.velocity_correlation[d];
-    out << "," << a.velocity_rmse[d] << "," << a.position_rmse[d] << "," << (IsTranslationDof(d) ? "m" : "rad") << "\n";
+    out << "," << a.velocity_rmse[d] << "," << a.position_rmse[d] << ","
+        << (IsTranslationDof(d) ? "m" : "rad") << "\n";
   }
   return out.str();
 }

@@ -17,12 +17,13 @@ struct TrackAccuracy {
   double min_evaluated_correlation = 0;  // over the 11 evaluated motions
   double mean_joint_rmse_rad = 0;        // over the 16 joint DOFs (not the trunk)
   double max_joint_rmse_rad = 0;
-  double pelvis_rmse_m = 0;              // of the pelvis position (trunk.tx, ty, tz together)
-  int frames = 0;                        // compared (the shorter of the two)
+  double pelvis_rmse_m = 0;  // of the pelvis position (trunk.tx, ty, tz together)
+  int frames = 0;            // compared (the shorter of the two)
 };
 
 TrackAccuracy CompareToTruth(const Trajectory& truth_position, const Trajectory& truth_velocity,
-                             const Trajectory& tracked_position, const Trajectory& tracked_velocity);
+                             const Trajectory& tracked_position,
+                             const Trajectory& tracked_velocity);
 
 // One row per DOF: dof, velocity_correlation, velocity_rmse, position_rmse (units in the header).
 std::string AccuracyCsv(const TrackAccuracy& accuracy);

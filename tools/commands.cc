@@ -5,11 +5,11 @@
 
 #include "common/error.h"
 #include "tools/evaluate_command.h"
-#include "tools/scenario_render.h"
-#include "tools/track_command.h"
-#include "tools/run_command.h"
 #include "tools/ladder.h"
+#include "tools/run_command.h"
+#include "tools/scenario_render.h"
 #include "tools/sweep_command.h"
+#include "tools/track_command.h"
 
 namespace skiskill {
 
@@ -18,7 +18,8 @@ std::function<int()> DefineRunCommand(CLI::App* app) {
   auto backend = std::make_shared<std::string>(std::string(GlBackendName(DefaultGlBackend())));
   auto quiet = std::make_shared<bool>(false);
   auto no_figures = std::make_shared<bool>(false);
-  app->add_option("ladder", request->ladder_path, "ladder file (default: the built-in paper ladder)");
+  app->add_option("ladder", request->ladder_path,
+                  "ladder file (default: the built-in paper ladder)");
   app->add_option("--out", request->out_dir, "output folder")->capture_default_str();
   app->add_option("--jobs", request->jobs, "skiers in parallel (default: the number of cores)");
   app->add_option("--backend", *backend, "GL backend: egl or osmesa")->capture_default_str();
@@ -34,10 +35,12 @@ std::function<int()> DefineRunCommand(CLI::App* app) {
     for (const std::string& preset : report.check_presets) {
       summary += "\n  " + preset + ":";
       for (const std::string& name : *FindRanking(report.tracked, preset)) summary += " " + name;
-      summary += *FindRanking(report.tracked, preset) == report.tracked.expected_order ? "  (as expected)" : "  (NOT as expected)";
+      summary += *FindRanking(report.tracked, preset) == report.tracked.expected_order
+                     ? "  (as expected)"
+                     : "  (NOT as expected)";
     }
-    progress.Message(summary + "\nreport: " + request->out_dir + "/report.html, " + request->out_dir + "/report.json (" +
-                     std::to_string(report.wall_s) + " s)");
+    progress.Message(summary + "\nreport: " + request->out_dir + "/report.html, " +
+                     request->out_dir + "/report.json (" + std::to_string(report.wall_s) + " s)");
     return report.agrees ? 0 : 3;
   };
 }
@@ -51,9 +54,11 @@ std::function<int()> DefineSweepCommand(CLI::App* app) {
   auto merge_sweep = std::make_shared<std::string>();
   auto merge_out = std::make_shared<std::string>();
   app->add_option("sweep", request->sweep_path, "sweep file (YAML)");
-  app->add_option("--out", request->out_dir, "output folder (a finished cell there is not run again)");
+  app->add_option("--out", request->out_dir,
+                  "output folder (a finished cell there is not run again)");
   app->add_option("--jobs", request->jobs, "cells in parallel (default: the number of cores)");
-  app->add_option("--shard", *shard, "i/N: run every N-th cell from cell i (for a job array)")->capture_default_str();
+  app->add_option("--shard", *shard, "i/N: run every N-th cell from cell i (for a job array)")
+      ->capture_default_str();
   app->add_flag("--no-figures", *no_figures, "skip the PNG figures");
   app->add_flag("--quiet", *quiet, "no progress lines");
   CLI::App* merge = app->add_subcommand("merge", "join the output folders of a sharded sweep");
@@ -64,11 +69,14 @@ std::function<int()> DefineSweepCommand(CLI::App* app) {
     ProgressReporter progress(*quiet);
     if (merge->parsed()) {
       MergeSweep(*merge_sweep, *merge_dirs, *merge_out, !*no_figures, &progress);
-      progress.Message("merged " + std::to_string(merge_dirs->size()) + " shards into " + *merge_out);
+      progress.Message("merged " + std::to_string(merge_dirs->size()) + " shards into " +
+                       *merge_out);
       return 0;
     }
     if (request->sweep_path.empty() || request->out_dir.empty()) {
-      throw InputError("", "arguments", "usage: skiskill sweep SWEEP.yaml --out DIR  (or: skiskill sweep merge ...)");
+      throw InputError(
+          "", "arguments",
+          "usage: skiskill sweep SWEEP.yaml --out DIR  (or: skiskill sweep merge ...)");
     }
     const size_t slash = shard->find('/');
     try {
@@ -80,8 +88,9 @@ std::function<int()> DefineSweepCommand(CLI::App* app) {
     }
     request->figures = !*no_figures;
     const SweepSummary summary = RunSweep(*request, &progress);
-    progress.Message("sweep: " + std::to_string(summary.cells_run) + " cells run, " + std::to_string(summary.cells_skipped) +
-                     " already done, " + std::to_string(summary.cells_failed) + " failed; " + request->out_dir +
+    progress.Message("sweep: " + std::to_string(summary.cells_run) + " cells run, " +
+                     std::to_string(summary.cells_skipped) + " already done, " +
+                     std::to_string(summary.cells_failed) + " failed; " + request->out_dir +
                      "/sweep.csv, summary.json (" + std::to_string(summary.wall_s) + " s)");
     return 0;
   };
@@ -93,12 +102,15 @@ std::function<int()> DefineRenderCommand(CLI::App* app) {
   auto no_truth = std::make_shared<bool>(false);
   auto quiet = std::make_shared<bool>(false);
   app->add_option("scenario", request->scenario_path, "scenario file (YAML)");
-  app->add_option("--trajectory", request->trajectory_path, "trajectory CSV to render instead of a scenario");
+  app->add_option("--trajectory", request->trajectory_path,
+                  "trajectory CSV to render instead of a scenario");
   app->add_option("--out", request->out_dir, "output frames folder")->required();
-  app->add_option("--camera", request->camera_path, "camera.json for --trajectory (default: DESIGN.md's camera)");
+  app->add_option("--camera", request->camera_path,
+                  "camera.json for --trajectory (default: DESIGN.md's camera)");
   app->add_option("--body", request->body_model_path, "body model file")->capture_default_str();
   app->add_option("--backend", *backend, "GL backend: egl or osmesa")->capture_default_str();
-  app->add_option("--overlay-every", request->overlay_every, "write overlay/ (model outline) every N frames");
+  app->add_option("--overlay-every", request->overlay_every,
+                  "write overlay/ (model outline) every N frames");
   app->add_flag("--no-ground-truth", *no_truth, "skip parts/, depth/ and flow/");
   app->add_flag("--quiet", *quiet, "no progress lines");
   return [=] {
@@ -106,8 +118,9 @@ std::function<int()> DefineRenderCommand(CLI::App* app) {
     request->ground_truth = !*no_truth;
     ProgressReporter progress(*quiet);
     const RenderResult result = RunRender(*request, &progress);
-    progress.Message("rendered " + std::to_string(result.frames) + " frames into " + request->out_dir + " (" +
-                     std::to_string(result.render_ms / std::max(1, result.frames)) + " ms/frame rendering)");
+    progress.Message(
+        "rendered " + std::to_string(result.frames) + " frames into " + request->out_dir + " (" +
+        std::to_string(result.render_ms / std::max(1, result.frames)) + " ms/frame rendering)");
     return 0;
   };
 }
@@ -120,25 +133,44 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
   TrackerOptions& o = request->options;
   app->add_option("input", request->input, "frames folder (DESIGN.md) or video file")->required();
   app->add_option("--out", request->out_dir, "output folder")->required();
-  app->add_option("--init", request->init_path, "first pose: a trajectory CSV with one row (default: truth.csv's first row)");
-  app->add_option("--init-perturb", request->init_perturb_rad, "without --init: every angle of truth's first row off by this, rad");
+  app->add_option("--init", request->init_path,
+                  "first pose: a trajectory CSV with one row (default: truth.csv's first row)");
+  app->add_option("--init-perturb", request->init_perturb_rad,
+                  "without --init: every angle of truth's first row off by this, rad");
   app->add_option("--camera", request->camera_path, "camera.json for a video file");
   app->add_option("--body", request->body_model_path, "body model file")->capture_default_str();
   app->add_option("--backend", *backend, "GL backend: egl or osmesa")->capture_default_str();
   app->add_option("--overlay-every", request->overlay_every, "write overlay/ every N frames");
   app->add_option("--levels", o.pyramid_levels, "pyramid levels")->capture_default_str();
-  app->add_option("--iterations", o.iterations_per_level, "Gauss-Newton iterations per coarse level")->capture_default_str();
-  app->add_option("--fine-iterations", o.fine_iterations, "Gauss-Newton iterations at the two finest levels")->capture_default_str();
-  app->add_option("--step", o.sample_step_px, "surface point grid step, pixels")->capture_default_str();
-  app->add_option("--anchor-weight", o.anchor_weight, "weight of the first-frame appearance")->capture_default_str();
-  app->add_option("--edge-margin", o.edge_margin_px, "drop points this close to a silhouette, pixels")->capture_default_str();
+  app->add_option("--iterations", o.iterations_per_level,
+                  "Gauss-Newton iterations per coarse level")
+      ->capture_default_str();
+  app->add_option("--fine-iterations", o.fine_iterations,
+                  "Gauss-Newton iterations at the two finest levels")
+      ->capture_default_str();
+  app->add_option("--step", o.sample_step_px, "surface point grid step, pixels")
+      ->capture_default_str();
+  app->add_option("--anchor-weight", o.anchor_weight, "weight of the first-frame appearance")
+      ->capture_default_str();
+  app->add_option("--edge-margin", o.edge_margin_px,
+                  "drop points this close to a silhouette, pixels")
+      ->capture_default_str();
   app->add_option("--huber", o.huber_k, "Huber threshold in robust scales")->capture_default_str();
-  app->add_option("--smoothing", o.smoother.strength, "Kalman smoothing strength (measurement variance x this)")->capture_default_str();
-  app->add_option("--accel-sigma", o.smoother.accel_sigma_rad, "Kalman process noise on rotations, rad/s^2/sqrt(Hz)")->capture_default_str();
-  app->add_option("--accel-sigma-m", o.smoother.accel_sigma_m, "Kalman process noise on translations, m/s^2/sqrt(Hz)")->capture_default_str();
-  app->add_option("--prior", o.prior_accel_rad, "constant-velocity prior on rotations, rad/s^2")->capture_default_str();
-  app->add_option("--prior-m", o.prior_accel_m, "constant-velocity prior on translations, m/s^2")->capture_default_str();
-  app->add_flag("--no-smooth", *no_smooth, "no Kalman / RTS smoothing: central differences of the raw track");
+  app->add_option("--smoothing", o.smoother.strength,
+                  "Kalman smoothing strength (measurement variance x this)")
+      ->capture_default_str();
+  app->add_option("--accel-sigma", o.smoother.accel_sigma_rad,
+                  "Kalman process noise on rotations, rad/s^2/sqrt(Hz)")
+      ->capture_default_str();
+  app->add_option("--accel-sigma-m", o.smoother.accel_sigma_m,
+                  "Kalman process noise on translations, m/s^2/sqrt(Hz)")
+      ->capture_default_str();
+  app->add_option("--prior", o.prior_accel_rad, "constant-velocity prior on rotations, rad/s^2")
+      ->capture_default_str();
+  app->add_option("--prior-m", o.prior_accel_m, "constant-velocity prior on translations, m/s^2")
+      ->capture_default_str();
+  app->add_flag("--no-smooth", *no_smooth,
+                "no Kalman / RTS smoothing: central differences of the raw track");
   app->add_flag("--quiet", *quiet, "no progress lines");
   return [=] {
     request->options.backend = ParseGlBackend(*backend);
@@ -146,12 +178,14 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
     ProgressReporter progress(*quiet);
     const TrackResult result = RunTrack(*request, &progress);
     if (result.lost) {
-      std::cerr << "skiskill track: failed: " << result.message << " (frames so far written to " << request->out_dir
-                << ", marked in diagnostics.csv)\n";
+      std::cerr << "skiskill track: failed: " << result.message << " (frames so far written to "
+                << request->out_dir << ", marked in diagnostics.csv)\n";
       return 1;
     }
-    progress.Message("tracked " + std::to_string(result.frames.size()) + " frames into " + request->out_dir + " (" +
-                     std::to_string(result.track_ms / std::max<size_t>(1, result.frames.size() - 1)) + " ms/frame)");
+    progress.Message(
+        "tracked " + std::to_string(result.frames.size()) + " frames into " + request->out_dir +
+        " (" + std::to_string(result.track_ms / std::max<size_t>(1, result.frames.size() - 1)) +
+        " ms/frame)");
     return 0;
   };
 }
@@ -163,14 +197,21 @@ std::function<int()> DefineEvaluateCommand(CLI::App* app) {
   auto velocities = std::make_shared<std::vector<std::string>>();
   auto trajectories = std::make_shared<std::vector<std::string>>();
   auto names = std::make_shared<std::vector<std::string>>();
-  CLI::Option* velocity = app->add_option("--velocity", *velocities, "a skier's velocity CSV (repeatable)");
-  CLI::Option* trajectory = app->add_option("--trajectory", *trajectories, "a skier's trajectory CSV (repeatable)");
-  CLI::Option* name = app->add_option("--name", *names, "the name of the skier given just before (repeatable)");
-  app->add_option("--ladder", request->ladder_path, "a ladder: its skiers' true motion and expected order");
+  CLI::Option* velocity =
+      app->add_option("--velocity", *velocities, "a skier's velocity CSV (repeatable)");
+  CLI::Option* trajectory =
+      app->add_option("--trajectory", *trajectories, "a skier's trajectory CSV (repeatable)");
+  CLI::Option* name =
+      app->add_option("--name", *names, "the name of the skier given just before (repeatable)");
+  app->add_option("--ladder", request->ladder_path,
+                  "a ladder: its skiers' true motion and expected order");
   app->add_option("--expected-order", request->expected_order, "skier names, best first");
   app->add_option("--weights", request->weights_path, "custom eq. 12 weights (YAML: alpha, beta)");
-  app->add_option("--period", request->options.period_s, "slalom period in seconds (default: found in the data)");
-  app->add_option("--preset", *preset, "print only this preset's ranking to stderr (similarity, smoothness, combined, ...)");
+  app->add_option("--period", request->options.period_s,
+                  "slalom period in seconds (default: found in the data)");
+  app->add_option(
+      "--preset", *preset,
+      "print only this preset's ranking to stderr (similarity, smoothness, combined, ...)");
   app->add_flag("--csv", *csv, "a CSV table instead of JSON");
   return [=] {
     // Inputs in command-line order; each --name names the input just before it.
@@ -182,7 +223,8 @@ std::function<int()> DefineEvaluateCommand(CLI::App* app) {
         request->inputs.push_back({(*trajectories)[next_trajectory++], true, ""});
       } else if (option == name) {
         if (request->inputs.empty() || !request->inputs.back().name.empty()) {
-          throw InputError("", "--name", "each --name must follow its own --velocity or --trajectory");
+          throw InputError("", "--name",
+                           "each --name must follow its own --velocity or --trajectory");
         }
         request->inputs.back().name = (*names)[next_name++];
       }

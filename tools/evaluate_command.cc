@@ -23,7 +23,9 @@ EvaluationReport RunEvaluate(const EvaluateRequest& request) {
     motions.push_back(input.is_trajectory ? MotionFromTrajectoryCsv(input.path, name)
                                           : MotionFromVelocityCsv(input.path, name));
   }
-  if (motions.empty()) throw InputError("", "arguments", "nothing to evaluate: give --velocity, --trajectory or --ladder");
+  if (motions.empty())
+    throw InputError("", "arguments",
+                     "nothing to evaluate: give --velocity, --trajectory or --ladder");
   std::optional<Weights> weights;
   if (!request.weights_path.empty()) weights = ReadWeightsFile(request.weights_path);
   return Evaluate(motions, request.options, expected, weights);

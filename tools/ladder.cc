@@ -12,7 +12,9 @@ namespace fs = std::filesystem;
 
 namespace skiskill {
 
-std::string DefaultLadderPath() { return std::string(SKISKILL_SOURCE_DIR) + "/scenarios/paper/ladder.yaml"; }
+std::string DefaultLadderPath() {
+  return std::string(SKISKILL_SOURCE_DIR) + "/scenarios/paper/ladder.yaml";
+}
 
 Ladder LoadLadder(const std::string& path) {
   const YamlMap root(LoadYamlFile(path), path, "");
@@ -27,14 +29,18 @@ Ladder LoadLadder(const std::string& path) {
     skier.name = item.String("name", "");
     if (skier.name.empty()) throw InputError(path, item.Where("name"), "every skier needs a name");
     for (const LadderSkier& other : ladder.skiers) {
-      if (other.name == skier.name) throw InputError(path, item.Where("name"), "duplicate skier name '" + skier.name + "'");
+      if (other.name == skier.name)
+        throw InputError(path, item.Where("name"), "duplicate skier name '" + skier.name + "'");
     }
-    const std::string scenario = item.String("scenario", ""), trajectory = item.String("trajectory", "");
+    const std::string scenario = item.String("scenario", ""),
+                      trajectory = item.String("trajectory", "");
     if (scenario.empty() == trajectory.empty()) {
-      throw InputError(path, item.Where("name"), "skier '" + skier.name + "' needs exactly one of scenario: or trajectory:");
+      throw InputError(path, item.Where("name"),
+                       "skier '" + skier.name + "' needs exactly one of scenario: or trajectory:");
     }
     const std::string& relative = scenario.empty() ? trajectory : scenario;
-    const std::string resolved = fs::path(relative).is_absolute() ? relative : (base / relative).lexically_normal().string();
+    const std::string resolved =
+        fs::path(relative).is_absolute() ? relative : (base / relative).lexically_normal().string();
     if (!fs::is_regular_file(resolved)) {
       throw InputError(path, item.Where(scenario.empty() ? "trajectory" : "scenario"),
                        "skier '" + skier.name + "': no such file " + resolved);
@@ -45,7 +51,8 @@ Ladder LoadLadder(const std::string& path) {
   if (ladder.skiers.empty()) throw InputError(path, "field skiers", "the ladder lists no skiers");
   if (root.Has("check")) {
     const YAML::Node check = root.node()["check"];
-    if (!check.IsSequence()) throw InputError(path, root.Where("check"), "expected a list of presets");
+    if (!check.IsSequence())
+      throw InputError(path, root.Where("check"), "expected a list of presets");
     ladder.check_presets.clear();
     for (const YAML::Node& item : check) {
       const std::string preset = item.as<std::string>();
@@ -57,25 +64,32 @@ Ladder LoadLadder(const std::string& path) {
   }
   if (root.Has("expected_order")) {
     const YAML::Node order = root.node()["expected_order"];
-    if (!order.IsSequence()) throw InputError(path, root.Where("expected_order"), "expected a list of skier names");
+    if (!order.IsSequence())
+      throw InputError(path, root.Where("expected_order"), "expected a list of skier names");
     for (const YAML::Node& item : order) {
       const std::string name = item.as<std::string>();
-      const bool known = std::any_of(ladder.skiers.begin(), ladder.skiers.end(), [&](const LadderSkier& s) { return s.name == name; });
-      if (!known) throw InputError(path, root.Where("expected_order"), "names an unknown skier '" + name + "'");
-      if (std::find(ladder.expected_order.begin(), ladder.expected_order.end(), name) != ladder.expected_order.end()) {
+      const bool known = std::any_of(ladder.skiers.begin(), ladder.skiers.end(),
+                                     [&](const LadderSkier& s) { return s.name == name; });
+      if (!known)
+        throw InputError(path, root.Where("expected_order"),
+                         "names an unknown skier '" + name + "'");
+      if (std::find(ladder.expected_order.begin(), ladder.expected_order.end(), name) !=
+          ladder.expected_order.end()) {
         throw InputError(path, root.Where("expected_order"), "names '" + name + "' twice");
       }
       ladder.expected_order.push_back(name);
     }
     if (ladder.expected_order.size() != ladder.skiers.size()) {
-      throw InputError(path, root.Where("expected_order"), "must name every skier of the ladder once");
+      throw InputError(path, root.Where("expected_order"),
+                       "must name every skier of the ladder once");
     }
   }
   return ladder;
 }
 
 SkierMotion TrueMotion(const LadderSkier& skier, const BodyModel& model) {
-  if (!skier.trajectory_path.empty()) return MotionFromTrajectoryCsv(skier.trajectory_path, skier.name);
+  if (!skier.trajectory_path.empty())
+    return MotionFromTrajectoryCsv(skier.trajectory_path, skier.name);
   const Scenario scenario = LoadScenario(skier.scenario_path);
   const GeneratedMotion motion = Generate(scenario, model);
   SkierMotion result;

@@ -12,7 +12,7 @@ namespace skiskill {
 
 struct LadderSkier {
   std::string name;
-  std::string scenario_path;    // absolute or relative to the working folder; or
+  std::string scenario_path;  // absolute or relative to the working folder; or
   std::string trajectory_path;
 };
 

@@ -21,13 +21,18 @@ struct Command {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"skiskill: judges skill in skiing from video (Kondo et al. 1996), and proves it on synthetic skiers"};
+  CLI::App app{
+      "skiskill: judges skill in skiing from video (Kondo et al. 1996), and proves it on synthetic "
+      "skiers"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "skiskill 0.1.0");
   const Command commands[] = {
-      {"run", "the whole pipeline for every skier of a ladder, then ranks them", skiskill::DefineRunCommand},
-      {"render", "frames and ground truth from a scenario or a trajectory", skiskill::DefineRenderCommand},
-      {"track", "track.csv and velocity.csv from a frames folder or a video file", skiskill::DefineTrackCommand},
+      {"run", "the whole pipeline for every skier of a ladder, then ranks them",
+       skiskill::DefineRunCommand},
+      {"render", "frames and ground truth from a scenario or a trajectory",
+       skiskill::DefineRenderCommand},
+      {"track", "track.csv and velocity.csv from a frames folder or a video file",
+       skiskill::DefineTrackCommand},
       {"evaluate", "scores and ranking as JSON on stdout", skiskill::DefineEvaluateCommand},
       {"sweep", "a sensitivity study over a grid of options", skiskill::DefineSweepCommand},
   };

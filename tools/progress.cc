@@ -6,9 +6,11 @@
 
 namespace skiskill {
 
-ProgressReporter::ProgressReporter(bool quiet) : quiet_(quiet), terminal_(isatty(STDERR_FILENO) != 0) {}
+ProgressReporter::ProgressReporter(bool quiet)
+    : quiet_(quiet), terminal_(isatty(STDERR_FILENO) != 0) {}
 
-void ProgressReporter::Update(const std::string& label, const std::string& stage, int done, int total) {
+void ProgressReporter::Update(const std::string& label, const std::string& stage, int done,
+                              int total) {
   if (quiet_) return;
   const auto now = std::chrono::steady_clock::now();
   std::lock_guard<std::mutex> lock(mutex_);
@@ -25,8 +27,9 @@ void ProgressReporter::Update(const std::string& label, const std::string& stage
   job.last_print = now;
   const double left_s = done > 0 ? elapsed_s * (total - done) / done : 0.0;
   char line[256];
-  std::snprintf(line, sizeof(line), "%-14s %-8s frame %4d/%-4d  %6.1f s%s", label.c_str(), stage.c_str(), done, total,
-                finished ? elapsed_s : left_s, finished ? " taken" : " left ");
+  std::snprintf(line, sizeof(line), "%-14s %-8s frame %4d/%-4d  %6.1f s%s", label.c_str(),
+                stage.c_str(), done, total, finished ? elapsed_s : left_s,
+                finished ? " taken" : " left ");
   if (terminal_) {
     std::fprintf(stderr, "\r%s%s", line, finished ? "\n" : "");
   } else {

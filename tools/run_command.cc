@@ -49,7 +49,8 @@ SkierOutcome RunSkier(const LadderSkier& skier, const BodyModel& model, const Ru
     Scenario scenario = LoadScenario(skier.scenario_path);
     if (request.adjust_scenario) request.adjust_scenario(&scenario);
     const GeneratedMotion motion = Generate(scenario, model);
-    RenderScenarioInto(scenario, model, request.backend, false, 0, frames_dir.string(), skier.name, progress);
+    RenderScenarioInto(scenario, model, request.backend, false, 0, frames_dir.string(), skier.name,
+                       progress);
     truth_position = motion.position;
     truth_velocity = motion.velocity;
     initial_pose = motion.initial_pose;
@@ -65,8 +66,8 @@ SkierOutcome RunSkier(const LadderSkier& skier, const BodyModel& model, const Ru
                    [&](int done, int total) {
                      if (progress) progress->Update(skier.name, "render", done, total);
                    });
-    const SkierMotion differentiated =
-        MotionFromTrajectory(truth_position.t_s, truth_position.values, skier.name, skier.trajectory_path);
+    const SkierMotion differentiated = MotionFromTrajectory(
+        truth_position.t_s, truth_position.values, skier.name, skier.trajectory_path);
     truth_velocity.t_s = truth_position.t_s;
     truth_velocity.values = differentiated.velocity;
     initial_pose = truth_position.values.row(0).transpose();
@@ -86,8 +87,10 @@ SkierOutcome RunSkier(const LadderSkier& skier, const BodyModel& model, const Ru
         if (progress) progress->Update(skier.name, "track", done, total);
       },
       [&](int frame, const cv::Mat& grey, Tracker* tracker) {
-        if (std::find(overlay_frames.begin(), overlay_frames.end(), frame) != overlay_frames.end()) {
-          cv::imwrite((skier_dir / "overlay" / FrameFileName(frame, ".png")).string(), tracker->Overlay(grey));
+        if (std::find(overlay_frames.begin(), overlay_frames.end(), frame) !=
+            overlay_frames.end()) {
+          cv::imwrite((skier_dir / "overlay" / FrameFileName(frame, ".png")).string(),
+                      tracker->Overlay(grey));
         }
       });
   outcome.run.times.track_s = SecondsSince(start);
@@ -101,7 +104,8 @@ SkierOutcome RunSkier(const LadderSkier& skier, const BodyModel& model, const Ru
   WriteTrajectoryCsv(skier_dir / "track_raw.csv", result.raw);
   WriteTrajectoryCsv(skier_dir / "truth.csv", truth_position);
   WriteTrajectoryCsv(skier_dir / "truth_velocity.csv", truth_velocity);
-  outcome.run.accuracy = CompareToTruth(truth_position, truth_velocity, result.position, result.velocity);
+  outcome.run.accuracy =
+      CompareToTruth(truth_position, truth_velocity, result.position, result.velocity);
   WriteFileAtomically(skier_dir / "accuracy.csv", AccuracyCsv(outcome.run.accuracy));
   if (!request.keep_frames) fs::remove_all(frames_dir);
 
@@ -121,7 +125,8 @@ SkierOutcome RunSkier(const LadderSkier& skier, const BodyModel& model, const Ru
 
 RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
   const auto start = std::chrono::steady_clock::now();
-  const Ladder ladder = LoadLadder(request.ladder_path.empty() ? DefaultLadderPath() : request.ladder_path);
+  const Ladder ladder =
+      LoadLadder(request.ladder_path.empty() ? DefaultLadderPath() : request.ladder_path);
   const BodyModel model = LoadBodyModel(DefaultBodyModelPath());
   // Bad input is found before any work: every scenario loads and stays within the joint limits.
   for (const LadderSkier& skier : ladder.skiers) {
@@ -141,13 +146,16 @@ RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
   auto worker = [&] {
     for (int i; (i = next++) < n;) {
       try {
-        outcomes[i] = RunSkier(ladder.skiers[i], model, request, out.path() / "skiers" / ladder.skiers[i].name, progress);
+        outcomes[i] = RunSkier(ladder.skiers[i], model, request,
+                               out.path() / "skiers" / ladder.skiers[i].name, progress);
       } catch (...) {
         errors[i] = std::current_exception();
       }
     }
   };
-  const int jobs = std::clamp(request.jobs > 0 ? request.jobs : static_cast<int>(std::thread::hardware_concurrency()), 1, n);
+  const int jobs = std::clamp(
+      request.jobs > 0 ? request.jobs : static_cast<int>(std::thread::hardware_concurrency()), 1,
+      n);
   std::vector<std::thread> threads;
   for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
   for (std::thread& thread : threads) thread.join();
@@ -183,13 +191,16 @@ RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
   if (request.figures) {
     const auto figures_start = std::chrono::steady_clock::now();
     if (progress) progress->Message("drawing figures and report.html");
-    const std::string command = "/usr/bin/python3 '" + std::string(SKISKILL_SOURCE_DIR) + "/tools/plot_report.py' '" +
-                                out.path().string() + "'";
+    const std::string command = "/usr/bin/python3 '" + std::string(SKISKILL_SOURCE_DIR) +
+                                "/tools/plot_report.py' '" + out.path().string() + "'";
     const int status = std::system(command.c_str());
     if (status != 0) {
       if (progress) {
-        progress->Message("warning: the figures could not be drawn (tools/plot_report.py needs /usr/bin/python3 with "
-                          "matplotlib: apt-get install python3-matplotlib); report.json and scores.csv are complete");
+        progress->Message(
+            "warning: the figures could not be drawn (tools/plot_report.py needs /usr/bin/python3 "
+            "with "
+            "matplotlib: apt-get install python3-matplotlib); report.json and scores.csv are "
+            "complete");
       }
     }
     report.figures_s = SecondsSince(figures_start);
@@ -208,7 +219,9 @@ nlohmann::ordered_json RunReportToJson(const RunReport& report) {
   json["agrees_with_expected_order"] = report.agrees;
   json["matches_truth_ranking"] = report.matches_truth;
   Json truth = ReportToJson(report.truth);
-  json["truth"] = {{"skiers", truth["skiers"]}, {"ranking", truth["ranking"]}, {"agreement", truth["agreement"]}};
+  json["truth"] = {{"skiers", truth["skiers"]},
+                   {"ranking", truth["ranking"]},
+                   {"agreement", truth["agreement"]}};
   Json tracking = Json::array();
   for (const SkierRun& run : report.skiers) {
     const TrackAccuracy& a = run.accuracy;
@@ -224,8 +237,10 @@ nlohmann::ordered_json RunReportToJson(const RunReport& report) {
                         {"max_joint_rmse_deg", a.max_joint_rmse_rad * 180 / M_PI},
                         {"pelvis_rmse_m", a.pelvis_rmse_m},
                         {"velocity_correlation", correlation},
-                        {"seconds", {{"render", run.times.render_s}, {"track", run.times.track_s},
-                                     {"evaluate", run.times.evaluate_s}}}});
+                        {"seconds",
+                         {{"render", run.times.render_s},
+                          {"track", run.times.track_s},
+                          {"evaluate", run.times.evaluate_s}}}});
   }
   json["tracking"] = tracking;
   json["wall_s"] = report.wall_s;

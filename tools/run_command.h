@@ -3,12 +3,11 @@
 // and against the ranking from the ground truth; a report people want to read.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "evaluator/evaluator.h"
-#include <functional>
-
 #include "render/gl_context.h"
 #include "scenarios/scenario.h"
 #include "tools/accuracy.h"
@@ -18,13 +17,13 @@
 namespace skiskill {
 
 struct RunRequest {
-  std::string ladder_path;       // empty: the built-in paper ladder
+  std::string ladder_path;  // empty: the built-in paper ladder
   std::string out_dir = "out";
-  int jobs = 0;                  // skiers in parallel; 0: the number of cores
+  int jobs = 0;  // skiers in parallel; 0: the number of cores
   GlBackend backend = DefaultGlBackend();
-  TrackerOptions tracker;        // (its backend is set from `backend`)
-  bool keep_frames = false;      // keep each skier's rendered frames in the output
-  bool figures = true;           // draw the PNG figures and report.html (tools/plot_report.py)
+  TrackerOptions tracker;    // (its backend is set from `backend`)
+  bool keep_frames = false;  // keep each skier's rendered frames in the output
+  bool figures = true;       // draw the PNG figures and report.html (tools/plot_report.py)
   // Applied to every scenario skier before rendering (a sweep's degradations); identity if empty.
   std::function<void(Scenario*)> adjust_scenario;
 };
@@ -47,7 +46,7 @@ struct RunReport {
   EvaluationReport tracked;  // from the tracked velocities and positions
   EvaluationReport truth;    // from the true ones
   std::vector<std::string> check_presets;
-  bool agrees = false;       // every checked preset's tracked ranking equals expected_order
+  bool agrees = false;         // every checked preset's tracked ranking equals expected_order
   bool matches_truth = false;  // ... and equals the ranking from the truth
   double wall_s = 0;
   double figures_s = 0;

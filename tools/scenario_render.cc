@@ -77,9 +77,9 @@ RenderResult RunRender(const RenderRequest& request, ProgressReporter* progress)
     const Scenario scenario = LoadScenario(request.scenario_path);
     Generate(scenario, model);  // bad input (a joint limit) fails before any folder is made
     StagedDirectory out(request.out_dir);
-    const RenderResult result =
-        RenderScenarioInto(scenario, model, request.backend, request.ground_truth, request.overlay_every,
-                           out.path().string(), request.label.empty() ? scenario.name : request.label, progress);
+    const RenderResult result = RenderScenarioInto(
+        scenario, model, request.backend, request.ground_truth, request.overlay_every,
+        out.path().string(), request.label.empty() ? scenario.name : request.label, progress);
     out.Commit();
     return result;
   }
@@ -92,10 +92,13 @@ RenderResult RunRender(const RenderRequest& request, ProgressReporter* progress)
   }();
   if (outside >= 0) {
     const int dof = FirstDofOutsideLimits(model, truth.values.row(outside).transpose());
-    throw InputError(request.trajectory_path, "line " + std::to_string(outside + 2) + ", column " + std::string(kDofNames[dof]),
-                     "outside the body model's joint limits");
+    throw InputError(
+        request.trajectory_path,
+        "line " + std::to_string(outside + 2) + ", column " + std::string(kDofNames[dof]),
+        "outside the body model's joint limits");
   }
-  Camera camera = request.camera_path.empty() ? DefaultCamera() : ReadCameraJson(request.camera_path);
+  Camera camera =
+      request.camera_path.empty() ? DefaultCamera() : ReadCameraJson(request.camera_path);
   camera.fps = FpsOfUniformTrajectory(truth, request.trajectory_path);
   RenderOptions render_options;
   render_options.backend = request.backend;
@@ -103,10 +106,12 @@ RenderResult RunRender(const RenderRequest& request, ProgressReporter* progress)
   options.ground_truth = request.ground_truth;
   options.overlay_every = request.overlay_every;
   StagedDirectory out(request.out_dir);
-  const std::string label = request.label.empty() ? fs::path(request.trajectory_path).stem().string() : request.label;
-  const SequenceSummary summary = RenderSequence(model, camera, render_options, truth, {}, options, {}, out.path(),
-                                                 [&](int done, int total) {
-                                                   if (progress) progress->Update(label, "render", done, total);
+  const std::string label =
+      request.label.empty() ? fs::path(request.trajectory_path).stem().string() : request.label;
+  const SequenceSummary summary = RenderSequence(model, camera, render_options, truth, {}, options,
+                                                 {}, out.path(), [&](int done, int total) {
+                                                   if (progress)
+                                                     progress->Update(label, "render", done, total);
                                                  });
   out.Commit();
   return {summary.frames, summary.render_ms, summary.write_ms};

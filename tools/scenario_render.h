@@ -22,12 +22,12 @@ struct RenderRequest {
   std::string scenario_path;    // a scenario file, or
   std::string trajectory_path;  // a trajectory CSV (uniform t from 0)
   std::string out_dir;
-  std::string camera_path;      // trajectory mode: camera.json to use (default: DESIGN.md's)
+  std::string camera_path;  // trajectory mode: camera.json to use (default: DESIGN.md's)
   std::string body_model_path = DefaultBodyModelPath();
   GlBackend backend = DefaultGlBackend();
-  bool ground_truth = true;     // parts/, depth/, flow/
-  int overlay_every = 0;        // overlay/ every N frames; 0 none
-  std::string label;            // for progress lines
+  bool ground_truth = true;  // parts/, depth/, flow/
+  int overlay_every = 0;     // overlay/ every N frames; 0 none
+  std::string label;         // for progress lines
 };
 
 struct RenderResult {

@@ -27,9 +27,9 @@ struct SweepCell {
 struct Sweep {
   std::string name;
   std::string path;
-  std::string ladder_path;                   // absolute, or relative to the working folder
-  std::vector<std::string> factors;          // in the file's order
-  std::vector<std::vector<double>> levels;   // per factor, in the file's order (grid)
+  std::string ladder_path;                  // absolute, or relative to the working folder
+  std::vector<std::string> factors;         // in the file's order
+  std::vector<std::vector<double>> levels;  // per factor, in the file's order (grid)
   std::vector<SweepCell> cells;
 };
 
@@ -61,7 +61,7 @@ SweepSummary RunSweep(const SweepRequest& request, ProgressReporter* progress);
 
 // Joins shards: every cells/*/cell.json under the given folders into out_dir (as RunSweep does
 // after its cells).
-void MergeSweep(const std::string& sweep_path, const std::vector<std::string>& shard_dirs, const std::string& out_dir,
-                bool figures, ProgressReporter* progress);
+void MergeSweep(const std::string& sweep_path, const std::vector<std::string>& shard_dirs,
+                const std::string& out_dir, bool figures, ProgressReporter* progress);
 
 }  // namespace skiskill

@@ -16,7 +16,8 @@ DofVector InitialPose(const TrackRequest& request, const BodyModel& model) {
   if (path.empty()) {
     path = (fs::path(request.input) / "truth.csv").string();
     if (!fs::is_regular_file(path)) {
-      throw InputError(request.input, "", "no --init POSE.csv given and no truth.csv to take the first pose from");
+      throw InputError(request.input, "",
+                       "no --init POSE.csv given and no truth.csv to take the first pose from");
     }
   }
   const Trajectory pose = ReadTrajectoryCsv(path, 1);
@@ -26,7 +27,8 @@ DofVector InitialPose(const TrackRequest& request, const BodyModel& model) {
   }
   const int outside = FirstDofOutsideLimits(model, q, 1e-6);
   if (outside >= 0 && !request.init_path.empty()) {
-    throw InputError(path, "column " + std::string(kDofNames[outside]), "the first pose is outside the joint limits");
+    throw InputError(path, "column " + std::string(kDofNames[outside]),
+                     "the first pose is outside the joint limits");
   }
   return ClampToLimits(model, q);
 }
@@ -38,7 +40,8 @@ TrackResult RunTrack(const TrackRequest& request, ProgressReporter* progress) {
   const DofVector initial = InitialPose(request, model);
   StagedDirectory out(request.out_dir);
   if (request.overlay_every > 0) fs::create_directories(out.path() / "overlay");
-  const std::string label = request.label.empty() ? fs::path(request.input).filename().string() : request.label;
+  const std::string label =
+      request.label.empty() ? fs::path(request.input).filename().string() : request.label;
   TrackResult result = TrackFrames(
       model, source.get(), initial, request.options,
       [&](int done, int total) {
@@ -46,7 +49,8 @@ TrackResult RunTrack(const TrackRequest& request, ProgressReporter* progress) {
       },
       [&](int frame, const cv::Mat& grey, Tracker* tracker) {
         if (request.overlay_every > 0 && frame % request.overlay_every == 0) {
-          cv::imwrite((out.path() / "overlay" / FrameFileName(frame, ".png")).string(), tracker->Overlay(grey));
+          cv::imwrite((out.path() / "overlay" / FrameFileName(frame, ".png")).string(),
+                      tracker->Overlay(grey));
         }
       });
   WriteTrajectoryCsv(out.path() / "track.csv", result.position);

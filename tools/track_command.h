@@ -16,9 +16,9 @@ struct TrackRequest {
   double init_perturb_rad = 0;  // without --init: truth.csv's first row, every angle off by this
   std::string out_dir;
   std::string body_model_path = DefaultBodyModelPath();
-  int overlay_every = 0;        // overlay/ every N frames; 0 none
+  int overlay_every = 0;  // overlay/ every N frames; 0 none
   TrackerOptions options;
-  std::string label;            // for progress lines
+  std::string label;  // for progress lines
 };
 
 // The first pose: --init, or the first row of DIR/truth.csv (synthetic frames only) with every

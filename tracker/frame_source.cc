@@ -14,9 +14,10 @@ namespace {
 
 void CheckSize(const cv::Mat& grey, const Camera& camera, const std::string& name) {
   if (grey.cols != camera.width || grey.rows != camera.height) {
-    throw InputError(name, "", "frame is " + std::to_string(grey.cols) + "x" + std::to_string(grey.rows) +
-                                   ", the camera says " + std::to_string(camera.width) + "x" +
-                                   std::to_string(camera.height) + " (all frames must have one size)");
+    throw InputError(name, "",
+                     "frame is " + std::to_string(grey.cols) + "x" + std::to_string(grey.rows) +
+                         ", the camera says " + std::to_string(camera.width) + "x" +
+                         std::to_string(camera.height) + " (all frames must have one size)");
   }
 }
 
@@ -48,7 +49,8 @@ class VideoSource final : public FrameSource {
     camera_ = camera;
     if (!capture_.isOpened()) throw InputError(path, "", "cannot open the video");
     if (camera_.fps <= 0) camera_.fps = capture_.get(cv::CAP_PROP_FPS);
-    if (!(camera_.fps > 0)) throw InputError(path, "", "the video has no frame rate; give it in camera.json");
+    if (!(camera_.fps > 0))
+      throw InputError(path, "", "the video has no frame rate; give it in camera.json");
   }
   bool Next(cv::Mat* grey) override {
     cv::Mat frame;
@@ -76,13 +78,15 @@ class VideoSource final : public FrameSource {
 
 std::unique_ptr<FrameSource> OpenFramesFolder(const std::string& dir_name) {
   const fs::path dir(dir_name);
-  if (!fs::is_regular_file(dir / "camera.json")) throw InputError(dir_name, "", "no camera.json in the frames folder");
+  if (!fs::is_regular_file(dir / "camera.json"))
+    throw InputError(dir_name, "", "no camera.json in the frames folder");
   if (!fs::is_directory(dir / "frames")) throw InputError(dir_name, "", "no frames/ folder");
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(dir / "frames")) {
     const std::string extension = entry.path().extension().string();
     if (entry.is_regular_file() && entry.path().filename().string()[0] != '.' &&
-        (extension == ".png" || extension == ".jpg" || extension == ".jpeg" || extension == ".tif" || extension == ".tiff")) {
+        (extension == ".png" || extension == ".jpg" || extension == ".jpeg" ||
+         extension == ".tif" || extension == ".tiff")) {
       files.push_back(entry.path());
     }
   }
@@ -100,7 +104,8 @@ std::unique_ptr<FrameSource> OpenFrames(const std::string& path, const std::stri
   if (!fs::exists(path)) throw InputError(path, "", "no such frames folder or video file");
   std::string camera_file = camera_path;
   if (camera_file.empty()) camera_file = (fs::path(path).parent_path() / "camera.json").string();
-  if (!fs::exists(camera_file)) throw InputError(path, "", "a video needs a camera: --camera camera.json");
+  if (!fs::exists(camera_file))
+    throw InputError(path, "", "a video needs a camera: --camera camera.json");
   return OpenVideo(path, ReadCameraJson(camera_file));
 }
 

@@ -6,15 +6,17 @@
 namespace skiskill {
 
 bool SmootherOptions::Check(std::string* why) const {
-  if (!(accel_sigma_rad > 0 && accel_sigma_m > 0)) return *why = "accel sigmas must be positive", false;
+  if (!(accel_sigma_rad > 0 && accel_sigma_m > 0))
+    return *why = "accel sigmas must be positive", false;
   if (!(strength > 0)) return *why = "smoothing strength must be positive", false;
-  if (!(min_sigma_rad > 0 && min_sigma_m > 0)) return *why = "minimum sigmas must be positive", false;
+  if (!(min_sigma_rad > 0 && min_sigma_m > 0))
+    return *why = "minimum sigmas must be positive", false;
   return true;
 }
 
 void SmoothTrajectory(double dt, const Eigen::MatrixXd& q, const Eigen::MatrixXd& sigma,
-                      const std::vector<bool>& translation, const SmootherOptions& options, Eigen::MatrixXd* q_smooth,
-                      Eigen::MatrixXd* q_dot_smooth) {
+                      const std::vector<bool>& translation, const SmootherOptions& options,
+                      Eigen::MatrixXd* q_smooth, Eigen::MatrixXd* q_dot_smooth) {
   const int n = static_cast<int>(q.rows()), dofs = static_cast<int>(q.cols());
   q_smooth->resize(n, dofs);
   q_dot_smooth->resize(n, dofs);

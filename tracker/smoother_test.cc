@@ -33,7 +33,8 @@ TEST_CASE("the RTS smoother recovers the velocity of a noisy sinusoid", "[tracke
   options.strength = 10;
   Eigen::MatrixXd smoother_velocity;
   SmoothTrajectory(dt, q, sigma, {false}, options, &smooth, &smoother_velocity);
-  CHECK(smoother_velocity.col(0).cwiseAbs().maxCoeff() > 0.8 * truth_velocity.cwiseAbs().maxCoeff());
+  CHECK(smoother_velocity.col(0).cwiseAbs().maxCoeff() >
+        0.8 * truth_velocity.cwiseAbs().maxCoeff());
 }
 
 TEST_CASE("with exact measurements the smoother returns them", "[tracker]") {

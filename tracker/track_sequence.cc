@@ -25,11 +25,13 @@ TrackResult TrackFrames(const BodyModel& model, FrameSource* source, const DofVe
   while (source->Next(&grey)) {
     const auto start = std::chrono::steady_clock::now();
     FrameSummary summary = tracker.Track(grey);
-    result.track_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    result.track_ms +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     result.frames.push_back(summary);
     if (summary.status == TrackStatus::kLost) {
       result.lost = true;
-      result.message = "track lost at frame " + std::to_string(summary.frame) + ": " + summary.message;
+      result.message =
+          "track lost at frame " + std::to_string(summary.frame) + ": " + summary.message;
       break;
     }
     poses.push_back(tracker.pose());
@@ -51,7 +53,8 @@ TrackResult TrackFrames(const BodyModel& model, FrameSource* source, const DofVe
   if (options.smooth && n >= 2) {
     std::vector<bool> translation(kNumDofs);
     for (int d = 0; d < kNumDofs; ++d) translation[d] = IsTranslationDof(d);
-    SmoothTrajectory(dt, q, sigma, translation, options.smoother, &result.position.values, &result.velocity.values);
+    SmoothTrajectory(dt, q, sigma, translation, options.smoother, &result.position.values,
+                     &result.velocity.values);
   } else {
     result.position.values = q;
     result.velocity.values = Eigen::MatrixXd::Zero(n, kNumDofs);
@@ -66,7 +69,8 @@ TrackResult TrackFrames(const BodyModel& model, FrameSource* source, const DofVe
 std::string DiagnosticsCsv(const std::vector<FrameSummary>& frames) {
   std::ostringstream out;
   out.precision(8);
-  out << "frame,t,status,points,anchor_points,residual_rms,condition_number,render_ms,solve_ms,message";
+  out << "frame,t,status,points,anchor_points,residual_rms,condition_number,render_ms,solve_ms,"
+         "message";
   for (std::string_view name : kDofNames) out << ",se." << name;
   out << "\n";
   for (const FrameSummary& f : frames) {
@@ -74,9 +78,9 @@ std::string DiagnosticsCsv(const std::vector<FrameSummary>& frames) {
     for (char& c : message) {
       if (c == ',' || c == '\n') c = ';';
     }
-    out << f.frame << "," << f.t_s << "," << TrackStatusName(f.status) << "," << f.points_used << ","
-        << f.anchor_points << "," << f.residual_rms << "," << f.condition_number << "," << f.render_ms << ","
-        << f.solve_ms << "," << message;
+    out << f.frame << "," << f.t_s << "," << TrackStatusName(f.status) << "," << f.points_used
+        << "," << f.anchor_points << "," << f.residual_rms << "," << f.condition_number << ","
+        << f.render_ms << "," << f.solve_ms << "," << message;
     for (double se : f.standard_error) out << "," << se;
     out << "\n";
   }

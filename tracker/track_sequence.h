@@ -13,9 +13,9 @@
 namespace skiskill {
 
 struct TrackResult {
-  Trajectory raw;       // the per-frame solves
-  Trajectory position;  // smoothed: track.csv
-  Trajectory velocity;  // velocity.csv
+  Trajectory raw;                    // the per-frame solves
+  Trajectory position;               // smoothed: track.csv
+  Trajectory velocity;               // velocity.csv
   std::vector<FrameSummary> frames;  // one per frame read, the lost one included
   bool lost = false;
   std::string message;  // why it was lost

@@ -15,10 +15,12 @@ namespace {
 constexpr int kMaxLevels = 7;
 constexpr double kDepthToleranceM = 0.02;  // an anchor is visible where the render's depth agrees
 constexpr size_t kNoiseFloorFrames = 5;    // first frames whose residual sets the noise floor
-constexpr double kFirstStepPriorScale = 0.01;  // on the pelvis translation, first step (no velocity yet)
+constexpr double kFirstStepPriorScale =
+    0.01;  // on the pelvis translation, first step (no velocity yet)
 
 double MsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
 }
 
 // Bilinear sample of a CV_32F image at (x, y); the caller keeps 0 <= x < cols-1, 0 <= y < rows-1.
@@ -41,23 +43,32 @@ double Median(std::vector<double>* values) {
 
 const char* TrackStatusName(TrackStatus status) {
   switch (status) {
-    case TrackStatus::kOk: return "ok";
-    case TrackStatus::kWeak: return "weak";
-    case TrackStatus::kLost: return "lost";
+    case TrackStatus::kOk:
+      return "ok";
+    case TrackStatus::kWeak:
+      return "weak";
+    case TrackStatus::kLost:
+      return "lost";
   }
   return "?";
 }
 
 bool TrackerOptions::Check(std::string* why) const {
-  if (pyramid_levels < 1 || pyramid_levels > kMaxLevels) return *why = "pyramid_levels must be in [1, 7]", false;
-  if (iterations_per_level < 1 || iterations_per_level > 50) return *why = "iterations_per_level must be in [1, 50]", false;
-  if (fine_iterations < 1 || fine_iterations > 50) return *why = "fine_iterations must be in [1, 50]", false;
-  if (sample_step_px < 1 || sample_step_px > 16) return *why = "sample_step_px must be in [1, 16]", false;
-  if (edge_margin_px < 0 || edge_margin_px > 10) return *why = "edge_margin_px must be in [0, 10]", false;
+  if (pyramid_levels < 1 || pyramid_levels > kMaxLevels)
+    return *why = "pyramid_levels must be in [1, 7]", false;
+  if (iterations_per_level < 1 || iterations_per_level > 50)
+    return *why = "iterations_per_level must be in [1, 50]", false;
+  if (fine_iterations < 1 || fine_iterations > 50)
+    return *why = "fine_iterations must be in [1, 50]", false;
+  if (sample_step_px < 1 || sample_step_px > 16)
+    return *why = "sample_step_px must be in [1, 16]", false;
+  if (edge_margin_px < 0 || edge_margin_px > 10)
+    return *why = "edge_margin_px must be in [0, 10]", false;
   if (!(huber_k > 0)) return *why = "huber_k must be positive", false;
   if (!(min_scale_grey > 0)) return *why = "min_scale_grey must be positive", false;
   if (!(min_part_width_px >= 0)) return *why = "min_part_width_px must be >= 0", false;
-  if (!(prior_accel_rad > 0 && prior_accel_m > 0)) return *why = "prior accelerations must be positive", false;
+  if (!(prior_accel_rad > 0 && prior_accel_m > 0))
+    return *why = "prior accelerations must be positive", false;
   if (!(damping >= 0)) return *why = "damping must be >= 0", false;
   if (!(anchor_weight >= 0)) return *why = "anchor_weight must be >= 0", false;
   if (!(lost_residual_grey > 0)) return *why = "lost_residual_grey must be positive", false;
@@ -69,9 +80,9 @@ bool TrackerOptions::Check(std::string* why) const {
 // A frame as float images per pyramid level, with central-difference gradients, interleaved as
 // (I, dI/dx, dI/dy) so that one bilinear lookup reads all three.
 struct Tracker::Pyramid {
-  std::vector<cv::Mat> image;                // CV_32F
-  std::vector<cv::Mat> image_and_gradient;   // CV_32FC3
-  std::vector<Camera> camera;                // the camera at each level
+  std::vector<cv::Mat> image;               // CV_32F
+  std::vector<cv::Mat> image_and_gradient;  // CV_32FC3
+  std::vector<Camera> camera;               // the camera at each level
 };
 
 struct Tracker::SurfacePoint {
@@ -98,11 +109,13 @@ inline void Bilinear3(const cv::Mat& image, double x, double y, float out[3]) {
   const float* row0 = image.ptr<float>(y0) + 3 * x0;
   const float* row1 = image.ptr<float>(y0 + 1) + 3 * x0;
   const float w00 = (1 - ax) * (1 - ay), w01 = ax * (1 - ay), w10 = (1 - ax) * ay, w11 = ax * ay;
-  for (int c = 0; c < 3; ++c) out[c] = w00 * row0[c] + w01 * row0[3 + c] + w10 * row1[c] + w11 * row1[3 + c];
+  for (int c = 0; c < 3; ++c)
+    out[c] = w00 * row0[c] + w01 * row0[3 + c] + w10 * row1[c] + w11 * row1[3 + c];
 }
 
-void BuildPyramid(const cv::Mat& grey, const Camera& camera, int levels, std::vector<cv::Mat>* image,
-                  std::vector<cv::Mat>* image_and_gradient, std::vector<Camera>* cameras) {
+void BuildPyramid(const cv::Mat& grey, const Camera& camera, int levels,
+                  std::vector<cv::Mat>* image, std::vector<cv::Mat>* image_and_gradient,
+                  std::vector<Camera>* cameras) {
   image->resize(levels);
   image_and_gradient->resize(levels);
   cameras->resize(levels);
@@ -116,8 +129,10 @@ void BuildPyramid(const cv::Mat& grey, const Camera& camera, int levels, std::ve
   for (int l = 0; l < levels; ++l) {
     cv::Mat channels[3];
     channels[0] = (*image)[l];
-    cv::filter2D((*image)[l], channels[1], CV_32F, kernel, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
-    cv::filter2D((*image)[l], channels[2], CV_32F, kernel.t(), cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+    cv::filter2D((*image)[l], channels[1], CV_32F, kernel, cv::Point(-1, -1), 0,
+                 cv::BORDER_REPLICATE);
+    cv::filter2D((*image)[l], channels[2], CV_32F, kernel.t(), cv::Point(-1, -1), 0,
+                 cv::BORDER_REPLICATE);
     cv::merge(channels, 3, (*image_and_gradient)[l]);
   }
 }
@@ -198,7 +213,8 @@ void Tracker::RenderVisibility(const DofVector& q, Visibility* v) {
   v->interior = (low == high) & (v->part_id > 0);
 }
 
-void Tracker::CollectPoints(const Visibility& v, const Pyramid& pyramid, std::vector<SurfacePoint>* points) const {
+void Tracker::CollectPoints(const Visibility& v, const Pyramid& pyramid,
+                            std::vector<SurfacePoint>* points) const {
   points->clear();
   if (v.empty) return;
   const Eigen::Isometry3d world_from_cam = camera_.cam_from_world.inverse();
@@ -211,7 +227,8 @@ void Tracker::CollectPoints(const Visibility& v, const Pyramid& pyramid, std::ve
       const int u = c + v.x0, w = r + v.y0;  // image pixel
       if (u < 1 || w < 1 || u >= camera_.width - 1 || w >= camera_.height - 1) continue;
       const double z = v.depth_m.at<float>(r, c);
-      const Eigen::Vector3d point_in_cam((u - camera_.cx) / camera_.fx * z, (w - camera_.cy) / camera_.fy * z, z);
+      const Eigen::Vector3d point_in_cam((u - camera_.cx) / camera_.fx * z,
+                                         (w - camera_.cy) / camera_.fy * z, z);
       SurfacePoint point;
       point.part = v.part_id.at<std::uint8_t>(r, c) - 1;
       point.point_in_part = part_from_world[point.part] * (world_from_cam * point_in_cam);
@@ -219,7 +236,8 @@ void Tracker::CollectPoints(const Visibility& v, const Pyramid& pyramid, std::ve
       for (int l = 0; l < options_.pyramid_levels; ++l) {
         const Camera& camera = pyramid.camera[l];
         const Eigen::Vector2d pixel = camera.ProjectFromCam(point_in_cam);
-        if (pixel.x() < 0 || pixel.y() < 0 || pixel.x() >= camera.width - 1 || pixel.y() >= camera.height - 1) {
+        if (pixel.x() < 0 || pixel.y() < 0 || pixel.x() >= camera.width - 1 ||
+            pixel.y() >= camera.height - 1) {
           inside = false;
           break;
         }
@@ -235,12 +253,15 @@ void Tracker::SelectVisibleAnchors(const Visibility& v) {
   if (v.empty || options_.anchor_weight <= 0) return;
   for (int i = 0; i < static_cast<int>(anchors_.size()); ++i) {
     const SurfacePoint& anchor = anchors_[i];
-    const Eigen::Vector3d point_in_cam = v.roi_camera.cam_from_world * (v.pose.world_from_part[anchor.part] * anchor.point_in_part);
+    const Eigen::Vector3d point_in_cam =
+        v.roi_camera.cam_from_world * (v.pose.world_from_part[anchor.part] * anchor.point_in_part);
     if (point_in_cam.z() <= 0) continue;
     const Eigen::Vector2d pixel = v.roi_camera.ProjectFromCam(point_in_cam);
-    const int c = static_cast<int>(std::lround(pixel.x())), r = static_cast<int>(std::lround(pixel.y()));
+    const int c = static_cast<int>(std::lround(pixel.x())),
+              r = static_cast<int>(std::lround(pixel.y()));
     if (c < 0 || r < 0 || c >= v.part_id.cols || r >= v.part_id.rows) continue;
-    if (!v.interior.at<std::uint8_t>(r, c) || v.part_id.at<std::uint8_t>(r, c) != anchor.part + 1) continue;
+    if (!v.interior.at<std::uint8_t>(r, c) || v.part_id.at<std::uint8_t>(r, c) != anchor.part + 1)
+      continue;
     if (std::abs(v.depth_m.at<float>(r, c) - point_in_cam.z()) > kDepthToleranceM) continue;
     visible_anchors_.push_back(i);
   }
@@ -250,15 +271,17 @@ FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_p
   pose_ = previous_pose_ = ClampToLimits(model_, initial_pose);
   frame_ = 0;
   early_residuals_.clear();
-  BuildPyramid(grey, camera_, options_.pyramid_levels, &current_->image, &current_->image_and_gradient,
-               &current_->camera);
+  BuildPyramid(grey, camera_, options_.pyramid_levels, &current_->image,
+               &current_->image_and_gradient, &current_->camera);
   const auto start = std::chrono::steady_clock::now();
   RenderVisibility(pose_, visibility_.get());
-  if (visibility_->empty) throw InputError("", "initial pose", "the camera does not see the model at the first pose");
+  if (visibility_->empty)
+    throw InputError("", "initial pose", "the camera does not see the model at the first pose");
   CollectPoints(*visibility_, *current_, &frame_points_);
   if (static_cast<int>(frame_points_.size()) < options_.min_points) {
-    throw InputError("", "initial pose", "the model at the first pose covers too few pixels to track (" +
-                                             std::to_string(frame_points_.size()) + " points)");
+    throw InputError("", "initial pose",
+                     "the model at the first pose covers too few pixels to track (" +
+                         std::to_string(frame_points_.size()) + " points)");
   }
   anchors_ = frame_points_;
   SelectVisibleAnchors(*visibility_);
@@ -272,12 +295,13 @@ FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_p
   return summary;
 }
 
-void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* q, FrameSummary* summary) {
+void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* q,
+                    FrameSummary* summary) {
   constexpr int kMaxPartDofs = 10;  // trunk 6 + hip 3 + knee 1
   struct Row {
     int part;
     float residual;
-    float weight_set;  // 1 for frame points, anchor_weight for anchors
+    float weight_set;                           // 1 for frame points, anchor_weight for anchors
     std::array<double, kMaxPartDofs> jacobian;  // over part_dofs_[part], in that order
   };
   std::vector<const SurfacePoint*> points;
@@ -293,7 +317,8 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
   DofVector prior_precision;
   for (int d = 0; d < kNumDofs; ++d) {
     const double dt = 1 / camera_.fps;
-    const double sigma = (IsTranslationDof(d) ? options_.prior_accel_m : options_.prior_accel_rad) * dt * dt;
+    const double sigma =
+        (IsTranslationDof(d) ? options_.prior_accel_m : options_.prior_accel_rad) * dt * dt;
     prior_precision[d] = 1 / (sigma * sigma);
   }
   // The first step has no velocity to predict with: the prior would hold the gliding skier still.
@@ -308,7 +333,8 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
     const Camera& camera = next.camera[level];
     const cv::Mat& image = next.image_and_gradient[level];
     // Coarse levels see the same surface through fewer pixels: use every stride-th point.
-    const int stride = std::max(1, (1 << (2 * level)) / (2 * options_.sample_step_px * options_.sample_step_px));
+    const int stride =
+        std::max(1, (1 << (2 * level)) / (2 * options_.sample_step_px * options_.sample_step_px));
     // A part thinner than min_part_width_px at this level is not resolved: its points would match
     // a neighbour's (the other leg's) as well as its own. Its joint stays where finer levels
     // will take it up; its parent carries it.
@@ -316,7 +342,8 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
     ForwardKinematics(model_, *q, &data);
     for (int part = 0; part < kNumParts; ++part) {
       const double z = (camera.cam_from_world * data.world_from_part[part].translation()).z();
-      resolved[part] = part == 0 || (z > 0 && camera.fx * part_width_m_[part] / z >= options_.min_part_width_px);
+      resolved[part] =
+          part == 0 || (z > 0 && camera.fx * part_width_m_[part] / z >= options_.min_part_width_px);
     }
     std::array<bool, kNumDofs> frozen{};
     for (int part = 0; part < kNumParts; ++part) {
@@ -326,7 +353,8 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
     for (int iteration = 0; iteration < iterations; ++iteration) {
       ForwardKinematics(model_, *q, &data);
       std::array<Eigen::Vector3d, kNumDofs> moment;  // o x a per rotational DOF
-      for (int d = 0; d < kNumDofs; ++d) moment[d] = data.origin_in_world[d].cross(data.axis_in_world[d]);
+      for (int d = 0; d < kNumDofs; ++d)
+        moment[d] = data.origin_in_world[d].cross(data.axis_in_world[d]);
       rows.clear();
       for (size_t i = 0; i < points.size(); i += stride) {
         const SurfacePoint& point = *points[i];
@@ -335,7 +363,8 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
         const Eigen::Vector3d pc = camera.cam_from_world * p;
         if (pc.z() <= 0.1) continue;
         const double inv_z = 1 / pc.z();
-        const double x = camera.fx * pc.x() * inv_z + camera.cx, y = camera.fy * pc.y() * inv_z + camera.cy;
+        const double x = camera.fx * pc.x() * inv_z + camera.cx,
+                     y = camera.fy * pc.y() * inv_z + camera.cy;
         if (x < 0 || y < 0 || x >= image.cols - 1 || y >= image.rows - 1) continue;
         Row row;
         row.part = point.part;
@@ -345,8 +374,9 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
         row.weight_set = set_weight[i];
         const double ix = sample[1], iy = sample[2];
         // Eq. 3: the image gradient times d(pixel)/d(point) gives the row in W ...
-        const Eigen::Vector3d g_cam(ix * camera.fx * inv_z, iy * camera.fy * inv_z,
-                                    -(ix * camera.fx * pc.x() + iy * camera.fy * pc.y()) * inv_z * inv_z);
+        const Eigen::Vector3d g_cam(
+            ix * camera.fx * inv_z, iy * camera.fy * inv_z,
+            -(ix * camera.fx * pc.x() + iy * camera.fy * pc.y()) * inv_z * inv_z);
         const Eigen::Vector3d g = camera.cam_from_world.linear().transpose() * g_cam;
         // ... and eq. 5's Jacobian takes it to the DOFs that move the part: for a rotation about
         // axis a through o, g·(a x (p - o)) = a·(p x g) + (o x a)·g.
@@ -354,8 +384,9 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
         const std::vector<int>& dofs = part_dofs_[point.part];
         for (size_t k = 0; k < dofs.size(); ++k) {
           const int d = dofs[k];
-          row.jacobian[k] = IsTranslationDof(d) ? g.dot(data.axis_in_world[d])
-                                                : data.axis_in_world[d].dot(p_cross_g) + moment[d].dot(g);
+          row.jacobian[k] = IsTranslationDof(d)
+                                ? g.dot(data.axis_in_world[d])
+                                : data.axis_in_world[d].dot(p_cross_g) + moment[d].dot(g);
         }
         rows.push_back(row);
       }
@@ -386,10 +417,12 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
           ++inliers;
         }
       }
-      H.triangularView<Eigen::StrictlyLower>() = H.transpose().triangularView<Eigen::StrictlyLower>();
+      H.triangularView<Eigen::StrictlyLower>() =
+          H.transpose().triangularView<Eigen::StrictlyLower>();
       Eigen::Matrix<double, kNumDofs, kNumDofs> A = H;
       A.diagonal() += prior_precision;
-      const Eigen::Matrix<double, kNumDofs, 1> gradient = b + prior_precision.cwiseProduct(*q - predicted);
+      const Eigen::Matrix<double, kNumDofs, 1> gradient =
+          b + prior_precision.cwiseProduct(*q - predicted);
       Eigen::Matrix<double, kNumDofs, kNumDofs> damped = A;
       damped.diagonal() += options_.damping * A.diagonal();
       Eigen::Matrix<double, kNumDofs, 1> rhs = gradient;
@@ -408,11 +441,14 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
       if (level == 0 && last) {
         summary->residual_rms = inliers ? std::sqrt(inlier_square_sum / inliers) : 0.0;
         const Eigen::Matrix<double, kNumDofs, kNumDofs> covariance = A.inverse();
-        for (int d = 0; d < kNumDofs; ++d) summary->standard_error[d] = std::sqrt(std::max(0.0, covariance(d, d)));
-        const Eigen::Matrix<double, kNumDofs, 1> inv_sqrt_diag = A.diagonal().cwiseSqrt().cwiseInverse();
+        for (int d = 0; d < kNumDofs; ++d)
+          summary->standard_error[d] = std::sqrt(std::max(0.0, covariance(d, d)));
+        const Eigen::Matrix<double, kNumDofs, 1> inv_sqrt_diag =
+            A.diagonal().cwiseSqrt().cwiseInverse();
         const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, kNumDofs, kNumDofs>> eigen(
             inv_sqrt_diag.asDiagonal() * A * inv_sqrt_diag.asDiagonal(), Eigen::EigenvaluesOnly);
-        summary->condition_number = eigen.eigenvalues().maxCoeff() / std::max(1e-300, eigen.eigenvalues().minCoeff());
+        summary->condition_number =
+            eigen.eigenvalues().maxCoeff() / std::max(1e-300, eigen.eigenvalues().minCoeff());
       }
       if (last) break;
     }
@@ -431,7 +467,8 @@ FrameSummary Tracker::Track(const cv::Mat& grey) {
   summary.frame = ++frame_;
   summary.t_s = frame_ / camera_.fps;
   Pyramid next;
-  BuildPyramid(grey, camera_, options_.pyramid_levels, &next.image, &next.image_and_gradient, &next.camera);
+  BuildPyramid(grey, camera_, options_.pyramid_levels, &next.image, &next.image_and_gradient,
+               &next.camera);
   const DofVector predicted = ClampToLimits(model_, pose_ + (pose_ - previous_pose_));
   DofVector q = predicted;
   const auto solve_start = std::chrono::steady_clock::now();
@@ -460,11 +497,13 @@ FrameSummary Tracker::Track(const cv::Mat& grey) {
     summary.message = "too few visible points (" + std::to_string(frame_points_.size()) + ")";
   } else if (summary.residual_rms > LostResidual(summary.residual_rms)) {
     summary.status = TrackStatus::kLost;
-    summary.message = "the residual blew up (" + std::to_string(summary.residual_rms) + " grey levels RMS)";
-  } else if (summary.condition_number > 1e10 || static_cast<int>(frame_points_.size()) < 3 * options_.min_points) {
+    summary.message =
+        "the residual blew up (" + std::to_string(summary.residual_rms) + " grey levels RMS)";
+  } else if (summary.condition_number > 1e10 ||
+             static_cast<int>(frame_points_.size()) < 3 * options_.min_points) {
     summary.status = TrackStatus::kWeak;
-    summary.message = "poorly constrained (condition " + std::to_string(summary.condition_number) + ", " +
-                      std::to_string(frame_points_.size()) + " points)";
+    summary.message = "poorly constrained (condition " + std::to_string(summary.condition_number) +
+                      ", " + std::to_string(frame_points_.size()) + " points)";
   }
   return summary;
 }
@@ -474,7 +513,8 @@ cv::Mat Tracker::Overlay(const cv::Mat& grey) {
   if (!visibility_->empty) {
     const int w = std::min(visibility_->part_id.cols, grey.cols - visibility_->x0);
     const int h = std::min(visibility_->part_id.rows, grey.rows - visibility_->y0);
-    visibility_->part_id(cv::Rect(0, 0, w, h)).copyTo(ids(cv::Rect(visibility_->x0, visibility_->y0, w, h)));
+    visibility_->part_id(cv::Rect(0, 0, w, h))
+        .copyTo(ids(cv::Rect(visibility_->x0, visibility_->y0, w, h)));
   }
   return DrawModelOutline(grey, ids);
 }

@@ -21,26 +21,27 @@
 namespace skiskill {
 
 struct TrackerOptions {
-  int pyramid_levels = 5;           // coarsest level sees motions of ~2^levels px/frame
-  int iterations_per_level = 4;     // Gauss-Newton steps at each coarse level
-  int fine_iterations = 10;         // Gauss-Newton steps at the two finest levels (where limbs are solved)
-  int sample_step_px = 1;           // grid step of the surface points, level-0 pixels
-  int edge_margin_px = 1;           // points this close to a silhouette or occlusion edge are dropped
-  double min_part_width_px = 4;     // a level solves a part's joint only where the part is this wide
-  double huber_k = 0.7;             // in units of each part's robust residual scale
-  double min_scale_grey = 0.5;      // floor on a part's robust residual scale, grey levels
+  int pyramid_levels = 5;        // coarsest level sees motions of ~2^levels px/frame
+  int iterations_per_level = 4;  // Gauss-Newton steps at each coarse level
+  int fine_iterations = 10;  // Gauss-Newton steps at the two finest levels (where limbs are solved)
+  int sample_step_px = 1;    // grid step of the surface points, level-0 pixels
+  int edge_margin_px = 1;    // points this close to a silhouette or occlusion edge are dropped
+  double min_part_width_px = 4;  // a level solves a part's joint only where the part is this wide
+  double huber_k = 0.7;          // in units of each part's robust residual scale
+  double min_scale_grey = 0.5;   // floor on a part's robust residual scale, grey levels
   // Constant-velocity prior: the prediction misses by acceleration x dt², so its sigma is an
   // acceleration (0.03 rad and 0.01 m a frame at 30 fps).
-  double prior_accel_rad = 27;      // rad/s²
-  double prior_accel_m = 9;         // m/s²
-  double damping = 1e-3;            // Levenberg-Marquardt damping, relative to the diagonal
-  double anchor_weight = 3.0;       // weight of the first-frame appearance against the previous frame
-  double lost_residual_grey = 35;   // a frame is lost when its inlier residual RMS exceeds this ...
-  double lost_residual_factor = 3;  // ... and this many times the median of the first frames' (noise)
-  int min_points = 150;             // fewer usable points than this: lost
+  double prior_accel_rad = 27;  // rad/s²
+  double prior_accel_m = 9;     // m/s²
+  double damping = 1e-3;        // Levenberg-Marquardt damping, relative to the diagonal
+  double anchor_weight = 3.0;   // weight of the first-frame appearance against the previous frame
+  double lost_residual_grey = 35;  // a frame is lost when its inlier residual RMS exceeds this ...
+  double lost_residual_factor =
+      3;                 // ... and this many times the median of the first frames' (noise)
+  int min_points = 150;  // fewer usable points than this: lost
   GlBackend backend = DefaultGlBackend();
-  SmootherOptions smoother;         // Kalman / RTS on (q, dq/dt)
-  bool smooth = true;               // false: velocities by central differences of the raw track
+  SmootherOptions smoother;  // Kalman / RTS on (q, dq/dt)
+  bool smooth = true;        // false: velocities by central differences of the raw track
 
   bool Check(std::string* why) const;
 };
@@ -51,13 +52,13 @@ const char* TrackStatusName(TrackStatus status);
 struct FrameSummary {
   int frame = 0;
   double t_s = 0;
-  int points_used = 0;              // frame-to-frame points at level 0
-  int anchor_points = 0;            // first-frame points at level 0
-  double residual_rms = 0;          // grey levels, inliers at level 0
-  double condition_number = 0;      // of the scaled normal matrix at level 0
+  int points_used = 0;                            // frame-to-frame points at level 0
+  int anchor_points = 0;                          // first-frame points at level 0
+  double residual_rms = 0;                        // grey levels, inliers at level 0
+  double condition_number = 0;                    // of the scaled normal matrix at level 0
   std::array<double, kNumDofs> standard_error{};  // rad or m, from the solve's covariance
   TrackStatus status = TrackStatus::kOk;
-  std::string message;              // why, when not kOk
+  std::string message;  // why, when not kOk
   double render_ms = 0, solve_ms = 0;
 };
 
@@ -81,7 +82,8 @@ class Tracker {
   struct SurfacePoint;
   struct Visibility;
   void RenderVisibility(const DofVector& q, Visibility* visibility);
-  void CollectPoints(const Visibility& visibility, const Pyramid& pyramid, std::vector<SurfacePoint>* points) const;
+  void CollectPoints(const Visibility& visibility, const Pyramid& pyramid,
+                     std::vector<SurfacePoint>* points) const;
   void SelectVisibleAnchors(const Visibility& visibility);
   void Solve(const Pyramid& next, const DofVector& predicted, DofVector* q, FrameSummary* summary);
   // The residual RMS above which the frame with this residual is lost.
@@ -96,8 +98,8 @@ class Tracker {
   std::array<double, kNumParts> part_width_m_{};       // thickness of each part's mesh
   std::unique_ptr<Pyramid> current_;
   std::unique_ptr<Visibility> visibility_;
-  std::vector<SurfacePoint> frame_points_;   // visible at the current frame, its intensities
-  std::vector<SurfacePoint> anchors_;        // visible at the first frame, its intensities
+  std::vector<SurfacePoint> frame_points_;  // visible at the current frame, its intensities
+  std::vector<SurfacePoint> anchors_;       // visible at the first frame, its intensities
   std::vector<int> visible_anchors_;
   DofVector pose_ = DofVector::Zero(), previous_pose_ = DofVector::Zero();
   int frame_ = 0;

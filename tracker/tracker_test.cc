@@ -9,9 +9,9 @@
 #include "common/files.h"
 #include "render/sequence.h"
 #include "scenarios/generator.h"
+#include "tests/test_support.h"
 #include "tracker/frame_source.h"
 #include "tracker/track_sequence.h"
-#include "tests/test_support.h"
 
 namespace fs = std::filesystem;
 using namespace skiskill;
@@ -27,12 +27,14 @@ struct Short {
 Short RenderShort(const std::string& name, int frames) {
   Scenario scenario = DefaultScenario();
   scenario.duration_s = (frames - 1) / scenario.fps;
-  Short s{fs::temp_directory_path() / ("skiskill_tracker_" + name), Generate(scenario, DefaultModelForTests())};
+  Short s{fs::temp_directory_path() / ("skiskill_tracker_" + name),
+          Generate(scenario, DefaultModelForTests())};
   fs::remove_all(s.dir);
   fs::create_directories(s.dir);
   Camera camera = DefaultCamera();
   camera.fps = scenario.fps;
-  RenderSequence(DefaultModelForTests(), camera, RenderOptions(), s.motion.position, {}, SequenceOptions(), {}, s.dir);
+  RenderSequence(DefaultModelForTests(), camera, RenderOptions(), s.motion.position, {},
+                 SequenceOptions(), {}, s.dir);
   return s;
 }
 
@@ -43,7 +45,8 @@ TEST_CASE("tracking reads nothing of the ground truth", "[tracker]") {
   TrackerOptions options;
   auto track = [&]() {
     auto source = OpenFramesFolder(s.dir.string());
-    const TrackResult result = TrackFrames(DefaultModelForTests(), source.get(), s.motion.initial_pose, options);
+    const TrackResult result =
+        TrackFrames(DefaultModelForTests(), source.get(), s.motion.initial_pose, options);
     REQUIRE_FALSE(result.lost);
     return TrajectoryToCsv(result.position) + TrajectoryToCsv(result.velocity);
   };
@@ -56,10 +59,12 @@ TEST_CASE("a track that loses the skier stops cleanly and keeps what was tracked
   const Short s = RenderShort("lost", 10);
   // From frame 6 on the camera sees only snow: the skier is gone.
   for (int i = 6; i < 10; ++i) {
-    cv::imwrite((s.dir / "frames" / FrameFileName(i, ".png")).string(), cv::Mat(480, 640, CV_8U, cv::Scalar(200)));
+    cv::imwrite((s.dir / "frames" / FrameFileName(i, ".png")).string(),
+                cv::Mat(480, 640, CV_8U, cv::Scalar(200)));
   }
   auto source = OpenFramesFolder(s.dir.string());
-  const TrackResult result = TrackFrames(DefaultModelForTests(), source.get(), s.motion.initial_pose, TrackerOptions());
+  const TrackResult result =
+      TrackFrames(DefaultModelForTests(), source.get(), s.motion.initial_pose, TrackerOptions());
   CHECK(result.lost);
   CHECK(result.message.find("frame 6") != std::string::npos);
   CHECK(result.position.num_frames() == 6);
@@ -70,18 +75,21 @@ TEST_CASE("a track that loses the skier stops cleanly and keeps what was tracked
 TEST_CASE("bad frames are refused with the file named", "[tracker]") {
   const Short s = RenderShort("bad", 3);
   SECTION("frames of different sizes") {
-    cv::imwrite((s.dir / "frames" / "000001.png").string(), cv::Mat(240, 320, CV_8U, cv::Scalar(0)));
+    cv::imwrite((s.dir / "frames" / "000001.png").string(),
+                cv::Mat(240, 320, CV_8U, cv::Scalar(0)));
     auto source = OpenFramesFolder(s.dir.string());
     cv::Mat grey;
     CHECK(source->Next(&grey));
-    CHECK_THROWS_WITH(source->Next(&grey), Catch::Contains("000001.png") && Catch::Contains("320x240"));
+    CHECK_THROWS_WITH(source->Next(&grey),
+                      Catch::Contains("000001.png") && Catch::Contains("320x240"));
   }
   SECTION("an unreadable image") {
     std::ofstream(s.dir / "frames" / "000001.png") << "not a png";
     auto source = OpenFramesFolder(s.dir.string());
     cv::Mat grey;
     source->Next(&grey);
-    CHECK_THROWS_WITH(source->Next(&grey), Catch::Contains("000001.png") && Catch::Contains("cannot read"));
+    CHECK_THROWS_WITH(source->Next(&grey),
+                      Catch::Contains("000001.png") && Catch::Contains("cannot read"));
   }
   SECTION("an empty folder, no camera, no video") {
     for (const auto& entry : fs::directory_iterator(s.dir / "frames")) fs::remove(entry.path());
@@ -105,14 +113,19 @@ TEST_CASE("a video file is tracked like a frames folder", "[tracker]") {
   const Short s = RenderShort("video", 8);
   const fs::path video = s.dir / "clip.avi";
   {
-    cv::VideoWriter writer(video.string(), cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 30, cv::Size(640, 480), false);
+    cv::VideoWriter writer(video.string(), cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 30,
+                           cv::Size(640, 480), false);
     REQUIRE(writer.isOpened());
-    for (int i = 0; i < 8; ++i) writer.write(cv::imread((s.dir / "frames" / FrameFileName(i, ".png")).string(), cv::IMREAD_GRAYSCALE));
+    for (int i = 0; i < 8; ++i)
+      writer.write(
+          cv::imread((s.dir / "frames" / FrameFileName(i, ".png")).string(), cv::IMREAD_GRAYSCALE));
   }
   auto folder = OpenFramesFolder(s.dir.string());
   auto clip = OpenFrames(video.string(), (s.dir / "camera.json").string());
-  const TrackResult a = TrackFrames(DefaultModelForTests(), folder.get(), s.motion.initial_pose, TrackerOptions());
-  const TrackResult b = TrackFrames(DefaultModelForTests(), clip.get(), s.motion.initial_pose, TrackerOptions());
+  const TrackResult a =
+      TrackFrames(DefaultModelForTests(), folder.get(), s.motion.initial_pose, TrackerOptions());
+  const TrackResult b =
+      TrackFrames(DefaultModelForTests(), clip.get(), s.motion.initial_pose, TrackerOptions());
   REQUIRE(b.position.num_frames() == 8);
   CHECK((a.position.values - b.position.values).cwiseAbs().maxCoeff() < 1e-9);  // FFV1 is lossless
 }
