@@ -34,6 +34,11 @@ void WriteFileAtomically(const fs::path& path, const std::string& bytes) {
   }
 }
 
+std::string ResolveRelativeTo(const std::string& file, const std::string& path) {
+  if (path.empty() || fs::path(path).is_absolute()) return path;
+  return (fs::path(file).parent_path() / path).lexically_normal().string();
+}
+
 std::string ReadFileOrThrow(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string(), "", "cannot open the file");

@@ -10,6 +10,10 @@ namespace skiskill {
 // when the folder cannot be written.
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& bytes);
 
+// `path` as written in `file` (a ladder, a sweep, a scenario): absolute as it is, relative to the
+// folder holding `file` otherwise.
+std::string ResolveRelativeTo(const std::string& file, const std::string& path);
+
 // Reads a whole file; throws InputError naming the file when it cannot be read.
 std::string ReadFileOrThrow(const std::filesystem::path& path);
 

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "common/error.h"
+#include "common/files.h"
 #include "common/yaml_reader.h"
 
 namespace fs = std::filesystem;
@@ -207,10 +208,7 @@ Scenario LoadScenario(const std::string& path) {
   r.texture_contrast_grey = texture.Number("contrast_grey", r.texture_contrast_grey, 0, 128);
   r.texture_feature_size_m = texture.Number("feature_size_m", r.texture_feature_size_m, 0.002, 1);
   r.texture_seed = texture.Integer("seed", r.texture_seed, 0, 1 << 30);
-  r.texture_image = texture.String("image", r.texture_image);
-  if (!r.texture_image.empty() && fs::path(r.texture_image).is_relative() && !path.empty()) {
-    r.texture_image = (fs::path(path).parent_path() / r.texture_image).string();
-  }
+  r.texture_image = ResolveRelativeTo(path, texture.String("image", r.texture_image));
   r.lighting = render.Boolean("lighting", r.lighting);
   r.background = render.Choice("background", r.background, {"snow", "uniform"});
   r.background_grey = render.Number("background_grey", r.background_grey, 0, 255);

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "common/error.h"
+#include "common/files.h"
 #include "common/trajectory.h"
 #include "common/yaml_reader.h"
 #include "scenarios/generator.h"
@@ -22,7 +23,6 @@ Ladder LoadLadder(const std::string& path) {
   Ladder ladder;
   ladder.path = path;
   ladder.name = root.String("name", fs::path(path).stem().string());
-  const fs::path base = fs::path(path).parent_path();
   for (const YamlMap& item : root.MapList("skiers")) {
     item.AllowOnly({"name", "scenario", "trajectory"});
     LadderSkier skier;
@@ -39,8 +39,7 @@ Ladder LoadLadder(const std::string& path) {
                        "skier '" + skier.name + "' needs exactly one of scenario: or trajectory:");
     }
     const std::string& relative = scenario.empty() ? trajectory : scenario;
-    const std::string resolved =
-        fs::path(relative).is_absolute() ? relative : (base / relative).lexically_normal().string();
+    const std::string resolved = ResolveRelativeTo(path, relative);
     if (!fs::is_regular_file(resolved)) {
       throw InputError(path, item.Where(scenario.empty() ? "trajectory" : "scenario"),
                        "skier '" + skier.name + "': no such file " + resolved);

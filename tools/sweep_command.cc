@@ -281,9 +281,7 @@ Sweep LoadSweep(const std::string& path) {
   if (ladder.empty())
     throw InputError(path, "field ladder",
                      "a sweep needs a ladder (a path relative to the sweep file)");
-  sweep.ladder_path = fs::path(ladder).is_absolute()
-                          ? ladder
-                          : (fs::path(path).parent_path() / ladder).lexically_normal().string();
+  sweep.ladder_path = ResolveRelativeTo(path, ladder);
   if (!fs::is_regular_file(sweep.ladder_path))
     throw InputError(path, root.Where("ladder"), "no such ladder " + sweep.ladder_path);
   if (root.Has("grid") == root.Has("cells"))
