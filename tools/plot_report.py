@@ -178,16 +178,17 @@ def write_html(out, report, figures):
 
     rows = []
     expected = report.get("expected_order", [])
+    checked = report.get("check_presets", [])
     for preset in ["similarity", "smoothness", "combined", "beginner_observer", "intermediate_observer",
-                   "expert_observer"]:
+                   "expert_observer", "smoothness_resampled"]:
         found = report["ranking"].get(preset, [])
         true = report["truth"]["ranking"].get(preset, [])
         agreement = report["agreement"].get(preset, {})
         ok = found == expected
         rows.append("<tr><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td class='%s'>%s</td></tr>" % (
-            preset, order(found), order(true), order(PAPER_RANKING.get(preset, [])) or "&ndash;",
+            preset + (" <b>(checked)</b>" if preset in checked else ""), order(found), order(true), order(PAPER_RANKING.get(preset, [])) or "&ndash;",
             "%.2f / %.2f" % (agreement.get("kendall_tau", 0), agreement.get("spearman_rho", 0)) if agreement else "",
-            "ok" if ok else "bad", "yes" if ok else "no"))
+            ("ok" if ok else "bad") if preset in checked else "", "yes" if ok else "no"))
     score_rows = []
     for s in report["skiers"]:
         t = next(x for x in report["truth"]["skiers"] if x["name"] == s["name"])
@@ -223,7 +224,8 @@ img{max-width:100%%;border:1px solid #ddd}</style></head><body>
 <h2>Diagnostics</h2>
 <table><tr><th>skier</th><th>frames</th><th>min velocity correlation (11 motions)</th><th>mean joint RMSE (deg)</th>
 <th>max joint RMSE (deg)</th><th>pelvis RMSE (cm)</th><th>render / track (s)</th></tr>%s</table>
-<p>Wall time %.1f s. Per-frame tracker diagnostics: skiers/NAME/diagnostics.csv.</p>
+<p>Pipeline wall time %.1f s before the figures. Per-frame tracker diagnostics:
+skiers/NAME/diagnostics.csv; per-DOF accuracy: skiers/NAME/accuracy.csv.</p>
 </body></html>
 """ % (order(expected), "ok" if report.get("agrees_with_expected_order") else "bad",
        "every checked ranking agrees" if report.get("agrees_with_expected_order") else "a checked ranking disagrees",
