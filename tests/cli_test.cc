@@ -201,3 +201,24 @@ TEST_CASE("a ladder with a missing file, duplicate names or an unknown expected 
   expect("expected_order: [a, b]\nskiers:\n  - {name: a, scenario: l_a.yaml}\n",
          "unknown skier 'b'");
 }
+
+TEST_CASE("run exits 0 for a ladder that only ranks and 3 when a ranking disagrees", "[cli]") {
+  const std::string smooth = Write("rank_smooth.yaml", "name: smooth\nduration_s: 2.0\n");
+  const std::string jerky =
+      Write("rank_jerky.yaml",
+            "name: jerky\nduration_s: 2.0\njerkiness:\n  hesitation: {depth: 0.8}\n"
+            "  extra_harmonics: [{order: 5, amplitude: 0.2}]\n");
+  const std::string only_ranks = Write("rank_only.yaml",
+                                       "skiers:\n  - {name: smooth, scenario: rank_smooth.yaml}\n"
+                                       "  - {name: jerky, scenario: rank_jerky.yaml}\n");
+  CHECK(Skiskill("run " + only_ranks + " --out " + Scratch("rank_only_out").string() +
+                 " --no-figures --quiet")
+            .status == 0);
+  const std::string wrong = Write("rank_wrong.yaml",
+                                  "expected_order: [jerky, smooth]\nskiers:\n"
+                                  "  - {name: smooth, scenario: rank_smooth.yaml}\n"
+                                  "  - {name: jerky, scenario: rank_jerky.yaml}\n");
+  const fs::path out = Scratch("rank_wrong_out");
+  CHECK(Skiskill("run " + wrong + " --out " + out.string() + " --no-figures --quiet").status == 3);
+  CHECK(fs::exists(out / "report.json"));  // the pipeline ran: its report is kept
+}

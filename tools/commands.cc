@@ -35,6 +35,7 @@ std::function<int()> DefineRunCommand(CLI::App* app) {
     for (const std::string& preset : report.check_presets) {
       summary += "\n  " + preset + ":";
       for (const std::string& name : *FindRanking(report.tracked, preset)) summary += " " + name;
+      if (report.tracked.expected_order.empty()) continue;  // a ladder that only ranks
       summary += *FindRanking(report.tracked, preset) == report.tracked.expected_order
                      ? "  (as expected)"
                      : "  (NOT as expected)";

@@ -176,11 +176,13 @@ RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
   report.truth = Evaluate(truth, EvaluationOptions(), ladder.expected_order);
   const double evaluate_s = SecondsSince(evaluate_start);
   for (SkierRun& run : report.skiers) run.times.evaluate_s = evaluate_s / n;
-  report.agrees = !ladder.expected_order.empty();
+  // With no expected order there is nothing to disagree with: the run only ranks.
+  report.agrees = true;
   report.matches_truth = true;
   for (const std::string& preset : ladder.check_presets) {
     const std::vector<std::string>& found = *FindRanking(report.tracked, preset);
-    report.agrees = report.agrees && found == ladder.expected_order;
+    report.agrees =
+        report.agrees && (ladder.expected_order.empty() || found == ladder.expected_order);
     report.matches_truth = report.matches_truth && found == *FindRanking(report.truth, preset);
   }
   WriteFileAtomically(out.path() / "scores.csv", ReportToCsv(report.tracked));
