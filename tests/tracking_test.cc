@@ -21,7 +21,8 @@ TrackAccuracy RenderAndTrack(const Scenario& scenario, const std::string& tag) {
   const fs::path track = fs::temp_directory_path() / ("skiskill_fly_" + tag + "_track");
   fs::remove_all(frames);
   fs::create_directories(frames);
-  RenderScenarioInto(scenario, DefaultModelForTests(), DefaultGlBackend(), false, 0,
+  const GeneratedMotion truth = Generate(scenario, DefaultModelForTests());
+  RenderScenarioInto(scenario, truth, DefaultModelForTests(), DefaultGlBackend(), false, 0,
                      frames.string(), scenario.name, nullptr);
   TrackRequest request;
   request.input = frames.string();
@@ -29,7 +30,6 @@ TrackAccuracy RenderAndTrack(const Scenario& scenario, const std::string& tag) {
   request.out_dir = track.string();
   const TrackResult result = RunTrack(request, nullptr);
   REQUIRE_FALSE(result.lost);
-  const GeneratedMotion truth = Generate(scenario, DefaultModelForTests());
   return CompareToTruth(truth.position, truth.velocity, result.position, result.velocity);
 }
 

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
+#include <optional>
 #include <thread>
 
 #include "common/error.h"
@@ -27,14 +28,24 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// One skier, read and checked before any work: its scenario (adjusted) and generated motion, or
+// its trajectory file's positions.
+struct SkierInput {
+  LadderSkier skier;
+  std::optional<Scenario> scenario;
+  GeneratedMotion motion;     // scenario skiers
+  Trajectory truth_position;  // trajectory skiers
+};
+
 // What one skier's run leaves for the evaluation.
 struct SkierOutcome {
   SkierRun run;
   SkierMotion tracked, truth;
 };
 
-SkierOutcome RunSkier(const LadderSkier& skier, const BodyModel& model, const RunRequest& request,
+SkierOutcome RunSkier(const SkierInput& input, const BodyModel& model, const RunRequest& request,
                       const fs::path& skier_dir, ProgressReporter* progress) {
+  const LadderSkier& skier = input.skier;
   SkierOutcome outcome;
   outcome.run.name = skier.name;
   fs::create_directories(skier_dir / "overlay");
@@ -45,17 +56,14 @@ SkierOutcome RunSkier(const LadderSkier& skier, const BodyModel& model, const Ru
   auto start = std::chrono::steady_clock::now();
   Trajectory truth_position, truth_velocity;
   DofVector initial_pose;
-  if (!skier.scenario_path.empty()) {
-    Scenario scenario = LoadScenario(skier.scenario_path);
-    if (request.adjust_scenario) request.adjust_scenario(&scenario);
-    const GeneratedMotion motion = Generate(scenario, model);
-    RenderScenarioInto(scenario, model, request.backend, false, 0, frames_dir.string(), skier.name,
-                       progress);
-    truth_position = motion.position;
-    truth_velocity = motion.velocity;
-    initial_pose = motion.initial_pose;
+  if (input.scenario) {
+    RenderScenarioInto(*input.scenario, input.motion, model, request.backend, false, 0,
+                       frames_dir.string(), skier.name, progress);
+    truth_position = input.motion.position;
+    truth_velocity = input.motion.velocity;
+    initial_pose = input.motion.initial_pose;
   } else {
-    truth_position = ReadTrajectoryCsv(skier.trajectory_path, 3);
+    truth_position = input.truth_position;
     Camera camera = DefaultCamera();
     camera.fps = FpsOfUniformTrajectory(truth_position, skier.trajectory_path);
     RenderOptions render_options;
@@ -129,14 +137,18 @@ RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
       LoadLadder(request.ladder_path.empty() ? DefaultLadderPath() : request.ladder_path);
   const BodyModel model = LoadBodyModel(DefaultBodyModelPath());
   // Bad input is found before any work: every scenario loads and stays within the joint limits.
+  std::vector<SkierInput> inputs;
   for (const LadderSkier& skier : ladder.skiers) {
+    SkierInput input;
+    input.skier = skier;
     if (!skier.scenario_path.empty()) {
-      Scenario scenario = LoadScenario(skier.scenario_path);
-      if (request.adjust_scenario) request.adjust_scenario(&scenario);
-      Generate(scenario, model);
+      input.scenario = LoadScenario(skier.scenario_path);
+      if (request.adjust_scenario) request.adjust_scenario(&*input.scenario);
+      input.motion = Generate(*input.scenario, model);
     } else {
-      ReadTrajectoryCsv(skier.trajectory_path, 3);
+      input.truth_position = ReadTrajectoryCsv(skier.trajectory_path, 3);
     }
+    inputs.push_back(std::move(input));
   }
   StagedDirectory out(request.out_dir);
   const int n = static_cast<int>(ladder.skiers.size());
@@ -146,7 +158,7 @@ RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
   auto worker = [&] {
     for (int i; (i = next++) < n;) {
       try {
-        outcomes[i] = RunSkier(ladder.skiers[i], model, request,
+        outcomes[i] = RunSkier(inputs[i], model, request,
                                out.path() / "skiers" / ladder.skiers[i].name, progress);
       } catch (...) {
         errors[i] = std::current_exception();

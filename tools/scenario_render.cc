@@ -40,10 +40,10 @@ RenderOptions ScenarioRenderOptions(const Scenario& s, GlBackend backend) {
   return options;
 }
 
-RenderResult RenderScenarioInto(const Scenario& scenario, const BodyModel& model, GlBackend backend,
-                                bool ground_truth, int overlay_every, const std::string& dir,
-                                const std::string& label, ProgressReporter* progress) {
-  const GeneratedMotion motion = Generate(scenario, model);
+RenderResult RenderScenarioInto(const Scenario& scenario, const GeneratedMotion& motion,
+                                const BodyModel& model, GlBackend backend, bool ground_truth,
+                                int overlay_every, const std::string& dir, const std::string& label,
+                                ProgressReporter* progress) {
   const MotionModel motion_model(scenario);
   SequenceOptions options;
   options.ground_truth = ground_truth;
@@ -75,10 +75,11 @@ RenderResult RunRender(const RenderRequest& request, ProgressReporter* progress)
   const BodyModel model = LoadBodyModel(request.body_model_path);
   if (!request.scenario_path.empty()) {
     const Scenario scenario = LoadScenario(request.scenario_path);
-    Generate(scenario, model);  // bad input (a joint limit) fails before any folder is made
+    // Bad input (a joint limit) fails here, before any folder is made.
+    const GeneratedMotion motion = Generate(scenario, model);
     StagedDirectory out(request.out_dir);
     const RenderResult result = RenderScenarioInto(
-        scenario, model, request.backend, request.ground_truth, request.overlay_every,
+        scenario, motion, model, request.backend, request.ground_truth, request.overlay_every,
         out.path().string(), request.label.empty() ? scenario.name : request.label, progress);
     out.Commit();
     return result;

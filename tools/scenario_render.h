@@ -8,6 +8,7 @@
 #include "body/camera.h"
 #include "render/renderer.h"
 #include "render/sequence.h"
+#include "scenarios/generator.h"
 #include "scenarios/scenario.h"
 #include "tools/progress.h"
 
@@ -42,10 +43,11 @@ struct RenderResult {
 // init_error). Throws InputError (exit 2) and RunError (exit 1).
 RenderResult RunRender(const RenderRequest& request, ProgressReporter* progress);
 
-// Renders a scenario already loaded, with its generated motion, into an existing folder (used by
-// RunRender and the pipeline).
-RenderResult RenderScenarioInto(const Scenario& scenario, const BodyModel& model, GlBackend backend,
-                                bool ground_truth, int overlay_every, const std::string& dir,
-                                const std::string& label, ProgressReporter* progress);
+// Renders a scenario already loaded and generated (`motion` is Generate(scenario, model)) into an
+// existing folder (used by RunRender and the pipeline).
+RenderResult RenderScenarioInto(const Scenario& scenario, const GeneratedMotion& motion,
+                                const BodyModel& model, GlBackend backend, bool ground_truth,
+                                int overlay_every, const std::string& dir, const std::string& label,
+                                ProgressReporter* progress);
 
 }  // namespace skiskill

@@ -326,6 +326,7 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
   if (frame_ == 1) prior_precision.head<3>() *= kFirstStepPriorScale;
   std::vector<Row> rows;
   rows.reserve(points.size());
+  std::array<std::vector<double>, kNumParts> magnitudes;  // |residual| per part, reused
   BodyData data;
   Eigen::Matrix<double, kNumDofs, kNumDofs> H;
   Eigen::Matrix<double, kNumDofs, 1> b;
@@ -392,7 +393,7 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
       }
       // Robust scale per part (a small part's points must not be judged by the trunk's).
       std::array<double, kNumParts> scale;
-      std::array<std::vector<double>, kNumParts> magnitudes;
+      for (std::vector<double>& m : magnitudes) m.clear();
       for (const Row& row : rows) magnitudes[row.part].push_back(std::abs(row.residual));
       for (int part = 0; part < kNumParts; ++part) {
         scale[part] = std::max(options_.min_scale_grey, 1.4826 * Median(&magnitudes[part]));
