@@ -1,4 +1,6 @@
 skiskill_add_library(NAME skiskill_common
-  SRCS dof.cc error.cc trajectory.cc files.cc yaml_reader.cc
-  DEPS Eigen3::Eigen yaml-cpp)
-skiskill_add_test(NAME common SRCS trajectory_test.cc files_test.cc DEPS skiskill_common)
+  SRCS dof.cc error.cc trajectory.cc files.cc interrupt.cc output_folder.cc yaml_reader.cc
+  DEPS Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json)
+target_compile_definitions(skiskill_common PRIVATE SKISKILL_VERSION="${PROJECT_VERSION}")
+skiskill_add_test(NAME common SRCS trajectory_test.cc files_test.cc output_folder_test.cc
+  DEPS skiskill_common)

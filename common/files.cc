@@ -47,35 +47,4 @@ std::string ReadFileOrThrow(const fs::path& path) {
   return bytes.str();
 }
 
-StagedDirectory::StagedDirectory(fs::path final_path) : final_path_(std::move(final_path)) {
-  if (final_path_.filename().empty()) final_path_ = final_path_.parent_path();
-  fs::path parent = final_path_.parent_path();
-  if (parent.empty()) parent = ".";
-  std::error_code error;
-  fs::create_directories(parent, error);
-  staging_path_ =
-      parent / ("." + final_path_.filename().string() + ".partial-" + std::to_string(getpid()));
-  fs::remove_all(staging_path_, error);
-  if (!fs::create_directories(staging_path_, error) || error) {
-    throw RunError("cannot create the output folder " + staging_path_.string());
-  }
-}
-
-StagedDirectory::~StagedDirectory() {
-  if (!committed_) {
-    std::error_code ignored;
-    fs::remove_all(staging_path_, ignored);
-  }
-}
-
-void StagedDirectory::Commit() {
-  std::error_code error;
-  if (fs::exists(final_path_)) fs::remove_all(final_path_, error);
-  if (error) throw RunError("cannot replace " + final_path_.string() + ": " + error.message());
-  fs::rename(staging_path_, final_path_, error);
-  if (error)
-    throw RunError("cannot move output into " + final_path_.string() + ": " + error.message());
-  committed_ = true;
-}
-
 }  // namespace skiskill

@@ -3,26 +3,19 @@
 #include <catch2/catch.hpp>
 #include <stdexcept>
 
+#include "common/error.h"
+
 namespace fs = std::filesystem;
 using namespace skiskill;
 
-TEST_CASE("a staged folder appears only when committed", "[common]") {
-  const fs::path target = fs::temp_directory_path() / "skiskill_staged";
-  fs::remove_all(target);
-  try {
-    StagedDirectory staged(target);
-    WriteFileAtomically(staged.path() / "a.txt", "half");
-    throw std::runtime_error("failure mid-way");
-  } catch (const std::runtime_error&) {
-  }
-  CHECK_FALSE(fs::exists(target));
-  {
-    StagedDirectory staged(target);
-    WriteFileAtomically(staged.path() / "a.txt", "whole");
-    staged.Commit();
-  }
-  CHECK(ReadFileOrThrow(target / "a.txt") == "whole");
-  for (const auto& entry : fs::directory_iterator(target.parent_path())) {
-    CHECK(entry.path().filename().string().find(".skiskill_staged.partial") == std::string::npos);
-  }
+TEST_CASE("a file is written whole through a temporary and a rename", "[common]") {
+  const fs::path dir = fs::temp_directory_path() / "skiskill_common_atomic_write";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  WriteFileAtomically(dir / "a.txt", "first");
+  WriteFileAtomically(dir / "a.txt", "second");
+  CHECK(ReadFileOrThrow(dir / "a.txt") == "second");
+  CHECK(std::distance(fs::directory_iterator(dir), fs::directory_iterator()) == 1);
+  CHECK_THROWS_AS(WriteFileAtomically(dir / "missing" / "b.txt", "x"), RunError);
+  fs::remove_all(dir);
 }

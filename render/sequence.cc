@@ -19,14 +19,21 @@ double MsSince(std::chrono::steady_clock::time_point start) {
       .count();
 }
 
-// cv::imwrite to a temporary name, then rename: whole or not at all.
-void WriteImageAtomically(const fs::path& path, const cv::Mat& image) {
-  const fs::path temporary = path.parent_path() / (".tmp-" + path.filename().string());
-  if (!cv::imwrite(temporary.string(), image)) throw RunError("cannot write " + path.string());
-  fs::rename(temporary, path);
-}
-
 }  // namespace
+
+void WriteImageAtomically(const fs::path& path, const cv::Mat& image) {
+  std::vector<uchar> bytes;
+  bool encoded = false;
+  try {
+    encoded = cv::imencode(path.extension().string(), image, bytes);
+  } catch (const cv::Exception& e) {
+    throw RunError("cannot encode " + path.string() + ": " + e.what());
+  }
+  if (!encoded) throw RunError("cannot encode " + path.string());
+  // Encoded in memory, then written through a temporary file whose every write is checked (a full
+  // disk fails here, naming the file, instead of leaving a truncated image).
+  WriteFileAtomically(path, std::string(bytes.begin(), bytes.end()));
+}
 
 bool SequenceOptions::Check(std::string* why) const {
   if (overlay_every < 0) return *why = "overlay_every must be >= 0", false;

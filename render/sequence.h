@@ -57,6 +57,10 @@ SequenceSummary RenderSequence(const BodyModel& model, const Camera& camera,
 // Linear interpolation of a trajectory at t (clamped to its ends).
 DofVector InterpolateTrajectory(const Trajectory& trajectory, double t_s);
 
+// Encodes `image` by `path`'s extension (.png, .tiff, .jpg) and writes it whole or not at all.
+// Throws RunError naming the file when it cannot be encoded or written (a full disk).
+void WriteImageAtomically(const std::filesystem::path& path, const cv::Mat& image);
+
 // Name of frame i's file, e.g. FrameFileName(7, ".png") == "000007.png".
 std::string FrameFileName(int frame, const char* extension);
 

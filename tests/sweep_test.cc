@@ -54,10 +54,95 @@ TEST_CASE("a small sweep: the noise-free cell agrees and a rerun is identical", 
   const fs::path s0 = Fresh("s0"), s1 = Fresh("s1"), merged = Fresh("merged");
   CHECK(Run(s0, 0, 2).cells_run == 1);
   CHECK(Run(s1, 1, 2).cells_run == 1);
-  MergeSweep(kSweep, {s0.string(), s1.string()}, merged.string(), false, nullptr);
+  MergeSweep(kSweep, {s0.string(), s1.string()}, merged.string(), false, false, nullptr);
   CHECK(ReadFileOrThrow(merged / "sweep.csv") == ReadFileOrThrow(a / "sweep.csv"));
-  CHECK_THROWS_WITH(MergeSweep(kSweep, {s0.string()}, Fresh("half").string(), false, nullptr),
-                    Catch::Contains("1 of the sweep's 2 cells"));
+  CHECK_THROWS_WITH(
+      MergeSweep(kSweep, {s0.string()}, Fresh("half").string(), false, false, nullptr),
+      Catch::Contains("1 of the sweep's 2 cells") && Catch::Contains("c001"));
+  CHECK_FALSE(fs::exists(fs::temp_directory_path() / "skiskill_sweep_half"));
+  // The same shard twice is refused, not merged with a cell missing and another doubled.
+  CHECK_THROWS_WITH(MergeSweep(kSweep, {s0.string(), s0.string()}, Fresh("twice").string(), false,
+                               false, nullptr),
+                    Catch::Contains("in two shards"));
+  // Shards of another sweep (other levels) are refused by their key.
+  const fs::path other = Fresh("other.yaml");
+  std::ofstream(other) << "name: ci-other\nladder: " << SKISKILL_SOURCE_DIR
+                       << "/scenarios/knobs/pairs/smoothness.yaml\ngrid:\n"
+                       << "  noise_sigma_grey: [0, 5]\n";
+  CHECK_THROWS_WITH(MergeSweep(other.string(), {s0.string(), s1.string()},
+                               Fresh("other_merged").string(), false, false, nullptr),
+                    Catch::Contains("belongs to another sweep"));
+  // Editing the sweep recomputes only the cells whose content changed.
+  const fs::path edited = Fresh("edited.yaml");
+  std::ofstream(edited) << "name: ci-small\nladder: " << SKISKILL_SOURCE_DIR
+                        << "/scenarios/knobs/pairs/smoothness.yaml\ngrid:\n"
+                        << "  noise_sigma_grey: [0, 5]\n";
+  SweepRequest request;
+  request.sweep_path = edited.string();
+  request.out_dir = a.string();
+  request.figures = false;
+  const SweepSummary changed = RunSweep(request, nullptr);
+  CHECK(changed.cells_skipped == 1);  // noise 0: the same cell
+  CHECK(changed.cells_run == 1);      // noise 6 became 5: run again
+  const nlohmann::json c001 = nlohmann::json::parse(ReadFileOrThrow(a / "cells/c001/cell.json"));
+  CHECK(c001["values"]["noise_sigma_grey"] == 5.0);
+}
+
+TEST_CASE("a failed cell is reported, never cached, and retried", "[sweep]") {
+  // At 1 fps the 2 s clip is shorter than one slalom period: the evaluator refuses it.
+  const fs::path path = Fresh("failing.yaml");
+  std::ofstream(path) << "ladder: " << SKISKILL_SOURCE_DIR
+                      << "/scenarios/knobs/pairs/smoothness.yaml\ngrid:\n  fps: [1]\n";
+  const fs::path out = Fresh("failing_out");
+  SweepRequest request;
+  request.sweep_path = path.string();
+  request.out_dir = out.string();
+  request.figures = false;
+  const SweepSummary first = RunSweep(request, nullptr);
+  CHECK(first.cells_failed == 1);
+  REQUIRE(first.failed.size() == 1);
+  CHECK(first.failed[0].id == "c000");
+  CHECK_FALSE(first.failed[0].message.empty());
+  const nlohmann::json summary = nlohmann::json::parse(ReadFileOrThrow(out / "summary.json"));
+  CHECK(summary["cells_failed"] == 1);
+  CHECK(summary["failed_cells"][0] == "c000");
+  const SweepSummary again = RunSweep(request, nullptr);
+  CHECK(again.cells_run == 1);  // retried, not taken from the cache
+  CHECK(again.cells_skipped == 0);
+}
+
+TEST_CASE("sweep factor values outside their key's range are refused by name", "[sweep]") {
+  const struct {
+    const char* grid;
+    const char* fragment;
+  } cases[] = {
+      {"noise_sigma_grey: [-1]", "outside its range"},
+      {"poisson_gain: [-1]", "outside its range"},
+      {"blur_sigma_px: [-3]", "outside its range"},
+      {"jpeg_quality: [-5]", "outside its range"},
+      {"jpeg_quality: [1000]", "outside its range"},
+      {"frame_step: [0]", "outside its range"},
+      {"fps: [0]", "outside its range"},
+      {"image_scale: [0]", "outside its range"},
+      {"motion_blur_samples: [1000000]", "outside its range"},
+      {"init_error_rad: [1000]", "outside its range"},
+      {"frame_step: [2.5]", "whole number"},
+      {"fps: [30, 30]", "twice"},
+  };
+  for (const auto& c : cases) {
+    const fs::path path = Fresh("range.yaml");
+    std::ofstream(path) << "ladder: " << SKISKILL_SOURCE_DIR
+                        << "/scenarios/paper/ladder.yaml\ngrid:\n  " << c.grid << "\n";
+    INFO(c.grid);
+    CHECK_THROWS_WITH(LoadSweep(path.string()),
+                      Catch::Contains(c.fragment) && Catch::Contains(path.string()));
+  }
+  // A ladder: that is a sweep file is refused when the sweep is read, not cell by cell.
+  const fs::path path = Fresh("not_a_ladder.yaml");
+  std::ofstream(path) << "ladder: small_sweep.yaml\ngrid:\n  fps: [30]\n";
+  fs::copy_file(kSweep, path.parent_path() / "small_sweep.yaml",
+                fs::copy_options::overwrite_existing);
+  CHECK_THROWS_WITH(LoadSweep(path.string()), Catch::Contains("not a usable ladder"));
 }
 
 TEST_CASE("a sweep with an unknown factor is refused with the allowed ones", "[sweep]") {

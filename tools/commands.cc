@@ -1,5 +1,6 @@
 #include "tools/commands.h"
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -12,6 +13,13 @@
 #include "tools/track_command.h"
 
 namespace skiskill {
+namespace {
+
+constexpr const char* kForceHelp =
+    "write into an --out folder that holds files skiskill did not write; they are kept, and only "
+    "skiskill's own files are replaced";
+
+}  // namespace
 
 std::function<int()> DefineRunCommand(CLI::App* app) {
   auto request = std::make_shared<RunRequest>();
@@ -25,6 +33,7 @@ std::function<int()> DefineRunCommand(CLI::App* app) {
   app->add_option("--backend", *backend, "GL backend: egl or osmesa")->capture_default_str();
   app->add_flag("--keep-frames", request->keep_frames, "keep each skier's rendered frames");
   app->add_flag("--no-figures", *no_figures, "skip the PNG figures and report.html");
+  app->add_flag("--force", request->force, kForceHelp);
   app->add_flag("--quiet", *quiet, "no progress lines");
   return [=] {
     request->backend = ParseGlBackend(*backend);
@@ -33,15 +42,29 @@ std::function<int()> DefineRunCommand(CLI::App* app) {
     const RunReport report = RunPipeline(*request, &progress);
     std::string summary = "ranking from tracked data (best first):";
     for (const std::string& preset : report.check_presets) {
+      const std::vector<std::string>* ranking = FindRanking(report.tracked, preset);
+      if (ranking == nullptr) continue;  // every skier lost
       summary += "\n  " + preset + ":";
-      for (const std::string& name : *FindRanking(report.tracked, preset)) summary += " " + name;
+      for (const std::string& name : *ranking) summary += " " + name;
       if (report.tracked.expected_order.empty()) continue;  // a ladder that only ranks
-      summary += *FindRanking(report.tracked, preset) == report.tracked.expected_order
-                     ? "  (as expected)"
-                     : "  (NOT as expected)";
+      summary +=
+          *ranking == report.tracked.expected_order ? "  (as expected)" : "  (NOT as expected)";
+    }
+    if (!report.weak.empty()) {
+      std::string names;
+      for (const std::string& name : report.weak) names += " " + name;
+      summary += "\n  these rankings rest on tracks with weak frames:" + names +
+                 " (tracking.frames_weak in report.json)";
     }
     progress.Message(summary + "\nreport: " + request->out_dir + "/report.html, " +
                      request->out_dir + "/report.json (" + std::to_string(report.wall_s) + " s)");
+    if (!report.lost.empty()) {
+      std::string names;
+      for (const std::string& name : report.lost) names += " " + name;
+      std::cerr << "skiskill run: failed: the track was lost for" << names
+                << "; they are marked lost in report.json and the others ranked without them\n";
+      return 1;
+    }
     return report.agrees ? 0 : 3;
   };
 }
@@ -61,6 +84,7 @@ std::function<int()> DefineSweepCommand(CLI::App* app) {
   app->add_option("--shard", *shard, "i/N: run every N-th cell from cell i (for a job array)")
       ->capture_default_str();
   app->add_flag("--no-figures", *no_figures, "skip the PNG figures");
+  app->add_flag("--force", request->force, kForceHelp);
   app->add_flag("--quiet", *quiet, "no progress lines");
   CLI::App* merge = app->add_subcommand("merge", "join the output folders of a sharded sweep");
   merge->add_option("sweep", *merge_sweep, "sweep file (YAML)")->required();
@@ -69,7 +93,7 @@ std::function<int()> DefineSweepCommand(CLI::App* app) {
   return [=] {
     ProgressReporter progress(*quiet);
     if (merge->parsed()) {
-      MergeSweep(*merge_sweep, *merge_dirs, *merge_out, !*no_figures, &progress);
+      MergeSweep(*merge_sweep, *merge_dirs, *merge_out, !*no_figures, request->force, &progress);
       progress.Message("merged " + std::to_string(merge_dirs->size()) + " shards into " +
                        *merge_out);
       return 0;
@@ -79,20 +103,34 @@ std::function<int()> DefineSweepCommand(CLI::App* app) {
           "", "arguments",
           "usage: skiskill sweep SWEEP.yaml --out DIR  (or: skiskill sweep merge ...)");
     }
+    // i/N, two whole numbers and nothing else ("1x/2" is refused).
     const size_t slash = shard->find('/');
-    try {
-      if (slash == std::string::npos) throw std::invalid_argument("no /");
-      request->shard_index = std::stoi(shard->substr(0, slash));
-      request->shard_count = std::stoi(shard->substr(slash + 1));
-    } catch (const std::exception&) {
-      throw InputError("", "--shard", "expected i/N, found '" + *shard + "'");
-    }
+    auto whole_number = [&](const std::string& text, int* value) {
+      if (text.empty() || text.size() > 6 ||
+          !std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; }))
+        throw InputError("", "--shard", "expected i/N with 0 <= i < N, found '" + *shard + "'");
+      *value = std::stoi(text);
+    };
+    if (slash == std::string::npos)
+      throw InputError("", "--shard", "expected i/N with 0 <= i < N, found '" + *shard + "'");
+    whole_number(shard->substr(0, slash), &request->shard_index);
+    whole_number(shard->substr(slash + 1), &request->shard_count);
     request->figures = !*no_figures;
     const SweepSummary summary = RunSweep(*request, &progress);
     progress.Message("sweep: " + std::to_string(summary.cells_run) + " cells run, " +
                      std::to_string(summary.cells_skipped) + " already done, " +
-                     std::to_string(summary.cells_failed) + " failed; " + request->out_dir +
-                     "/sweep.csv, summary.json (" + std::to_string(summary.wall_s) + " s)");
+                     std::to_string(summary.cells_failed) + " failed, " +
+                     std::to_string(summary.cells_with_lost_tracks) + " with a lost track; " +
+                     request->out_dir + "/sweep.csv, summary.json (" +
+                     std::to_string(summary.wall_s) + " s)");
+    if (!summary.failed.empty()) {
+      // Not cached: the next run into the same folder computes them again.
+      std::cerr << "skiskill sweep: failed: " << summary.failed.size() << " cell(s) could not be "
+                << "computed (rerun to retry them):\n";
+      for (const FailedCell& cell : summary.failed)
+        std::cerr << "  " << cell.id << ": " << cell.message << "\n";
+      return 1;
+    }
     return 0;
   };
 }
@@ -113,6 +151,7 @@ std::function<int()> DefineRenderCommand(CLI::App* app) {
   app->add_option("--overlay-every", request->overlay_every,
                   "write overlay/ (model outline) every N frames");
   app->add_flag("--no-ground-truth", *no_truth, "skip parts/, depth/ and flow/");
+  app->add_flag("--force", request->force, kForceHelp);
   app->add_flag("--quiet", *quiet, "no progress lines");
   return [=] {
     request->backend = ParseGlBackend(*backend);
@@ -172,6 +211,7 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
       ->capture_default_str();
   app->add_flag("--no-smooth", *no_smooth,
                 "no Kalman / RTS smoothing: central differences of the raw track");
+  app->add_flag("--force", request->force, kForceHelp);
   app->add_flag("--quiet", *quiet, "no progress lines");
   return [=] {
     request->options.backend = ParseGlBackend(*backend);

@@ -8,6 +8,7 @@
 #include <map>
 
 #include "common/error.h"
+#include "common/interrupt.h"
 #include "tools/commands.h"
 
 namespace {
@@ -21,6 +22,8 @@ struct Command {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Before any thread starts: Ctrl-C removes partial output instead of leaving it (interrupt.h).
+  skiskill::InstallInterruptCleanup();
   CLI::App app{
       "skiskill: judges skill in skiing from video (Kondo et al. 1996), and proves it on synthetic "
       "skiers"};

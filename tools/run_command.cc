@@ -12,6 +12,7 @@
 
 #include "common/error.h"
 #include "common/files.h"
+#include "common/output_folder.h"
 #include "render/sequence.h"
 #include "scenarios/generator.h"
 #include "tools/ladder.h"
@@ -48,9 +49,13 @@ SkierOutcome RunSkier(const SkierInput& input, const BodyModel& model, const Run
   const LadderSkier& skier = input.skier;
   SkierOutcome outcome;
   outcome.run.name = skier.name;
-  fs::create_directories(skier_dir / "overlay");
+  std::error_code error;
+  fs::create_directories(skier_dir / "overlay", error);
+  if (error)
+    throw RunError("cannot create " + (skier_dir / "overlay").string() + ": " + error.message());
   const fs::path frames_dir = skier_dir / "frames_folder";
-  fs::create_directories(frames_dir);
+  fs::create_directories(frames_dir, error);
+  if (error) throw RunError("cannot create " + frames_dir.string() + ": " + error.message());
 
   // 1. The true motion and the frames.
   auto start = std::chrono::steady_clock::now();
@@ -97,24 +102,34 @@ SkierOutcome RunSkier(const SkierInput& input, const BodyModel& model, const Run
       [&](int frame, const cv::Mat& grey, Tracker* tracker) {
         if (std::find(overlay_frames.begin(), overlay_frames.end(), frame) !=
             overlay_frames.end()) {
-          cv::imwrite((skier_dir / "overlay" / FrameFileName(frame, ".png")).string(),
-                      tracker->Overlay(grey));
+          WriteImageAtomically(skier_dir / "overlay" / FrameFileName(frame, ".png"),
+                               tracker->Overlay(grey));
         }
       });
   outcome.run.times.track_s = SecondsSince(start);
   outcome.run.frames = result.position.num_frames();
+  outcome.run.frames_total = n;
   WriteFileAtomically(skier_dir / "diagnostics.csv", DiagnosticsCsv(result.frames));
-  if (result.lost) {
-    throw RunError("skier '" + skier.name + "': " + result.message);
+  for (const FrameSummary& frame : result.frames) {
+    outcome.run.frames_weak += frame.status == TrackStatus::kWeak;
   }
-  WriteTrajectoryCsv(skier_dir / "track.csv", result.position);
-  WriteTrajectoryCsv(skier_dir / "velocity.csv", result.velocity);
-  WriteTrajectoryCsv(skier_dir / "track_raw.csv", result.raw);
+  outcome.run.status = result.lost ? "lost" : outcome.run.frames_weak > 0 ? "weak" : "ok";
+  outcome.run.lost = result.lost;
+  outcome.run.message = result.message;
+  // A lost skier keeps what was tracked (diagnostics.csv marks where it was lost); the ladder goes
+  // on without it.
+  if (result.position.num_frames() > 0) {
+    WriteTrajectoryCsv(skier_dir / "track.csv", result.position);
+    WriteTrajectoryCsv(skier_dir / "velocity.csv", result.velocity);
+    WriteTrajectoryCsv(skier_dir / "track_raw.csv", result.raw);
+  }
   WriteTrajectoryCsv(skier_dir / "truth.csv", truth_position);
   WriteTrajectoryCsv(skier_dir / "truth_velocity.csv", truth_velocity);
-  outcome.run.accuracy =
-      CompareToTruth(truth_position, truth_velocity, result.position, result.velocity);
-  WriteFileAtomically(skier_dir / "accuracy.csv", AccuracyCsv(outcome.run.accuracy));
+  if (!result.lost) {
+    outcome.run.accuracy =
+        CompareToTruth(truth_position, truth_velocity, result.position, result.velocity);
+    WriteFileAtomically(skier_dir / "accuracy.csv", AccuracyCsv(outcome.run.accuracy));
+  }
   if (!request.keep_frames) fs::remove_all(frames_dir);
 
   outcome.tracked.name = outcome.truth.name = skier.name;
@@ -129,15 +144,29 @@ SkierOutcome RunSkier(const SkierInput& input, const BodyModel& model, const Run
   return outcome;
 }
 
+// `names` without those in `removed`, in order.
+std::vector<std::string> Without(const std::vector<std::string>& names,
+                                 const std::vector<std::string>& removed) {
+  std::vector<std::string> kept;
+  for (const std::string& name : names) {
+    if (std::find(removed.begin(), removed.end(), name) == removed.end()) kept.push_back(name);
+  }
+  return kept;
+}
+
 }  // namespace
 
 RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
   const auto start = std::chrono::steady_clock::now();
-  const Ladder ladder =
-      LoadLadder(request.ladder_path.empty() ? DefaultLadderPath() : request.ladder_path);
-  const BodyModel model = LoadBodyModel(DefaultBodyModelPath());
-  // Bad input is found before any work: every scenario loads and stays within the joint limits.
+  const std::string ladder_path =
+      request.ladder_path.empty() ? DefaultLadderPath() : request.ladder_path;
+  const Ladder ladder = LoadLadder(ladder_path);
+  const std::string body_path = DefaultBodyModelPath();
+  const BodyModel model = LoadBodyModel(body_path);
+  // Bad input is found before any work: every scenario loads and stays within the joint limits,
+  // and the output folder may be written.
   std::vector<SkierInput> inputs;
+  std::vector<fs::path> input_paths = {ladder_path, body_path};
   for (const LadderSkier& skier : ladder.skiers) {
     SkierInput input;
     input.skier = skier;
@@ -145,12 +174,14 @@ RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
       input.scenario = LoadScenario(skier.scenario_path);
       if (request.adjust_scenario) request.adjust_scenario(&*input.scenario);
       input.motion = Generate(*input.scenario, model);
+      input_paths.push_back(skier.scenario_path);
     } else {
       input.truth_position = ReadTrajectoryCsv(skier.trajectory_path, 3);
+      input_paths.push_back(skier.trajectory_path);
     }
     inputs.push_back(std::move(input));
   }
-  StagedDirectory out(request.out_dir);
+  StagedDirectory out(request.out_dir, {"run", input_paths, request.force});
   const int n = static_cast<int>(ladder.skiers.size());
   std::vector<SkierOutcome> outcomes(n);
   std::vector<std::exception_ptr> errors(n);
@@ -179,30 +210,48 @@ RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
   report.check_presets = ladder.check_presets;
   std::vector<SkierMotion> tracked, truth;
   for (SkierOutcome& outcome : outcomes) {
-    report.skiers.push_back(outcome.run);
-    tracked.push_back(std::move(outcome.tracked));
+    if (outcome.run.lost) {
+      report.lost.push_back(outcome.run.name);
+      if (progress) {
+        progress->Message("skier '" + outcome.run.name + "': track lost after " +
+                          std::to_string(outcome.run.frames) + " of " +
+                          std::to_string(outcome.run.frames_total) +
+                          " frames: " + outcome.run.message + "; ranked without it");
+      }
+    } else {
+      if (outcome.run.status == "weak") report.weak.push_back(outcome.run.name);
+      tracked.push_back(std::move(outcome.tracked));
+    }
     truth.push_back(std::move(outcome.truth));
+    report.skiers.push_back(outcome.run);
   }
   const auto evaluate_start = std::chrono::steady_clock::now();
-  report.tracked = Evaluate(tracked, EvaluationOptions(), ladder.expected_order);
+  const std::vector<std::string> expected_tracked = Without(ladder.expected_order, report.lost);
+  if (!tracked.empty()) {
+    report.tracked = Evaluate(tracked, EvaluationOptions(), expected_tracked);
+  }
   report.truth = Evaluate(truth, EvaluationOptions(), ladder.expected_order);
   const double evaluate_s = SecondsSince(evaluate_start);
   for (SkierRun& run : report.skiers) run.times.evaluate_s = evaluate_s / n;
-  // With no expected order there is nothing to disagree with: the run only ranks.
-  report.agrees = true;
-  report.matches_truth = true;
+  // With no expected order there is nothing to disagree with: the run only ranks. A lost skier is
+  // left out of both sides of each comparison; the run still fails (exit 1).
+  report.agrees = !tracked.empty();
+  report.matches_truth = !tracked.empty();
   for (const std::string& preset : ladder.check_presets) {
+    if (tracked.empty()) break;
     const std::vector<std::string>& found = *FindRanking(report.tracked, preset);
-    report.agrees =
-        report.agrees && (ladder.expected_order.empty() || found == ladder.expected_order);
-    report.matches_truth = report.matches_truth && found == *FindRanking(report.truth, preset);
+    report.agrees = report.agrees && (expected_tracked.empty() || found == expected_tracked);
+    report.matches_truth =
+        report.matches_truth && found == Without(*FindRanking(report.truth, preset), report.lost);
   }
-  WriteFileAtomically(out.path() / "scores.csv", ReportToCsv(report.tracked));
+  if (!tracked.empty()) {
+    WriteFileAtomically(out.path() / "scores.csv", ReportToCsv(report.tracked));
+  }
   WriteFileAtomically(out.path() / "scores_truth.csv", ReportToCsv(report.truth));
   report.wall_s = SecondsSince(start);
   WriteFileAtomically(out.path() / "report.json", RunReportToJson(report).dump(2) + "\n");
 
-  if (request.figures) {
+  if (request.figures && !tracked.empty()) {
     const auto figures_start = std::chrono::steady_clock::now();
     if (progress) progress->Message("drawing figures and report.html");
     const std::string command = "/usr/bin/python3 '" + std::string(SKISKILL_SOURCE_DIR) +
@@ -232,6 +281,10 @@ nlohmann::ordered_json RunReportToJson(const RunReport& report) {
   json["check_presets"] = report.check_presets;
   json["agrees_with_expected_order"] = report.agrees;
   json["matches_truth_ranking"] = report.matches_truth;
+  // Whether every skier was tracked to the end, and which rankings rest on what.
+  json["complete"] = report.lost.empty();
+  json["lost"] = report.lost;
+  json["rests_on_weak_tracks"] = report.weak;
   Json truth = ReportToJson(report.truth);
   json["truth"] = {{"skiers", truth["skiers"]},
                    {"ranking", truth["ranking"]},
@@ -245,7 +298,11 @@ nlohmann::ordered_json RunReportToJson(const RunReport& report) {
       correlation[std::string(dof)] = value ? Json(*value) : Json(nullptr);
     }
     tracking.push_back({{"name", run.name},
+                        {"status", run.status},
+                        {"message", run.message},
                         {"frames", run.frames},
+                        {"frames_total", run.frames_total},
+                        {"frames_weak", run.frames_weak},
                         {"min_velocity_correlation", a.min_evaluated_correlation},
                         {"mean_joint_rmse_deg", a.mean_joint_rmse_rad * 180 / M_PI},
                         {"max_joint_rmse_deg", a.max_joint_rmse_rad * 180 / M_PI},
@@ -255,6 +312,11 @@ nlohmann::ordered_json RunReportToJson(const RunReport& report) {
                          {{"render", run.times.render_s},
                           {"track", run.times.track_s},
                           {"evaluate", run.times.evaluate_s}}}});
+    if (run.lost) {  // no accuracy for a track that did not reach the end
+      for (const char* key : {"min_velocity_correlation", "mean_joint_rmse_deg",
+                              "max_joint_rmse_deg", "pelvis_rmse_m", "velocity_correlation"})
+        tracking.back()[key] = nullptr;
+    }
   }
   json["tracking"] = tracking;
   json["wall_s"] = report.wall_s;

@@ -26,6 +26,7 @@ struct RunRequest {
   bool figures = true;       // draw the PNG figures and report.html (tools/plot_report.py)
   // Applied to every scenario skier before rendering (a sweep's degradations); identity if empty.
   std::function<void(Scenario*)> adjust_scenario;
+  bool force = false;  // --force: write into a folder holding other files (keeping them)
 };
 
 struct StageTimes {
@@ -34,9 +35,12 @@ struct StageTimes {
 
 struct SkierRun {
   std::string name;
-  int frames = 0;
+  int frames = 0;             // frames tracked (up to the lost one)
+  int frames_total = 0;       // frames rendered
+  int frames_weak = 0;        // frames the tracker marked weak
+  std::string status = "ok";  // "ok", "weak" (some frames weak), "lost" (left out of the ranking)
   bool lost = false;
-  std::string message;
+  std::string message;  // why the track was lost
   TrackAccuracy accuracy;
   StageTimes times;
 };
@@ -46,14 +50,18 @@ struct RunReport {
   EvaluationReport tracked;  // from the tracked velocities and positions
   EvaluationReport truth;    // from the true ones
   std::vector<std::string> check_presets;
-  bool agrees = false;         // every checked preset's tracked ranking equals expected_order
-  bool matches_truth = false;  // ... and equals the ranking from the truth
+  std::vector<std::string> lost;  // skiers whose track was lost: not ranked from tracked data
+  std::vector<std::string> weak;  // skiers ranked on a track with weak frames
+  bool agrees = false;            // every checked preset's tracked ranking equals expected_order
+  bool matches_truth = false;     // ... and equals the ranking from the truth
   double wall_s = 0;
   double figures_s = 0;
 };
 
-// Runs the ladder into request.out_dir (whole or nothing). Throws InputError for a bad ladder,
-// RunError when a stage fails for a reason other than a lost track (a lost track is reported).
+// Runs the ladder into request.out_dir (whole or nothing). Throws InputError for a bad ladder or
+// output folder, RunError when a stage fails for a reason other than a lost track. A skier whose
+// track is lost is reported (report.lost, its status), left out of the ranking from tracked data,
+// and the others are ranked; the CLI then exits 1.
 RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress);
 
 // report.json: DESIGN.md's shape from the tracked data, with the truth's scores and rankings,

@@ -4,6 +4,7 @@
 
 #include "common/error.h"
 #include "common/files.h"
+#include "common/output_folder.h"
 #include "scenarios/degrade.h"
 #include "scenarios/generator.h"
 
@@ -77,7 +78,10 @@ RenderResult RunRender(const RenderRequest& request, ProgressReporter* progress)
     const Scenario scenario = LoadScenario(request.scenario_path);
     // Bad input (a joint limit) fails here, before any folder is made.
     const GeneratedMotion motion = Generate(scenario, model);
-    StagedDirectory out(request.out_dir);
+    StagedDirectory out(request.out_dir, {"render",
+                                          {request.scenario_path, request.body_model_path,
+                                           scenario.render.texture_image},
+                                          request.force});
     const RenderResult result = RenderScenarioInto(
         scenario, motion, model, request.backend, request.ground_truth, request.overlay_every,
         out.path().string(), request.label.empty() ? scenario.name : request.label, progress);
@@ -106,7 +110,10 @@ RenderResult RunRender(const RenderRequest& request, ProgressReporter* progress)
   SequenceOptions options;
   options.ground_truth = request.ground_truth;
   options.overlay_every = request.overlay_every;
-  StagedDirectory out(request.out_dir);
+  StagedDirectory out(request.out_dir,
+                      {"render",
+                       {request.trajectory_path, request.camera_path, request.body_model_path},
+                       request.force});
   const std::string label =
       request.label.empty() ? fs::path(request.trajectory_path).stem().string() : request.label;
   const SequenceSummary summary = RenderSequence(model, camera, render_options, truth, {}, options,

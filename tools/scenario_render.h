@@ -29,6 +29,7 @@ struct RenderRequest {
   bool ground_truth = true;  // parts/, depth/, flow/
   int overlay_every = 0;     // overlay/ every N frames; 0 none
   std::string label;         // for progress lines
+  bool force = false;        // --force: write into a folder holding other files (keeping them)
 };
 
 struct RenderResult {

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,7 +14,9 @@
 
 #include "common/error.h"
 #include "common/files.h"
+#include "common/output_folder.h"
 #include "common/yaml_reader.h"
+#include "tools/ladder.h"
 #include "tools/run_command.h"
 
 namespace fs = std::filesystem;
@@ -23,40 +26,98 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-// Sets one factor on a cell's scenario and tracker options.
-void ApplyFactor(const FactorValue& v, Scenario* s, TrackerOptions* t) {
-  const std::string& f = v.factor;
-  const int integer = static_cast<int>(std::lround(v.value));
-  if (f == "noise_sigma_grey")
-    s->degrade.noise_sigma_grey = v.value;
-  else if (f == "poisson_gain")
-    s->degrade.poisson_gain = v.value;
-  else if (f == "blur_sigma_px")
-    s->degrade.blur_sigma_px = v.value;
-  else if (f == "jpeg_quality")
-    s->degrade.jpeg_quality = integer;
-  else if (f == "motion_blur_samples")
-    s->degrade.motion_blur_samples = integer;
-  else if (f == "frame_step")
-    s->degrade.frame_step = integer;
-  else if (f == "fps")
-    s->fps = v.value;
-  else if (f == "image_scale") {
-    const double focal =
-        s->render.focal_px > 0 ? s->render.focal_px : 1600.0 * s->render.width / 640.0;
-    s->render.width = static_cast<int>(std::lround(s->render.width * v.value));
-    s->render.height = static_cast<int>(std::lround(s->render.height * v.value));
-    s->render.focal_px = focal * v.value;
-  } else if (f == "texture_contrast_grey")
-    s->render.texture_contrast_grey = v.value;
-  else if (f == "init_error_rad")
-    s->init_error.sigma_rad = v.value;
-  else if (f == "camera_x_m")
-    s->render.camera_position_m[0] = v.value;
-  else if (f == "smoothing_strength")
-    t->smoother.strength = v.value;
-  else if (f == "kalman_accel_sigma")
-    t->smoother.accel_sigma_rad = v.value;
+// Every factor a sweep may vary: its range (that of the scenario or tracker key it sets, see
+// scenarios/README.md), whether it must be a whole number, and how it is applied. One table: the
+// names, the checks and the application all come from here.
+struct SweepFactor {
+  const char* name;
+  double lower, upper;
+  bool integer;
+  bool tracker;  // a tracker option (applied once per cell), else a scenario setting
+  void (*apply)(double value, Scenario* s, TrackerOptions* t);
+};
+
+const std::vector<SweepFactor>& FactorTable() {
+  static const std::vector<SweepFactor> table = {
+      {"noise_sigma_grey", 0, 100, false, false,
+       [](double v, Scenario* s, TrackerOptions*) { s->degrade.noise_sigma_grey = v; }},
+      {"poisson_gain", 0, 1000, false, false,
+       [](double v, Scenario* s, TrackerOptions*) { s->degrade.poisson_gain = v; }},
+      {"blur_sigma_px", 0, 20, false, false,
+       [](double v, Scenario* s, TrackerOptions*) { s->degrade.blur_sigma_px = v; }},
+      {"jpeg_quality", 0, 100, true, false,
+       [](double v, Scenario* s, TrackerOptions*) {
+         s->degrade.jpeg_quality = static_cast<int>(std::lround(v));
+       }},
+      {"motion_blur_samples", 1, 64, true, false,
+       [](double v, Scenario* s, TrackerOptions*) {
+         s->degrade.motion_blur_samples = static_cast<int>(std::lround(v));
+       }},
+      {"frame_step", 1, 100, true, false,
+       [](double v, Scenario* s, TrackerOptions*) {
+         s->degrade.frame_step = static_cast<int>(std::lround(v));
+       }},
+      {"fps", 1, 1000, false, false, [](double v, Scenario* s, TrackerOptions*) { s->fps = v; }},
+      {"image_scale", 0.05, 4, false, false,
+       [](double v, Scenario* s, TrackerOptions*) {
+         const double focal =
+             s->render.focal_px > 0 ? s->render.focal_px : 1600.0 * s->render.width / 640.0;
+         s->render.width = static_cast<int>(std::lround(s->render.width * v));
+         s->render.height = static_cast<int>(std::lround(s->render.height * v));
+         s->render.focal_px = focal * v;
+       }},
+      {"texture_contrast_grey", 0, 128, false, false,
+       [](double v, Scenario* s, TrackerOptions*) { s->render.texture_contrast_grey = v; }},
+      {"init_error_rad", 0, 1, false, false,
+       [](double v, Scenario* s, TrackerOptions*) { s->init_error.sigma_rad = v; }},
+      {"camera_x_m", -1000, 1000, false, false,
+       [](double v, Scenario* s, TrackerOptions*) { s->render.camera_position_m[0] = v; }},
+      {"smoothing_strength", 1e-3, 1e3, false, true,
+       [](double v, Scenario*, TrackerOptions* t) { t->smoother.strength = v; }},
+      {"kalman_accel_sigma", 1e-3, 1e4, false, true,
+       [](double v, Scenario*, TrackerOptions* t) { t->smoother.accel_sigma_rad = v; }},
+  };
+  return table;
+}
+
+const SweepFactor* FindFactor(const std::string& name) {
+  for (const SweepFactor& factor : FactorTable()) {
+    if (name == factor.name) return &factor;
+  }
+  return nullptr;
+}
+
+// Throws InputError when `value` is outside `factor`'s range or not a whole number where one is
+// needed.
+void CheckFactorValue(const SweepFactor& factor, double value, const std::string& path,
+                      const std::string& where) {
+  std::ostringstream range;
+  range << "[" << factor.lower << ", " << factor.upper << "]";
+  if (!(value >= factor.lower && value <= factor.upper)) {
+    std::ostringstream what;
+    what << factor.name << " = " << value << " is outside its range " << range.str();
+    throw InputError(path, where, what.str());
+  }
+  if (factor.integer && value != std::round(value)) {
+    std::ostringstream what;
+    what << factor.name << " = " << value << " must be a whole number";
+    throw InputError(path, where, what.str());
+  }
+}
+
+// 64-bit FNV-1a: a stable digest of a cell's inputs (the same on every machine and run).
+uint64_t Fnv1a(const std::string& bytes, uint64_t hash = 1469598103934665603ull) {
+  for (unsigned char c : bytes) {
+    hash ^= c;
+    hash *= 1099511628211ull;
+  }
+  return hash;
+}
+
+std::string Hex(uint64_t value) {
+  char text[17];
+  std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(value));
+  return text;
 }
 
 std::string CellId(int index) {
@@ -81,29 +142,40 @@ Json RunCell(const Sweep& sweep, const SweepCell& cell, const fs::path& cell_dir
   request.jobs = 1;
   request.figures = false;
   for (const FactorValue& v : cell.values) {
-    if (v.factor == "smoothing_strength" || v.factor == "kalman_accel_sigma")
-      ApplyFactor(v, nullptr, &request.tracker);
+    const SweepFactor& factor = *FindFactor(v.factor);
+    if (factor.tracker) factor.apply(v.value, nullptr, &request.tracker);
   }
   request.adjust_scenario = [&](Scenario* scenario) {
-    TrackerOptions ignored;
     for (const FactorValue& v : cell.values) {
-      if (v.factor != "smoothing_strength" && v.factor != "kalman_accel_sigma")
-        ApplyFactor(v, scenario, &ignored);
+      const SweepFactor& factor = *FindFactor(v.factor);
+      if (!factor.tracker) factor.apply(v.value, scenario, nullptr);
+    }
+    if (scenario->render.width < 16 || scenario->render.width > 8192 ||
+        scenario->render.height < 16 || scenario->render.height > 8192) {
+      throw InputError(sweep.path, "cell " + cell.id,
+                       "image_scale makes the image " + std::to_string(scenario->render.width) +
+                           "x" + std::to_string(scenario->render.height) + " px, outside 16..8192");
     }
   };
   Json json;
   json["id"] = cell.id;
   json["index"] = cell.index;
+  json["key"] = cell.key;
   Json values;
   for (const FactorValue& v : cell.values) values[v.factor] = v.value;
   json["values"] = values;
   try {
     const RunReport report = RunPipeline(request, nullptr);
     json["failed"] = false;
+    // A lost track is a result of the cell (the tracker broke at these settings), not a failure
+    // to compute it: recorded, and every ranking counts as disagreeing.
+    json["tracks_lost"] = report.lost;
     Json agreement;
-    for (const auto& [preset, ranking] : report.tracked.rankings) {
-      Json entry = {{"agrees", ranking == report.tracked.expected_order},
-                    {"matches_truth", ranking == *FindRanking(report.truth, preset)}};
+    for (const auto& [preset, ranking] : report.truth.rankings) {
+      const std::vector<std::string>* tracked = FindRanking(report.tracked, preset);
+      const bool whole = report.lost.empty() && tracked != nullptr;
+      Json entry = {{"agrees", whole && *tracked == report.tracked.expected_order},
+                    {"matches_truth", whole && *tracked == ranking}};
       for (const auto& [name, a] : report.tracked.agreement) {
         if (name == preset) {
           entry["kendall_tau"] = a.kendall_tau;
@@ -116,6 +188,10 @@ Json RunCell(const Sweep& sweep, const SweepCell& cell, const fs::path& cell_dir
     Json skiers = Json::array();
     for (size_t i = 0; i < report.skiers.size(); ++i) {
       const SkierRun& run = report.skiers[i];
+      if (run.lost) {
+        skiers.push_back({{"name", run.name}, {"lost", true}, {"message", run.message}});
+        continue;
+      }
       Json correlation, rmse;
       for (std::string_view dof : kSmoothnessMotions) {
         const int d = DofIndexOrDie(dof);
@@ -124,8 +200,12 @@ Json RunCell(const Sweep& sweep, const SweepCell& cell, const fs::path& cell_dir
                                             : Json(nullptr);
         rmse[std::string(dof)] = run.accuracy.velocity_rmse[d];
       }
-      const SkierScores& tracked = report.tracked.skiers[i];
-      const SkierScores& truth = report.truth.skiers[i];
+      auto named = [&](const EvaluationReport& r) -> const SkierScores& {
+        return *std::find_if(r.skiers.begin(), r.skiers.end(),
+                             [&](const SkierScores& s) { return s.name == run.name; });
+      };
+      const SkierScores& tracked = named(report.tracked);
+      const SkierScores& truth = named(report.truth);
       auto mean = [](const std::array<std::optional<double>, 11>& values) {
         double sum = 0;
         int count = 0;
@@ -154,18 +234,41 @@ Json RunCell(const Sweep& sweep, const SweepCell& cell, const fs::path& cell_dir
   return json;
 }
 
-std::vector<Json> ReadCells(const std::vector<fs::path>& dirs) {
-  std::vector<Json> cells;
-  for (const fs::path& dir : dirs) {
-    if (!fs::is_directory(dir / "cells")) continue;
-    for (const auto& entry : fs::directory_iterator(dir / "cells")) {
-      const fs::path file = entry.path() / "cell.json";
-      if (fs::is_regular_file(file)) cells.push_back(Json::parse(ReadFileOrThrow(file)));
+// A cell.json, parsed; InputError naming the file when it is not one.
+Json ReadCellFile(const fs::path& file) {
+  Json json;
+  try {
+    json = Json::parse(ReadFileOrThrow(file));
+    if (!json.is_object() || !json.at("id").is_string() || !json.at("key").is_string() ||
+        !json.at("failed").is_boolean() || !json.at("values").is_object() ||
+        !json.at("wall_s").is_number()) {
+      throw InputError(file.string(), "", "is not a sweep cell (id, key, failed, values, wall_s)");
     }
+  } catch (const Json::exception& e) {
+    throw InputError(file.string(), "", std::string("is not a sweep cell: ") + e.what());
   }
-  std::sort(cells.begin(), cells.end(),
-            [](const Json& a, const Json& b) { return a["index"] < b["index"]; });
+  return json;
+}
+
+// The finished cells of `sweep` in `dir` (cell.json whose key is the cell's key now), by index;
+// a missing or stale cell is null.
+std::vector<Json> ReadCells(const Sweep& sweep, const fs::path& dir) {
+  std::vector<Json> cells(sweep.cells.size());
+  for (const SweepCell& cell : sweep.cells) {
+    const fs::path file = dir / "cells" / cell.id / "cell.json";
+    if (!fs::is_regular_file(file)) continue;
+    Json json = ReadCellFile(file);
+    if (json["key"] == cell.key && json["id"] == cell.id) cells[cell.index] = std::move(json);
+  }
   return cells;
+}
+
+std::vector<Json> Present(const std::vector<Json>& cells) {
+  std::vector<Json> present;
+  for (const Json& cell : cells) {
+    if (!cell.is_null()) present.push_back(cell);
+  }
+  return present;
 }
 
 void WriteResults(const Sweep& sweep, const std::vector<Json>& cells, const fs::path& out,
@@ -193,8 +296,13 @@ void WriteResults(const Sweep& sweep, const std::vector<Json>& cells, const fs::
              << Number(a["spearman_rho"].get<double>()) << "\n";
       }
     }
+    tidy << prefix << ",*,tracks_lost," << cell.value("tracks_lost", Json::array()).size() << "\n";
     for (const Json& skier : cell["skiers"]) {
       const std::string name = skier["name"].get<std::string>();
+      if (skier.value("lost", false)) {
+        tidy << prefix << "," << name << ",lost,1\n";
+        continue;
+      }
       for (const auto& [dof, value] : skier["velocity_correlation"].items()) {
         tidy << prefix << "," << name << ",velocity_correlation." << dof << ","
              << (value.is_null() ? "" : Number(value.get<double>())) << "\n";
@@ -246,9 +354,16 @@ void WriteResults(const Sweep& sweep, const std::vector<Json>& cells, const fs::
   summary["baseline"] = Json::object();
   for (size_t f = 0; f < sweep.factors.size(); ++f)
     summary["baseline"][sweep.factors[f]] = sweep.levels[f].front();
-  int failed = 0;
-  for (const Json& cell : cells) failed += cell["failed"].get<bool>();
+  int failed = 0, lost = 0;
+  Json failed_ids = Json::array();
+  for (const Json& cell : cells) {
+    failed += cell["failed"].get<bool>();
+    if (cell["failed"].get<bool>()) failed_ids.push_back(cell["id"]);
+    lost += !cell["failed"].get<bool>() && !cell.value("tracks_lost", Json::array()).empty();
+  }
   summary["cells_failed"] = failed;
+  summary["failed_cells"] = failed_ids;
+  summary["cells_with_lost_tracks"] = lost;
   WriteFileAtomically(out / "summary.json", summary.dump(2) + "\n");
   if (figures) {
     const std::string command = "/usr/bin/python3 '" + std::string(SKISKILL_SOURCE_DIR) +
@@ -263,11 +378,11 @@ void WriteResults(const Sweep& sweep, const std::vector<Json>& cells, const fs::
 }  // namespace
 
 const std::vector<std::string>& SweepFactorNames() {
-  static const std::vector<std::string> names = {
-      "noise_sigma_grey",      "poisson_gain",   "blur_sigma_px", "jpeg_quality",
-      "motion_blur_samples",   "frame_step",     "fps",           "image_scale",
-      "texture_contrast_grey", "init_error_rad", "camera_x_m",    "smoothing_strength",
-      "kalman_accel_sigma"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> list;
+    for (const SweepFactor& factor : FactorTable()) list.push_back(factor.name);
+    return list;
+  }();
   return names;
 }
 
@@ -284,24 +399,44 @@ Sweep LoadSweep(const std::string& path) {
   sweep.ladder_path = ResolveRelativeTo(path, ladder);
   if (!fs::is_regular_file(sweep.ladder_path))
     throw InputError(path, root.Where("ladder"), "no such ladder " + sweep.ladder_path);
+  // The ladder is read now: a file that is not a ladder (a sweep, a scenario) is refused here, not
+  // found out cell by cell.
+  Ladder loaded;
+  try {
+    loaded = LoadLadder(sweep.ladder_path);
+  } catch (const InputError& e) {
+    throw InputError(path, root.Where("ladder"),
+                     "'" + sweep.ladder_path + "' is not a usable ladder: " + e.what());
+  }
   if (root.Has("grid") == root.Has("cells"))
     throw InputError(path, "", "give either grid: or cells:");
-  auto check_factor = [&](const std::string& name, const std::string& where) {
-    const auto& names = SweepFactorNames();
-    if (std::find(names.begin(), names.end(), name) == names.end()) {
+  auto check_factor = [&](const std::string& name, const std::string& where) -> const SweepFactor& {
+    const SweepFactor* factor = FindFactor(name);
+    if (factor == nullptr) {
       std::string list;
-      for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+      for (const std::string& n : SweepFactorNames()) list += (list.empty() ? "" : ", ") + n;
       throw InputError(path, where, "unknown factor '" + name + "' (allowed: " + list + ")");
     }
+    return *factor;
   };
   if (root.Has("grid")) {
     const YamlMap grid = root.Map("grid");
-    for (const std::string& factor : grid.Keys()) {
-      check_factor(factor, grid.Where(factor.c_str()));
-      std::vector<double> levels = grid.Numbers(factor.c_str(), {}, 0, -1e6, 1e6);
+    for (const std::string& name : grid.Keys()) {
+      const SweepFactor& factor = check_factor(name, grid.Where(name.c_str()));
+      std::vector<double> levels = grid.Numbers(name.c_str(), {}, 0, -1e6, 1e6);
       if (levels.empty())
-        throw InputError(path, grid.Where(factor.c_str()), "a factor needs at least one value");
-      sweep.factors.push_back(factor);
+        throw InputError(path, grid.Where(name.c_str()), "a factor needs at least one value");
+      for (double level : levels) CheckFactorValue(factor, level, path, grid.Where(name.c_str()));
+      for (size_t a = 0; a < levels.size(); ++a) {
+        for (size_t b = a + 1; b < levels.size(); ++b) {
+          if (levels[a] == levels[b])
+            throw InputError(path, grid.Where(name.c_str()),
+                             "lists the value " + Number(levels[a]) + " twice");
+        }
+      }
+      if (std::find(sweep.factors.begin(), sweep.factors.end(), name) != sweep.factors.end())
+        throw InputError(path, grid.Where(name.c_str()), "names factor '" + name + "' twice");
+      sweep.factors.push_back(name);
       sweep.levels.push_back(levels);
     }
     // Every combination, the last factor varying fastest.
@@ -322,14 +457,15 @@ Sweep LoadSweep(const std::string& path) {
       SweepCell cell;
       cell.index = static_cast<int>(sweep.cells.size());
       cell.id = CellId(cell.index);
-      for (const std::string& factor : item.Keys()) {
-        check_factor(factor, item.Where(factor.c_str()));
-        cell.values.push_back({factor, item.Number(factor.c_str(), 0, -1e6, 1e6)});
-        if (std::find(sweep.factors.begin(), sweep.factors.end(), factor) == sweep.factors.end()) {
-          sweep.factors.push_back(factor);
+      for (const std::string& name : item.Keys()) {
+        const SweepFactor& factor = check_factor(name, item.Where(name.c_str()));
+        cell.values.push_back({name, item.Number(name.c_str(), 0, -1e6, 1e6)});
+        CheckFactorValue(factor, cell.values.back().value, path, item.Where(name.c_str()));
+        if (std::find(sweep.factors.begin(), sweep.factors.end(), name) == sweep.factors.end()) {
+          sweep.factors.push_back(name);
           sweep.levels.emplace_back();
         }
-        auto& levels = sweep.levels[std::find(sweep.factors.begin(), sweep.factors.end(), factor) -
+        auto& levels = sweep.levels[std::find(sweep.factors.begin(), sweep.factors.end(), name) -
                                     sweep.factors.begin()];
         if (std::find(levels.begin(), levels.end(), cell.values.back().value) == levels.end())
           levels.push_back(cell.values.back().value);
@@ -347,6 +483,30 @@ Sweep LoadSweep(const std::string& path) {
     }
   }
   if (sweep.cells.empty()) throw InputError(path, "", "the sweep has no cells");
+  if (sweep.cells.size() > kMaxSweepCells) {
+    throw InputError(path, "",
+                     "has " + std::to_string(sweep.cells.size()) +
+                         " cells, more than the limit of " + std::to_string(kMaxSweepCells) +
+                         ": split it into several sweeps");
+  }
+  // What a cell's result depends on besides its factor values: the program's version and every
+  // file the pipeline reads. A change to any of them recomputes the cell; nothing else does.
+  sweep.inputs = {path, sweep.ladder_path, DefaultBodyModelPath()};
+  std::string digest_text = std::string("skiskill ") + SkiskillVersion() + "\n";
+  digest_text += "ladder\n" + ReadFileOrThrow(sweep.ladder_path) + "\n";
+  digest_text += "body\n" + ReadFileOrThrow(DefaultBodyModelPath()) + "\n";
+  for (const LadderSkier& skier : loaded.skiers) {
+    const std::string& file =
+        skier.scenario_path.empty() ? skier.trajectory_path : skier.scenario_path;
+    sweep.inputs.push_back(file);
+    digest_text += skier.name + "\n" + ReadFileOrThrow(file) + "\n";
+  }
+  const uint64_t inputs_digest = Fnv1a(digest_text);
+  for (SweepCell& cell : sweep.cells) {
+    std::string values;
+    for (const FactorValue& v : cell.values) values += v.factor + "=" + Number(v.value) + ";";
+    cell.key = Hex(Fnv1a(values, inputs_digest));
+  }
   return sweep;
 }
 
@@ -357,19 +517,25 @@ SweepSummary RunSweep(const SweepRequest& request, ProgressReporter* progress) {
     throw InputError("", "--shard", "expected i/N with 0 <= i < N");
   }
   const Sweep sweep = LoadSweep(request.sweep_path);
-  const fs::path out(request.out_dir);
-  fs::create_directories(out / "cells");
+  if (request.out_dir.empty()) throw InputError("", "--out", "an output folder is required");
+  std::vector<fs::path> inputs(sweep.inputs.begin(), sweep.inputs.end());
+  OutputStore store(request.out_dir, {"sweep", inputs, request.force});
+  const fs::path out = store.path();
+  // Cells are found by content: a cell is reused only when its key (factor values, version and
+  // every input file) is unchanged and it did not fail; a failed cell is always run again.
+  const std::vector<Json> previous = ReadCells(sweep, out);
   std::vector<const SweepCell*> todo;
   SweepSummary summary;
   for (const SweepCell& cell : sweep.cells) {
     if (cell.index % request.shard_count != request.shard_index) continue;
-    if (fs::is_regular_file(out / "cells" / cell.id / "cell.json")) {
-      ++summary.cells_skipped;  // finished in an earlier run: resume
+    const Json& done = previous[cell.index];
+    if (!done.is_null() && !done["failed"].get<bool>()) {
+      ++summary.cells_skipped;
     } else {
       todo.push_back(&cell);
     }
   }
-  std::atomic<int> next{0}, done{0}, failed{0};
+  std::atomic<int> next{0}, done{0};
   std::mutex mutex;
   std::exception_ptr error;
   auto worker = [&] {
@@ -377,20 +543,29 @@ SweepSummary RunSweep(const SweepRequest& request, ProgressReporter* progress) {
       try {
         const SweepCell& cell = *todo[i];
         const fs::path cell_dir = out / "cells" / cell.id;
-        fs::create_directories(cell_dir);
+        std::error_code made;
+        fs::create_directories(cell_dir, made);
+        if (made) throw RunError("cannot create " + cell_dir.string() + ": " + made.message());
         const Json json = RunCell(sweep, cell, cell_dir);
         WriteFileAtomically(cell_dir / "cell.json", json.dump(2) + "\n");
-        failed += json["failed"].get<bool>();
         const int finished = ++done;
+        std::lock_guard<std::mutex> lock(mutex);
+        if (json["failed"].get<bool>()) {
+          summary.failed.push_back({cell.id, json["message"].get<std::string>()});
+        } else if (!json["tracks_lost"].empty()) {
+          ++summary.cells_with_lost_tracks;
+        }
         if (progress) {
           std::string line = "sweep " + sweep.name + ": cell " + cell.id + " (" +
                              std::to_string(finished) + "/" + std::to_string(todo.size()) + ")";
           for (const FactorValue& v : cell.values) line += " " + v.factor + "=" + Number(v.value);
-          line += json["failed"].get<bool>()
-                      ? "  FAILED: " + json["message"].get<std::string>()
-                      : "  combined agrees: " +
-                            std::string(json["agreement"]["combined"]["agrees"].get<bool>() ? "yes"
-                                                                                            : "no");
+          if (json["failed"].get<bool>()) {
+            line += "  FAILED: " + json["message"].get<std::string>();
+          } else {
+            line += "  combined agrees: " +
+                    std::string(json["agreement"]["combined"]["agrees"].get<bool>() ? "yes" : "no");
+            if (!json["tracks_lost"].empty()) line += " (a track was lost)";
+          }
           progress->Message(line + " (" +
                             Number(std::round(json["wall_s"].get<double>() * 10) / 10) + " s)");
         }
@@ -406,32 +581,90 @@ SweepSummary RunSweep(const SweepRequest& request, ProgressReporter* progress) {
   for (int j = 0; j < std::min<int>(jobs, std::max<size_t>(1, todo.size())); ++j)
     threads.emplace_back(worker);
   for (std::thread& thread : threads) thread.join();
+  store.UpdateMarker();
   if (error) std::rethrow_exception(error);
+  std::sort(summary.failed.begin(), summary.failed.end(),
+            [](const FailedCell& a, const FailedCell& b) { return a.id < b.id; });
   summary.cells_run = done;
-  summary.cells_failed = failed;
-  WriteResults(sweep, ReadCells({out}), out, request.figures && request.shard_count == 1, progress);
+  summary.cells_failed = static_cast<int>(summary.failed.size());
+  WriteResults(sweep, Present(ReadCells(sweep, out)), out,
+               request.figures && request.shard_count == 1, progress);
+  store.UpdateMarker();
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }
 
 void MergeSweep(const std::string& sweep_path, const std::vector<std::string>& shard_dirs,
-                const std::string& out_dir, bool figures, ProgressReporter* progress) {
+                const std::string& out_dir, bool figures, bool force, ProgressReporter* progress) {
   const Sweep sweep = LoadSweep(sweep_path);
-  std::vector<fs::path> dirs(shard_dirs.begin(), shard_dirs.end());
-  const std::vector<Json> cells = ReadCells(dirs);
-  if (cells.size() != sweep.cells.size()) {
-    throw InputError(sweep_path, "",
-                     "the shards hold " + std::to_string(cells.size()) + " of the sweep's " +
-                         std::to_string(sweep.cells.size()) +
-                         " cells: run the missing shards first");
+  // Every cell must come from exactly one shard, with the key this sweep file gives it now.
+  std::vector<Json> cells(sweep.cells.size());
+  std::vector<std::string> from(sweep.cells.size());
+  std::vector<fs::path> inputs(sweep.inputs.begin(), sweep.inputs.end());
+  for (const std::string& dir : shard_dirs) {
+    inputs.push_back(dir);
+    const std::optional<OutputMarker> marker = ReadOutputMarker(dir);
+    if (!marker || marker->command != "sweep") {
+      throw InputError(dir, "", "is not the output folder of a 'skiskill sweep' shard");
+    }
+    if (marker->version != SkiskillVersion()) {
+      throw InputError(dir, "",
+                       "was written by skiskill " + marker->version + ", this is " +
+                           SkiskillVersion() + ": rerun the shard");
+    }
+    if (!fs::is_directory(fs::path(dir) / "cells")) continue;
+    for (const auto& entry : fs::directory_iterator(fs::path(dir) / "cells")) {
+      const fs::path file = entry.path() / "cell.json";
+      if (!fs::is_regular_file(file)) continue;
+      const Json json = ReadCellFile(file);
+      const std::string id = json["id"].get<std::string>();
+      const auto cell = std::find_if(sweep.cells.begin(), sweep.cells.end(),
+                                     [&](const SweepCell& c) { return c.id == id; });
+      if (cell == sweep.cells.end() || json["key"] != cell->key) {
+        throw InputError(file.string(), "field key",
+                         "cell " + id +
+                             " belongs to another sweep file, ladder, scenario or "
+                             "version than " +
+                             sweep_path + ": rerun that shard");
+      }
+      if (!cells[cell->index].is_null()) {
+        throw InputError(file.string(), "",
+                         "cell " + id + " is in two shards (" + from[cell->index] + " and " + dir +
+                             "): give each shard once");
+      }
+      cells[cell->index] = json;
+      from[cell->index] = dir;
+    }
   }
-  fs::create_directories(fs::path(out_dir) / "cells");
+  std::vector<std::string> missing, failed;
+  for (const SweepCell& cell : sweep.cells) {
+    if (cells[cell.index].is_null())
+      missing.push_back(cell.id);
+    else if (cells[cell.index]["failed"].get<bool>())
+      failed.push_back(cell.id);
+  }
+  if (!missing.empty()) {
+    std::string list;
+    for (size_t i = 0; i < missing.size() && i < 8; ++i) list += (i ? ", " : "") + missing[i];
+    if (missing.size() > 8) list += ", ...";
+    throw InputError(sweep_path, "",
+                     "the shards hold " + std::to_string(sweep.cells.size() - missing.size()) +
+                         " of the sweep's " + std::to_string(sweep.cells.size()) +
+                         " cells (missing: " + list + "): run the missing shards first");
+  }
+  if (!failed.empty()) {
+    std::string list;
+    for (const std::string& id : failed) list += " " + id;
+    throw RunError("cells failed in their shards:" + list + ": rerun those shards first");
+  }
+  StagedDirectory out(out_dir, {"sweep", inputs, force});
   for (const Json& cell : cells) {
-    const fs::path dir = fs::path(out_dir) / "cells" / cell["id"].get<std::string>();
+    const fs::path dir = out.path() / "cells" / cell["id"].get<std::string>();
     fs::create_directories(dir);
     WriteFileAtomically(dir / "cell.json", cell.dump(2) + "\n");
   }
-  WriteResults(sweep, cells, out_dir, figures, progress);
+  WriteResults(sweep, cells, out.path(), figures, progress);
+  out.Commit();
 }
 
 }  // namespace skiskill

@@ -22,7 +22,14 @@ struct SweepCell {
   int index = 0;
   std::string id;  // "c007"
   std::vector<FactorValue> values;
+  // Digest of the factor values, the program's version and every file the cell's pipeline reads
+  // (ladder, scenarios, trajectories, body model): a finished cell is reused only under the same
+  // key.
+  std::string key;
 };
+
+// At most this many cells in one sweep file.
+inline constexpr size_t kMaxSweepCells = 10000;
 
 struct Sweep {
   std::string name;
@@ -31,6 +38,7 @@ struct Sweep {
   std::vector<std::string> factors;         // in the file's order
   std::vector<std::vector<double>> levels;  // per factor, in the file's order (grid)
   std::vector<SweepCell> cells;
+  std::vector<std::string> inputs;  // the files a cell reads: sweep, ladder, body, skiers
 };
 
 // The factor names a sweep may vary (see scenarios/README.md, "Sweeps").
@@ -47,21 +55,30 @@ struct SweepRequest {
   int shard_index = 0;  // run cells with index % shard_count == shard_index
   int shard_count = 1;
   bool figures = true;
+  bool force = false;  // --force: write into a folder holding other files (keeping them)
+};
+
+struct FailedCell {
+  std::string id;
+  std::string message;  // why
 };
 
 struct SweepSummary {
   int cells_run = 0, cells_skipped = 0, cells_failed = 0;
+  int cells_with_lost_tracks = 0;  // finished, but a skier's track was lost (recorded in sweep.csv)
+  std::vector<FailedCell> failed;  // cells that could not be computed; rerun on the next run
   double wall_s = 0;
 };
 
-// Runs the sweep's cells into out_dir/cells/ID/ (a finished cell, with its cell.json, is not run
-// again), then writes out_dir/sweep.csv (tidy: cell, factors, skier, metric, value),
-// timings.csv, summary.json and, unless sharded, the figures (tools/plot_sweep.py).
+// Runs the sweep's cells into out_dir/cells/ID/ (a finished cell whose key is unchanged is not run
+// again; a failed one is), then writes out_dir/sweep.csv (tidy: cell, factors, skier, metric,
+// value), timings.csv, summary.json and, unless sharded, the figures (tools/plot_sweep.py).
 SweepSummary RunSweep(const SweepRequest& request, ProgressReporter* progress);
 
-// Joins shards: every cells/*/cell.json under the given folders into out_dir (as RunSweep does
-// after its cells).
+// Joins shards: every cells/*/cell.json under the given folders into out_dir (whole or nothing, as
+// RunSweep does after its cells). Throws InputError when a shard is not of this sweep file and
+// version, when a cell is in two shards or in none, and RunError when a cell failed.
 void MergeSweep(const std::string& sweep_path, const std::vector<std::string>& shard_dirs,
-                const std::string& out_dir, bool figures, ProgressReporter* progress);
+                const std::string& out_dir, bool figures, bool force, ProgressReporter* progress);
 
 }  // namespace skiskill

@@ -5,6 +5,7 @@
 
 #include "common/error.h"
 #include "common/files.h"
+#include "common/output_folder.h"
 #include "render/sequence.h"
 
 namespace fs = std::filesystem;
@@ -38,7 +39,9 @@ TrackResult RunTrack(const TrackRequest& request, ProgressReporter* progress) {
   const BodyModel model = LoadBodyModel(request.body_model_path);
   std::unique_ptr<FrameSource> source = OpenFrames(request.input, request.camera_path);
   const DofVector initial = InitialPose(request, model);
-  StagedDirectory out(request.out_dir);
+  const std::vector<fs::path> inputs = {request.input, request.camera_path, request.init_path,
+                                        request.body_model_path};
+  StagedDirectory out(request.out_dir, {"track", inputs, request.force});
   if (request.overlay_every > 0) fs::create_directories(out.path() / "overlay");
   const std::string label =
       request.label.empty() ? fs::path(request.input).filename().string() : request.label;
@@ -49,8 +52,8 @@ TrackResult RunTrack(const TrackRequest& request, ProgressReporter* progress) {
       },
       [&](int frame, const cv::Mat& grey, Tracker* tracker) {
         if (request.overlay_every > 0 && frame % request.overlay_every == 0) {
-          cv::imwrite((out.path() / "overlay" / FrameFileName(frame, ".png")).string(),
-                      tracker->Overlay(grey));
+          WriteImageAtomically(out.path() / "overlay" / FrameFileName(frame, ".png"),
+                               tracker->Overlay(grey));
         }
       });
   WriteTrajectoryCsv(out.path() / "track.csv", result.position);

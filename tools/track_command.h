@@ -18,7 +18,8 @@ struct TrackRequest {
   std::string body_model_path = DefaultBodyModelPath();
   int overlay_every = 0;  // overlay/ every N frames; 0 none
   TrackerOptions options;
-  std::string label;  // for progress lines
+  std::string label;   // for progress lines
+  bool force = false;  // --force: write into a folder holding other files (keeping them)
 };
 
 // The first pose: --init, or the first row of DIR/truth.csv (synthetic frames only) with every

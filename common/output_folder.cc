@@ -1,0 +1,467 @@
+#include "common/output_folder.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <stdio.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <system_error>
+
+#include "common/error.h"
+#include "common/files.h"
+#include "common/interrupt.h"
+
+namespace fs = std::filesystem;
+
+namespace skiskill {
+namespace {
+
+// Commands whose output is replaced whole; a sweep's folder is a store updated in place.
+bool IsStagedCommand(const std::string& command) { return command != "sweep"; }
+
+std::string HostName() {
+  char name[256] = {};
+  if (gethostname(name, sizeof(name) - 1) != 0) return "";
+  return name;
+}
+
+// `path` made absolute with every symbolic link of its existing part resolved.
+fs::path Resolved(const fs::path& path) {
+  std::error_code error;
+  fs::path absolute = fs::absolute(path, error);
+  if (error) absolute = path;
+  fs::path resolved = fs::weakly_canonical(absolute, error);
+  if (error) return absolute.lexically_normal();
+  // weakly_canonical keeps a trailing separator ("out/" -> "out/"): drop it.
+  if (resolved.has_parent_path() && resolved.filename().empty()) resolved = resolved.parent_path();
+  return resolved;
+}
+
+// True when `inner` is `outer` or lies below it (both resolved).
+bool IsWithin(const fs::path& inner, const fs::path& outer) {
+  auto i = inner.begin();
+  for (auto o = outer.begin(); o != outer.end(); ++o, ++i) {
+    if (o->empty()) continue;  // a trailing separator
+    if (i == inner.end() || *i != *o) return false;
+  }
+  return true;
+}
+
+bool ProcessIsRunning(long pid) {
+  if (pid <= 0) return false;
+  return kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
+}
+
+// Parses ".NAME.partial-PID" / ".NAME.old-PID": the PID, or -1.
+long StagingPid(const std::string& file_name, const char* kind) {
+  const std::string tag = std::string(".") + kind + "-";
+  if (file_name.size() < 2 || file_name[0] != '.') return -1;
+  const size_t at = file_name.rfind(tag);
+  if (at == std::string::npos || at == 0) return -1;
+  const std::string digits = file_name.substr(at + tag.size());
+  if (digits.empty() || digits.size() > 9 ||
+      !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    return -1;
+  }
+  return std::stol(digits);
+}
+
+// The destination `.NAME` of a staging folder ".NAME.kind-PID".
+std::string StagedName(const std::string& file_name, const char* kind) {
+  const size_t at = file_name.rfind(std::string(".") + kind + "-");
+  return file_name.substr(1, at - 1);
+}
+
+std::string Quoted(const fs::path& path) { return "'" + path.string() + "'"; }
+
+std::string FirstFew(const std::vector<std::string>& names) {
+  std::string list;
+  for (size_t i = 0; i < names.size() && i < 5; ++i) list += (i ? ", " : "") + names[i];
+  if (names.size() > 5) list += " and " + std::to_string(names.size() - 5) + " more";
+  return list;
+}
+
+// What is in a destination folder, against the contract.
+struct Destination {
+  bool exists = false;
+  std::optional<OutputMarker> marker;
+  std::vector<std::string> foreign;  // entries that are not skiskill's
+};
+
+// Every entry in `dir` that the marker does not list (a listed file's folders are listed too).
+std::vector<std::string> ForeignEntries(const fs::path& dir, const OutputMarker* marker) {
+  std::set<std::string> own;
+  if (marker) {
+    for (const std::string& file : marker->files) {
+      own.insert(file);
+      for (size_t slash = file.find('/'); slash != std::string::npos;
+           slash = file.find('/', slash + 1)) {
+        own.insert(file.substr(0, slash + 1));
+      }
+    }
+  }
+  std::vector<std::string> foreign;
+  for (const std::string& entry : ListOutputFiles(dir)) {
+    if (!own.count(entry)) foreign.push_back(entry);
+  }
+  return foreign;
+}
+
+Destination Inspect(const fs::path& dir) {
+  Destination destination;
+  std::error_code error;
+  const fs::file_status status = fs::symlink_status(dir, error);
+  if (!fs::exists(status)) return destination;
+  destination.exists = true;
+  if (!fs::is_directory(status)) {
+    throw InputError(dir.string(), "--out", "is a file, not a folder: refusing to replace it");
+  }
+  destination.marker = ReadOutputMarker(dir);
+  destination.foreign = ForeignEntries(dir, destination.marker ? &*destination.marker : nullptr);
+  return destination;
+}
+
+// Throws InputError when `destination` may not be written by `policy`'s command.
+void CheckDestination(const fs::path& dir, const Destination& destination,
+                      const OutputPolicy& policy) {
+  if (!destination.exists) return;
+  if (destination.marker && destination.marker->complete &&
+      IsStagedCommand(destination.marker->command) != IsStagedCommand(policy.command)) {
+    throw InputError(dir.string(), "--out",
+                     "holds the output of 'skiskill " + destination.marker->command +
+                         "'; 'skiskill " + policy.command +
+                         "' will not replace it: choose another folder, or remove it yourself");
+  }
+  if (destination.foreign.empty() || policy.force) return;
+  const std::string what =
+      destination.marker
+          ? "holds files that skiskill did not write (" + FirstFew(destination.foreign) + ")"
+          : "is not empty and is not a skiskill output folder (no " +
+                std::string(kOutputMarkerName) + "; it holds " + FirstFew(destination.foreign) +
+                ")";
+  throw InputError(dir.string(), "--out",
+                   what +
+                       ": choose another folder, or give --force to write skiskill's files "
+                       "into it and keep everything else");
+}
+
+// Renames `from` onto `to` atomically exchanging the two; false when the file system cannot.
+bool ExchangeAtomically(const fs::path& from, const fs::path& to) {
+  return renameat2(AT_FDCWD, from.c_str(), AT_FDCWD, to.c_str(), RENAME_EXCHANGE) == 0;
+}
+
+OutputMarker NewMarker(const std::string& command, bool complete) {
+  OutputMarker marker;
+  marker.command = command;
+  marker.version = SkiskillVersion();
+  marker.complete = complete;
+  marker.pid = getpid();
+  marker.host = HostName();
+  return marker;
+}
+
+}  // namespace
+
+const char* SkiskillVersion() { return SKISKILL_VERSION; }
+
+void CheckOutputPath(const fs::path& out, const std::vector<fs::path>& inputs) {
+  if (out.empty()) throw InputError("", "--out", "an output folder is required");
+  const fs::path target = Resolved(out);
+  const std::string name = out.string();
+  std::error_code error;
+  if (fs::exists(target, error) && !fs::is_directory(target, error)) {
+    throw InputError(name, "--out", "is a file, not a folder: refusing to replace it");
+  }
+  if (target == target.root_path()) {
+    throw InputError(name, "--out", "is the root folder: refusing to write there");
+  }
+  const fs::path cwd = Resolved(fs::current_path(error));
+  if (!error && IsWithin(cwd, target)) {
+    throw InputError(name, "--out",
+                     "is the current folder or one of its parents: refusing to replace it (give "
+                     "a new folder, for example --out out)");
+  }
+  if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0') {
+    if (Resolved(home) == target) {
+      throw InputError(name, "--out", "is the home folder: refusing to replace it");
+    }
+  }
+  for (const fs::path& input : inputs) {
+    if (input.empty()) continue;
+    const fs::path resolved = Resolved(input);
+    if (IsWithin(resolved, target)) {
+      throw InputError(name, "--out",
+                       "contains the input " + Quoted(input) + ": refusing to replace it");
+    }
+    if (IsWithin(target, resolved)) {
+      throw InputError(name, "--out",
+                       "lies inside the input " + Quoted(input) + ": write the output elsewhere");
+    }
+  }
+}
+
+std::optional<OutputMarker> ReadOutputMarker(const fs::path& dir) {
+  const fs::path path = dir / kOutputMarkerName;
+  std::error_code error;
+  if (!fs::exists(fs::symlink_status(path, error))) return std::nullopt;
+  if (!fs::is_regular_file(fs::symlink_status(path, error))) {
+    throw InputError(path.string(), "", "is not a regular file");
+  }
+  OutputMarker marker;
+  try {
+    const nlohmann::json json = nlohmann::json::parse(ReadFileOrThrow(path));
+    marker.command = json.at("command").get<std::string>();
+    marker.version = json.at("version").get<std::string>();
+    marker.complete = json.at("complete").get<bool>();
+    marker.pid = json.value("pid", 0L);
+    marker.host = json.value("host", std::string());
+    marker.files = json.at("files").get<std::vector<std::string>>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path.string(), "",
+                     std::string("is not a skiskill output marker (") + e.what() +
+                         "): remove it only if you know the folder is not in use");
+  }
+  for (const std::string& file : marker.files) {
+    const fs::path relative(file);
+    bool escapes = relative.is_absolute() || file.empty();
+    for (const fs::path& part : relative) escapes = escapes || part == "..";
+    if (escapes) {
+      throw InputError(path.string(), "field files",
+                       "lists '" + file + "', which is not a path inside the folder");
+    }
+  }
+  return marker;
+}
+
+void WriteOutputMarker(const fs::path& dir, const OutputMarker& marker) {
+  nlohmann::ordered_json json;
+  json["written_by"] = "skiskill";
+  json["command"] = marker.command;
+  json["version"] = marker.version;
+  json["complete"] = marker.complete;
+  if (!marker.complete) {
+    json["pid"] = marker.pid;
+    json["host"] = marker.host;
+  }
+  json["files"] = marker.files;
+  WriteFileAtomically(dir / kOutputMarkerName, json.dump(1) + "\n");
+}
+
+std::vector<std::string> ListOutputFiles(const fs::path& dir) {
+  std::vector<std::string> files;
+  std::error_code error;
+  fs::recursive_directory_iterator it(dir, fs::directory_options::none, error), end;
+  if (error) throw RunError("cannot list " + dir.string() + ": " + error.message());
+  for (; it != end; it.increment(error)) {
+    if (error) break;
+    const fs::path relative = it->path().lexically_relative(dir);
+    const std::string name = relative.generic_string();
+    if (name == kOutputMarkerName) continue;
+    const fs::file_status status = it->symlink_status(error);
+    if (error) break;
+    if (fs::is_directory(status)) {
+      files.push_back(name + "/");
+    } else {
+      files.push_back(name);
+    }
+  }
+  if (error) throw RunError("cannot list " + dir.string() + ": " + error.message());
+  // A folder that holds anything is implied by its files: keep only empty folders.
+  std::sort(files.begin(), files.end());
+  std::vector<std::string> kept;
+  for (size_t i = 0; i < files.size(); ++i) {
+    const bool folder = files[i].back() == '/';
+    const bool has_children = i + 1 < files.size() && files[i + 1].starts_with(files[i]);
+    if (!(folder && has_children)) kept.push_back(files[i]);
+  }
+  return kept;
+}
+
+int CleanStaleStaging(const fs::path& parent) {
+  std::error_code error;
+  fs::directory_iterator it(parent.empty() ? fs::path(".") : parent, error), end;
+  if (error) return 0;
+  const std::string host = HostName();
+  int cleaned = 0;
+  std::vector<fs::path> candidates;
+  for (; it != end; it.increment(error)) {
+    if (error) break;
+    candidates.push_back(it->path());
+  }
+  for (const fs::path& path : candidates) {
+    const std::string name = path.filename().string();
+    const bool partial = StagingPid(name, "partial") > 0;
+    const bool old = !partial && StagingPid(name, "old") > 0;
+    if (!partial && !old) continue;
+    const long pid = StagingPid(name, partial ? "partial" : "old");
+    if (pid == getpid() || !fs::is_directory(fs::symlink_status(path, error))) continue;
+    std::optional<OutputMarker> marker;
+    try {
+      marker = ReadOutputMarker(path);
+    } catch (const InputError&) {
+      continue;  // not ours, or damaged: leave it
+    }
+    if (!marker) continue;  // not skiskill's: never touched
+    // A staging folder names its process and machine; an old output moved aside keeps its own
+    // (complete) marker, and is judged by the PID in its name.
+    if (!marker->complete && marker->host != host) continue;
+    if (ProcessIsRunning(pid)) continue;
+    const fs::path destination = path.parent_path() / StagedName(name, partial ? "partial" : "old");
+    if (old && !fs::exists(fs::symlink_status(destination, error))) {
+      fs::rename(path, destination, error);  // the old output, put back where it was
+      if (!error) ++cleaned;
+      continue;
+    }
+    fs::remove_all(path, error);
+    if (!error) ++cleaned;
+  }
+  return cleaned;
+}
+
+StagedDirectory::StagedDirectory(fs::path final_path, OutputPolicy policy)
+    : policy_(std::move(policy)) {
+  const std::string as_given = final_path.string();
+  CheckOutputPath(final_path, policy_.inputs);
+  final_path_ = Resolved(final_path);
+  fs::path parent = final_path_.parent_path();
+  std::error_code error;
+  fs::create_directories(parent, error);
+  if (error) throw RunError("cannot create " + parent.string() + ": " + error.message());
+  CleanStaleStaging(parent);
+  CheckDestination(final_path_, Inspect(final_path_), policy_);
+  staging_path_ =
+      parent / ("." + final_path_.filename().string() + ".partial-" + std::to_string(getpid()));
+  fs::remove_all(staging_path_, error);
+  if (!fs::create_directory(staging_path_, error) || error) {
+    throw RunError("cannot create the output folder " + staging_path_.string() +
+                   (error ? ": " + error.message() : ""));
+  }
+  RegisterForInterruptCleanup(staging_path_);
+  try {
+    WriteOutputMarker(staging_path_, NewMarker(policy_.command, false));
+  } catch (...) {
+    UnregisterForInterruptCleanup(staging_path_);
+    fs::remove_all(staging_path_, error);
+    throw;
+  }
+}
+
+StagedDirectory::~StagedDirectory() {
+  if (!committed_) {
+    std::lock_guard<std::mutex> lock(InterruptCleanupMutex());
+    std::error_code ignored;
+    fs::remove_all(staging_path_, ignored);
+    UnregisterForInterruptCleanupLocked(staging_path_);
+  }
+}
+
+void StagedDirectory::Commit() {
+  OutputMarker marker = NewMarker(policy_.command, true);
+  marker.files = ListOutputFiles(staging_path_);
+  WriteOutputMarker(staging_path_, marker);
+  // The destination is looked at again: it may have changed while the command ran.
+  const Destination destination = Inspect(final_path_);
+  CheckDestination(final_path_, destination, policy_);
+
+  std::lock_guard<std::mutex> lock(InterruptCleanupMutex());
+  std::error_code error;
+  if (!destination.exists) {
+    fs::rename(staging_path_, final_path_, error);
+    if (error) {
+      throw RunError("cannot move the output into " + final_path_.string() + ": " +
+                     error.message());
+    }
+  } else if (destination.foreign.empty()) {
+    // Skiskill's own output (or an empty folder): swapped whole, in one step.
+    if (ExchangeAtomically(staging_path_, final_path_)) {
+      fs::remove_all(staging_path_, error);  // now the old output
+    } else {
+      // No RENAME_EXCHANGE on this file system: the old output is moved aside first, and put back
+      // by the next command here (CleanStaleStaging) if this one dies between the two renames.
+      const fs::path aside = final_path_.parent_path() / ("." + final_path_.filename().string() +
+                                                          ".old-" + std::to_string(getpid()));
+      fs::rename(final_path_, aside, error);
+      if (error) {
+        throw RunError("cannot move the old output " + final_path_.string() +
+                       " aside: " + error.message());
+      }
+      fs::rename(staging_path_, final_path_, error);
+      if (error) {
+        std::error_code ignored;
+        fs::rename(aside, final_path_, ignored);
+        throw RunError("cannot move the output into " + final_path_.string() + ": " +
+                       error.message());
+      }
+      fs::remove_all(aside, error);
+    }
+  } else {
+    // --force into a folder that holds other files: skiskill's files are moved in one by one,
+    // replacing only same-named files; the files of an earlier skiskill output that this one does
+    // not write again are removed; everything else is kept.
+    for (const std::string& file : marker.files) {
+      const fs::path target = final_path_ / file;
+      if (file.back() == '/') {
+        fs::create_directories(target, error);
+      } else {
+        fs::create_directories(target.parent_path(), error);
+        if (!error && fs::is_directory(fs::symlink_status(target)))
+          throw RunError("cannot write " + target.string() + ": a folder is in the way");
+        if (!error) fs::rename(staging_path_ / file, target, error);
+      }
+      if (error) throw RunError("cannot write " + target.string() + ": " + error.message());
+    }
+    if (destination.marker) {
+      const std::set<std::string> now(marker.files.begin(), marker.files.end());
+      for (const std::string& file : destination.marker->files) {
+        if (!now.count(file)) fs::remove(final_path_ / file, error);
+      }
+    }
+    WriteOutputMarker(final_path_, marker);
+    fs::remove_all(staging_path_, error);
+  }
+  UnregisterForInterruptCleanupLocked(staging_path_);
+  committed_ = true;
+}
+
+OutputStore::OutputStore(fs::path path, OutputPolicy policy) : policy_(std::move(policy)) {
+  CheckOutputPath(path, policy_.inputs);
+  path_ = Resolved(path);
+  std::error_code error;
+  fs::create_directories(path_.parent_path(), error);
+  if (error)
+    throw RunError("cannot create " + path_.parent_path().string() + ": " + error.message());
+  CleanStaleStaging(path_.parent_path());
+  const Destination destination = Inspect(path_);
+  CheckDestination(path_, destination, policy_);
+  if (destination.marker && destination.marker->command != policy_.command) {
+    throw InputError(path.string(), "--out",
+                     "holds the output of 'skiskill " + destination.marker->command +
+                         "', not of 'skiskill " + policy_.command + "': choose another folder");
+  }
+  foreign_ = destination.foreign;
+  if (!destination.exists) {
+    // Created whole, with its marker, so that a half-made folder is never taken for a store.
+    StagedDirectory staged(path_, policy_);
+    staged.Commit();
+  } else {
+    UpdateMarker();
+  }
+}
+
+void OutputStore::UpdateMarker() {
+  OutputMarker marker = NewMarker(policy_.command, true);
+  const std::set<std::string> foreign(foreign_.begin(), foreign_.end());
+  for (const std::string& file : ListOutputFiles(path_)) {
+    if (!foreign.count(file) && file.find("/.") == std::string::npos && file[0] != '.')
+      marker.files.push_back(file);
+  }
+  WriteOutputMarker(path_, marker);
+}
+
+}  // namespace skiskill

@@ -1,0 +1,118 @@
+// The output contract (docs/output.md): skiskill writes only into folders that are its own, and
+// replaces an output folder whole or not at all.
+//
+// Every output folder carries a marker, `.skiskill-output.json`: the command and version that
+// wrote it and every file it wrote. A command
+//   - writes into a folder that does not exist yet, or is empty, or carries the marker and holds
+//     nothing but the files the marker lists (rerunning into its own previous output needs no
+//     flag);
+//   - refuses (InputError, exit 2) a folder that holds anything else, unless `force` is set; even
+//     then only the files it writes now are replaced, and everything else in the folder is kept;
+//   - always refuses a path that is a file, `/`, the home folder, the current folder or one of its
+//     parents, and a folder that contains, or lies inside, one of the command's inputs.
+//
+// A staged output (render, track, run) is written in a hidden sibling, `.NAME.partial-PID`, and
+// swapped into place with one atomic rename (Linux RENAME_EXCHANGE), so an interruption at any
+// moment leaves either the complete old output or the complete new one. The stale staging folders
+// of dead processes are removed by the next command that writes beside them.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace skiskill {
+
+// The marker's file name, in the output folder itself.
+inline constexpr const char* kOutputMarkerName = ".skiskill-output.json";
+
+// What a command will write, and what it reads.
+struct OutputPolicy {
+  std::string command;                        // "render", "track", "run", "sweep"
+  std::vector<std::filesystem::path> inputs;  // every file and folder the command reads
+  bool force = false;  // --force: write into a folder that holds other files, keeping them
+};
+
+// A marker, read back.
+struct OutputMarker {
+  std::string command;             // the subcommand that wrote the folder
+  std::string version;             // skiskill's version
+  bool complete = false;           // false while the folder is being staged
+  long pid = 0;                    // the writing process (staging only)
+  std::string host;                // the machine it ran on (staging only)
+  std::vector<std::string> files;  // every file written, relative, '/'-separated, sorted
+};
+
+// skiskill's version, as written into markers ("0.1.0").
+const char* SkiskillVersion();
+
+// Throws InputError (field --out) when `out` may never be written: empty, a file, `/`, the home
+// folder, the current folder or one of its parents, or a folder that contains or lies inside one
+// of `inputs`. Symbolic links are resolved first.
+void CheckOutputPath(const std::filesystem::path& out,
+                     const std::vector<std::filesystem::path>& inputs);
+
+// The marker in `dir`, or nullopt when there is none. Throws InputError when it cannot be read.
+std::optional<OutputMarker> ReadOutputMarker(const std::filesystem::path& dir);
+
+// Writes `dir`'s marker (atomically).
+void WriteOutputMarker(const std::filesystem::path& dir, const OutputMarker& marker);
+
+// Every regular file and symbolic link under `dir`, relative, '/'-separated and sorted, without
+// the marker; empty folders are listed with a trailing '/'. Throws RunError when `dir` cannot be
+// walked.
+std::vector<std::string> ListOutputFiles(const std::filesystem::path& dir);
+
+// Removes the staging folders (`.NAME.partial-PID`, `.NAME.old-PID`) that skiskill processes on
+// this machine left in `parent` and that are no longer running. A `.old` folder is moved back
+// into place when its destination is missing (an interrupted swap). Returns how many were
+// removed or restored.
+int CleanStaleStaging(const std::filesystem::path& parent);
+
+// An output folder written in a hidden sibling and moved into place by Commit(). If the object
+// dies uncommitted (an exception, a failed run) the staging folder is removed, so a failed command
+// leaves the previous output as it was. See the contract at the top of this file.
+class StagedDirectory {
+ public:
+  // Checks `final_path` against the contract (throws InputError when it may not be written) and
+  // creates the staging folder.
+  StagedDirectory(std::filesystem::path final_path, OutputPolicy policy);
+  ~StagedDirectory();
+  StagedDirectory(const StagedDirectory&) = delete;
+  StagedDirectory& operator=(const StagedDirectory&) = delete;
+
+  // Where to write now.
+  const std::filesystem::path& path() const { return staging_path_; }
+  const std::filesystem::path& final_path() const { return final_path_; }
+  // Writes the marker and puts the staged folder in place. Throws InputError when the
+  // destination changed meanwhile into something that may not be replaced, RunError when the
+  // file system refuses.
+  void Commit();
+
+ private:
+  std::filesystem::path final_path_;
+  std::filesystem::path staging_path_;
+  OutputPolicy policy_;
+  bool committed_ = false;
+};
+
+// An output folder updated in place, file by file (a sweep: cells are added as they finish, and a
+// rerun resumes). Open() applies the same contract as a staged folder: the folder is created
+// (atomically, with its marker) when missing, reused when its marker says the same command wrote
+// it, and otherwise refused unless `force` is set.
+class OutputStore {
+ public:
+  OutputStore(std::filesystem::path path, OutputPolicy policy);
+  const std::filesystem::path& path() const { return path_; }
+  // Rewrites the marker to list every file now in the folder but those that were there, not
+  // skiskill's, when it was opened. Call after each batch of writes.
+  void UpdateMarker();
+
+ private:
+  std::filesystem::path path_;
+  OutputPolicy policy_;
+  std::vector<std::string> foreign_;  // files that were there and are not skiskill's: kept
+};
+
+}  // namespace skiskill

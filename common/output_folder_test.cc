@@ -1,0 +1,277 @@
+#include "common/output_folder.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <fstream>
+#include <stdexcept>
+
+#include "common/error.h"
+#include "common/files.h"
+
+namespace fs = std::filesystem;
+using namespace skiskill;
+
+namespace {
+
+// A fresh, empty folder of this test's own under the temp folder.
+fs::path FreshDir(const std::string& test) {
+  const fs::path dir = fs::temp_directory_path() / ("skiskill_output_" + test);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+void Put(const fs::path& path, const std::string& text) {
+  fs::create_directories(path.parent_path());
+  std::ofstream(path) << text;
+}
+
+// Writes `files` through a staged folder into `out` and commits.
+void WriteOutput(const fs::path& out, const std::vector<std::string>& files,
+                 const std::string& content, bool force = false) {
+  StagedDirectory staged(out, {"render", {}, force});
+  for (const std::string& file : files) Put(staged.path() / file, content);
+  staged.Commit();
+}
+
+// The message of the InputError that `f` throws ("" when it throws none).
+template <typename F>
+std::string InputErrorOf(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+bool NoStagingLeft(const fs::path& parent) {
+  for (const auto& entry : fs::directory_iterator(parent)) {
+    const std::string name = entry.path().filename().string();
+    if (name.find(".partial-") != std::string::npos || name.find(".old-") != std::string::npos)
+      return false;
+  }
+  return true;
+}
+
+// A PID that no process has now: a child that has exited and been reaped.
+long DeadPid() {
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  int status = 0;
+  waitpid(child, &status, 0);
+  return child;
+}
+
+}  // namespace
+
+TEST_CASE("a new output appears only when committed, with a marker listing its files",
+          "[common]") {
+  const fs::path dir = FreshDir("new");
+  const fs::path out = dir / "out";
+  try {
+    StagedDirectory staged(out, {"render", {}, false});
+    Put(staged.path() / "a.txt", "half");
+    throw std::runtime_error("failure mid-way");
+  } catch (const std::runtime_error&) {
+  }
+  CHECK_FALSE(fs::exists(out));
+  CHECK(NoStagingLeft(dir));
+  WriteOutput(out, {"a.txt", "frames/000000.png"}, "whole");
+  CHECK(ReadFileOrThrow(out / "a.txt") == "whole");
+  const std::optional<OutputMarker> marker = ReadOutputMarker(out);
+  REQUIRE(marker);
+  CHECK(marker->command == "render");
+  CHECK(marker->complete);
+  CHECK(marker->version == SkiskillVersion());
+  CHECK(marker->files == std::vector<std::string>{"a.txt", "frames/000000.png"});
+  CHECK(NoStagingLeft(dir));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("rerunning into skiskill's own output replaces it whole, with no flag", "[common]") {
+  const fs::path dir = FreshDir("rerun");
+  const fs::path out = dir / "out";
+  WriteOutput(out, {"a.txt", "old_only.txt", "frames/000001.png"}, "old");
+  WriteOutput(out, {"a.txt", "frames/000000.png"}, "new");
+  CHECK(ReadFileOrThrow(out / "a.txt") == "new");
+  CHECK_FALSE(fs::exists(out / "old_only.txt"));
+  CHECK_FALSE(fs::exists(out / "frames/000001.png"));
+  CHECK(ReadOutputMarker(out)->files == std::vector<std::string>{"a.txt", "frames/000000.png"});
+  CHECK(NoStagingLeft(dir));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a folder that holds other files is refused untouched, and --force keeps them",
+          "[common]") {
+  const fs::path dir = FreshDir("foreign");
+  const fs::path out = dir / "out";
+  Put(out / "notes.txt", "mine");
+  const std::string message = InputErrorOf([&] { WriteOutput(out, {"a.txt"}, "x"); });
+  CHECK(message.find("not a skiskill output folder") != std::string::npos);
+  CHECK(message.find("notes.txt") != std::string::npos);
+  CHECK(message.find("--force") != std::string::npos);
+  CHECK(ReadFileOrThrow(out / "notes.txt") == "mine");
+  CHECK_FALSE(fs::exists(out / "a.txt"));
+
+  WriteOutput(out, {"a.txt", "b/c.txt"}, "ours", /*force=*/true);
+  CHECK(ReadFileOrThrow(out / "notes.txt") == "mine");
+  CHECK(ReadFileOrThrow(out / "b/c.txt") == "ours");
+  CHECK(ReadOutputMarker(out)->files == std::vector<std::string>{"a.txt", "b/c.txt"});
+
+  // Marked now, but still holding a file that is not skiskill's: refused again without --force.
+  CHECK(InputErrorOf([&] { WriteOutput(out, {"a.txt"}, "x"); }).find("notes.txt") !=
+        std::string::npos);
+  // With --force, skiskill's earlier files that it does not write again go; the user's stay.
+  WriteOutput(out, {"a.txt"}, "again", true);
+  CHECK(ReadFileOrThrow(out / "a.txt") == "again");
+  CHECK_FALSE(fs::exists(out / "b/c.txt"));
+  CHECK(ReadFileOrThrow(out / "notes.txt") == "mine");
+  CHECK(NoStagingLeft(dir));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a file added to a skiskill output is never removed", "[common]") {
+  const fs::path dir = FreshDir("added");
+  const fs::path out = dir / "out";
+  WriteOutput(out, {"a.txt"}, "ours");
+  Put(out / "frames" / "my_note.txt", "mine");
+  CHECK(InputErrorOf([&] { WriteOutput(out, {"a.txt"}, "x"); }).find("frames/my_note.txt") !=
+        std::string::npos);
+  CHECK(ReadFileOrThrow(out / "frames" / "my_note.txt") == "mine");
+  CHECK(ReadFileOrThrow(out / "a.txt") == "ours");
+  fs::remove_all(dir);
+}
+
+TEST_CASE("paths that must never be replaced are refused", "[common]") {
+  const fs::path dir = FreshDir("refused");
+  Put(dir / "a_file", "precious");
+  Put(dir / "inputs" / "scenario.yaml", "name: x\n");
+  fs::create_directories(dir / "work" / "sub");
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir / "work" / "sub");
+  struct Case {
+    fs::path out;
+    const char* fragment;
+  };
+  const std::vector<Case> cases = {
+      {dir / "a_file", "is a file"},
+      {".", "current folder"},
+      {"..", "current folder"},
+      {"../..", "current folder"},
+      {"/", "root folder"},
+      {dir / "inputs", "contains the input"},
+      {dir, "current folder"},
+      {dir / "inputs" / "scenario.yaml" / "out", "lies inside the input"},
+      {"", "required"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.out);
+    const std::string message = InputErrorOf([&] {
+      CheckOutputPath(c.out, {dir / "inputs" / "scenario.yaml"});
+    });
+    CHECK(message.find(c.fragment) != std::string::npos);
+  }
+  // A folder that lies inside an input folder (tracking a clip into the clip).
+  CHECK(InputErrorOf([&] { CheckOutputPath(dir / "inputs" / "out", {dir / "inputs"}); })
+            .find("lies inside the input") != std::string::npos);
+  // The home folder.
+  const char* home = std::getenv("HOME");
+  const std::string saved_home = home ? home : "";
+  setenv("HOME", (dir / "work").c_str(), 1);
+  CHECK(InputErrorOf([&] { CheckOutputPath(dir / "work", {}); }).find("current folder") !=
+        std::string::npos);
+  setenv("HOME", (dir / "inputs").c_str(), 1);
+  CHECK(InputErrorOf([&] { CheckOutputPath(dir / "inputs", {}); }).find("home folder") !=
+        std::string::npos);
+  if (home)
+    setenv("HOME", saved_home.c_str(), 1);
+  else
+    unsetenv("HOME");
+  // A symbolic link to the current folder is the current folder.
+  fs::create_directory_symlink(dir / "work" / "sub", dir / "link_to_cwd");
+  CHECK(InputErrorOf([&] { CheckOutputPath(dir / "link_to_cwd", {}); }).find("current folder") !=
+        std::string::npos);
+  // A fine new folder beside them passes.
+  CHECK(InputErrorOf([&] { CheckOutputPath("out", {dir / "inputs"}); }).empty());
+  fs::current_path(cwd);
+  CHECK(ReadFileOrThrow(dir / "a_file") == "precious");
+  fs::remove_all(dir);
+}
+
+TEST_CASE("stale staging folders of dead processes are cleaned, and an old output restored",
+          "[common]") {
+  const fs::path dir = FreshDir("stale");
+  const long dead = DeadPid();
+  // A staging folder skiskill left (its marker names this machine).
+  WriteOutput(dir / "template", {"x.txt"}, "t");
+  OutputMarker partial = *ReadOutputMarker(dir / "template");
+  partial.complete = false;
+  partial.pid = dead;
+  char host[256] = {};
+  gethostname(host, sizeof(host) - 1);
+  partial.host = host;
+  const fs::path stale = dir / (".out.partial-" + std::to_string(dead));
+  fs::create_directories(stale);
+  WriteOutputMarker(stale, partial);
+  // A folder with the same pattern that is not skiskill's: never touched.
+  const fs::path not_ours = dir / (".data.partial-" + std::to_string(dead));
+  Put(not_ours / "important.txt", "keep");
+  // An old output moved aside by a swap that was interrupted: put back.
+  const fs::path aside = dir / (".kept.old-" + std::to_string(dead));
+  fs::rename(dir / "template", aside);
+  // One of a live process (this one's parent): left alone.
+  const fs::path live = dir / (".live.partial-" + std::to_string(getppid()));
+  fs::create_directories(live);
+  partial.pid = getppid();
+  WriteOutputMarker(live, partial);
+
+  CHECK(CleanStaleStaging(dir) == 2);
+  CHECK_FALSE(fs::exists(stale));
+  CHECK(ReadFileOrThrow(not_ours / "important.txt") == "keep");
+  CHECK(ReadFileOrThrow(dir / "kept" / "x.txt") == "t");
+  CHECK(fs::exists(live));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a store (sweep) is created whole, resumed, and not taken over by another command",
+          "[common]") {
+  const fs::path dir = FreshDir("store");
+  const fs::path out = dir / "study";
+  {
+    OutputStore store(out, {"sweep", {}, false});
+    Put(store.path() / "cells" / "c000" / "cell.json", "{}");
+    store.UpdateMarker();
+  }
+  CHECK(ReadOutputMarker(out)->files == std::vector<std::string>{"cells/c000/cell.json"});
+  {
+    OutputStore again(out, {"sweep", {}, false});  // resume
+    CHECK(fs::exists(again.path() / "cells" / "c000" / "cell.json"));
+  }
+  // A staged command does not replace hours of sweep results, nor a sweep a render's output.
+  CHECK(InputErrorOf([&] { WriteOutput(out, {"a.txt"}, "x"); }).find("'skiskill sweep'") !=
+        std::string::npos);
+  WriteOutput(dir / "frames", {"a.txt"}, "x");
+  CHECK(InputErrorOf([&] { OutputStore store(dir / "frames", {"sweep", {}, false}); })
+            .find("'skiskill render'") != std::string::npos);
+  // A folder that is not skiskill's.
+  Put(dir / "mine" / "notes.txt", "mine");
+  CHECK_FALSE(InputErrorOf([&] { OutputStore store(dir / "mine", {"sweep", {}, false}); }).empty());
+  CHECK(ReadFileOrThrow(dir / "mine" / "notes.txt") == "mine");
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a malformed marker is reported, never trusted", "[common]") {
+  const fs::path dir = FreshDir("bad_marker");
+  Put(dir / "out" / kOutputMarkerName, "{\"command\": \"render\"}");
+  CHECK(InputErrorOf([&] { ReadOutputMarker(dir / "out"); }).find("not a skiskill output marker") !=
+        std::string::npos);
+  Put(dir / "out" / kOutputMarkerName,
+      "{\"command\": \"render\", \"version\": \"0\", \"complete\": true, \"files\": [\"../x\"]}");
+  CHECK(InputErrorOf([&] { ReadOutputMarker(dir / "out"); }).find("not a path inside") !=
+        std::string::npos);
+  fs::remove_all(dir);
+}
