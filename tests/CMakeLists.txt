@@ -37,3 +37,8 @@ foreach(ladder ${ladder_files})
 endforeach()
 
 skiskill_add_test(NAME sweep SRCS sweep_test.cc DEPS skiskill_app)
+
+# The output contract end to end: refusals, --force, a full disk, SIGINT and SIGKILL.
+skiskill_add_test(NAME safety SRCS safety_test.cc DEPS skiskill_common)
+add_dependencies(test_safety skiskill)
+target_compile_definitions(test_safety PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>")

@@ -28,6 +28,19 @@ Ladder LoadLadder(const std::string& path) {
     LadderSkier skier;
     skier.name = item.String("name", "");
     if (skier.name.empty()) throw InputError(path, item.Where("name"), "every skier needs a name");
+    // The name becomes a folder under --out: a name, never a path.
+    const bool allowed_characters =
+        std::all_of(skier.name.begin(), skier.name.end(), [](char c) {
+          return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                 c == '_' || c == '.' || c == '-';
+        });
+    if (!allowed_characters || skier.name == "." || skier.name == ".." ||
+        skier.name.size() > 64) {
+      throw InputError(path, item.Where("name"),
+                       "skier name '" + skier.name +
+                           "' is not allowed: use 1 to 64 of A-Z a-z 0-9 _ . - (not '.' or '..'), "
+                           "since it names the skier's output folder");
+    }
     for (const LadderSkier& other : ladder.skiers) {
       if (other.name == skier.name)
         throw InputError(path, item.Where("name"), "duplicate skier name '" + skier.name + "'");
