@@ -42,3 +42,9 @@ skiskill_add_test(NAME sweep SRCS sweep_test.cc DEPS skiskill_app)
 skiskill_add_test(NAME safety SRCS safety_test.cc DEPS skiskill_common)
 add_dependencies(test_safety skiskill)
 target_compile_definitions(test_safety PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>")
+
+# The shipped Slurm script runs as written, outside Slurm too (one shard, one CPU).
+add_test(NAME "slurm_script: runs as written with no Slurm variables set"
+         COMMAND /bin/sh -c "rm -rf slurm_shards && SKISKILL=$<TARGET_FILE:skiskill> bash ${PROJECT_SOURCE_DIR}/tools/slurm_sweep.sbatch ${PROJECT_SOURCE_DIR}/tests/tiny_sweep.yaml slurm_shards && test -f slurm_shards/0/summary.json && rm -rf slurm_shards"
+         WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+set_tests_properties("slurm_script: runs as written with no Slurm variables set" PROPERTIES TIMEOUT 300)

@@ -1,5 +1,7 @@
 // The CLI end to end: exit statuses, messages that name the file, whole-or-nothing output, and the
 // evaluator on the scenario library's ground truth.
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
@@ -23,10 +25,18 @@ struct Result {
   std::string out, err;
 };
 
+// This process's own scratch folder: ctest runs test cases as parallel processes, so every one
+// writes under a name no other can have.
+fs::path ScratchRoot() {
+  static const fs::path dir =
+      fs::temp_directory_path() / ("skiskill_cli_" + std::to_string(getpid()));
+  return dir;
+}
+
 // Runs the skiskill binary with `arguments` (a shell fragment).
 Result Skiskill(const std::string& arguments, const std::string& environment = "") {
   static int counter = 0;
-  const fs::path dir = fs::temp_directory_path() / "skiskill_cli";
+  const fs::path dir = ScratchRoot();
   fs::create_directories(dir);
   const fs::path out = dir / ("out" + std::to_string(counter)),
                  err = dir / ("err" + std::to_string(counter++));
@@ -41,7 +51,7 @@ Result Skiskill(const std::string& arguments, const std::string& environment = "
 }
 
 fs::path Scratch(const std::string& name) {
-  const fs::path path = fs::temp_directory_path() / "skiskill_cli" / name;
+  const fs::path path = ScratchRoot() / name;
   fs::remove_all(path);
   fs::create_directories(path.parent_path());
   return path;
@@ -221,4 +231,41 @@ TEST_CASE("run exits 0 for a ladder that only ranks and 3 when a ranking disagre
   const fs::path out = Scratch("rank_wrong_out");
   CHECK(Skiskill("run " + wrong + " --out " + out.string() + " --no-figures --quiet").status == 3);
   CHECK(fs::exists(out / "report.json"));  // the pipeline ran: its report is kept
+}
+
+TEST_CASE("run keeps going past a lost skier: the others are ranked, the report says why, exit 1",
+          "[cli]") {
+  Write("lost_smooth.yaml", "name: smooth\nduration_s: 2.0\nfps: 15\n");
+  Write("lost_jerky.yaml",
+        "name: jerky\nduration_s: 2.0\nfps: 15\njerkiness:\n  hesitation: {depth: 0.8}\n"
+        "  extra_harmonics: [{order: 5, amplitude: 0.2}]\n");
+  // Swings 5 m to each side: out of the picture within the first second.
+  Write("lost_gone.yaml", "name: gone\nduration_s: 2.0\nfps: 15\nslalom: {amplitude_m: 5}\n");
+  const std::string ladder = Write("lost_ladder.yaml",
+                                   "expected_order: [smooth, jerky, gone]\nskiers:\n"
+                                   "  - {name: smooth, scenario: lost_smooth.yaml}\n"
+                                   "  - {name: jerky, scenario: lost_jerky.yaml}\n"
+                                   "  - {name: gone, scenario: lost_gone.yaml}\n");
+  const fs::path out = Scratch("lost_out");
+  const Result r =
+      Skiskill("run " + ladder + " --out " + out.string() + " --no-figures --quiet --jobs 2");
+  INFO(r.err);
+  CHECK(r.status == 1);
+  CHECK(r.err.find("lost for gone") != std::string::npos);
+  const nlohmann::json report = nlohmann::json::parse(ReadFileOrThrow(out / "report.json"));
+  CHECK(report["complete"] == false);
+  CHECK(report["lost"] == nlohmann::json::array({"gone"}));
+  CHECK(report["ranking"]["combined"] == nlohmann::json::array({"smooth", "jerky"}));
+  CHECK(report["agrees_with_expected_order"] == true);  // on the skiers that were tracked
+  bool found = false;
+  for (const auto& skier : report["tracking"]) {
+    if (skier["name"] != "gone") continue;
+    found = true;
+    CHECK(skier["status"] == "lost");
+    CHECK(skier["frames"].get<int>() < skier["frames_total"].get<int>());
+    CHECK(skier["message"].get<std::string>().find("lost") != std::string::npos);
+    CHECK(skier["min_velocity_correlation"].is_null());
+  }
+  CHECK(found);
+  CHECK(report["truth"]["ranking"]["combined"].size() == 3);  // the truth of every skier
 }

@@ -195,13 +195,29 @@ def write_html(out, report, figures):
         score_rows.append("<tr><td>%s</td>%s</tr>" % (html.escape(s["name"]), "".join(
             "<td>%.3f <span class='true'>(%.3f)</span></td>" % (s["scores"][k], t["scores"][k])
             for k in ["similarity", "smoothness", "combined"])))
+    def number(value, form, scale=1.0):
+        return "&ndash;" if value is None else form % (value * scale)
+
     accuracy_rows = []
     for a in report.get("tracking", []):
-        accuracy_rows.append("<tr><td>%s</td><td>%d</td><td>%.4f</td><td>%.2f</td><td>%.2f</td><td>%.1f</td>"
-                             "<td>%.1f / %.1f</td></tr>" % (
-                                 html.escape(a["name"]), a["frames"], a["min_velocity_correlation"],
-                                 a["mean_joint_rmse_deg"], a["max_joint_rmse_deg"], a["pelvis_rmse_m"] * 100,
+        status = a.get("status", "ok")
+        note = {"ok": "ok", "weak": "weak: %d weak frames" % a.get("frames_weak", 0),
+                "lost": "LOST after %d of %d frames: %s" % (a["frames"], a.get("frames_total", 0),
+                                                           a.get("message", ""))}.get(status, status)
+        accuracy_rows.append("<tr><td>%s</td><td class='%s'>%s</td><td>%d</td><td>%s</td><td>%s</td><td>%s</td>"
+                             "<td>%s</td><td>%.1f / %.1f</td></tr>" % (
+                                 html.escape(a["name"]), "ok" if status == "ok" else "bad", html.escape(note),
+                                 a["frames"], number(a["min_velocity_correlation"], "%.4f"),
+                                 number(a["mean_joint_rmse_deg"], "%.2f"), number(a["max_joint_rmse_deg"], "%.2f"),
+                                 number(a["pelvis_rmse_m"], "%.1f", 100),
                                  a["seconds"]["render"], a["seconds"]["track"]))
+    warnings = []
+    if report.get("lost"):
+        warnings.append("<p class='bad'>The track was lost for %s: ranked without them (the run failed, exit 1).</p>"
+                        % ", ".join(html.escape(n) for n in report["lost"]))
+    if report.get("rests_on_weak_tracks"):
+        warnings.append("<p class='bad'>These rankings rest on tracks with weak frames: %s.</p>"
+                        % ", ".join(html.escape(n) for n in report["rests_on_weak_tracks"]))
     images = []
     for title, path in figures:
         with open(path, "rb") as f:
@@ -214,7 +230,7 @@ table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:
 th{background:#eee}.ok{color:#070;font-weight:bold}.bad{color:#b00;font-weight:bold}.true{color:#777}
 img{max-width:100%%;border:1px solid #ddd}</style></head><body>
 <h1>skiskill: skill ranking</h1>
-<p>Expected order (best first): <b>%s</b>. Status: <b class='%s'>%s</b>.</p>
+<p>Expected order (best first): <b>%s</b>. Status: <b class='%s'>%s</b>.</p>%s
 <h2>Rankings</h2>
 <table><tr><th>preset</th><th>from tracked data</th><th>from ground truth</th><th>paper (eqs. 13, 14)</th>
 <th>Kendall &tau; / Spearman &rho;</th><th>as expected</th></tr>%s</table>
@@ -222,13 +238,14 @@ img{max-width:100%%;border:1px solid #ddd}</style></head><body>
 <table><tr><th>skier</th><th>similarity</th><th>smoothness</th><th>combined</th></tr>%s</table>
 <h2>Figures</h2>%s
 <h2>Diagnostics</h2>
-<table><tr><th>skier</th><th>frames</th><th>min velocity correlation (11 motions)</th><th>mean joint RMSE (deg)</th>
+<table><tr><th>skier</th><th>track</th><th>frames</th><th>min velocity correlation (11 motions)</th><th>mean joint RMSE (deg)</th>
 <th>max joint RMSE (deg)</th><th>pelvis RMSE (cm)</th><th>render / track (s)</th></tr>%s</table>
 <p>Pipeline wall time %.1f s before the figures. Per-frame tracker diagnostics:
 skiers/NAME/diagnostics.csv; per-DOF accuracy: skiers/NAME/accuracy.csv.</p>
 </body></html>
 """ % (order(expected), "ok" if report.get("agrees_with_expected_order") else "bad",
        "every checked ranking agrees" if report.get("agrees_with_expected_order") else "a checked ranking disagrees",
+       "".join(warnings),
        "".join(rows), "".join(score_rows), "".join(images), "".join(accuracy_rows), report.get("wall_s", 0))
     tmp = os.path.join(out, ".report.html.tmp")
     with open(tmp, "w") as f:
