@@ -109,13 +109,15 @@ std::vector<Command> Commands(const fs::path& study) {
 
 }  // namespace
 
-TEST_CASE("no command writes into a folder that is not its own, the current folder, its input or "
-          "a file",
-          "[safety]") {
+TEST_CASE(
+    "no command writes into a folder that is not its own, the current folder, its input or "
+    "a file",
+    "[safety]") {
   const fs::path root = FreshDir("refusals");
   const fs::path study = MakeStudy(root);
-  REQUIRE(Skiskill(root, "render '" + (study / "short.yaml").string() + "' --out study/clip")
-              .status == 0);
+  REQUIRE(
+      Skiskill(root, "render '" + (study / "short.yaml").string() + "' --out study/clip").status ==
+      0);
   Put(root / "unrelated" / "thesis.tex", "years of work");
   Put(root / "a_file.txt", "precious");
   fs::create_directories(root / "cwd");
@@ -154,9 +156,8 @@ TEST_CASE("a skier's name is a name, never a path", "[safety]") {
   const fs::path study = MakeStudy(root);
   Put(root / "victim" / "keep.txt", "keep");
   for (const std::string& name : {"/" + (root / "victim").string(), std::string("../../victim"),
-                                 std::string(".."), std::string("a b"), std::string("")}) {
-    Put(study / "bad_ladder.yaml",
-        "skiers:\n  - {name: '" + name + "', scenario: smooth.yaml}\n");
+                                  std::string(".."), std::string("a b"), std::string("")}) {
+    Put(study / "bad_ladder.yaml", "skiers:\n  - {name: '" + name + "', scenario: smooth.yaml}\n");
     const Result r = Skiskill(root, "run study/bad_ladder.yaml --out out --no-figures");
     INFO(name << ": " << r.err);
     CHECK(r.status == 2);
@@ -199,12 +200,14 @@ TEST_CASE("a full disk fails the command naming the file and keeps the previous 
   const std::string exe = SKISKILL_EXE;
   const std::string script =
       "mount -t tmpfs -o size=1m tmpfs '" + disk.string() + "' || exit 77; cd '" + root.string() +
-      "'; " + exe + " render study/short.yaml --no-ground-truth --quiet --out disk/out 2>/dev/null"
-      " || exit 78; cp -r disk/out old_copy; " + exe +
+      "'; " + exe +
+      " render study/short.yaml --no-ground-truth --quiet --out disk/out 2>/dev/null"
+      " || exit 78; cp -r disk/out old_copy; " +
+      exe +
       " render study/long.yaml --quiet --out disk/out 2>disk_err.txt; echo \\$? > status.txt; "
       "cp -r disk/out new_copy; ls -a disk > listing.txt";
-  const int raw = std::system(("unshare -m sh -c \"" + script + "\" >'" + log.string() + "' 2>&1")
-                                  .c_str());
+  const int raw =
+      std::system(("unshare -m sh -c \"" + script + "\" >'" + log.string() + "' 2>&1").c_str());
   const int status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   if (status == 77 || status == 1) {
     WARN("no private mount namespace here (" << ReadFileOrThrow(log)

@@ -24,6 +24,8 @@ class ProgressReporter {
     std::string stage;
     std::chrono::steady_clock::time_point stage_start;
     std::chrono::steady_clock::time_point last_print;
+    int done = 0, total = 0;  // total <= 0: unknown (a video)
+    bool finished = false;
   };
   bool quiet_;
   bool terminal_;
