@@ -22,7 +22,6 @@ void ProgressReporter::Update(const std::string& label, const std::string& stage
   }
   job.done = done;
   job.total = total;
-  const double elapsed_s = std::chrono::duration<double>(now - job.stage_start).count();
   // total <= 0: a stream of unknown length (a video): frames so far, no estimate.
   const bool known = total > 0;
   const bool finished = known && done >= total;
