@@ -55,6 +55,28 @@ Eigen::Vector3d SoleInPelvis(const Eigen::RowVectorXd& q, bool right) {
          hip * Eigen::Vector3d(0, 0, -kThigh_m) + hip * knee * Eigen::Vector3d(0, 0, -kShank_m);
 }
 
+// The first value of a DOF the evaluator reads that is not finite or beyond kMaxAbsMotionValue:
+// an InputError naming the column, the row and the time.
+void CheckReadValues(const Eigen::MatrixXd& values, const std::vector<double>& t_s,
+                     const std::string& source, const char* what, const char* unit) {
+  std::vector<std::string_view> read(kSmoothnessMotions.begin(), kSmoothnessMotions.end());
+  read.push_back("trunk.rx");
+  read.push_back("trunk.ry");
+  for (std::string_view dof : read) {
+    const int column = Dof(dof);
+    for (Eigen::Index i = 0; i < values.rows(); ++i) {
+      const double v = values(i, column);
+      if (std::isfinite(v) && std::abs(v) <= kMaxAbsMotionValue) continue;
+      std::ostringstream message;
+      message << what << " " << v << " at t = " << t_s[i] << " s (data row " << i + 1 << ") is "
+              << (std::isfinite(v) ? "beyond" : "not finite, nor within") << " +-"
+              << kMaxAbsMotionValue << " " << unit
+              << ": not a skier's motion (its square overflows the scores), refused";
+      throw InputError(source, "column " + std::string(dof), message.str());
+    }
+  }
+}
+
 double Rms(const Eigen::VectorXd& x) {
   return x.size() ? std::sqrt(x.squaredNorm() / x.size()) : 0.0;
 }
@@ -71,12 +93,34 @@ std::optional<double> Mean(const std::vector<std::optional<double>>& values) {
   return count ? std::optional<double>(sum / count) : std::nullopt;
 }
 
+std::optional<double> Finite(const std::optional<double>& value) {
+  return value && std::isfinite(*value) ? value : std::nullopt;
+}
+
 nlohmann::ordered_json Nullable(const std::optional<double>& value) {
   return value && std::isfinite(*value) ? nlohmann::ordered_json(*value)
                                         : nlohmann::ordered_json(nullptr);
 }
 
 }  // namespace
+
+void CheckMotionValues(const SkierMotion& motion) {
+  const Eigen::Index n = static_cast<Eigen::Index>(motion.t_s.size());
+  if (motion.velocity.rows() != n || motion.velocity.cols() != kNumDofs ||
+      (motion.position.size() > 0 &&
+       (motion.position.rows() != n || motion.position.cols() != kNumDofs))) {
+    throw InputError(motion.source, "",
+                     "the motion's velocities (and positions) need one row per time and " +
+                         std::to_string(kNumDofs) + " columns");
+  }
+  if (motion.position.size() > 0) {
+    CheckReadValues(motion.position, motion.t_s, motion.source, "position", "m or rad");
+    CheckReadValues(motion.velocity, motion.t_s, motion.source,
+                    "velocity (by differences of the positions)", "m/s or rad/s");
+  } else {
+    CheckReadValues(motion.velocity, motion.t_s, motion.source, "velocity", "m/s or rad/s");
+  }
+}
 
 double SkierMotion::fps() const {
   return t_s.size() >= 2 ? (t_s.size() - 1) / (t_s.back() - t_s.front()) : 0.0;
@@ -90,6 +134,7 @@ SkierMotion MotionFromVelocityCsv(const std::string& path, const std::string& na
   motion.source = path;
   motion.t_s = velocity.t_s;
   motion.velocity = velocity.values;
+  CheckMotionValues(motion);
   return motion;
 }
 
@@ -104,6 +149,12 @@ SkierMotion MotionFromTrajectory(const std::vector<double>& t_s, const Eigen::Ma
   motion.source = source;
   motion.t_s = t_s;
   motion.position = position;
+  if (position.rows() != n || position.cols() != kNumDofs) {
+    throw InputError(
+        source, "", "positions need one row per time and " + std::to_string(kNumDofs) + " columns");
+  }
+  // Positions first: a huge position is named as such, not as the velocity it gives.
+  CheckReadValues(position, t_s, source, "position", "m or rad");
   motion.velocity.resize(n, position.cols());
   for (int i = 1; i + 1 < n; ++i)
     motion.velocity.row(i) = (position.row(i + 1) - position.row(i - 1)) / (2 * dt);
@@ -111,6 +162,7 @@ SkierMotion MotionFromTrajectory(const std::vector<double>& t_s, const Eigen::Ma
       (-3 * position.row(0) + 4 * position.row(1) - position.row(2)) / (2 * dt);
   motion.velocity.row(n - 1) =
       (3 * position.row(n - 1) - 4 * position.row(n - 2) + position.row(n - 3)) / (2 * dt);
+  CheckMotionValues(motion);
   return motion;
 }
 
@@ -219,20 +271,31 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
     return Eigen::VectorXd(motion.velocity.col(Dof(dof)));
   };
 
+  CheckMotionValues(motion);
+  const Eigen::VectorXd lateral = velocity("trunk.ty");
+
   // The slalom period: given, or the autocorrelation of the trunk's lateral velocity.
   double period_samples = 0;
   if (options.period_s > 0) {
     period_samples = options.period_s * fps;
+    s.period_method = "given";
   } else {
-    const std::optional<double> estimated = EstimatePeriodSamples(velocity("trunk.ty"));
+    const std::optional<PeriodEstimate> estimated = EstimatePeriod(lateral);
     if (!estimated) {
       throw InputError(
           motion.source, "column trunk.ty",
           "no slalom period found in the lateral velocity (the sequence may hold less than one "
           "period, or no lateral motion): give the period explicitly");
     }
-    period_samples = *estimated;
+    period_samples = estimated->samples;
     s.period_estimated = true;
+    s.period_confidence = estimated->confidence;
+    s.period_method = estimated->highest_peak ? "autocorrelation: highest peak"
+                                              : "autocorrelation: first near-highest peak";
+    if (estimated->spectral_samples > 0) {
+      s.period_spectral_s = estimated->spectral_samples / fps;
+      if (estimated->spectral_agrees) s.period_method += ", periodogram agrees";
+    }
   }
   s.period_s = period_samples / fps;
   const int period_n = static_cast<int>(std::lround(period_samples));
@@ -249,7 +312,6 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
                          " frames is too short to resolve " +
                          std::to_string(options.harmonic_threshold) + " harmonics");
   }
-
   // Leg similarity (eq. 7) and its lag-aware variant.
   const int max_lag = std::max(1, static_cast<int>(std::floor(period_samples / 4)));
   for (int i = 0; i < 4; ++i) {
@@ -265,25 +327,41 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
     }
   }
 
-  // Smoothness (eqs. 8-11) over every whole period, from frame 0; and the robust measures.
-  // Period k starts at frame round(k·P) for the paper's ratio (whole samples) and at exactly k·P
-  // for the resampled variant.
-  std::vector<int> starts;
-  for (int k = 0;; ++k) {
-    const int start = static_cast<int>(std::lround(k * period_samples));
-    if (start + period_n > n) break;
-    starts.push_back(start);
+  // The complete periods: between upward zero crossings of the lateral velocity (their lengths
+  // follow a drifting speed), or, when none is found, exactly P frames each from frame 0.
+  std::vector<PeriodSegment> segments = SegmentPeriods(lateral, period_samples);
+  s.period_segmentation = "zero crossings";
+  if (segments.empty()) {
+    s.period_segmentation = "uniform";
+    for (int k = 0; std::lround(k * period_samples) + period_n <= n; ++k)
+      segments.push_back({k * period_samples, period_samples});
   }
-  s.periods_scored = static_cast<int>(starts.size());
+  // The paper's ratio takes whole samples: period k starts at frame round(start) and holds
+  // round(length) frames; the resampled variant takes the exact start and length.
+  std::vector<int> starts, lengths;
+  for (const PeriodSegment& segment : segments) {
+    const int start = static_cast<int>(std::lround(segment.start));
+    const int length = std::min(static_cast<int>(std::lround(segment.length)), n - start);
+    starts.push_back(start);
+    lengths.push_back(length);
+    PeriodScores period;
+    period.start_s = segment.start / fps;
+    period.length_s = segment.length / fps;
+    s.periods.push_back(period);
+  }
+  s.periods_scored = static_cast<int>(segments.size());
   for (int m = 0; m < 11; ++m) {
     const Eigen::VectorXd v = velocity(kSmoothnessMotions[m]);
     std::vector<double> ratios, resampled;
-    for (size_t k = 0; k < starts.size(); ++k) {
-      if (auto r = MainComponentRatio(v.segment(starts[k], period_n), options.harmonic_threshold))
+    for (size_t k = 0; k < segments.size(); ++k) {
+      if (auto r = Finite(
+              MainComponentRatio(v.segment(starts[k], lengths[k]), options.harmonic_threshold))) {
         ratios.push_back(*r);
-      if (auto r = ResampledMainComponentRatio(
-              v, k * period_samples, period_samples, options.resampled_samples,
-              options.resampled_max_order, options.harmonic_threshold)) {
+        s.periods[k].smoothness[m] = r;
+      }
+      if (auto r = Finite(ResampledMainComponentRatio(
+              v, segments[k].start, segments[k].length, options.resampled_samples,
+              options.resampled_max_order, options.harmonic_threshold))) {
         resampled.push_back(*r);
       }
     }
@@ -304,6 +382,20 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
     s.sparc[m] = Sparc(v, fps, options.sparc_cutoff_hz, options.sparc_amplitude_threshold,
                        options.sparc_padding);
     s.ldlj[m] = LogDimensionlessJerk(v, fps);
+  }
+  {
+    std::vector<double> means;
+    for (PeriodScores& period : s.periods) {
+      period.mean_smoothness = Mean(
+          std::vector<std::optional<double>>(period.smoothness.begin(), period.smoothness.end()));
+      if (period.mean_smoothness) means.push_back(*period.mean_smoothness);
+    }
+    if (!means.empty()) {
+      const Eigen::Map<const Eigen::VectorXd> r(means.data(),
+                                                static_cast<Eigen::Index>(means.size()));
+      s.period_smoothness_mean = r.mean();
+      s.period_smoothness_spread = std::sqrt((r.array() - r.mean()).square().sum() / r.size());
+    }
   }
 
   // The criteria of Table 2.
@@ -347,11 +439,12 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
   {
     // Share of the lateral velocity's energy (k >= 1) in the turn frequency, per period.
     std::vector<std::optional<double>> shares;
-    const Eigen::VectorXd lateral = velocity("trunk.ty");
-    for (int start : starts) {
+    for (size_t k = 0; k < starts.size(); ++k) {
+      const int length = lengths[k];
+      if (length < 2) continue;
       const Eigen::VectorXd spectrum =
-          HalfAmplitudeSpectrum(lateral.segment(start, period_n), period_n / 2);
-      const double energy = spectrum.tail(period_n / 2).squaredNorm();
+          HalfAmplitudeSpectrum(lateral.segment(starts[k], length), length / 2);
+      const double energy = spectrum.tail(length / 2).squaredNorm();
       if (energy > 0) shares.push_back(spectrum[1] * spectrum[1] / energy);
     }
     s.criteria[4] = Mean(shares);
@@ -362,7 +455,6 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
     // Left turn against the mirrored right turn: the first half of each period against the
     // second, with y mirrored (right and left legs swap; rx, rz, ty change sign), per motion
     // standardised, all motions stacked.
-    const int half = period_n / 2;
     std::vector<double> first, mirrored;
     for (int m = 0; m < 11; ++m) {
       const std::string_view dof = kSmoothnessMotions[m];
@@ -374,7 +466,8 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
       const bool flips = dof.ends_with(".rx") || dof.ends_with(".rz") || dof == "trunk.ty";
       const Eigen::VectorXd a = velocity(dof), b = velocity(partner);
       const double scale = std::max(Rms(a), 1e-12);
-      for (int start : starts) {
+      for (size_t k = 0; k < starts.size(); ++k) {
+        const int start = starts[k], half = lengths[k] / 2;
         for (int j = 0; j < half; ++j) {
           first.push_back(a[start + j] / scale);
           mirrored.push_back((flips ? -1 : 1) * b[start + half + j] / scale);
@@ -387,6 +480,30 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
                              Eigen::Map<Eigen::VectorXd>(mirrored.data(), mirrored.size()));
     }
   }
+  // Non-finite values never reach a score: null, with a warning (a guard; checked inputs give
+  // finite values).
+  auto sanitize = [&](std::optional<double>& value, const std::string& what) {
+    if (value && !std::isfinite(*value)) {
+      value.reset();
+      s.warnings.push_back(what + ": not finite, reported null (counts 0 in totals)");
+    }
+  };
+  for (int i = 0; i < 4; ++i) {
+    const std::string motion_name(kLegPairs[i].motion);
+    sanitize(s.similarity[i], "similarity." + motion_name);
+    sanitize(s.lagged_similarity[i].correlation, "lagged_similarity." + motion_name);
+    if (!std::isfinite(s.lagged_similarity[i].lag_s)) s.lagged_similarity[i] = {};
+  }
+  for (int m = 0; m < 11; ++m) {
+    const std::string dof(kSmoothnessMotions[m]);
+    sanitize(s.smoothness[m], "smoothness." + dof);
+    if (!std::isfinite(s.smoothness_spread[m])) s.smoothness_spread[m] = 0;
+    sanitize(s.smoothness_resampled[m], "smoothness_resampled." + dof);
+    sanitize(s.sparc[m], "sparc." + dof);
+    sanitize(s.ldlj[m], "ldlj." + dof);
+  }
+  for (int c = 0; c < kNumCriteria; ++c)
+    sanitize(s.criteria[c], "criterion." + std::string(kCriterionNames[c]));
   return s;
 }
 
@@ -420,6 +537,15 @@ EvaluationReport Evaluate(const std::vector<SkierMotion>& motions, const Evaluat
                                           : PresetScore(s, preset));
     }
     report.rankings.emplace_back(preset, RankByScore(names, scores));
+    const std::vector<std::string> unrankable = UnrankableNames(names, scores);
+    if (!unrankable.empty()) {
+      report.unranked.emplace_back(preset, unrankable);
+      for (const std::string& name : unrankable) {
+        const auto it = std::find(names.begin(), names.end(), name);
+        report.skiers[it - names.begin()].warnings.push_back("score." + preset +
+                                                             " is not finite: ranked last");
+      }
+    }
     if (!report.expected_order.empty()) {
       if (const auto agreement =
               CompareRankings(report.rankings.back().second, report.expected_order)) {
@@ -474,13 +600,30 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
     skier["smoothness"] = smoothness;
     Json scores;
     for (std::string_view preset : kPresetNames)
-      scores[std::string(preset)] = PresetScore(s, preset);
-    if (report.custom_weights) scores["custom"] = TotalScore(s, *report.custom_weights);
+      scores[std::string(preset)] = Nullable(PresetScore(s, preset));
+    if (report.custom_weights) scores["custom"] = Nullable(TotalScore(s, *report.custom_weights));
     skier["scores"] = scores;
     skier["period_s"] = s.period_s;
     skier["period_estimated"] = s.period_estimated;
+    skier["period_confidence"] = Nullable(s.period_confidence);
+    skier["period_method"] = s.period_method;
+    skier["period_spectral_s"] = Nullable(s.period_spectral_s);
+    skier["period_segmentation"] = s.period_segmentation;
     skier["periods_scored"] = s.periods_scored;
     skier["smoothness_spread"] = spread;
+    skier["period_smoothness"] = {{"mean", Nullable(s.period_smoothness_mean)},
+                                  {"spread", s.period_smoothness_spread}};
+    Json periods = Json::array();
+    for (const PeriodScores& period : s.periods) {
+      Json by_dof;
+      for (int m = 0; m < 11; ++m)
+        by_dof[std::string(kSmoothnessMotions[m])] = Nullable(period.smoothness[m]);
+      periods.push_back({{"start_s", period.start_s},
+                         {"length_s", period.length_s},
+                         {"smoothness", Nullable(period.mean_smoothness)},
+                         {"smoothness_by_dof", by_dof}});
+    }
+    skier["periods"] = periods;
     skier["robust"] = {{"lagged_similarity", lagged},
                        {"smoothness_resampled", resampled},
                        {"sparc", sparc},
@@ -504,6 +647,9 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
                          {"exact_p", a.exact}};
   }
   json["agreement"] = agreement;
+  Json unranked = Json::object();
+  for (const auto& [preset, names] : report.unranked) unranked[preset] = names;
+  json["unranked"] = unranked;
   if (report.fitted) {
     Json weights;
     for (int c = 0; c < kNumCriteria; ++c)

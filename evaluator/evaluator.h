@@ -25,10 +25,22 @@ struct SkierMotion {
   double fps() const;
 };
 
+// The largest magnitude accepted for a position (m, rad) or a velocity (m/s, rad/s) of a DOF the
+// evaluator reads (kSmoothnessMotions, trunk.rx, trunk.ry). A value beyond it is no skier's motion
+// (1e6 m/s), and squares of values far beyond it overflow to inf: refused, never scored.
+inline constexpr double kMaxAbsMotionValue = 1e6;
+
+// Throws InputError(motion.source, "column DOF", ...) naming the row and time of the first value
+// of a DOF the evaluator reads that is not finite or beyond kMaxAbsMotionValue, in the velocities
+// and then the positions (when present); and when the matrices' shapes do not match t_s.
+void CheckMotionValues(const SkierMotion& motion);
+
 // velocity.csv as a motion. Throws InputError (the file, the line): see ReadTrajectoryCsv, plus
-// non-uniform t, which is refused (resample first), not silently resampled.
+// non-uniform t, which is refused (resample first), not silently resampled, and values that
+// CheckMotionValues refuses.
 SkierMotion MotionFromVelocityCsv(const std::string& path, const std::string& name);
-// A trajectory CSV: velocities by central differences (second-order one-sided at the ends).
+// A trajectory CSV: velocities by central differences (second-order one-sided at the ends). The
+// positions, and the velocities they give, are checked by CheckMotionValues.
 SkierMotion MotionFromTrajectoryCsv(const std::string& path, const std::string& name);
 SkierMotion MotionFromTrajectory(const std::vector<double>& t_s, const Eigen::MatrixXd& position,
                                  const std::string& name, const std::string& source);
@@ -57,15 +69,36 @@ struct LaggedSimilarity {
   double lag_s = 0;  // positive: the left leg lags the right
 };
 
+// One complete slalom period as scored (see SkierScores::periods).
+struct PeriodScores {
+  double start_s = 0;   // from the first frame
+  double length_s = 0;  // this period's own length (the speed may drift)
+  std::array<std::optional<double>, 11> smoothness;  // eq. 11 per kSmoothnessMotions
+  std::optional<double> mean_smoothness;             // mean of the non-null ratios
+};
+
 struct SkierScores {
   std::string name;
   double period_s = 0;
   bool period_estimated = false;
+  // How sure the estimate is: the autocorrelation at the period's lag (<= 1); nullopt when given.
+  std::optional<double> period_confidence;
+  // "given", "autocorrelation: highest peak" or "autocorrelation: first near-highest peak"
+  // (a multiple of the period had the highest peak), plus ", periodogram agrees" when it does.
+  std::string period_method;
+  std::optional<double> period_spectral_s;  // the periodogram's period, s
+  // "zero crossings": periods between upward zero crossings of trunk.ty's velocity; "uniform":
+  // none found, periods of exactly period_s from frame 0.
+  std::string period_segmentation;
   int periods_scored = 0;
-  std::array<std::optional<double>, 4> similarity;    // kLegPairs order (eq. 7)
-  std::array<std::optional<double>, 11> smoothness;   // kSmoothnessMotions order, mean over periods
-  std::array<double, 11> smoothness_spread{};         // standard deviation over periods
-  std::array<LaggedSimilarity, 4> lagged_similarity;  // within +-T/4
+  std::vector<PeriodScores> periods;                 // every complete period, in time order
+  std::array<std::optional<double>, 4> similarity;   // kLegPairs order (eq. 7)
+  std::array<std::optional<double>, 11> smoothness;  // kSmoothnessMotions order, mean over periods
+  std::array<double, 11> smoothness_spread{};        // standard deviation over periods
+  // Mean and standard deviation over the periods of PeriodScores::mean_smoothness.
+  std::optional<double> period_smoothness_mean;
+  double period_smoothness_spread = 0;
+  std::array<LaggedSimilarity, 4> lagged_similarity;           // within +-T/4
   std::array<std::optional<double>, 11> smoothness_resampled;  // frame-rate independent
   std::array<std::optional<double>, 11> sparc;
   std::array<std::optional<double>, 11> ldlj;
@@ -104,7 +137,8 @@ double ObserverScore(const SkierScores& scores, std::string_view preset);
 double PresetScore(const SkierScores& scores, std::string_view preset);
 
 // Scores one skier. Throws InputError naming motion.source when the sequence holds less than one
-// slalom period, or no period can be found in it (give EvaluationOptions::period_s).
+// slalom period, or no period can be found in it (give EvaluationOptions::period_s), or its values
+// are refused by CheckMotionValues. A score that would not be finite is null, with a warning.
 SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& options);
 
 struct EvaluationReport {
@@ -114,10 +148,14 @@ struct EvaluationReport {
   std::vector<std::pair<std::string, RankAgreement>> agreement;            // preset -> agreement
   std::optional<Weights> custom_weights;                                   // ranked as "custom"
   std::optional<FittedWeights> fitted;  // criteria weights fitted to expected_order (>= 2 skiers)
+  // preset -> the skiers whose score is not finite, ranked last (by name); presets with none are
+  // left out. Finite inputs (CheckMotionValues) give finite scores: this is a guard, never a rank.
+  std::vector<std::pair<std::string, std::vector<std::string>>> unranked;
 };
 
-// Scores every skier, ranks by each preset (and custom weights), compares with expected_order
-// when given (it must name exactly the skiers), and fits criteria weights to it.
+// Scores every skier, ranks by each preset (and custom weights; RankByScore: a non-finite score
+// ranks last and is listed in `unranked`), compares with expected_order when given (it must name
+// exactly the skiers), and fits criteria weights to it.
 EvaluationReport Evaluate(const std::vector<SkierMotion>& motions, const EvaluationOptions& options,
                           const std::vector<std::string>& expected_order = {},
                           const std::optional<Weights>& custom_weights = std::nullopt);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 #include <random>
+#include <stdexcept>
 
 namespace skiskill {
 namespace {
@@ -134,15 +135,33 @@ std::optional<RankAgreement> CompareRankings(const std::vector<std::string>& fou
 
 std::vector<std::string> RankByScore(const std::vector<std::string>& names,
                                      const std::vector<double>& scores) {
+  if (names.size() != scores.size()) throw std::invalid_argument("RankByScore: one score per name");
   std::vector<int> order(names.size());
   std::iota(order.begin(), order.end(), 0);
+  // A strict weak order on (finite first, higher score first, name, input position): NaN and
+  // +-inf compare by name only, after every finite score. The input position only orders repeated
+  // names with equal scores, which print the same.
   std::sort(order.begin(), order.end(), [&](int a, int b) {
-    if (scores[a] != scores[b]) return scores[a] > scores[b];
-    return names[a] < names[b];
+    const bool finite_a = std::isfinite(scores[a]), finite_b = std::isfinite(scores[b]);
+    if (finite_a != finite_b) return finite_a;
+    if (finite_a && scores[a] != scores[b]) return scores[a] > scores[b];
+    if (names[a] != names[b]) return names[a] < names[b];
+    return a < b;
   });
   std::vector<std::string> ranked;
+  ranked.reserve(order.size());
   for (int i : order) ranked.push_back(names[i]);
   return ranked;
+}
+
+std::vector<std::string> UnrankableNames(const std::vector<std::string>& names,
+                                         const std::vector<double>& scores) {
+  std::vector<std::string> unrankable;
+  for (size_t i = 0; i < names.size() && i < scores.size(); ++i) {
+    if (!std::isfinite(scores[i])) unrankable.push_back(names[i]);
+  }
+  std::sort(unrankable.begin(), unrankable.end());
+  return unrankable;
 }
 
 FittedWeights FitWeights(const Eigen::MatrixXd& features) {

@@ -26,9 +26,15 @@ std::optional<RankAgreement> CompareRankings(const std::vector<std::string>& fou
 double KendallTauB(const Eigen::VectorXd& x, const Eigen::VectorXd& y);
 double SpearmanRho(const Eigen::VectorXd& x, const Eigen::VectorXd& y);
 
-// Names sorted by score, highest first; ties broken by name.
+// Names sorted by score, highest first; equal scores by name. A score that is not finite (NaN,
+// +inf or -inf: an undefined score, never a good one) ranks after every finite score, those by
+// name. The result depends only on the (name, score) pairs, not on their order. Throws
+// std::invalid_argument unless there is one score per name.
 std::vector<std::string> RankByScore(const std::vector<std::string>& names,
                                      const std::vector<double>& scores);
+// The names whose score is not finite (those RankByScore puts last), sorted.
+std::vector<std::string> UnrankableNames(const std::vector<std::string>& names,
+                                         const std::vector<double>& scores);
 
 struct FittedWeights {
   Eigen::VectorXd weights;  // non-negative, sum 1, one per feature

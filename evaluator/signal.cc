@@ -1,7 +1,9 @@
 #include "evaluator/signal.h"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
+#include <vector>
 
 namespace skiskill {
 namespace {
@@ -110,21 +112,125 @@ std::optional<LaggedCorrelation> MaxCrossCorrelation(const Eigen::VectorXd& a,
   return best;
 }
 
-std::optional<double> EstimatePeriodSamples(const Eigen::VectorXd& x, double min_peak_correlation) {
+std::optional<double> PeriodogramPeriodSamples(const Eigen::VectorXd& x) {
   const int n = static_cast<int>(x.size());
+  if (n < 8) return std::nullopt;
+  int nfft = 1;
+  while (nfft < n) nfft <<= 1;
+  nfft *= 8;
+  std::vector<double> re(nfft, 0.0), im(nfft, 0.0);
+  const double mean = x.mean();
+  for (int j = 0; j < n; ++j) re[j] = (x[j] - mean) * 0.5 * (1 - std::cos(2 * kPi * j / (n - 1)));
+  Fft(&re, &im);
+  const int k_min = std::max(1, static_cast<int>(std::ceil(double(nfft) / n))),
+            k_max = std::min(nfft / 2 - 1, static_cast<int>(std::floor(nfft / 2.5)));
+  std::vector<double> power(nfft / 2 + 1);
+  for (int k = 0; k <= nfft / 2; ++k) power[k] = re[k] * re[k] + im[k] * im[k];
+  int best = -1;
+  for (int k = k_min; k <= k_max; ++k) {
+    if (best < 0 || power[k] > power[best]) best = k;
+  }
+  if (best < 0 || power[best] <= 0) return std::nullopt;
+  double k = best;
+  if (best > 0 && power[best - 1] > 0 && power[best + 1] > 0) {
+    k +=
+        ParabolaVertex(std::log(power[best - 1]), std::log(power[best]), std::log(power[best + 1]));
+  }
+  return nfft / k;
+}
+
+std::optional<PeriodEstimate> EstimatePeriod(const Eigen::VectorXd& x,
+                                             const PeriodOptions& options) {
+  const int n = static_cast<int>(x.size());
+  if (n < 8) return std::nullopt;
   const int max_lag = n - std::max(6, n / 8);  // keep some overlap to correlate
   std::vector<double> r(max_lag + 2, 0.0);
   for (int lag = 0; lag <= max_lag + 1 && lag < n - 2; ++lag)
     r[lag] = OverlapCorrelation(x, x, lag).value_or(0.0);
   int lag = 1;
   while (lag <= max_lag && r[lag] >= 0) ++lag;  // past the first zero crossing
-  // The highest local maximum beyond it: harmonics and hesitations raise small early peaks.
-  int best = -1;
+  // Every local maximum beyond it: harmonics and hesitations raise small early peaks, multiples
+  // of the period raise peaks as high as the period's.
+  std::vector<int> peaks;
   for (; lag <= max_lag; ++lag) {
-    if (r[lag] >= r[lag - 1] && r[lag] >= r[lag + 1] && (best < 0 || r[lag] > r[best])) best = lag;
+    if (r[lag] > r[lag - 1] && r[lag] >= r[lag + 1]) peaks.push_back(lag);
   }
-  if (best < 0 || r[best] < min_peak_correlation) return std::nullopt;
-  return best + ParabolaVertex(r[best - 1], r[best], r[best + 1]);
+  if (peaks.empty()) return std::nullopt;
+  const int highest =
+      *std::max_element(peaks.begin(), peaks.end(), [&](int a, int b) { return r[a] < r[b]; });
+  if (r[highest] < options.min_peak_correlation) return std::nullopt;
+  const double floor =
+      std::max(options.min_peak_correlation, r[highest] - options.near_peak_tolerance);
+  int chosen = highest;
+  for (int peak : peaks) {
+    if (r[peak] >= floor) {
+      chosen = peak;
+      break;
+    }
+  }
+  PeriodEstimate estimate;
+  const std::optional<double> spectral = PeriodogramPeriodSamples(x);
+  if (spectral) {
+    estimate.spectral_samples = *spectral;
+    // The periodogram's period, if the autocorrelation has a peak there (a lower one than the
+    // tolerance admits) and the chosen lag is a multiple of it, is the fundamental.
+    for (int peak : peaks) {
+      if (peak >= chosen) break;
+      const double multiple = double(chosen) / peak;
+      if (std::abs(peak - *spectral) <= options.spectral_agreement * *spectral &&
+          r[peak] >= options.min_peak_correlation && multiple >= 1.5 &&
+          std::abs(multiple - std::round(multiple)) < 0.15) {
+        chosen = peak;
+        break;
+      }
+    }
+  }
+  estimate.highest_peak = chosen == highest;
+  const double offset = ParabolaVertex(r[chosen - 1], r[chosen], r[chosen + 1]);
+  estimate.samples = chosen + offset;
+  estimate.confidence = std::min(1.0, r[chosen] - 0.25 * (r[chosen - 1] - r[chosen + 1]) * offset);
+  estimate.spectral_agrees = spectral && std::abs(*spectral - estimate.samples) <=
+                                             options.spectral_agreement * estimate.samples;
+  return estimate;
+}
+
+std::optional<double> EstimatePeriodSamples(const Eigen::VectorXd& x, double min_peak_correlation) {
+  PeriodOptions options;
+  options.min_peak_correlation = min_peak_correlation;
+  const std::optional<PeriodEstimate> estimate = EstimatePeriod(x, options);
+  return estimate ? std::optional<double>(estimate->samples) : std::nullopt;
+}
+
+std::vector<PeriodSegment> SegmentPeriods(const Eigen::VectorXd& x, double period_samples,
+                                          double hysteresis, double min_share, double max_share) {
+  const int n = static_cast<int>(x.size());
+  std::vector<PeriodSegment> segments;
+  if (n < 3 || period_samples <= 0) return segments;
+  const Eigen::ArrayXd centred = x.array() - x.mean();
+  const double rms = std::sqrt(centred.square().mean());
+  if (!(rms > 0) || !std::isfinite(rms)) return segments;
+  const double threshold = hysteresis * rms;
+  std::vector<double> crossings;
+  int state = 0;  // -1 below -threshold last, +1 above +threshold last, 0 neither yet
+  int last_nonpositive = -1;
+  for (int i = 0; i < n; ++i) {
+    if (centred[i] <= 0) last_nonpositive = i;
+    if (centred[i] < -threshold) {
+      state = -1;
+    } else if (centred[i] > threshold) {
+      if (state == -1 && last_nonpositive >= 0 && last_nonpositive + 1 < n) {
+        const double a = centred[last_nonpositive], b = centred[last_nonpositive + 1];
+        crossings.push_back(last_nonpositive + (b > a ? -a / (b - a) : 0.0));
+      }
+      state = 1;
+    }
+  }
+  for (size_t i = 0; i + 1 < crossings.size(); ++i) {
+    const double length = crossings[i + 1] - crossings[i];
+    if (length >= min_share * period_samples && length <= max_share * period_samples)
+      segments.push_back({crossings[i], length});
+  }
+  return segments;
 }
 
 Eigen::VectorXd HalfAmplitudeSpectrum(const Eigen::VectorXd& x, int k_max) {

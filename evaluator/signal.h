@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <vector>
 
 namespace skiskill {
 
@@ -20,12 +21,57 @@ struct LaggedCorrelation {
 std::optional<LaggedCorrelation> MaxCrossCorrelation(const Eigen::VectorXd& a,
                                                      const Eigen::VectorXd& b, int max_lag_samples);
 
-// The period of a roughly periodic series, in samples: the highest autocorrelation peak after the
-// autocorrelation first falls below zero, refined by a parabola through the peak and its
-// neighbours. nullopt when there is no such peak (less than one period, or no periodic motion),
-// or its correlation is under min_peak_correlation.
+struct PeriodOptions {
+  double min_peak_correlation = 0.3;  // an autocorrelation peak lower than this is no period
+  // Sub-harmonic check: the smallest lag whose autocorrelation peak is within this of the highest
+  // peak is the period (a peak at 2T, 3T.. of a periodic series is as high as the one at T).
+  double near_peak_tolerance = 0.15;
+  // The periodogram's period confirms the autocorrelation's when within this share of it.
+  double spectral_agreement = 0.2;
+};
+
+struct PeriodEstimate {
+  double samples = 0;        // the period, samples (parabola-refined)
+  double confidence = 0;     // the autocorrelation (normalised over the overlap) at that lag, <= 1
+  bool highest_peak = true;  // false: a lower, earlier peak was taken over the highest (2T, 3T..)
+  double spectral_samples = 0;   // the periodogram's period, samples (0: none found)
+  bool spectral_agrees = false;  // within PeriodOptions::spectral_agreement of `samples`
+};
+
+// The fundamental period of a roughly periodic series, in samples. The autocorrelation r(lag) is
+// the Pearson correlation of x[i] and x[i + lag] over their overlap, for lags that keep at least
+// max(6, n/8) samples of overlap (so a clip needs about 1.15 periods). Candidates are its local
+// maxima after it first falls below zero; the period is the smallest-lag candidate within
+// near_peak_tolerance of the highest one, refined by a parabola. If the periodogram (Hann window,
+// zero-padded) proposes a shorter period whose autocorrelation peak is also within the tolerance,
+// that one is taken. nullopt when no candidate reaches min_peak_correlation (less than one period,
+// or no periodic motion).
+std::optional<PeriodEstimate> EstimatePeriod(const Eigen::VectorXd& x,
+                                             const PeriodOptions& options = {});
+// EstimatePeriod(x).samples, with the given peak threshold.
 std::optional<double> EstimatePeriodSamples(const Eigen::VectorXd& x,
                                             double min_peak_correlation = 0.3);
+
+// The period of highest power of the periodogram of x (mean removed, Hann window, zero-padded to
+// 8x the next power of two), refined by a parabola in log power; periods from 2.5 samples to n.
+std::optional<double> PeriodogramPeriodSamples(const Eigen::VectorXd& x);
+
+// One complete period of a series: [start, start + length) in (fractional) samples.
+struct PeriodSegment {
+  double start = 0;
+  double length = 0;
+};
+
+// The complete periods of a roughly periodic series whose period is near period_samples: the
+// intervals between successive upward zero crossings of x minus its mean, each crossing counted
+// only once x has risen past +hysteresis x RMS from below -hysteresis x RMS (a Schmitt trigger, so
+// tremor near zero adds none), and located by linear interpolation at the last sign change before.
+// Intervals outside [min_share, max_share] x period_samples (a start-up transient, a missed turn)
+// are left out. Periods may differ in length (the speed drifts). Partial periods at either end are
+// never returned.
+std::vector<PeriodSegment> SegmentPeriods(const Eigen::VectorXd& x, double period_samples,
+                                          double hysteresis = 0.25, double min_share = 0.6,
+                                          double max_share = 1.5);
 
 // S_k = sqrt(a_k² + b_k²) / 2 of eqs. 8-10 for k = 0 .. k_max over the n samples given.
 Eigen::VectorXd HalfAmplitudeSpectrum(const Eigen::VectorXd& period, int k_max);
