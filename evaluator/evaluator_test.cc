@@ -3,9 +3,12 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <random>
 
 #include "common/error.h"
 #include "common/trajectory.h"
+#include "evaluator/signal.h"
 
 namespace fs = std::filesystem;
 using namespace skiskill;
@@ -165,4 +168,243 @@ TEST_CASE("a weights file sets alpha and beta by name", "[evaluator]") {
   CHECK(w.beta[10] == 0.5);
   std::ofstream(path) << "alpha: {knee: 1.0}\n";
   CHECK_THROWS_WITH(ReadWeightsFile(path.string()), Catch::Contains("unknown motion"));
+}
+
+namespace {
+
+// A synthetic lateral (trunk.ty) velocity with a known period, for the period estimate and the
+// segmentation. Position p = sin φ + 0.1 sin 3φ + 0.05 sin(2φ + 0.3) of the phase φ = θ − (h/2)
+// sin 2θ (hesitation h at every turn change), θ advancing by 2π per local period T(t), which runs
+// linearly from (1 − drift) T to (1 + drift) T over the clip.
+struct ClipOptions {
+  int periods = 4;         // whole periods
+  double partial = 0.3;    // extra periods, split between the two ends
+  double period_s = 1.55;  // mean of the local period (exactly the period when drift is 0)
+  double fps = 30;
+  double drift = 0;            // share of the period, ±
+  double hesitation = 0;       // 0..1
+  double tremor = 0;           // RMS of 3-8 Hz tremor, share of the velocity's RMS
+  double start_transient = 0;  // a decaying lateral push at the start, share of the peak velocity
+  double end_fade = 0;         // share of the motion faded out over the last half period
+  unsigned seed = 1;
+};
+
+struct Clip {
+  Eigen::VectorXd velocity;
+  std::vector<double> theta;  // θ at each frame
+  double duration_s = 0;
+  double mean_period_s = 0;  // duration / cycles of θ
+  ClipOptions options;
+  // The local period from time t: the time θ takes to advance 2π from θ(t).
+  double LocalPeriodFrom(double t) const;
+  double Theta(double t) const;
+  // The times of the upward zero crossings of the velocity without tremor or transients.
+  std::vector<double> TrueCrossingTimes() const;
+};
+
+std::vector<double> Clip::TrueCrossingTimes() const {
+  // The upward zero of dp/dφ = cos φ + 0.3 cos 3φ + 0.1 cos(2φ + 0.3), found on a fine grid.
+  auto g = [](double phi) {
+    return std::cos(phi) + 0.3 * std::cos(3 * phi) + 0.1 * std::cos(2 * phi + 0.3);
+  };
+  double phi_c = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double a = 2 * M_PI * i / 200000, b = 2 * M_PI * (i + 1) / 200000;
+    if (g(a) <= 0 && g(b) > 0) phi_c = a;
+  }
+  const double h = options.hesitation;
+  auto solve = [](const std::function<double(double)>& f, double target, double lo, double hi) {
+    for (int i = 0; i < 200; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (f(mid) < target ? lo : hi) = mid;
+    }
+    return lo;
+  };
+  const double theta_begin = Theta(0), theta_end = Theta(duration_s);
+  std::vector<double> times;
+  for (int m = -2;; ++m) {
+    const double phi = phi_c + 2 * M_PI * m;
+    const double theta =
+        solve([&](double th) { return th - 0.5 * h * std::sin(2 * th); }, phi, phi - 2, phi + 2);
+    if (theta > theta_end) break;
+    if (theta < theta_begin) continue;
+    times.push_back(solve([&](double t) { return Theta(t); }, theta, 0, duration_s));
+  }
+  return times;
+}
+
+double Clip::Theta(double t) const {
+  const double theta0 = 2 * M_PI * 0.37;
+  const double a = options.period_s * (1 - options.drift),
+               b = 2 * options.period_s * options.drift / duration_s;
+  if (options.drift == 0) return theta0 + 2 * M_PI * t / options.period_s;
+  return theta0 + 2 * M_PI * std::log((a + b * t) / a) / b;
+}
+
+double Clip::LocalPeriodFrom(double t) const {
+  const double target = Theta(t) + 2 * M_PI;
+  double lo = t, hi = t + 3 * options.period_s;
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (Theta(mid) < target ? lo : hi) = mid;
+  }
+  return lo - t;
+}
+
+Clip MakeClip(const ClipOptions& options) {
+  Clip clip;
+  clip.options = options;
+  // The duration holds periods + partial cycles of θ: solve for it (θ's rate depends on it).
+  const double cycles = options.periods + options.partial;
+  clip.duration_s = cycles * options.period_s;
+  if (options.drift != 0) {
+    // cycles = ln((1 + d)/(1 − d)) D / (2 d T): D = cycles 2 d T / ln((1 + d)/(1 − d)).
+    const double d = options.drift;
+    clip.duration_s = cycles * 2 * d * options.period_s / std::log((1 + d) / (1 - d));
+  }
+  clip.mean_period_s = clip.duration_s / cycles;
+  const int n = static_cast<int>(std::floor(clip.duration_s * options.fps)) + 1;
+  clip.velocity.resize(n);
+  const double h = options.hesitation;
+  for (int i = 0; i < n; ++i) {
+    const double t = i / options.fps, theta = clip.Theta(t);
+    const double local =
+        options.period_s * (1 + options.drift * (2 * t / clip.duration_s - 1));  // T(t)
+    const double phi = theta - 0.5 * h * std::sin(2 * theta);
+    const double dp_dphi = std::cos(phi) + 0.3 * std::cos(3 * phi) + 0.1 * std::cos(2 * phi + 0.3);
+    clip.velocity[i] = dp_dphi * (1 - h * std::cos(2 * theta)) * 2 * M_PI / local;
+    clip.theta.push_back(theta);
+  }
+  const double rms = std::sqrt(clip.velocity.squaredNorm() / n),
+               peak = clip.velocity.cwiseAbs().maxCoeff();
+  std::mt19937 rng(options.seed);
+  if (options.tremor > 0) {
+    std::uniform_real_distribution<double> frequency(3, 8), phase(0, 2 * M_PI);
+    Eigen::VectorXd tremor = Eigen::VectorXd::Zero(n);
+    for (int j = 0; j < 16; ++j) {
+      const double f = frequency(rng), p = phase(rng);
+      for (int i = 0; i < n; ++i) tremor[i] += std::sin(2 * M_PI * f * i / options.fps + p);
+    }
+    clip.velocity += tremor * (options.tremor * rms / std::sqrt(tremor.squaredNorm() / n));
+  }
+  for (int i = 0; i < n; ++i) {
+    const double t = i / options.fps;
+    clip.velocity[i] += options.start_transient * peak * std::exp(-t / (0.15 * options.period_s));
+    const double to_end = clip.duration_s - t;
+    if (to_end < 0.5 * options.period_s)
+      clip.velocity[i] *= 1 - options.end_fade * (1 - to_end / (0.5 * options.period_s));
+  }
+  return clip;
+}
+
+// The conditions every period test runs under.
+std::vector<std::pair<std::string, ClipOptions>> Conditions() {
+  std::vector<std::pair<std::string, ClipOptions>> conditions;
+  ClipOptions clean;
+  conditions.emplace_back("clean with a partial period", clean);
+  ClipOptions tremor;
+  tremor.tremor = 0.1;
+  tremor.hesitation = 0.6;
+  tremor.seed = 3;
+  conditions.emplace_back("hesitations 0.6 and tremor 10%", tremor);
+  ClipOptions faster;
+  faster.drift = -0.15;  // the period shrinks from 1.15 T to 0.85 T
+  faster.tremor = 0.05;
+  conditions.emplace_back("period drifting 1.15 T to 0.85 T, tremor 5%", faster);
+  ClipOptions slower;
+  slower.drift = 0.15;
+  slower.hesitation = 0.3;
+  slower.tremor = 0.05;
+  slower.seed = 5;
+  conditions.emplace_back("period drifting 0.85 T to 1.15 T, hesitations, tremor", slower);
+  ClipOptions transients;
+  transients.start_transient = 0.8;
+  transients.end_fade = 0.8;
+  transients.partial = 0.45;
+  transients.tremor = 0.05;
+  transients.seed = 9;
+  conditions.emplace_back("start-up push and fade-out at the ends, tremor", transients);
+  return conditions;
+}
+
+}  // namespace
+
+TEST_CASE("evaluator/period_is_the_fundamental_for_1_to_20_periods", "[evaluator]") {
+  for (const auto& [label, base] : Conditions()) {
+    for (int periods = 1; periods <= 20; ++periods) {
+      ClipOptions options = base;
+      options.periods = periods;
+      const Clip clip = MakeClip(options);
+      INFO(label << ", " << periods << " periods, " << clip.velocity.size() << " frames");
+      const std::optional<PeriodEstimate> found = EstimatePeriod(clip.velocity);
+      REQUIRE(found.has_value());
+      const double found_s = found->samples / options.fps;
+      INFO("found " << found_s << " s, built in " << clip.mean_period_s << " s (mean)");
+      // Within 3% of the period; 10% of the mean period when it drifts by +-15%; 8% when the
+      // overlap at lag T (under 1.5 periods) is all start-up push and fade-out. Never a multiple.
+      const bool short_with_transients = options.start_transient > 0 && periods <= 2;
+      const double tolerance = options.drift != 0 ? 0.10 : short_with_transients ? 0.08 : 0.03;
+      CHECK(std::abs(found_s / clip.mean_period_s - 1) < tolerance);
+      CHECK(found->confidence > 0.3);
+      CHECK(found->confidence <= 1.0);
+    }
+  }
+}
+
+TEST_CASE("evaluator/period_prefers_the_first_of_equal_peaks_over_a_multiple", "[evaluator]") {
+  // Four clean periods with a little tremor: the peaks at T, 2T and 3T are all near 1, and which
+  // is highest is chance. The first is the period; the highest-peak rule found 2T here (3.10 s
+  // against 1.55 s for expert A over 6 s).
+  int not_highest = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    ClipOptions options;
+    options.periods = 4;
+    options.tremor = 0.03;
+    options.seed = seed;
+    const Clip clip = MakeClip(options);
+    const std::optional<PeriodEstimate> found = EstimatePeriod(clip.velocity);
+    REQUIRE(found.has_value());
+    CHECK(found->samples / options.fps == Approx(1.55).margin(0.03));
+    CHECK(found->spectral_agrees);
+    not_highest += !found->highest_peak;
+  }
+  // The sub-harmonic rule mattered in some of the 20 clips (else this test proves nothing).
+  CHECK(not_highest >= 1);
+}
+
+TEST_CASE("evaluator/segments_are_every_complete_period_with_its_own_length", "[evaluator]") {
+  for (const auto& [label, base] : Conditions()) {
+    for (int periods : {1, 2, 5, 12, 20}) {
+      ClipOptions options = base;
+      options.periods = periods;
+      const Clip clip = MakeClip(options);
+      INFO(label << ", " << periods << " periods");
+      const std::vector<PeriodSegment> segments =
+          SegmentPeriods(clip.velocity, clip.mean_period_s * options.fps);
+      // Every complete period between true crossings: those within 0.1 T of an end may be missed
+      // (the trigger needs the rise past +0.25 RMS), one more where the start-up push moves the
+      // first crossing; never a partial period.
+      const std::vector<double> crossings = clip.TrueCrossingTimes();
+      int inner = 0;
+      for (double t : crossings) {
+        inner += t > 0.1 * options.period_s && t < clip.duration_s - 0.1 * options.period_s;
+      }
+      const int most = static_cast<int>(crossings.size()) - 1,
+                least = inner - 1 - (options.start_transient > 0 ? 1 : 0);
+      CHECK(static_cast<int>(segments.size()) <= most);
+      CHECK(static_cast<int>(segments.size()) >= least);
+      for (const PeriodSegment& segment : segments) {
+        CHECK(segment.start >= 0);
+        CHECK(segment.start + segment.length <= clip.velocity.size() - 1);
+        // Where the start-up push (time constant 0.15 T) still moves the crossing, a period's
+        // length is not defined: only its bounds are checked.
+        if (options.start_transient > 0 && segment.start / options.fps < 0.6 * options.period_s)
+          continue;
+        const double truth = clip.LocalPeriodFrom(segment.start / options.fps);
+        // Each period's own length (drifting +-15%) within 6% of the period: tremor of 5% of the
+        // RMS moves each crossing by up to ~2% of T.
+        CHECK(segment.length / options.fps == Approx(truth).margin(0.06 * options.period_s));
+      }
+    }
+  }
 }
