@@ -290,6 +290,7 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
     period_samples = estimated->samples;
     s.period_estimated = true;
     s.period_confidence = estimated->confidence;
+    s.period_autocorrelation_s = estimated->samples / fps;
     s.period_method = estimated->highest_peak ? "autocorrelation: highest peak"
                                               : "autocorrelation: first near-highest peak";
     if (estimated->spectral_samples > 0) {
@@ -312,21 +313,6 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
                          " frames is too short to resolve " +
                          std::to_string(options.harmonic_threshold) + " harmonics");
   }
-  // Leg similarity (eq. 7) and its lag-aware variant.
-  const int max_lag = std::max(1, static_cast<int>(std::floor(period_samples / 4)));
-  for (int i = 0; i < 4; ++i) {
-    const Eigen::VectorXd right = velocity(kLegPairs[i].right), left = velocity(kLegPairs[i].left);
-    s.similarity[i] = PearsonCorrelation(right, left);
-    if (!s.similarity[i]) {
-      s.warnings.push_back("similarity." + std::string(kLegPairs[i].motion) +
-                           ": a leg's velocity is constant, the correlation is undefined (null; "
-                           "counts 0 in totals)");
-    }
-    if (const auto lagged = MaxCrossCorrelation(right, left, max_lag)) {
-      s.lagged_similarity[i] = {lagged->correlation, lagged->lag_samples / fps};
-    }
-  }
-
   // The complete periods: between upward zero crossings of the lateral velocity (their lengths
   // follow a drifting speed), or, when none is found, exactly P frames each from frame 0.
   std::vector<PeriodSegment> segments = SegmentPeriods(lateral, period_samples);
@@ -350,6 +336,33 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
     s.periods.push_back(period);
   }
   s.periods_scored = static_cast<int>(segments.size());
+  // An estimated period is refined to the mean length of the complete periods, when there are
+  // two or more: the mean period of a drifting speed, which one autocorrelation lag can only
+  // approximate.
+  if (s.period_estimated && segments.size() >= 2 && s.period_segmentation == "zero crossings") {
+    double total = 0;
+    for (const PeriodSegment& segment : segments) total += segment.length;
+    period_samples = total / segments.size();
+    s.period_s = period_samples / fps;
+    s.period_method +=
+        ", refined to the mean of " + std::to_string(segments.size()) + " zero-crossing periods";
+  }
+
+  // Leg similarity (eq. 7) and its lag-aware variant.
+  const int max_lag = std::max(1, static_cast<int>(std::floor(period_samples / 4)));
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::VectorXd right = velocity(kLegPairs[i].right), left = velocity(kLegPairs[i].left);
+    s.similarity[i] = PearsonCorrelation(right, left);
+    if (!s.similarity[i]) {
+      s.warnings.push_back("similarity." + std::string(kLegPairs[i].motion) +
+                           ": a leg's velocity is constant, the correlation is undefined (null; "
+                           "counts 0 in totals)");
+    }
+    if (const auto lagged = MaxCrossCorrelation(right, left, max_lag)) {
+      s.lagged_similarity[i] = {lagged->correlation, lagged->lag_samples / fps};
+    }
+  }
+
   for (int m = 0; m < 11; ++m) {
     const Eigen::VectorXd v = velocity(kSmoothnessMotions[m]);
     std::vector<double> ratios, resampled;
@@ -607,6 +620,7 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
     skier["period_estimated"] = s.period_estimated;
     skier["period_confidence"] = Nullable(s.period_confidence);
     skier["period_method"] = s.period_method;
+    skier["period_autocorrelation_s"] = Nullable(s.period_autocorrelation_s);
     skier["period_spectral_s"] = Nullable(s.period_spectral_s);
     skier["period_segmentation"] = s.period_segmentation;
     skier["periods_scored"] = s.periods_scored;

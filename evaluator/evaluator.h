@@ -84,9 +84,11 @@ struct SkierScores {
   // How sure the estimate is: the autocorrelation at the period's lag (<= 1); nullopt when given.
   std::optional<double> period_confidence;
   // "given", "autocorrelation: highest peak" or "autocorrelation: first near-highest peak"
-  // (a multiple of the period had the highest peak), plus ", periodogram agrees" when it does.
+  // (a multiple of the period had the highest peak), plus ", periodogram agrees" when it does,
+  // plus ", refined to the mean of N zero-crossing periods" when period_s is that mean (N >= 2).
   std::string period_method;
-  std::optional<double> period_spectral_s;  // the periodogram's period, s
+  std::optional<double> period_autocorrelation_s;  // the autocorrelation's period, s
+  std::optional<double> period_spectral_s;         // the periodogram's period, s
   // "zero crossings": periods between upward zero crossings of trunk.ty's velocity; "uniform":
   // none found, periods of exactly period_s from frame 0.
   std::string period_segmentation;

@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
+#include <numeric>
 #include <random>
 
 #include "common/error.h"
@@ -406,5 +408,244 @@ TEST_CASE("evaluator/segments_are_every_complete_period_with_its_own_length", "[
         CHECK(segment.length / options.fps == Approx(truth).margin(0.06 * options.period_s));
       }
     }
+  }
+}
+
+namespace {
+
+// A skier like Synthetic whose slalom phase θ(t) advances at a drifting rate: the local period
+// runs linearly from (1 − drift) T to (1 + drift) T over the clip. From `jerk_from_s` on, a 5th
+// harmonic of relative amplitude `jerk` is added to every motion. Exact analytic velocities.
+struct DriftingSkier {
+  SkierMotion motion;
+  std::function<double(double)> theta;  // θ(t)
+  double duration_s = 0;
+};
+
+DriftingSkier MakeDriftingSkier(double period_s, double drift, int frames, double fps, double jerk,
+                                double jerk_from_s) {
+  DriftingSkier skier;
+  skier.duration_s = (frames - 1) / fps;
+  const double a = period_s * (1 - drift), b = 2 * period_s * drift / skier.duration_s;
+  skier.theta = [=](double t) {
+    return drift == 0 ? 2 * M_PI * t / period_s : 2 * M_PI * std::log((a + b * t) / a) / b;
+  };
+  Trajectory position;
+  position.values = Eigen::MatrixXd::Zero(frames, kNumDofs);
+  Eigen::MatrixXd velocity = Eigen::MatrixXd::Zero(frames, kNumDofs);
+  for (int i = 0; i < frames; ++i) {
+    const double t = i / fps, th = skier.theta(t), omega = 2 * M_PI / (a + b * t);
+    const double j = t >= jerk_from_s ? jerk : 0.0;
+    position.t_s.push_back(t);
+    auto set = [&](std::string_view dof, double amplitude, int order, double mean) {
+      position.values(i, DofIndexOrDie(dof)) =
+          mean + amplitude * (std::sin(order * th) + j * std::sin(5 * th));
+      velocity(i, DofIndexOrDie(dof)) =
+          amplitude * omega * (order * std::cos(order * th) + 5 * j * std::cos(5 * th));
+    };
+    set("trunk.ty", 0.45, 1, 0);
+    set("trunk.tz", 0.02, 2, 0.8);
+    set("trunk.rz", 0.1, 1, 0);
+    for (const std::string p : {"r", "l"}) {
+      set(p + "_upper_leg.rx", 0.25, 1, 0);
+      set(p + "_upper_leg.ry", 0.1, 2, -0.5);
+      set(p + "_upper_leg.rz", 0.15, 1, 0);
+      set(p + "_lower_leg.ry", 0.15, 2, 0.7);
+    }
+  }
+  skier.motion = MotionFromTrajectory(position.t_s, position.values, "drifting", "drifting.csv");
+  skier.motion.velocity = velocity;
+  return skier;
+}
+
+}  // namespace
+
+TEST_CASE("evaluator/every_complete_period_is_scored_with_its_own_length", "[evaluator]") {
+  // 10 s at 30 fps, the period drifting from 1.36 s to 1.84 s (T = 1.6 s, +-15%), smooth for 5 s
+  // and then with a 5th harmonic of 0.2.
+  const DriftingSkier skier = MakeDriftingSkier(1.6, 0.15, 301, 30, 0.2, 5.0);
+  const SkierScores s = ScoreSkier(skier.motion, EvaluationOptions());
+  CHECK(s.period_estimated);
+  // The mean period: 10 s over the 6.30 cycles θ runs (below), 1.587 s; refined from the
+  // autocorrelation's lag to the mean length of the complete periods.
+  CHECK(s.period_s == Approx(10.0 / 6.30).margin(0.05));
+  REQUIRE(s.period_autocorrelation_s.has_value());
+  CHECK(*s.period_autocorrelation_s == Approx(1.6).margin(0.24));  // within 15%
+  CHECK(s.period_method.find("refined to the mean of") != std::string::npos);
+  REQUIRE(s.period_confidence.has_value());
+  CHECK(*s.period_confidence > 0.5);
+  CHECK(s.period_segmentation == "zero crossings");
+  // θ runs 2π x (ln(1.15 / 0.85) / 0.3) x 10 / 1.6 = 6.30 cycles: 5 or 6 complete periods.
+  const double cycles = skier.theta(skier.duration_s) / (2 * M_PI);
+  CHECK(cycles == Approx(6.30).margin(0.01));
+  CHECK(s.periods_scored >= 5);
+  CHECK(s.periods_scored <= 6);
+  REQUIRE(static_cast<int>(s.periods.size()) == s.periods_scored);
+  double previous_length = 0;
+  std::vector<double> clean, jerky;
+  for (const PeriodScores& period : s.periods) {
+    // Each period's own length: θ advances 2π over it.
+    const double advance =
+        skier.theta(period.start_s + period.length_s) - skier.theta(period.start_s);
+    CHECK(advance == Approx(2 * M_PI).margin(0.02 * 2 * M_PI));
+    CHECK(period.length_s > previous_length);  // the speed falls: every period longer
+    previous_length = period.length_s;
+    REQUIRE(period.mean_smoothness.has_value());
+    if (period.start_s + period.length_s < 5.0) clean.push_back(*period.mean_smoothness);
+    if (period.start_s >= 5.0) jerky.push_back(*period.mean_smoothness);
+  }
+  REQUIRE(clean.size() >= 2);
+  REQUIRE(jerky.size() >= 2);
+  // A pure harmonic over its own period (whole samples): ratio 1 but for the rounding of the
+  // length and the drift within the period (the rate and the amplitude change ~5% over it, which
+  // leaks). The 5th harmonic of 0.2 (velocity S_5 / S_1 = 1.0, or 0.5 for the order-2 motions)
+  // lowers it.
+  for (double r : clean) CHECK(r > 0.95);
+  for (double r : jerky) CHECK(r < 0.9);
+  // The mean and spread over periods are those of the per-period values.
+  std::vector<double> all;
+  for (const PeriodScores& period : s.periods) all.push_back(*period.mean_smoothness);
+  const double mean = std::accumulate(all.begin(), all.end(), 0.0) / all.size();
+  CHECK(*s.period_smoothness_mean == Approx(mean).margin(1e-12));
+  CHECK(s.period_smoothness_spread > 0.03);
+  // Each motion's smoothness is its mean over the periods.
+  double trunk_ty = 0;
+  for (const PeriodScores& period : s.periods) trunk_ty += *period.smoothness[8];
+  CHECK(*s.smoothness[8] == Approx(trunk_ty / s.periods.size()).margin(1e-12));
+
+  // The report: the new keys beside every existing one.
+  const nlohmann::ordered_json json = ReportToJson(Evaluate({skier.motion}, EvaluationOptions()));
+  const auto& skier_json = json["skiers"][0];
+  for (const char* key : {"name", "similarity", "smoothness", "scores", "period_s",
+                          "period_confidence", "period_method", "period_segmentation", "periods",
+                          "period_smoothness", "smoothness_spread", "criteria"}) {
+    INFO(key);
+    CHECK(skier_json.contains(key));
+  }
+  for (const char* key : {"edging", "hip_flexion", "hip_twist", "knee_flexion"})
+    CHECK(skier_json["similarity"].contains(key));
+  for (const char* key : {"similarity", "smoothness", "combined"})
+    CHECK(skier_json["scores"][key].is_number());
+  for (const char* key : {"ranking", "expected_order", "agreement", "unranked"})
+    CHECK(json.contains(key));
+  REQUIRE(skier_json["periods"].size() == s.periods.size());
+  CHECK(skier_json["periods"][0]["length_s"].get<double>() ==
+        Approx(s.periods[0].length_s).margin(1e-12));
+  CHECK(skier_json["periods"][0]["start_s"].is_number());
+  CHECK(skier_json["periods"][0]["smoothness"].is_number());
+  CHECK(skier_json["periods"][0]["smoothness_by_dof"].size() == 11);
+}
+
+TEST_CASE("evaluator/a_drifting_speed_scored_by_one_fixed_period_would_read_as_jerk",
+          "[evaluator]") {
+  // Why periods have their own lengths: the smooth skier above, tiled by the mean period from
+  // frame 0 as before, loses a main-component share to leakage in every drifted period.
+  const DriftingSkier skier = MakeDriftingSkier(1.6, 0.15, 301, 30, 0.0, 1e9);
+  const SkierScores s = ScoreSkier(skier.motion, EvaluationOptions());
+  const Eigen::VectorXd v = skier.motion.velocity.col(DofIndexOrDie("trunk.ty"));
+  const double p = s.period_s * 30;
+  double worst_fixed = 1;
+  for (int k = 0; std::lround(k * p) + std::lround(p) <= v.size(); ++k) {
+    worst_fixed =
+        std::min(worst_fixed, *MainComponentRatio(v.segment(std::lround(k * p), std::lround(p))));
+  }
+  double worst_own = 1;
+  for (const PeriodScores& period : s.periods)
+    worst_own = std::min(worst_own, *period.smoothness[8]);
+  CHECK(worst_own > 0.95);   // measured 0.958
+  CHECK(worst_fixed < 0.9);  // measured 0.822
+}
+
+TEST_CASE("evaluator/non_finite_or_absurd_values_are_refused_naming_file_and_column",
+          "[evaluator]") {
+  const SkierMotion base = Synthetic("v", 0, 0, 91, false);
+  Trajectory positions;
+  positions.values = base.position;
+  positions.t_s = base.t_s;
+  Trajectory velocities = positions;
+  velocities.values = base.velocity;
+  auto expect_refused = [](const std::function<void()>& read, const std::string& file,
+                           const std::string& column, const std::string& fragment) {
+    try {
+      read();
+      FAIL("accepted");
+    } catch (const InputError& error) {
+      INFO(error.what());
+      CHECK(error.file() == file);
+      CHECK(error.where() == "column " + column);
+      CHECK(std::string(error.what()).find(fragment) != std::string::npos);
+    }
+  };
+  // A position of 1e200 (its square is inf) in an evaluated DOF of a trajectory file.
+  Trajectory huge = positions;
+  huge.values(10, DofIndexOrDie("r_lower_leg.ry")) = 1e200;
+  const std::string huge_path = WriteCsv(huge, "skiskill_huge_track.csv");
+  expect_refused([&] { MotionFromTrajectoryCsv(huge_path, "x"); }, huge_path, "r_lower_leg.ry",
+                 "position 1e+200 at t = 0.333333 s (data row 11)");
+  // The same in a velocity file.
+  Trajectory huge_velocity = velocities;
+  huge_velocity.values(3, DofIndexOrDie("trunk.ty")) = -1e200;
+  const std::string huge_velocity_path = WriteCsv(huge_velocity, "skiskill_huge_velocity.csv");
+  expect_refused([&] { MotionFromVelocityCsv(huge_velocity_path, "x"); }, huge_velocity_path,
+                 "trunk.ty", "velocity -1e+200");
+  // Finite positions whose central differences exceed 1e6 m/s.
+  Trajectory jump = positions;
+  jump.values(40, DofIndexOrDie("trunk.rz")) = 9e5;
+  expect_refused([&] { MotionFromTrajectory(jump.t_s, jump.values, "x", "jump.csv"); }, "jump.csv",
+                 "trunk.rz", "velocity (by differences of the positions)");
+  // A motion built in code with a NaN or an inf: ScoreSkier and Evaluate refuse it too.
+  SkierMotion nan = base;
+  nan.velocity(5, DofIndexOrDie("l_upper_leg.rz")) = std::numeric_limits<double>::quiet_NaN();
+  expect_refused([&] { ScoreSkier(nan, EvaluationOptions()); }, "v.csv", "l_upper_leg.rz",
+                 "not finite");
+  SkierMotion inf = base;
+  inf.name = "w";
+  inf.velocity(5, DofIndexOrDie("trunk.rx")) = std::numeric_limits<double>::infinity();
+  expect_refused(
+      [&] {
+        Evaluate({base, inf}, EvaluationOptions());
+      },
+      "v.csv", "trunk.rx", "not finite");
+  // Columns the evaluator does not read (arms, the downhill position) are not its concern.
+  Trajectory arms = positions;
+  arms.values(10, DofIndexOrDie("r_upper_arm.rx")) = 1e200;
+  const SkierMotion accepted = MotionFromTrajectory(arms.t_s, arms.values, "arms", "arms.csv");
+  const EvaluationReport report = Evaluate({accepted}, EvaluationOptions());
+  for (std::string_view preset : kPresetNames)
+    CHECK(std::isfinite(PresetScore(report.skiers[0], preset)));
+  CHECK(report.unranked.empty());
+}
+
+TEST_CASE("evaluator/central_differences_of_exact_positions_agree_with_analytic_velocity",
+          "[evaluator]") {
+  // The two routes of `evaluate` on exact data: --velocity with render's analytic velocity.csv,
+  // --trajectory with central differences of truth.csv. Central differences damp harmonic k by
+  // sin(w)/w, w = 2 pi k / (samples a period): 0.93 for k = 5 at 48 samples, so a jerky skier's
+  // ratio rises a little.
+  // A smooth skier (a 5th harmonic of 0 or 0.05) agrees within 0.01 in every preset.
+  for (double jerk : {0.0, 0.05}) {
+    for (int frames : {91, 301}) {
+      INFO("jerk " << jerk << ", " << frames << " frames");
+      const SkierScores analytic = ScoreSkier(Synthetic("a", jerk, 0.3, frames, false), {});
+      const SkierScores differenced = ScoreSkier(Synthetic("a", jerk, 0.3, frames, true), {});
+      for (std::string_view preset : {"similarity", "smoothness", "combined"}) {
+        INFO(preset);
+        CHECK(PresetScore(differenced, preset) ==
+              Approx(PresetScore(analytic, preset)).margin(0.01));
+      }
+    }
+  }
+  // A jerky one (0.2) does not: differences rate it smoother and its legs more alike, by the
+  // measured amounts (similarity +0.021, smoothness +0.016, combined +0.017).
+  for (int frames : {91, 301}) {
+    INFO(frames << " frames");
+    const SkierScores analytic = ScoreSkier(Synthetic("a", 0.2, 0.3, frames, false), {});
+    const SkierScores differenced = ScoreSkier(Synthetic("a", 0.2, 0.3, frames, true), {});
+    auto gain = [&](std::string_view preset) {
+      return PresetScore(differenced, preset) - PresetScore(analytic, preset);
+    };
+    CHECK(gain("similarity") == Approx(0.021).margin(0.003));
+    CHECK(gain("smoothness") == Approx(0.016).margin(0.003));
+    CHECK(gain("combined") == Approx(0.017).margin(0.003));
   }
 }

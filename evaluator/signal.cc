@@ -206,7 +206,22 @@ std::vector<PeriodSegment> SegmentPeriods(const Eigen::VectorXd& x, double perio
   const int n = static_cast<int>(x.size());
   std::vector<PeriodSegment> segments;
   if (n < 3 || period_samples <= 0) return segments;
-  const Eigen::ArrayXd centred = x.array() - x.mean();
+  // A zero-phase Gaussian low-pass (sigma P/8: harmonic k kept by exp(-(pi k / 4)^2 / 2), the
+  // fundamental 0.73, the 3rd 0.06, the 5th 4e-4) so that harmonics add no crossings and do not
+  // move them; weights renormalised where the kernel passes an end.
+  const double sigma = period_samples / 8;
+  const int half_width = static_cast<int>(std::ceil(3 * sigma));
+  Eigen::ArrayXd smooth(n);
+  for (int i = 0; i < n; ++i) {
+    double sum = 0, weight = 0;
+    for (int j = std::max(0, i - half_width); j <= std::min(n - 1, i + half_width); ++j) {
+      const double w = std::exp(-0.5 * (j - i) * (j - i) / (sigma * sigma));
+      sum += w * x[j];
+      weight += w;
+    }
+    smooth[i] = sum / weight;
+  }
+  const Eigen::ArrayXd centred = smooth - smooth.mean();
   const double rms = std::sqrt(centred.square().mean());
   if (!(rms > 0) || !std::isfinite(rms)) return segments;
   const double threshold = hysteresis * rms;
@@ -224,6 +239,25 @@ std::vector<PeriodSegment> SegmentPeriods(const Eigen::VectorXd& x, double perio
       }
       state = 1;
     }
+  }
+  // Where the series itself crosses zero just once within P/8 of a crossing of the low-passed
+  // one (a smooth series), its own crossing is taken: the low-pass, renormalised near the ends,
+  // moves crossings there by a fraction of a sample, and eq. 11 is sensitive to that.
+  const Eigen::ArrayXd raw = x.array() - x.mean();
+  for (double& crossing : crossings) {
+    int found = 0;
+    double at = crossing;
+    for (int i = std::max(0, static_cast<int>(std::floor(crossing - period_samples / 8)));
+         i + 1 < n && i <= crossing + period_samples / 8; ++i) {
+      if (raw[i] <= 0 && raw[i + 1] > 0) {
+        const double position = i - raw[i] / (raw[i + 1] - raw[i]);
+        if (std::abs(position - crossing) <= period_samples / 8) {
+          ++found;
+          at = position;
+        }
+      }
+    }
+    if (found == 1) crossing = at;
   }
   for (size_t i = 0; i + 1 < crossings.size(); ++i) {
     const double length = crossings[i + 1] - crossings[i];

@@ -63,9 +63,13 @@ struct PeriodSegment {
 };
 
 // The complete periods of a roughly periodic series whose period is near period_samples: the
-// intervals between successive upward zero crossings of x minus its mean, each crossing counted
+// intervals between successive upward zero crossings of x, low-passed (a zero-phase Gaussian of
+// sigma period_samples / 8, so that harmonics add or move no crossing) and less its mean, each
+// crossing counted
 // only once x has risen past +hysteresis x RMS from below -hysteresis x RMS (a Schmitt trigger, so
-// tremor near zero adds none), and located by linear interpolation at the last sign change before.
+// tremor near zero adds none), and located by linear interpolation at the last sign change before;
+// where x less its mean crosses zero upward just once within period_samples / 8 of that, at x's
+// own crossing instead (the low-pass moves crossings near the ends).
 // Intervals outside [min_share, max_share] x period_samples (a start-up transient, a missed turn)
 // are left out. Periods may differ in length (the speed drifts). Partial periods at either end are
 // never returned.
