@@ -649,3 +649,25 @@ TEST_CASE("evaluator/central_differences_of_exact_positions_agree_with_analytic_
     CHECK(gain("combined") == Approx(0.017).margin(0.003));
   }
 }
+
+TEST_CASE("evaluator/tracked_positions_differenced_rate_higher_than_the_trackers_velocity",
+          "[evaluator]") {
+  // Expert A of the paper ladder tracked from pixels (`skiskill run`, commit 4bd60e0's tracker):
+  // track.csv (RTS-smoothed positions) and velocity.csv (the smoother's velocity state). The
+  // reference is the velocity (what `run` scores); central differences of the positions damp the
+  // tracking noise near Nyquist by sin(w)/w and rate the skier smoother, by the measured amounts.
+  const std::string dir = std::string(SKISKILL_SOURCE_DIR) + "/evaluator/testdata/";
+  const SkierScores velocity =
+      ScoreSkier(MotionFromVelocityCsv(dir + "expert_a_tracked_velocity.csv", "a"), {});
+  const SkierScores trajectory =
+      ScoreSkier(MotionFromTrajectoryCsv(dir + "expert_a_tracked_track.csv", "a"), {});
+  CHECK(velocity.period_s == Approx(1.55).margin(0.02));
+  CHECK(trajectory.period_s == Approx(1.55).margin(0.02));
+  CHECK(PresetScore(velocity, "combined") == Approx(0.839).margin(0.002));
+  CHECK(PresetScore(trajectory, "combined") - PresetScore(velocity, "combined") ==
+        Approx(0.030).margin(0.003));
+  CHECK(PresetScore(trajectory, "smoothness") - PresetScore(velocity, "smoothness") ==
+        Approx(0.041).margin(0.003));
+  CHECK(PresetScore(trajectory, "similarity") - PresetScore(velocity, "similarity") ==
+        Approx(0.002).margin(0.002));
+}
