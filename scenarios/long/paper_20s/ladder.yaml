@@ -1,0 +1,8 @@
+# The paper ladder over 20 s (about 12 periods) at 20 fps, best first.
+name: long-paper-20s
+expected_order: [expert_a, expert_b, intermediate, beginner]
+skiers:
+  - {name: expert_a, scenario: expert_a.yaml}
+  - {name: expert_b, scenario: expert_b.yaml}
+  - {name: intermediate, scenario: intermediate.yaml}
+  - {name: beginner, scenario: beginner.yaml}

@@ -1,0 +1,10 @@
+# The smoothness knob ladder over 8 s (5 periods) at 30 fps, best first.
+name: long-knob-smoothness-8s
+expected_order: [jerk0, jerk1, jerk2, jerk3, jerk4]
+check: [smoothness, combined]
+skiers:
+  - {name: jerk0, scenario: jerk0.yaml}
+  - {name: jerk1, scenario: jerk1.yaml}
+  - {name: jerk2, scenario: jerk2.yaml}
+  - {name: jerk3, scenario: jerk3.yaml}
+  - {name: jerk4, scenario: jerk4.yaml}
