@@ -64,7 +64,7 @@ std::string WriteCsv(const Trajectory& trajectory, const std::string& name) {
 
 }  // namespace
 
-TEST_CASE("a smooth symmetric skier scores similarity 1 and ratio 1", "[evaluator]") {
+TEST_CASE("evaluator/a_smooth_symmetric_skier_scores_similarity_1_and_ratio_1", "[evaluator]") {
   const SkierScores s = ScoreSkier(Synthetic("smooth", 0, 0), EvaluationOptions());
   CHECK(s.period_estimated);
   CHECK(s.period_s == Approx(1.6).margin(0.02));
@@ -77,7 +77,7 @@ TEST_CASE("a smooth symmetric skier scores similarity 1 and ratio 1", "[evaluato
   CHECK(*s.criteria[6] > 0.95);  // left turn mirrors right turn
 }
 
-TEST_CASE("a given period is used as it is", "[evaluator]") {
+TEST_CASE("evaluator/a_given_period_is_used_as_it_is", "[evaluator]") {
   EvaluationOptions options;
   options.period_s = 1.6;
   const SkierScores s = ScoreSkier(Synthetic("smooth", 0, 0, 91, false), options);
@@ -85,7 +85,7 @@ TEST_CASE("a given period is used as it is", "[evaluator]") {
   for (const auto& ratio : s.smoothness) CHECK(*ratio == Approx(1).margin(1e-9));
 }
 
-TEST_CASE("jerk lowers smoothness and a lag lowers similarity, and the ranking follows",
+TEST_CASE("evaluator/jerk_lowers_smoothness_and_a_lag_lowers_similarity_and_the_ranking_follows",
           "[evaluator]") {
   EvaluationOptions options;
   options.period_s = 1.6;
@@ -110,7 +110,8 @@ TEST_CASE("jerk lowers smoothness and a lag lowers similarity, and the ranking f
   CHECK(json["ranking"]["smoothness"][0] == "smooth");
 }
 
-TEST_CASE("a constant series is reported as null with a warning, never NaN", "[evaluator]") {
+TEST_CASE("evaluator/a_constant_series_is_reported_as_null_with_a_warning_never_NaN",
+          "[evaluator]") {
   SkierMotion motion = Synthetic("still", 0, 0);
   motion.velocity.col(DofIndexOrDie("r_upper_leg.rz")).setZero();
   motion.velocity.col(DofIndexOrDie("l_upper_leg.rz")).setZero();
@@ -125,7 +126,7 @@ TEST_CASE("a constant series is reported as null with a warning, never NaN", "[e
   CHECK(std::isfinite(PresetScore(s, "combined")));
 }
 
-TEST_CASE("less than one period is an error, not a guess", "[evaluator]") {
+TEST_CASE("evaluator/less_than_one_period_is_an_error_not_a_guess", "[evaluator]") {
   EvaluationOptions options;
   options.period_s = 1.6;
   CHECK_THROWS_WITH(ScoreSkier(Synthetic("short", 0, 0, 40), options),
@@ -134,7 +135,8 @@ TEST_CASE("less than one period is an error, not a guess", "[evaluator]") {
                     Catch::Contains("no slalom period found"));
 }
 
-TEST_CASE("velocity files: non-uniform t is refused, a missing column named", "[evaluator]") {
+TEST_CASE("evaluator/velocity_files_non_uniform_t_is_refused_a_missing_column_named",
+          "[evaluator]") {
   Trajectory velocity;
   velocity.values = Synthetic("v", 0, 0).velocity;
   for (int i = 0; i < velocity.values.rows(); ++i) velocity.t_s.push_back(i / 30.0);
@@ -149,7 +151,7 @@ TEST_CASE("velocity files: non-uniform t is refused, a missing column named", "[
                     Catch::Contains("missing column 'trunk.ty'"));
 }
 
-TEST_CASE("presets weigh eq. 12 as the paper does", "[evaluator]") {
+TEST_CASE("evaluator/presets_weigh_eq_12_as_the_paper_does", "[evaluator]") {
   SkierScores s;
   s.similarity = {0.8, 0.6, 0.4, 0.2};
   for (auto& r : s.smoothness) r = 0.9;
@@ -162,7 +164,7 @@ TEST_CASE("presets weigh eq. 12 as the paper does", "[evaluator]") {
   CHECK(PresetScore(s, "expert_observer") == Approx((0.5 + 0.7 + 0.9 + 0.1 + 0.2 + 0.3) / 6));
 }
 
-TEST_CASE("a weights file sets alpha and beta by name", "[evaluator]") {
+TEST_CASE("evaluator/a_weights_file_sets_alpha_and_beta_by_name", "[evaluator]") {
   const fs::path path = fs::temp_directory_path() / "skiskill_weights.yaml";
   std::ofstream(path) << "alpha: {knee_flexion: 1.0}\nbeta: {trunk.rz: 0.5}\n";
   const Weights w = ReadWeightsFile(path.string());

@@ -10,7 +10,8 @@
 
 using namespace skiskill;
 
-TEST_CASE("rank agreement: identical, reversed and one swap, with exact p-values", "[evaluator]") {
+TEST_CASE("evaluator/rank_agreement_identical_reversed_and_one_swap_with_exact_p_values",
+          "[evaluator]") {
   const std::vector<std::string> expected = {"a", "b", "c", "d"};
   auto same = CompareRankings(expected, expected);
   REQUIRE(same.has_value());
@@ -25,7 +26,7 @@ TEST_CASE("rank agreement: identical, reversed and one swap, with exact p-values
   CHECK_FALSE(CompareRankings({"a", "b", "x", "c"}, expected).has_value());
 }
 
-TEST_CASE("tau-b and rho handle ties", "[evaluator]") {
+TEST_CASE("evaluator/tau_b_and_rho_handle_ties", "[evaluator]") {
   // Hand-computed: x = (1,2,3,4), y = (1,1,2,3): 5 concordant, 0 discordant, 1 tie in y:
   // tau-b = 5 / sqrt(6 * 5).
   CHECK(KendallTauB(Eigen::Vector4d(1, 2, 3, 4), Eigen::Vector4d(1, 1, 2, 3)) ==
@@ -33,11 +34,12 @@ TEST_CASE("tau-b and rho handle ties", "[evaluator]") {
   CHECK(SpearmanRho(Eigen::Vector4d(1, 2, 3, 4), Eigen::Vector4d(10, 20, 30, 40)) == Approx(1));
 }
 
-TEST_CASE("ranking by score runs best first with ties broken by name", "[evaluator]") {
+TEST_CASE("evaluator/ranking_by_score_runs_best_first_with_ties_broken_by_name", "[evaluator]") {
   CHECK(RankByScore({"b", "a", "c"}, {0.5, 0.5, 0.9}) == std::vector<std::string>{"c", "a", "b"});
 }
 
-TEST_CASE("fitted weights reproduce a judged order with a margin and generalise", "[evaluator]") {
+TEST_CASE("evaluator/fitted_weights_reproduce_a_judged_order_with_a_margin_and_generalise",
+          "[evaluator]") {
   // Five skiers, best first. Feature 0 orders them exactly; feature 1 is noise; feature 2 reversed.
   Eigen::MatrixXd features(5, 3);
   features << 0.9, 0.3, 0.1,  //

@@ -16,7 +16,7 @@ Eigen::VectorXd Series(int n, const std::function<double(double)>& f_of_theta, d
 
 }  // namespace
 
-TEST_CASE("a sinusoid over an exact period has main-component ratio 1", "[evaluator]") {
+TEST_CASE("evaluator/a_sinusoid_over_an_exact_period_has_main_component_ratio_1", "[evaluator]") {
   for (int n : {16, 47, 48, 100}) {
     const Eigen::VectorXd x =
         Series(n, [](double t) { return 2 * std::sin(t) + 0.3 * std::cos(2 * t + 0.4) + 1.5; });
@@ -25,7 +25,7 @@ TEST_CASE("a sinusoid over an exact period has main-component ratio 1", "[evalua
   }
 }
 
-TEST_CASE("known harmonic mixtures give known ratios", "[evaluator]") {
+TEST_CASE("evaluator/known_harmonic_mixtures_give_known_ratios", "[evaluator]") {
   // S_k is half the amplitude of harmonic k: S1 = 0.5, S5 = 0.25 -> 0.5 / 0.75.
   CHECK(*MainComponentRatio(Series(48, [](double t) {
     return std::sin(t) + 0.5 * std::sin(5 * t);
@@ -41,7 +41,7 @@ TEST_CASE("known harmonic mixtures give known ratios", "[evaluator]") {
   CHECK_FALSE(MainComponentRatio(Eigen::VectorXd::Constant(48, 2.0)).has_value());
 }
 
-TEST_CASE("the resampled ratio does not change with the frame rate but the paper's falls",
+TEST_CASE("evaluator/the_resampled_ratio_does_not_change_with_the_frame_rate_but_the_papers_falls",
           "[evaluator]") {
   // The same motion (fundamental + a little broadband wobble) sampled at 15, 30 and 60 samples a
   // period over a non-whole number of samples.
@@ -60,8 +60,9 @@ TEST_CASE("the resampled ratio does not change with the frame rate but the paper
   CHECK(resampled[2] == Approx(0.65 / 0.675).margin(0.005));
 }
 
-TEST_CASE("a series correlates 1 with itself, -1 with its negation, and null when constant",
-          "[evaluator]") {
+TEST_CASE(
+    "evaluator/a_series_correlates_1_with_itself_minus_1_with_its_negation_and_null_when_constant",
+    "[evaluator]") {
   const Eigen::VectorXd x =
       Series(50, [](double t) { return std::sin(t) + 0.2 * std::cos(3 * t); });
   CHECK(*PearsonCorrelation(x, x) == Approx(1.0).margin(1e-12));
@@ -74,7 +75,7 @@ TEST_CASE("a series correlates 1 with itself, -1 with its negation, and null whe
         Approx(0.5).margin(1e-12));
 }
 
-TEST_CASE("the lag-aware similarity finds the lag between the legs", "[evaluator]") {
+TEST_CASE("evaluator/the_lag_aware_similarity_finds_the_lag_between_the_legs", "[evaluator]") {
   const double period = 48, lag = 3.4;
   const Eigen::VectorXd right = Series(
       96, [](double t) { return std::sin(t) + 0.3 * std::sin(2 * t); }, period);
@@ -90,7 +91,8 @@ TEST_CASE("the lag-aware similarity finds the lag between the legs", "[evaluator
   CHECK(*PearsonCorrelation(right, left) < found->correlation);
 }
 
-TEST_CASE("the period is found below one sample from the autocorrelation", "[evaluator]") {
+TEST_CASE("evaluator/the_period_is_found_below_one_sample_from_the_autocorrelation",
+          "[evaluator]") {
   const double period = 47.3;
   const Eigen::VectorXd x = Series(
       91, [](double t) { return std::cos(t) + 0.1 * std::sin(3 * t); }, period);
@@ -101,7 +103,7 @@ TEST_CASE("the period is found below one sample from the autocorrelation", "[eva
   CHECK_FALSE(EstimatePeriodSamples(x.head(40)).has_value());
 }
 
-TEST_CASE("SPARC and LDLJ reproduce the published reference values", "[evaluator]") {
+TEST_CASE("evaluator/SPARC_and_LDLJ_reproduce_the_published_reference_values", "[evaluator]") {
   // Balasubramanian et al.'s smoothness.py: t = arange(-1, 1, 0.01), move = exp(-5 t^2), fs = 100:
   // SPARC -1.41403, LDLJ -5.81636.
   Eigen::VectorXd move(200);
