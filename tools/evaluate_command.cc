@@ -1,5 +1,6 @@
 #include "tools/evaluate_command.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "common/error.h"
@@ -28,7 +29,26 @@ EvaluationReport RunEvaluate(const EvaluateRequest& request) {
                      "nothing to evaluate: give --velocity, --trajectory or --ladder");
   std::optional<Weights> weights;
   if (!request.weights_path.empty()) weights = ReadWeightsFile(request.weights_path);
-  return Evaluate(motions, request.options, expected, weights);
+  EvaluationReport report = Evaluate(motions, request.options, expected, weights);
+  // Central differences of positions rate a skier smoother than a tracker's velocity estimate
+  // (about +0.03 combined on the tracked paper ladder, evaluator/README.md): one ranking of both
+  // kinds of input is flagged on every skier read from a file.
+  const bool any_trajectory = std::any_of(request.inputs.begin(), request.inputs.end(),
+                                          [](const EvaluateInput&i) { return i.is_trajectory; }),
+             any_velocity = std::any_of(request.inputs.begin(), request.inputs.end(),
+                                        [](const EvaluateInput&i) { return !i.is_trajectory; });
+  if (any_trajectory && any_velocity) {
+    const size_t first_input = report.skiers.size() - request.inputs.size();
+    for (size_t i = 0; i < request.inputs.size(); ++i) {
+      report.skiers[first_input + i].warnings.push_back(
+          std::string("velocities ") +
+          (request.inputs[i].is_trajectory ? "by central differences of positions (--trajectory)"
+                                           : "as given (--velocity)") +
+          ", ranked beside skiers from the other route: the routes' scores differ (central "
+          "differences damp noise near Nyquist; evaluator/README.md)");
+    }
+  }
+  return report;
 }
 
 }  // namespace skiskill

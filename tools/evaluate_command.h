@@ -24,6 +24,9 @@ struct EvaluateRequest {
   EvaluationOptions options;
 };
 
+// The ladder's skiers (true motion) first, then the inputs in order. When the inputs mix
+// --velocity and --trajectory files, each input skier carries a warning that the two routes' scores
+// differ (evaluator/README.md: --velocity is the reference).
 EvaluationReport RunEvaluate(const EvaluateRequest& request);
 
 }  // namespace skiskill
