@@ -22,11 +22,13 @@ std::optional<LaggedCorrelation> MaxCrossCorrelation(const Eigen::VectorXd& a,
                                                      const Eigen::VectorXd& b, int max_lag_samples);
 
 struct PeriodOptions {
-  double min_peak_correlation = 0.3;  // an autocorrelation peak lower than this is no period
-  // Sub-harmonic check: the smallest lag whose autocorrelation peak is within this of the highest
-  // peak is the period (a peak at 2T, 3T.. of a periodic series is as high as the one at T).
+  // An autocorrelation peak lower than this (correlation, unitless) is no period.
+  double min_peak_correlation = 0.3;
+  // Sub-harmonic check (correlation, unitless): the smallest lag whose autocorrelation peak is
+  // within this of the highest peak is the period (a periodic series' peaks at 2T, 3T.. are as
+  // high as the one at T, and which is highest is chance).
   double near_peak_tolerance = 0.15;
-  // The periodogram's period confirms the autocorrelation's when within this share of it.
+  // Share of the period (unitless) within which the periodogram's period agrees.
   double spectral_agreement = 0.2;
 };
 
@@ -42,10 +44,10 @@ struct PeriodEstimate {
 // the Pearson correlation of x[i] and x[i + lag] over their overlap, for lags that keep at least
 // max(6, n/8) samples of overlap (so a clip needs about 1.15 periods). Candidates are its local
 // maxima after it first falls below zero; the period is the smallest-lag candidate within
-// near_peak_tolerance of the highest one, refined by a parabola. If the periodogram (Hann window,
-// zero-padded) proposes a shorter period whose autocorrelation peak is also within the tolerance,
-// that one is taken. nullopt when no candidate reaches min_peak_correlation (less than one period,
-// or no periodic motion).
+// near_peak_tolerance of the highest one. An earlier candidate still is taken when the periodogram
+// puts the period within spectral_agreement of it, its r reaches min_peak_correlation, and the lag
+// chosen is a multiple of it (2, 3.. within 0.15). The lag is refined by a parabola. nullopt when
+// no candidate reaches min_peak_correlation (less than one period, or no periodic motion).
 std::optional<PeriodEstimate> EstimatePeriod(const Eigen::VectorXd& x,
                                              const PeriodOptions& options = {});
 // EstimatePeriod(x).samples, with the given peak threshold.
@@ -64,15 +66,14 @@ struct PeriodSegment {
 
 // The complete periods of a roughly periodic series whose period is near period_samples: the
 // intervals between successive upward zero crossings of x, low-passed (a zero-phase Gaussian of
-// sigma period_samples / 8, so that harmonics add or move no crossing) and less its mean, each
-// crossing counted
-// only once x has risen past +hysteresis x RMS from below -hysteresis x RMS (a Schmitt trigger, so
-// tremor near zero adds none), and located by linear interpolation at the last sign change before;
-// where x less its mean crosses zero upward just once within period_samples / 8 of that, at x's
-// own crossing instead (the low-pass moves crossings near the ends).
-// Intervals outside [min_share, max_share] x period_samples (a start-up transient, a missed turn)
-// are left out. Periods may differ in length (the speed drifts). Partial periods at either end are
-// never returned.
+// sigma period_samples / 8, so that harmonics add or move no crossing) and less its mean. A
+// crossing counts only once the low-passed series has risen past +hysteresis x RMS from below
+// -hysteresis x RMS (a Schmitt trigger, so tremor near zero adds none); it lies at the last sign
+// change before, linearly interpolated, or, where x less its mean crosses zero upward just once
+// within period_samples / 8 of that, at x's own crossing (the low-pass, renormalised at the ends,
+// moves crossings there). Intervals outside [min_share, max_share] x period_samples (a start-up
+// transient, a missed turn) are left out. Periods may differ in length (the speed drifts). Partial
+// periods at either end are never returned.
 std::vector<PeriodSegment> SegmentPeriods(const Eigen::VectorXd& x, double period_samples,
                                           double hysteresis = 0.25, double min_share = 0.6,
                                           double max_share = 1.5);
