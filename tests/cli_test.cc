@@ -269,3 +269,21 @@ TEST_CASE("run keeps going past a lost skier: the others are ranked, the report 
   CHECK(found);
   CHECK(report["truth"]["ranking"]["combined"].size() == 3);  // the truth of every skier
 }
+
+TEST_CASE("evaluate refuses absurd positions naming the file and column, never ranks them best",
+          "[cli]") {
+  std::string text = TrajectoryText(60);
+  // Row 20's r_upper_leg.rx: 1e200 (squared, it overflows to inf).
+  size_t row = 0;
+  for (int i = 0; i < 21; ++i) row = text.find('\n', row) + 1;
+  size_t column = row;
+  const int index = 1 + static_cast<int>(DofIndexOrDie("r_upper_leg.rx"));
+  for (int c = 0; c < index; ++c) column = text.find(',', column) + 1;
+  text.replace(column, text.find(',', column) - column, "1e200");
+  const std::string path = Write("huge.csv", text);
+  const Result r = Skiskill("evaluate --trajectory " + path);
+  INFO(r.err);
+  CHECK(r.status == 2);
+  CHECK(r.err.find(path) != std::string::npos);
+  CHECK(r.err.find("column r_upper_leg.rx") != std::string::npos);
+}
