@@ -1,9 +1,16 @@
 #include "common/yaml_reader.h"
 
+#include <yaml-cpp/depthguard.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
 #include <sstream>
 
 #include "common/error.h"
+
+namespace fs = std::filesystem;
 
 namespace skiskill {
 namespace {
@@ -14,40 +21,143 @@ std::string Range(double lower, double upper) {
   return out.str();
 }
 
+std::string Line(const YAML::Node& node) {
+  return node && node.Mark().line >= 0 ? "line " + std::to_string(node.Mark().line + 1) : "";
+}
+
+std::string LineAndField(const YAML::Node& node, const std::string& field) {
+  const std::string line = Line(node);
+  return (line.empty() ? "" : line + ", ") + "field " + field;
+}
+
+const char* KindName(const YAML::Node& node) {
+  if (node.IsMap()) return "a map";
+  if (node.IsSequence()) return "a list";
+  if (node.IsNull()) return "nothing";
+  return "text";
+}
+
+// Everything LoadYamlFile refuses after parsing: complex or repeated keys, deep nesting, alias
+// bombs. `field` is the dotted name of `node` for messages.
+class StructureCheck {
+ public:
+  explicit StructureCheck(const std::string& path) : path_(path) {}
+
+  void Check(const YAML::Node& node, const std::string& field, int depth) {
+    if (++visited_ > kMaxYamlNodes) {
+      throw InputError(path_, Line(node),
+                       "more than " + std::to_string(kMaxYamlNodes) +
+                           " values (counting each use of an alias): refused");
+    }
+    if (depth > kMaxYamlDepth) {
+      throw InputError(
+          path_, Line(node),
+          "maps and lists nested deeper than " + std::to_string(kMaxYamlDepth) + " levels");
+    }
+    if (node.IsSequence()) {
+      size_t index = 0;
+      for (const YAML::Node& item : node)
+        Check(item, field + "[" + std::to_string(index++) + "]", depth + 1);
+    } else if (node.IsMap()) {
+      std::map<std::string, int> first_line;
+      for (const auto& entry : node) {
+        if (!entry.first.IsScalar()) {
+          throw InputError(path_, Line(entry.first),
+                           std::string("a key must be plain text, found ") + KindName(entry.first) +
+                               " (complex keys such as '? [a, b]')");
+        }
+        const std::string key = entry.first.Scalar();
+        const std::string name = field.empty() ? key : field + "." + key;
+        const int line = entry.first.Mark().line + 1;
+        const auto [it, inserted] = first_line.emplace(key, line);
+        if (!inserted) {
+          throw InputError(
+              path_, LineAndField(entry.first, name),
+              "duplicate key '" + key + "' (first at line " + std::to_string(it->second) + ")");
+        }
+        Check(entry.second, name, depth + 1);
+      }
+    }
+  }
+
+ private:
+  const std::string& path_;
+  int visited_ = 0;
+};
+
 }  // namespace
 
 YAML::Node LoadYamlFile(const std::string& path) {
-  YAML::Node root;
+  std::error_code error;
+  const bool regular = fs::is_regular_file(path, error);
+  if (error || !regular) throw InputError(path, "", "cannot open the file");
+  const std::uintmax_t bytes = fs::file_size(path, error);
+  if (error) throw InputError(path, "", "cannot open the file");
+  if (bytes > kMaxYamlFileBytes) {
+    throw InputError(path, "",
+                     "the file has " + std::to_string(bytes) + " bytes; YAML input is limited to " +
+                         std::to_string(kMaxYamlFileBytes >> 20) + " MiB");
+  }
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError(path, "", "cannot open the file");
+  std::ostringstream text;
+  text << file.rdbuf();
+  if (file.bad()) throw InputError(path, "", "cannot read the file");
+  std::vector<YAML::Node> documents;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError(path, "", "cannot open the file");
+    documents = YAML::LoadAll(text.str());
+  } catch (const YAML::DeepRecursion& e) {
+    throw InputError(
+        path, "line " + std::to_string(e.mark.line + 1),
+        "maps and lists nested deeper than " + std::to_string(kMaxYamlDepth) + " levels");
   } catch (const YAML::Exception& e) {
     throw InputError(path, "line " + std::to_string(e.mark.line + 1), "not valid YAML: " + e.msg);
   }
+  if (documents.size() > 1) {
+    throw InputError(path, Line(documents[1]),
+                     "holds " + std::to_string(documents.size()) +
+                         " YAML documents (separated by ---); expected one");
+  }
+  const YAML::Node root = documents.empty() ? YAML::Node() : documents[0];
   if (!root.IsMap()) throw InputError(path, "", "expected a YAML map at the top level");
+  StructureCheck(path).Check(root, "", 0);
   return root;
 }
 
 YamlMap::YamlMap(YAML::Node node, std::string path, std::string prefix)
     : node_(std::move(node)), path_(std::move(path)), prefix_(std::move(prefix)) {
   if (node_ && !node_.IsNull() && !node_.IsMap()) {
-    throw InputError(path_, "line " + std::to_string(node_.Mark().line + 1) + ", field " + prefix_,
-                     "expected a map of keys");
+    throw InputError(path_, LineAndField(node_, prefix_),
+                     std::string("expected a map of keys, found ") + KindName(node_));
   }
+}
+
+std::string YamlMap::Field(const char* key) const {
+  return prefix_.empty() ? key : prefix_ + "." + key;
 }
 
 std::string YamlMap::Where(const char* key) const {
   const YAML::Node value = node_ && node_.IsMap() ? node_[key] : YAML::Node();
   const YAML::Mark mark = value ? value.Mark() : (node_ ? node_.Mark() : YAML::Mark());
-  const std::string field = prefix_.empty() ? key : prefix_ + "." + key;
-  return (mark.line >= 0 ? "line " + std::to_string(mark.line + 1) + ", " : "") + "field " + field;
+  return (mark.line >= 0 ? "line " + std::to_string(mark.line + 1) + ", " : "") + "field " +
+         Field(key);
+}
+
+std::string YamlMap::ItemWhere(const char* key, size_t index) const {
+  const YAML::Node list = node_ && node_.IsMap() ? node_[key] : YAML::Node();
+  const std::string field = Field(key) + "[" + std::to_string(index) + "]";
+  if (!list || !list.IsSequence() || index >= list.size())
+    return Where(key) + "[" + std::to_string(index) + "]";
+  return LineAndField(list[index], field);
 }
 
 void YamlMap::AllowOnly(std::initializer_list<const char*> allowed) const {
   if (!node_ || !node_.IsMap()) return;
   for (const auto& entry : node_) {
-    const std::string key = entry.first.as<std::string>();
+    if (!entry.first.IsScalar()) {
+      throw InputError(path_, Line(entry.first), "a key must be plain text");
+    }
+    const std::string key = entry.first.Scalar();
     bool known = false;
     std::string list;
     for (const char* name : allowed) {
@@ -55,11 +165,15 @@ void YamlMap::AllowOnly(std::initializer_list<const char*> allowed) const {
       list += (list.empty() ? "" : ", ") + std::string(name);
     }
     if (!known) {
-      const std::string field = prefix_.empty() ? key : prefix_ + "." + key;
-      throw InputError(path_,
-                       "line " + std::to_string(entry.first.Mark().line + 1) + ", field " + field,
+      throw InputError(path_, LineAndField(entry.first, Field(key.c_str())),
                        "unknown key (allowed here: " + list + ")");
     }
+  }
+}
+
+void YamlMap::Require(std::initializer_list<const char*> keys) const {
+  for (const char* key : keys) {
+    if (!Has(key)) throw InputError(path_, Where(key), "missing");
   }
 }
 
@@ -70,56 +184,64 @@ bool YamlMap::Has(const char* key) const {
 std::vector<std::string> YamlMap::Keys() const {
   std::vector<std::string> keys;
   if (node_ && node_.IsMap()) {
-    for (const auto& entry : node_) keys.push_back(entry.first.as<std::string>());
+    for (const auto& entry : node_) {
+      if (!entry.first.IsScalar())
+        throw InputError(path_, Line(entry.first), "a key must be plain text");
+      keys.push_back(entry.first.Scalar());
+    }
   }
   return keys;
 }
 
 double YamlMap::Number(const char* key, double fallback, double lower, double upper) const {
   if (!Has(key)) return fallback;
-  double value = 0;
-  try {
-    value = node_[key].as<double>();
-  } catch (const YAML::Exception&) {
-    throw InputError(path_, Where(key), "expected a number in " + Range(lower, upper));
+  const YAML::Node value = node_[key];
+  double number = 0;
+  if (!value.IsScalar() || !YAML::convert<double>::decode(value, number)) {
+    throw InputError(path_, Where(key),
+                     "expected a number in " + Range(lower, upper) + ", found " +
+                         (value.IsScalar() ? "'" + value.Scalar() + "'" : KindName(value)));
   }
-  if (!std::isfinite(value) || value < lower || value > upper) {
-    throw InputError(
-        path_, Where(key),
-        "expected a number in " + Range(lower, upper) + ", found " + node_[key].as<std::string>());
+  if (!std::isfinite(number) || number < lower || number > upper) {
+    throw InputError(path_, Where(key),
+                     "expected a number in " + Range(lower, upper) + ", found " + value.Scalar());
   }
-  return value;
+  return number;
 }
 
 int YamlMap::Integer(const char* key, int fallback, int lower, int upper) const {
   if (!Has(key)) return fallback;
-  int value = 0;
-  try {
-    value = node_[key].as<int>();
-  } catch (const YAML::Exception&) {
-    throw InputError(path_, Where(key), "expected a whole number in " + Range(lower, upper));
+  const YAML::Node value = node_[key];
+  long long number = 0;
+  if (!value.IsScalar() || !YAML::convert<long long>::decode(value, number)) {
+    throw InputError(path_, Where(key),
+                     "expected a whole number in " + Range(lower, upper) + ", found " +
+                         (value.IsScalar() ? "'" + value.Scalar() + "'" : KindName(value)));
   }
-  if (value < lower || value > upper) {
+  if (number < lower || number > upper) {
     throw InputError(
         path_, Where(key),
-        "expected a whole number in " + Range(lower, upper) + ", found " + std::to_string(value));
+        "expected a whole number in " + Range(lower, upper) + ", found " + std::to_string(number));
   }
-  return value;
+  return static_cast<int>(number);
 }
 
 bool YamlMap::Boolean(const char* key, bool fallback) const {
   if (!Has(key)) return fallback;
-  try {
-    return node_[key].as<bool>();
-  } catch (const YAML::Exception&) {
+  bool value = false;
+  if (!node_[key].IsScalar() || !YAML::convert<bool>::decode(node_[key], value)) {
     throw InputError(path_, Where(key), "expected true or false");
   }
+  return value;
 }
 
 std::string YamlMap::String(const char* key, const std::string& fallback) const {
   if (!Has(key)) return fallback;
-  if (!node_[key].IsScalar()) throw InputError(path_, Where(key), "expected a text value");
-  return node_[key].as<std::string>();
+  if (!node_[key].IsScalar()) {
+    throw InputError(path_, Where(key),
+                     std::string("expected a text value, found ") + KindName(node_[key]));
+  }
+  return node_[key].Scalar();
 }
 
 std::string YamlMap::Choice(const char* key, const std::string& fallback,
@@ -137,38 +259,58 @@ std::vector<double> YamlMap::Numbers(const char* key, std::vector<double> fallba
                                      double lower, double upper) const {
   if (!Has(key)) return fallback;
   const YAML::Node list = node_[key];
-  if (!list.IsSequence() || (size > 0 && list.size() != size)) {
-    throw InputError(path_, Where(key),
-                     "expected a list of " + (size > 0 ? std::to_string(size) + " " : "") +
-                         "numbers in " + Range(lower, upper));
+  const std::string expected = "expected a list of " +
+                               (size > 0 ? std::to_string(size) + " " : "") + "numbers in " +
+                               Range(lower, upper);
+  if (!list.IsSequence()) throw InputError(path_, Where(key), expected);
+  if (size > 0 && list.size() != size) {
+    throw InputError(path_, Where(key), expected + ", found " + std::to_string(list.size()));
   }
   std::vector<double> values;
-  for (const YAML::Node& item : list) {
+  for (size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node item = list[i];
     double value = 0;
-    try {
-      value = item.as<double>();
-    } catch (const YAML::Exception&) {
-      throw InputError(path_, Where(key), "expected numbers in " + Range(lower, upper));
-    }
-    if (!std::isfinite(value) || value < lower || value > upper) {
-      throw InputError(path_, Where(key), "expected numbers in " + Range(lower, upper));
+    if (!item.IsScalar() || !YAML::convert<double>::decode(item, value) || !std::isfinite(value) ||
+        value < lower || value > upper) {
+      throw InputError(path_, ItemWhere(key, i),
+                       "expected a number in " + Range(lower, upper) + ", found " +
+                           (item.IsScalar() ? item.Scalar() : std::string(KindName(item))));
     }
     values.push_back(value);
   }
   return values;
 }
 
+std::vector<std::string> YamlMap::StringList(const char* key) const {
+  std::vector<std::string> values;
+  if (!Has(key)) return values;
+  const YAML::Node list = node_[key];
+  if (!list.IsSequence()) {
+    throw InputError(path_, Where(key),
+                     std::string("expected a list of text values, found ") + KindName(list));
+  }
+  for (size_t i = 0; i < list.size(); ++i) {
+    if (!list[i].IsScalar()) {
+      throw InputError(path_, ItemWhere(key, i),
+                       std::string("expected a text value, found ") + KindName(list[i]));
+    }
+    values.push_back(list[i].Scalar());
+  }
+  return values;
+}
+
 YamlMap YamlMap::Map(const char* key) const {
-  return YamlMap(Has(key) ? node_[key] : YAML::Node(), path_,
-                 prefix_.empty() ? key : prefix_ + "." + key);
+  return YamlMap(Has(key) ? node_[key] : YAML::Node(), path_, Field(key));
 }
 
 std::vector<YamlMap> YamlMap::MapList(const char* key) const {
   std::vector<YamlMap> maps;
   if (!Has(key)) return maps;
   const YAML::Node list = node_[key];
-  if (!list.IsSequence()) throw InputError(path_, Where(key), "expected a list");
-  const std::string field = prefix_.empty() ? key : prefix_ + "." + key;
+  if (!list.IsSequence()) {
+    throw InputError(path_, Where(key), std::string("expected a list, found ") + KindName(list));
+  }
+  const std::string field = Field(key);
   for (size_t i = 0; i < list.size(); ++i)
     maps.emplace_back(list[i], path_, field + "[" + std::to_string(i) + "]");
   return maps;
