@@ -1,9 +1,7 @@
 #include "body/body_model.h"
 
-#include <yaml-cpp/yaml.h>
-
+#include <algorithm>
 #include <filesystem>
-#include <set>
 
 #include "common/error.h"
 #include "common/yaml_reader.h"
@@ -16,25 +14,11 @@ namespace {
 constexpr std::array<std::string_view, kNumJointCoordinates> kCoordinateNames = {"tx", "ty", "tz",
                                                                                  "rx", "ry", "rz"};
 
-std::string Where(const YAML::Node& node, const std::string& field) {
-  return "line " + std::to_string(node.Mark().line + 1) + ", field " + field;
-}
-
-Eigen::Vector3d ReadVector3(const std::string& path, const YAML::Node& node,
-                            const std::string& field) {
-  if (!node || !node.IsSequence() || node.size() != 3) {
-    throw InputError(path, Where(node, field), "expected a list of 3 numbers");
-  }
-  Eigen::Vector3d v;
-  for (int i = 0; i < 3; ++i) {
-    try {
-      v[i] = node[i].as<double>();
-    } catch (const YAML::Exception&) {
-      throw InputError(path, Where(node, field), "expected a list of 3 numbers");
-    }
-  }
-  return v;
-}
+// Ranges of a body model file: joint offsets within a body's size, rotation limits within a
+// turn and a little, translation limits within the scenario world.
+constexpr double kMaxJointOffsetM = 2.0;
+constexpr double kMaxRotationLimitRad = 3.2;
+constexpr double kMaxTranslationLimitM = 1e4;
 
 }  // namespace
 
@@ -56,58 +40,54 @@ int PartIndex(std::string_view name) {
 }
 
 BodyModel LoadBodyModel(const std::string& path) {
-  const YAML::Node root = LoadYamlFile(path);
-  YamlMap(root, path, "").AllowOnly({"name", "parts", "limits"});
+  const YamlMap root(LoadYamlFile(path), path, "");
+  root.AllowOnly({"name", "parts", "limits"});
+  root.Require({"parts", "limits"});
   BodyModel model;
-  model.name = root["name"] ? root["name"].as<std::string>() : fs::path(path).stem().string();
-  const YAML::Node parts = root["parts"];
-  if (!parts || !parts.IsSequence())
-    throw InputError(path, "field parts", "expected a list of parts");
+  model.name = root.String("name", fs::path(path).stem().string());
 
   std::array<bool, kNumParts> defined{};
   std::array<bool, kNumDofs> dof_defined{};
   std::array<std::string, kNumParts> parent_names;
-  for (const YAML::Node& node : parts) {
-    if (!node.IsMap() || !node["name"])
-      throw InputError(path, Where(node, "parts"), "each part needs a name");
-    const std::string name = node["name"].as<std::string>();
+  std::array<std::string, kNumParts> parent_where;
+  for (const YamlMap& node : root.MapList("parts")) {
+    node.AllowOnly({"name", "parent", "joint_in_parent", "dofs", "mesh"});
+    node.Require({"name", "joint_in_parent", "dofs", "mesh"});
+    const std::string name = node.String("name", "");
     const int index = PartIndex(name);
-    if (index < 0) throw InputError(path, Where(node, "name"), "unknown part '" + name + "'");
+    if (index < 0) throw InputError(path, node.Where("name"), "unknown part '" + name + "'");
     if (defined[index])
-      throw InputError(path, Where(node, "name"), "part '" + name + "' defined twice");
+      throw InputError(path, node.Where("name"), "part '" + name + "' defined twice");
     defined[index] = true;
-    for (const auto& entry : node) {
-      const std::string key = entry.first.as<std::string>();
-      if (key != "name" && key != "parent" && key != "joint_in_parent" && key != "dofs" &&
-          key != "mesh") {
-        throw InputError(path, Where(entry.first, key),
-                         "unknown key (allowed: name, parent, joint_in_parent, dofs, mesh)");
-      }
-    }
     Part& part = model.parts[index];
     part.name = name;
     part.dof.fill(-1);
-    parent_names[index] =
-        node["parent"] && !node["parent"].IsNull() ? node["parent"].as<std::string>() : "";
-    part.joint_in_parent = ReadVector3(path, node["joint_in_parent"], name + ".joint_in_parent");
-    if (!node["dofs"] || !node["dofs"].IsSequence()) {
-      throw InputError(path, Where(node, name + ".dofs"), "expected a list such as [rx, ry]");
-    }
-    for (const YAML::Node& dof_node : node["dofs"]) {
-      const std::string coordinate = dof_node.as<std::string>();
+    parent_names[index] = node.String("parent", "");
+    parent_where[index] = node.Where("parent");
+    const std::vector<double> offset =
+        node.Numbers("joint_in_parent", {}, 3, -kMaxJointOffsetM, kMaxJointOffsetM);
+    part.joint_in_parent = Eigen::Vector3d(offset[0], offset[1], offset[2]);
+    const std::vector<std::string> coordinates = node.StringList("dofs");
+    if (coordinates.empty())
+      throw InputError(path, node.Where("dofs"), "expected a list such as [rx, ry]");
+    for (size_t i = 0; i < coordinates.size(); ++i) {
+      const std::string& coordinate = coordinates[i];
       int c = 0;
       while (c < kNumJointCoordinates && kCoordinateNames[c] != coordinate) ++c;
       const std::optional<int> dof = DofIndex(name + "." + coordinate);
       if (c == kNumJointCoordinates || !dof) {
         throw InputError(
-            path, Where(dof_node, name + ".dofs"),
+            path, node.ItemWhere("dofs", i),
             "'" + coordinate + "' is not one of DESIGN.md's 22 parameters for " + name);
       }
+      if (part.dof[c] >= 0)
+        throw InputError(path, node.ItemWhere("dofs", i), "'" + coordinate + "' listed twice");
       part.dof[c] = *dof;
       dof_defined[*dof] = true;
     }
-    if (!node["mesh"]) throw InputError(path, Where(node, name + ".mesh"), "missing mesh file");
-    part.mesh_path = (fs::path(path).parent_path() / node["mesh"].as<std::string>()).string();
+    const std::string mesh = node.String("mesh", "");
+    if (mesh.empty()) throw InputError(path, node.Where("mesh"), "missing mesh file");
+    part.mesh_path = (fs::path(path).parent_path() / mesh).string();
   }
   for (int i = 0; i < kNumParts; ++i) {
     if (!defined[i])
@@ -123,12 +103,12 @@ BodyModel LoadBodyModel(const std::string& path) {
   for (int i = 0; i < kNumParts; ++i) {
     if (i == 0) {
       if (!parent_names[0].empty())
-        throw InputError(path, "field trunk.parent", "the trunk is the root: parent must be ~");
+        throw InputError(path, parent_where[0], "the trunk is the root: parent must be ~");
       continue;
     }
     const int parent = PartIndex(parent_names[i]);
     if (parent < 0 || parent >= i) {
-      throw InputError(path, "field " + std::string(kPartNames[i]) + ".parent",
+      throw InputError(path, parent_where[i],
                        "parent '" + parent_names[i] + "' must be an earlier part of the tree");
     }
     model.parts[i].parent = parent;
@@ -141,21 +121,19 @@ BodyModel LoadBodyModel(const std::string& path) {
     }
   }
 
-  const YAML::Node limits = root["limits"];
-  if (!limits || !limits.IsMap())
-    throw InputError(path, "field limits", "expected a map of DOF: [lower, upper]");
+  const YamlMap limits = root.Map("limits");
   std::array<bool, kNumDofs> limit_defined{};
-  for (const auto& entry : limits) {
-    const std::string name = entry.first.as<std::string>();
+  for (const std::string& name : limits.Keys()) {
     const std::optional<int> dof = DofIndex(name);
-    if (!dof) throw InputError(path, Where(entry.first, "limits"), "unknown DOF '" + name + "'");
-    if (!entry.second.IsSequence() || entry.second.size() != 2) {
-      throw InputError(path, Where(entry.second, "limits." + name), "expected [lower, upper]");
-    }
-    JointLimit limit{entry.second[0].as<double>(), entry.second[1].as<double>()};
-    if (!(limit.lower <= limit.upper)) {
-      throw InputError(path, Where(entry.second, "limits." + name),
-                       "lower limit above upper limit");
+    if (!dof) throw InputError(path, limits.Where(name.c_str()), "unknown DOF '" + name + "'");
+    const double range = IsTranslationDof(*dof) ? kMaxTranslationLimitM : kMaxRotationLimitRad;
+    const std::vector<double> pair = limits.Numbers(name.c_str(), {}, 2, -range, range);
+    if (pair.size() != 2)
+      throw InputError(path, limits.Where(name.c_str()), "expected [lower, upper]");
+    const JointLimit limit{pair[0], pair[1]};
+    if (!(limit.lower < limit.upper)) {
+      throw InputError(path, limits.Where(name.c_str()),
+                       "the lower limit must be below the upper limit");
     }
     model.limits[*dof] = limit;
     limit_defined[*dof] = true;

@@ -1,5 +1,7 @@
 #include "body/body_model.h"
 
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -130,7 +132,9 @@ TEST_CASE("limits are checked and clamped per DOF", "[body]") {
 }
 
 TEST_CASE("a malformed body model file is refused with file and field", "[body]") {
-  const fs::path dir = fs::temp_directory_path() / "skiskill_body_bad";
+  const fs::path dir =
+      fs::temp_directory_path() / ("skiskill_body_bad_model_" + std::to_string(getpid()));
+  fs::remove_all(dir);
   fs::create_directories(dir);
   std::ifstream in(DefaultBodyModelPath());
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -154,7 +158,32 @@ TEST_CASE("a malformed body model file is refused with file and field", "[body]"
   };
   expect_error(replaced("dofs: [ry]", "dofs: [ry, rx]"), "not one of DESIGN.md's 22");
   expect_error(replaced("l_lower_leg.ry: [0.0, 2.5]", "l_lower_leg.ry: [2.5, 0.0]"),
-               "lower limit above upper");
+               "line 77, field limits.l_lower_leg.ry: the lower limit must be below the upper");
+  expect_error(replaced("l_lower_leg.ry: [0.0, 2.5]", "l_lower_leg.ry: [1.0, 1.0]"),
+               "the lower limit must be below the upper");
+  // Every value goes through the strict reader: file, line and field, never "bad conversion".
+  expect_error(replaced("trunk.rx: [-0.8, 0.8]", "trunk.rx: [-0.8, wide]"),
+               "line 59, field limits.trunk.rx[1]: expected a number in [-3.2, 3.2], found wide");
+  expect_error(replaced("trunk.rx: [-0.8, 0.8]", "trunk.rx: [-0.8, 0.8, 1]"),
+               "line 59, field limits.trunk.rx: expected a list of 2 numbers");
+  expect_error(replaced("trunk.rx: [-0.8, 0.8]", "trunk.rx: {lower: 1}"),
+               "line 59, field limits.trunk.rx: expected a list of 2 numbers");
+  expect_error(replaced("trunk.tx: [-1000, 1000]", "trunk.tx: [-1e9, 1000]"),
+               "field limits.trunk.tx[0]: expected a number in [-10000, 10000]");
+  expect_error(replaced("trunk.rx: [-0.8, 0.8]", "trunk.rx: [-0.8, 0.8]\n  trunk.rx: [-1, 1]"),
+               "line 60, field limits.trunk.rx: duplicate key 'trunk.rx' (first at line 59)");
+  expect_error(replaced("joint_in_parent: [0, -0.19, 0.50]", "joint_in_parent: [0, -0.19, 50]"),
+               "line 14, field parts[1].joint_in_parent[2]: expected a number in [-2, 2]");
+  expect_error(replaced("joint_in_parent: [0, -0.19, 0.50]", "joint_in_parent: 3"),
+               "line 14, field parts[1].joint_in_parent: expected a list of 3 numbers");
+  expect_error(replaced("parent: trunk", "parent: [trunk]"),
+               "line 13, field parts[1].parent: expected a text value, found a list");
+  expect_error(replaced("dofs: [rx, ry]", "dofs: [rx, {ry: 1}]"),
+               "line 15, field parts[1].dofs[1]: expected a text value, found a map");
+  expect_error(replaced("dofs: [rx, ry]", "dofs: [rx, rx]"), "field parts[1].dofs[1]: 'rx' listed");
+  expect_error(replaced("    mesh: meshes/upper_arm.obj\n", ""), "field parts[1].mesh: missing");
+  expect_error(replaced("name: default-skier", "name: {a: 1}"),
+               "line 5, field name: expected a text value");
   expect_error(replaced("name: r_upper_arm", "name: r_wing"), "unknown part 'r_wing'");
   expect_error(text, "cannot read the mesh", "meshes/trunk.obj");  // no meshes/ beside the copy
   expect_error("parts: [", "not valid YAML");
