@@ -1,7 +1,10 @@
 #include "body/camera.h"
 
+#include <charconv>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <set>
+#include <vector>
 
 #include "common/error.h"
 #include "common/files.h"
@@ -45,7 +48,11 @@ Camera Camera::HalvedForPyramid() const {
 
 Eigen::Isometry3d CamFromWorldLookAt(const Eigen::Vector3d& centre_in_world,
                                      const Eigen::Vector3d& target_in_world) {
-  const Eigen::Vector3d forward = (target_in_world - centre_in_world).normalized();
+  const Eigen::Vector3d view = target_in_world - centre_in_world;
+  if (!view.allFinite() || !(view.norm() > kMinLookAtDistanceM)) {
+    throw RunError("a camera cannot look at its own centre (no view direction)");
+  }
+  const Eigen::Vector3d forward = view.normalized();
   Eigen::Vector3d down = -Eigen::Vector3d::UnitZ();
   down = (down - down.dot(forward) * forward);
   if (down.norm() < 1e-9) down = Eigen::Vector3d::UnitX();
@@ -88,40 +95,91 @@ std::string CameraToJson(const Camera& camera) {
   return json.dump(2) + "\n";
 }
 
-Camera CameraFromJsonText(const std::string& text, const std::string& path) {
+namespace {
+
+std::string Text(double value) {
+  char buffer[64];
+  const auto result =
+      std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::general);
+  return std::string(buffer, result.ptr);
+}
+
+// Parses JSON, refusing a key repeated in one object (nlohmann would keep the last silently).
+nlohmann::json ParseWithoutDuplicates(const std::string& text, const std::string& path) {
+  std::vector<std::set<std::string>> keys;  // per open object
+  std::vector<std::string> names;           // the key being read, per open object
+  std::string duplicate;
+  auto callback = [&](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    if (event == Event::object_start) {
+      keys.emplace_back();
+      names.emplace_back();
+    } else if (event == Event::object_end) {
+      if (!keys.empty()) keys.pop_back();
+      if (!names.empty()) names.pop_back();
+    } else if (event == Event::key && !keys.empty()) {
+      const std::string key = parsed.get<std::string>();
+      names.back() = key;
+      if (!keys.back().insert(key).second && duplicate.empty()) {
+        for (const std::string& name : names) duplicate += (duplicate.empty() ? "" : ".") + name;
+      }
+    }
+    return true;
+  };
   nlohmann::json json;
   try {
-    json = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+    json = nlohmann::json::parse(text, callback);
+  } catch (const nlohmann::json::exception& e) {
     throw InputError(path, "", std::string("not valid JSON: ") + e.what());
   }
-  auto number = [&](const nlohmann::json& node, const std::string& field) {
-    if (!node.is_number()) throw InputError(path, "field " + field, "expected a number");
+  if (!duplicate.empty()) {
+    throw InputError(path, "field " + duplicate,
+                     "duplicate key (JSON would keep the last one silently)");
+  }
+  return json;
+}
+
+}  // namespace
+
+Camera CameraFromJsonText(const std::string& text, const std::string& path) {
+  const nlohmann::json json = ParseWithoutDuplicates(text, path);
+  if (!json.is_object()) throw InputError(path, "", "expected a JSON object");
+  auto number = [&](const nlohmann::json& node, const std::string& field, double lower,
+                    double upper, const std::string& unit) {
+    const std::string range = "[" + Text(lower) + ", " + Text(upper) + "]" + unit;
+    if (!node.is_number())
+      throw InputError(path, "field " + field, "expected a number in " + range);
     const double value = node.get<double>();
-    if (!std::isfinite(value)) throw InputError(path, "field " + field, "expected a finite number");
+    if (!std::isfinite(value) || value < lower || value > upper) {
+      throw InputError(path, "field " + field,
+                       "expected a number in " + range + ", found " + Text(value));
+    }
     return value;
   };
   auto required = [&](const std::string& field) -> const nlohmann::json& {
-    if (!json.is_object() || !json.contains(field))
-      throw InputError(path, "field " + field, "missing");
+    if (!json.contains(field)) throw InputError(path, "field " + field, "missing");
     return json.at(field);
   };
+  auto whole = [&](const std::string& field) {
+    const double value =
+        number(required(field), field, kMinImageSidePx, kMaxImageSidePx, " pixels");
+    if (value != std::floor(value)) {
+      throw InputError(path, "field " + field,
+                       "expected a whole number of pixels, found " + Text(value));
+    }
+    return static_cast<int>(value);
+  };
   Camera camera;
-  const double width = number(required("width"), "width");
-  const double height = number(required("height"), "height");
-  if (width < 1 || height < 1 || width != std::floor(width) || height != std::floor(height)) {
-    throw InputError(path, "field width/height", "expected positive whole numbers of pixels");
-  }
-  camera.width = static_cast<int>(width);
-  camera.height = static_cast<int>(height);
-  camera.fx = number(required("fx"), "fx");
-  camera.fy = number(required("fy"), "fy");
-  if (camera.fx <= 0 || camera.fy <= 0)
-    throw InputError(path, "field fx/fy", "expected positive focal lengths (pixels)");
-  camera.cx = number(required("cx"), "cx");
-  camera.cy = number(required("cy"), "cy");
-  camera.fps = number(required("fps"), "fps");
-  if (camera.fps <= 0) throw InputError(path, "field fps", "expected a positive frame rate");
+  camera.width = whole("width");
+  camera.height = whole("height");
+  const double w = camera.width, h = camera.height;
+  camera.fx = number(required("fx"), "fx", kMinFocalPerSide * w, kMaxFocalPerSide * w,
+                     " pixels (0.05 to 50 x width)");
+  camera.fy = number(required("fy"), "fy", kMinFocalPerSide * h, kMaxFocalPerSide * h,
+                     " pixels (0.05 to 50 x height)");
+  camera.cx = number(required("cx"), "cx", -w, 2 * w, " pixels (-1 to 2 x width)");
+  camera.cy = number(required("cy"), "cy", -h, 2 * h, " pixels (-1 to 2 x height)");
+  camera.fps = number(required("fps"), "fps", kMinFps, kMaxFps, " frames per second");
   const nlohmann::json& pose = required("world_from_cam");
   if (!pose.is_object() || !pose.contains("rotation") || !pose.contains("translation")) {
     throw InputError(path, "field world_from_cam",
@@ -140,12 +198,18 @@ Camera CameraFromJsonText(const std::string& text, const std::string& path) {
       throw InputError(path, "field world_from_cam.rotation", "expected 3 rows of 3 numbers");
     }
     for (int c = 0; c < 3; ++c)
-      world_from_cam.linear()(r, c) = number(rotation[r][c], "world_from_cam.rotation");
-    world_from_cam.translation()[r] = number(translation[r], "world_from_cam.translation");
+      world_from_cam.linear()(r, c) = number(rotation[r][c], "world_from_cam.rotation", -1.0 - 1e-6,
+                                             1.0 + 1e-6, " (an orthonormal matrix)");
+    world_from_cam.translation()[r] =
+        number(translation[r], "world_from_cam.translation", -kMaxCameraTranslationM,
+               kMaxCameraTranslationM, " metres");
   }
   const Eigen::Matrix3d& r = world_from_cam.linear();
-  if ((r.transpose() * r - Eigen::Matrix3d::Identity()).norm() > 1e-6 || r.determinant() < 0) {
-    throw InputError(path, "field world_from_cam.rotation", "not a rotation (orthonormal, det +1)");
+  const double error = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (error > kRotationTolerance || r.determinant() < 0) {
+    throw InputError(path, "field world_from_cam.rotation",
+                     "not a rotation (orthonormal within 1e-6, det +1): |R^T R - I| = " +
+                         Text(error) + ", det " + Text(r.determinant()));
   }
   camera.cam_from_world = world_from_cam.inverse();
   return camera;

@@ -39,16 +39,30 @@ struct Camera {
 Camera DefaultCamera();
 
 // A camera at `centre_in_world` looking at `target_in_world` with no roll (image down = -z_W as
-// far as the view direction allows).
+// far as the view direction allows). Throws RunError when the two points are closer than
+// kMinLookAtDistanceM (no view direction; scenario files are refused before that).
 Eigen::Isometry3d CamFromWorldLookAt(const Eigen::Vector3d& centre_in_world,
                                      const Eigen::Vector3d& target_in_world);
+
+// Ranges camera.json is held to (ReadCameraJson); each refusal names the file, the field and the
+// range. Focal lengths are relative to the image side (fx to width, fy to height); the principal
+// point lies within [-1, 2] x the side; every rotation entry within 1 + 1e-6.
+inline constexpr int kMinImageSidePx = 16;
+inline constexpr int kMaxImageSidePx = 8192;
+inline constexpr double kMinFocalPerSide = 0.05;  // x the image side, pixels
+inline constexpr double kMaxFocalPerSide = 50;
+inline constexpr double kMinFps = 0.1;
+inline constexpr double kMaxFps = 10000;
+inline constexpr double kMaxCameraTranslationM = 1e4;  // |each coordinate| of the centre
+inline constexpr double kRotationTolerance = 1e-6;     // max |R^T R - I| entry
+inline constexpr double kMinLookAtDistanceM = 1e-6;
 
 // camera.json: {"width", "height", "fx", "fy", "cx", "cy", "fps",
 //               "world_from_cam": {"rotation": [[3x3 row-major]], "translation": [x, y, z]}}
 // translation is the camera centre in W; rotation's columns are the camera axes in W.
 std::string CameraToJson(const Camera& camera);
-// Throws InputError naming the file and field (missing, wrong type, non-positive size or focal
-// length, a rotation that is not orthonormal).
+// Throws InputError naming the file and field (and the allowed range): missing, wrong type, a key
+// repeated in one object, any value outside the ranges above, a rotation that is not orthonormal.
 Camera ReadCameraJson(const std::string& path);
 Camera CameraFromJsonText(const std::string& text, const std::string& path_for_errors);
 

@@ -1,6 +1,7 @@
 #include "body/camera.h"
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "common/error.h"
@@ -58,9 +59,9 @@ TEST_CASE("camera.json round-trips and bad fields are named", "[body]") {
   expect(text.replace(text.find("\"fx\""), 4, "\"fq\""), "field fx");
   expect(R"({"width":640,"height":480,"fx":-1,"fy":1,"cx":0,"cy":0,"fps":30,
              "world_from_cam":{"rotation":[[1,0,0],[0,1,0],[0,0,1]],"translation":[0,0,0]}})",
-         "focal");
-  expect(R"({"width":640,"height":480,"fx":1,"fy":1,"cx":0,"cy":0,"fps":30,
-             "world_from_cam":{"rotation":[[2,0,0],[0,1,0],[0,0,1]],"translation":[0,0,0]}})",
+         "field fx: expected a number in [32, 32000] pixels");
+  expect(R"({"width":640,"height":480,"fx":1600,"fy":1600,"cx":0,"cy":0,"fps":30,
+             "world_from_cam":{"rotation":[[0.5,0,0],[0,1,0],[0,0,1]],"translation":[0,0,0]}})",
          "not a rotation");
 }
 
@@ -71,4 +72,82 @@ TEST_CASE("scaling a camera keeps the image of a point at the same relative plac
   CHECK((camera.Project(p).array() + 0.5)
             .matrix()
             .isApprox((half.Project(p).array() + 0.5).matrix() * 2, 1e-12));
+}
+
+namespace {
+
+// The default camera's JSON with one field replaced (a JSON value as text).
+std::string CameraJsonWith(const std::string& field, const std::string& value) {
+  nlohmann::json json = nlohmann::json::parse(CameraToJson(DefaultCamera()));
+  nlohmann::json replacement = nlohmann::json::parse(value);
+  if (field == "translation") {
+    json["world_from_cam"]["translation"] = replacement;
+  } else if (field == "rotation") {
+    json["world_from_cam"]["rotation"] = replacement;
+  } else {
+    json[field] = replacement;
+  }
+  return json.dump();
+}
+
+void ExpectCameraError(const std::string& text, const std::string& fragment) {
+  try {
+    CameraFromJsonText(text, "dir/camera.json");
+    FAIL("expected an InputError containing '" << fragment << "'");
+  } catch (const InputError& e) {
+    INFO(e.what());
+    CHECK(e.file() == "dir/camera.json");
+    CHECK(std::string(e.what()).find(fragment) != std::string::npos);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("camera.json values out of range are refused naming the field and the range", "[body]") {
+  ExpectCameraError(CameraJsonWith("width", "100000"),
+                    "field width: expected a number in [16, 8192] pixels, found 100000");
+  ExpectCameraError(CameraJsonWith("width", "1e10"),
+                    "field width: expected a number in [16, 8192]");
+  ExpectCameraError(CameraJsonWith("height", "8"), "field height: expected a number in [16, 8192]");
+  ExpectCameraError(CameraJsonWith("height", "480.5"), "field height: expected a whole number");
+  ExpectCameraError(CameraJsonWith("fx", "1e300"),
+                    "field fx: expected a number in [32, 32000] pixels (0.05 to 50 x width)");
+  ExpectCameraError(CameraJsonWith("fy", "1e-300"),
+                    "field fy: expected a number in [24, 24000] pixels (0.05 to 50 x height)");
+  ExpectCameraError(CameraJsonWith("cx", "1e300"), "field cx: expected a number in [-640, 1280]");
+  ExpectCameraError(CameraJsonWith("fps", "0"), "field fps: expected a number in [0.1, 10000]");
+  ExpectCameraError(CameraJsonWith("fps", "-30"), "field fps: expected a number in [0.1, 10000]");
+  ExpectCameraError(CameraJsonWith("fps", "\"30\""), "field fps: expected a number");
+  std::string huge = CameraToJson(DefaultCamera());
+  huge.replace(huge.find("\"fps\": ") + 7, 4, "1e400");
+  ExpectCameraError(huge, "not valid JSON");  // JSON has no infinity: nlohmann refuses overflow
+  ExpectCameraError(CameraJsonWith("translation", "[1e300, 0, 0.9]"),
+                    "field world_from_cam.translation: expected a number in [-10000, 10000]");
+  // Rows scaled by 1 - 1e-5: orthogonal, not orthonormal.
+  ExpectCameraError(
+      CameraJsonWith("rotation", "[[0, 0.99999, 0], [0, 0, -0.99999], [-0.99999, 0, 0]]"),
+      "field world_from_cam.rotation: not a rotation (orthonormal within 1e-6");
+  ExpectCameraError(CameraJsonWith("rotation", "[[0, 1, 0], [0, 0, -1], [1, 0, 0]]"),
+                    "not a rotation");  // a reflection, det -1
+  ExpectCameraError("[1, 2]", "expected a JSON object");
+  // The limits themselves are accepted.
+  const Camera edge = CameraFromJsonText(CameraJsonWith("width", "8192"), "camera.json");
+  CHECK(edge.width == 8192);
+  CHECK(CameraFromJsonText(CameraJsonWith("fps", "0.1"), "camera.json").fps == 0.1);
+}
+
+TEST_CASE("a key repeated in camera.json is refused naming it", "[body]") {
+  std::string text = CameraToJson(DefaultCamera());
+  text.insert(text.find("\"fps\""), "\"fps\": 60,\n  ");
+  ExpectCameraError(text, "field fps: duplicate key");
+  std::string nested = CameraToJson(DefaultCamera());
+  nested.insert(nested.find("\"translation\""), "\"translation\": [0, 0, 0], ");
+  ExpectCameraError(nested, "field world_from_cam.translation: duplicate key");
+  // The same key in two objects is not a repeat.
+  CHECK_NOTHROW(CameraFromJsonText(CameraToJson(DefaultCamera()), "camera.json"));
+}
+
+TEST_CASE("a camera cannot look at its own centre", "[body]") {
+  CHECK_THROWS_AS(CamFromWorldLookAt({1, 2, 3}, {1, 2, 3}), RunError);
+  CHECK_THROWS_AS(CamFromWorldLookAt({1, 2, 3}, {1, 2, NAN}), RunError);
 }
