@@ -3,7 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
-#include <sstream>
+#include <string_view>
 
 #include "common/error.h"
 #include "common/files.h"
@@ -11,17 +11,26 @@
 namespace skiskill {
 namespace {
 
-std::vector<std::string> SplitCsvLine(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream stream(line);
-  while (std::getline(stream, field, ',')) {
-    const size_t begin = field.find_first_not_of(" \t\r");
-    const size_t end = field.find_last_not_of(" \t\r");
-    fields.push_back(begin == std::string::npos ? "" : field.substr(begin, end - begin + 1));
+constexpr std::string_view kUtf8ByteOrderMark = "\xEF\xBB\xBF";
+
+std::string_view Trim(std::string_view field) {
+  const size_t begin = field.find_first_not_of(" \t\r");
+  if (begin == std::string_view::npos) return {};
+  const size_t end = field.find_last_not_of(" \t\r");
+  return field.substr(begin, end - begin + 1);
+}
+
+// The fields of one CSV line, trimmed (views into `line`; an empty line has one empty field).
+void SplitCsvLine(std::string_view line, std::vector<std::string_view>* fields) {
+  fields->clear();
+  size_t begin = 0;
+  while (true) {
+    const size_t comma = line.find(',', begin);
+    fields->push_back(
+        Trim(line.substr(begin, comma == std::string_view::npos ? comma : comma - begin)));
+    if (comma == std::string_view::npos) break;
+    begin = comma + 1;
   }
-  if (!line.empty() && line.back() == ',') fields.push_back("");
-  return fields;
 }
 
 void AppendNumber(double value, std::string* out) {
@@ -37,11 +46,15 @@ Eigen::VectorXd Trajectory::Column(std::string_view dof_name) const {
 }
 
 Trajectory ReadTrajectoryCsv(const std::string& path, int min_rows) {
-  std::ifstream file(path);
+  std::ifstream file(path, std::ios::binary);
   if (!file) throw InputError(path, "", "cannot open the trajectory file");
   std::string line;
   if (!std::getline(file, line)) throw InputError(path, "line 1", "empty file, expected a header");
-  const std::vector<std::string> header = SplitCsvLine(line);
+  // A UTF-8 byte order mark (spreadsheets write one) is not part of the first column's name.
+  if (line.rfind(kUtf8ByteOrderMark, 0) == 0) line.erase(0, kUtf8ByteOrderMark.size());
+  std::vector<std::string_view> fields;
+  SplitCsvLine(line, &fields);
+  const std::vector<std::string> header(fields.begin(), fields.end());
   if (header.empty() || header[0] != "t") {
     throw InputError(path, "line 1", "the first column must be 't'");
   }
@@ -61,19 +74,20 @@ Trajectory ReadTrajectoryCsv(const std::string& path, int min_rows) {
   }
 
   std::vector<double> t_s;
-  std::vector<Eigen::VectorXd> rows;
+  std::vector<double> values;  // row-major, kNumDofs per row
   int line_number = 1;
   while (std::getline(file, line)) {
     ++line_number;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const std::vector<std::string> fields = SplitCsvLine(line);
+    SplitCsvLine(line, &fields);
     const std::string where = "line " + std::to_string(line_number);
     if (fields.size() != header.size()) {
       throw InputError(path, where,
                        "expected " + std::to_string(header.size()) + " fields, found " +
                            std::to_string(fields.size()));
     }
-    Eigen::VectorXd row(kNumDofs);
+    const size_t row_begin = values.size();
+    values.resize(row_begin + kNumDofs);
     double t = 0;
     for (size_t c = 0; c < fields.size(); ++c) {
       double value = 0;
@@ -81,33 +95,43 @@ Trajectory ReadTrajectoryCsv(const std::string& path, int min_rows) {
       const char* end = begin + fields[c].size();
       const auto result = std::from_chars(begin, end, value);
       if (fields[c].empty() || result.ec != std::errc() || result.ptr != end) {
+        // from_chars reports a value out of double's range as result_out_of_range.
+        const bool too_large = result.ec == std::errc::result_out_of_range && result.ptr == end;
         throw InputError(path, where + ", column " + header[c],
-                         "expected a number, found '" + fields[c] + "'");
+                         too_large ? "expected a finite number of magnitude at most 1e6, found '" +
+                                         std::string(fields[c]) + "'"
+                                   : "expected a number, found '" + std::string(fields[c]) + "'");
       }
       if (!std::isfinite(value)) {
         throw InputError(path, where + ", column " + header[c], "expected a finite number");
       }
+      if (std::abs(value) > kMaxTrajectoryMagnitude) {
+        throw InputError(path, where + ", column " + header[c],
+                         "expected a finite number of magnitude at most 1e6, found '" +
+                             std::string(fields[c]) + "'");
+      }
       if (c == 0) {
         t = value;
       } else {
-        row[column_dof[c]] = value;
+        values[row_begin + column_dof[c]] = value;
       }
     }
     if (!t_s.empty() && !(t > t_s.back())) {
       throw InputError(path, where, "t must be strictly increasing");
     }
     t_s.push_back(t);
-    rows.push_back(row);
   }
-  if (static_cast<int>(rows.size()) < min_rows) {
+  if (file.bad()) throw InputError(path, "line " + std::to_string(line_number + 1), "read error");
+  if (static_cast<int>(t_s.size()) < min_rows) {
     throw InputError(path, "",
                      "expected at least " + std::to_string(min_rows) + " rows, found " +
-                         std::to_string(rows.size()));
+                         std::to_string(t_s.size()));
   }
   Trajectory trajectory;
+  trajectory.values =
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          values.data(), static_cast<Eigen::Index>(t_s.size()), kNumDofs);
   trajectory.t_s = std::move(t_s);
-  trajectory.values.resize(static_cast<int>(rows.size()), kNumDofs);
-  for (size_t i = 0; i < rows.size(); ++i) trajectory.values.row(static_cast<int>(i)) = rows[i];
   return trajectory;
 }
 

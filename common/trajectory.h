@@ -19,9 +19,15 @@ struct Trajectory {
   Eigen::VectorXd Column(std::string_view dof_name) const;
 };
 
-// Reads and validates a trajectory CSV. Throws InputError naming the file, the line or column, and
-// what was wrong: a missing, unknown or repeated column, a non-number, NaN or inf, t not strictly
-// increasing, a short row, or fewer than min_rows rows.
+// Every value of a trajectory CSV (t included) is at most this in magnitude: far beyond any
+// motion in metres, radians or seconds, and small enough that sums and squares stay exact enough.
+inline constexpr double kMaxTrajectoryMagnitude = 1e6;
+
+// Reads and validates a trajectory CSV. A UTF-8 byte order mark before the header is skipped.
+// Throws InputError naming the file, the line or column, and what was wrong: a missing, unknown or
+// repeated column, a non-number, NaN or inf, a value above kMaxTrajectoryMagnitude, t not strictly
+// increasing, a short row, or fewer than min_rows rows. Time and memory are linear in the file
+// (the result holds 184 bytes per row; reading peaks at about twice that).
 Trajectory ReadTrajectoryCsv(const std::string& path, int min_rows = 2);
 
 // The CSV text of a trajectory (shortest round-trip representation of every value).

@@ -1,6 +1,9 @@
 #include "common/trajectory.h"
 
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 
@@ -28,22 +31,29 @@ std::string Row(double t, int fields = kNumDofs, const std::string& value = "0.5
   return row + "\n";
 }
 
-std::string WriteTemp(const std::string& text) {
-  static int counter = 0;
-  const fs::path path =
-      fs::temp_directory_path() / ("skiskill_traj_" + std::to_string(counter++) + ".csv");
-  std::ofstream(path) << text;
+// A fresh folder for one test (named after it, and the process: tests run in parallel).
+fs::path FreshDir(const std::string& test) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("skiskill_" + test + "_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string WriteTemp(const fs::path& dir, const std::string& text) {
+  const fs::path path = dir / "trajectory.csv";
+  std::ofstream(path, std::ios::binary) << text;
   return path.string();
 }
 
-void RequireInputError(const std::string& text, const std::string& fragment) {
-  const std::string path = WriteTemp(text);
+void RequireInputError(const fs::path& dir, const std::string& text, const std::string& fragment) {
+  const std::string path = WriteTemp(dir, text);
   try {
     ReadTrajectoryCsv(path);
     FAIL("expected InputError containing '" << fragment << "'");
   } catch (const InputError& error) {
     INFO(error.what());
-    CHECK(std::string(error.what()).find(path) != std::string::npos);
+    CHECK(error.file() == path);
     CHECK(std::string(error.what()).find(fragment) != std::string::npos);
   }
 }
@@ -54,7 +64,7 @@ TEST_CASE("a trajectory survives a write and read exactly", "[common]") {
   Trajectory trajectory;
   trajectory.t_s = {0.0, 1.0 / 30.0, 2.0 / 30.0};
   trajectory.values = Eigen::MatrixXd::Random(3, kNumDofs);
-  const std::string path = (fs::temp_directory_path() / "skiskill_roundtrip.csv").string();
+  const std::string path = (FreshDir("trajectory_roundtrip") / "roundtrip.csv").string();
   WriteTrajectoryCsv(path, trajectory);
   const Trajectory read = ReadTrajectoryCsv(path);
   REQUIRE(read.t_s == trajectory.t_s);
@@ -66,19 +76,75 @@ TEST_CASE("columns are matched by name, not position", "[common]") {
   for (int d = kNumDofs - 1; d >= 0; --d) header += "," + std::string(kDofNames[d]);
   std::string row = "0";
   for (int d = kNumDofs - 1; d >= 0; --d) row += "," + std::to_string(d);
-  const Trajectory read =
-      ReadTrajectoryCsv(WriteTemp(header + "\n" + row + "\n" + "1" + row.substr(1) + "\n"));
+  const Trajectory read = ReadTrajectoryCsv(WriteTemp(
+      FreshDir("trajectory_by_name"), header + "\n" + row + "\n" + "1" + row.substr(1) + "\n"));
   for (int d = 0; d < kNumDofs; ++d) CHECK(read.values(0, d) == d);
 }
 
 TEST_CASE("malformed trajectories are refused with the file and the reason", "[common]") {
-  RequireInputError("", "empty file");
-  RequireInputError(Header("trunk.tx") + Row(0, 21) + Row(1, 21), "missing column 'trunk.tx'");
-  RequireInputError(Header("", "knee") + Row(0, 23) + Row(1, 23), "unknown column 'knee'");
-  RequireInputError(Header() + Row(0) + Row(1, kNumDofs, "abc"), "line 3, column trunk.tx");
-  RequireInputError(Header() + Row(0) + Row(1, kNumDofs, "nan"), "finite");
-  RequireInputError(Header() + Row(0) + Row(1, kNumDofs, "inf"), "finite");
-  RequireInputError(Header() + Row(1) + Row(1), "strictly increasing");
-  RequireInputError(Header() + Row(0), "at least 2 rows");
-  RequireInputError(Header() + Row(0) + Row(1, 20), "expected 23 fields");
+  const fs::path dir = FreshDir("trajectory_malformed");
+  RequireInputError(dir, "", "empty file");
+  RequireInputError(dir, Header("trunk.tx") + Row(0, 21) + Row(1, 21), "missing column 'trunk.tx'");
+  RequireInputError(dir, Header("", "knee") + Row(0, 23) + Row(1, 23), "unknown column 'knee'");
+  RequireInputError(dir, Header() + Row(0) + Row(1, kNumDofs, "abc"), "line 3, column trunk.tx");
+  RequireInputError(dir, Header() + Row(0) + Row(1, kNumDofs, "nan"), "finite");
+  RequireInputError(dir, Header() + Row(0) + Row(1, kNumDofs, "inf"), "finite");
+  RequireInputError(dir, Header() + Row(1) + Row(1), "strictly increasing");
+  RequireInputError(dir, Header() + Row(0), "at least 2 rows");
+  RequireInputError(dir, Header() + Row(0) + Row(1, 20), "expected 23 fields");
+}
+
+TEST_CASE("a byte order mark before the header is accepted", "[common]") {
+  const fs::path dir = FreshDir("trajectory_bom");
+  const Trajectory read =
+      ReadTrajectoryCsv(WriteTemp(dir, "\xEF\xBB\xBF" + Header() + Row(0) + Row(0.5)));
+  REQUIRE(read.num_frames() == 2);
+  CHECK(read.t_s[1] == 0.5);
+  CHECK(read.values(1, DofIndexOrDie("trunk.tx")) == 0.5);
+  // A BOM anywhere else is still not a column name.
+  RequireInputError(dir, Header().substr(0, 2) + "\xEF\xBB\xBF" + Header().substr(2) + Row(0),
+                    "line 1: unknown column");
+}
+
+TEST_CASE("values beyond 1e6 in magnitude are refused naming the line and column", "[common]") {
+  const fs::path dir = FreshDir("trajectory_magnitude");
+  RequireInputError(dir, Header() + Row(0) + Row(1, kNumDofs, "1e200"),
+                    "line 3, column trunk.tx: expected a finite number of magnitude at most 1e6, "
+                    "found '1e200'");
+  RequireInputError(dir, Header() + Row(0) + Row(1, kNumDofs, "-1000000.5"),
+                    "line 3, column trunk.tx");
+  // Beyond double's range: still named as too large, not as "not a number".
+  RequireInputError(dir, Header() + Row(0) + Row(1, kNumDofs, "1e400"),
+                    "line 3, column trunk.tx: expected a finite number of magnitude");
+  RequireInputError(dir, Header() + Row(0) + "2e7" + Row(0).substr(Row(0).find(',')),
+                    "line 3, column t: expected a finite number of magnitude");
+  // The limit itself is allowed.
+  const Trajectory read =
+      ReadTrajectoryCsv(WriteTemp(dir, Header() + Row(0) + Row(1, kNumDofs, "-1e6")));
+  CHECK(read.values(1, 0) == -1e6);
+}
+
+TEST_CASE("a million-row trajectory reads in linear time", "[common]") {
+  const fs::path dir = FreshDir("trajectory_million");
+  constexpr int kRows = 1000000;
+  Trajectory big;
+  big.t_s.resize(kRows);
+  big.values.resize(kRows, kNumDofs);
+  for (int i = 0; i < kRows; ++i) {
+    big.t_s[i] = i / 1000.0;
+    for (int d = 0; d < kNumDofs; ++d) big.values(i, d) = 0.001 * ((i * 31 + d * 7) % 2000) - 1;
+  }
+  const std::string path = (dir / "big.csv").string();
+  WriteTrajectoryCsv(path, big);
+  const auto start = std::chrono::steady_clock::now();
+  const Trajectory read = ReadTrajectoryCsv(path);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  WARN("read " << kRows << " rows (" << fs::file_size(path) / 1e6 << " MB) in " << seconds << " s");
+  REQUIRE(read.num_frames() == kRows);
+  CHECK(read.values == big.values);
+  CHECK(read.t_s == big.t_s);
+  // About 2 s on a shared CI core; a per-field allocation or a quadratic copy would take far more.
+  CHECK(seconds < 20);
+  fs::remove_all(dir);
 }
