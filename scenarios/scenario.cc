@@ -2,9 +2,15 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <charconv>
+#include <climits>
 #include <cmath>
 #include <filesystem>
+#include <functional>
+#include <sstream>
 
+#include "body/camera.h"
 #include "common/error.h"
 #include "common/files.h"
 #include "common/yaml_reader.h"
@@ -58,11 +64,20 @@ BandNoise ReadBandNoise(const YamlMap& map, BandNoise fallback, bool with_band) 
   return noise;
 }
 
+// The shortest text that reads back to exactly `value` (std::to_chars), e.g. 2.9 rather than
+// 2.8999999999999999. The emitter writes it as a plain scalar, which YAML reads as a number.
+std::string Num(double value) {
+  char buffer[64];
+  const auto result =
+      std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::general);
+  return std::string(buffer, result.ptr);
+}
+
 YAML::Node HarmonicNode(const Harmonic& h) {
   YAML::Node node;
   node["order"] = h.order;
-  node["amplitude"] = h.amplitude;
-  node["phase_rad"] = h.phase_rad;
+  node["amplitude"] = Num(h.amplitude);
+  node["phase_rad"] = Num(h.phase_rad);
   return node;
 }
 
@@ -74,26 +89,39 @@ YAML::Node HarmonicsNode(const std::vector<Harmonic>& harmonics) {
 
 YAML::Node NoiseNode(const BandNoise& noise, bool with_band) {
   YAML::Node node;
-  node["rms_rad"] = noise.rms_rad;
-  node["rms_m"] = noise.rms_m;
+  node["rms_rad"] = Num(noise.rms_rad);
+  node["rms_m"] = Num(noise.rms_m);
   if (with_band) {
-    node["low_hz"] = noise.low_hz;
-    node["high_hz"] = noise.high_hz;
+    node["low_hz"] = Num(noise.low_hz);
+    node["high_hz"] = Num(noise.high_hz);
   }
   return node;
 }
 
 YAML::Node Vector(const std::vector<double>& values) {
   YAML::Node node(YAML::NodeType::Sequence);
-  for (double v : values) node.push_back(v);
+  for (double v : values) node.push_back(Num(v));
   node.SetStyle(YAML::EmitterStyle::Flow);
   return node;
+}
+
+// Where() of a dotted field: "render.camera_look_at_m" is render's camera_look_at_m. (Recursion,
+// not assignment: assigning a YAML::Node rebinds the node it refers to, inside the tree.)
+std::string WhereDotted(const YamlMap& map, const std::string& field) {
+  const size_t dot = field.find('.');
+  if (dot == std::string::npos) return map.Where(field.c_str());
+  return WhereDotted(map.Map(field.substr(0, dot).c_str()), field.substr(dot + 1));
 }
 
 }  // namespace
 
 int Scenario::NumFrames() const {
-  return static_cast<int>(std::floor(duration_s * EffectiveFps() + 1e-9)) + 1;
+  // Guarded so that a scenario changed in code (a sweep) cannot overflow: CheckScenario refuses
+  // what this clamps.
+  if (degrade.frame_step < 1) return INT_MAX;
+  const double frames = std::floor(duration_s * EffectiveFps() + 1e-9) + 1;
+  if (!(frames >= 0)) return 0;
+  return frames < static_cast<double>(INT_MAX) ? static_cast<int>(frames) : INT_MAX;
 }
 
 Scenario DefaultScenario() {
@@ -125,7 +153,7 @@ Scenario DefaultScenario() {
   return s;
 }
 
-Scenario LoadScenario(const std::string& path) {
+Scenario LoadScenario(const std::string& path, bool force_budget) {
   const YamlMap root(LoadYamlFile(path), path, "");
   root.AllowOnly({"name", "duration_s", "fps", "seed", "slalom", "dofs", "asymmetry", "jerkiness",
                   "trunk", "stance", "arms", "render", "degrade", "init_error"});
@@ -237,74 +265,137 @@ Scenario LoadScenario(const std::string& path) {
     if (!dof) throw InputError(path, offsets.Where(name.c_str()), "unknown DOF '" + name + "'");
     s.init_error.offsets[*dof] = offsets.Number(name.c_str(), 0, -1, 1);
   }
-  if (s.NumFrames() < 2)
-    throw InputError(path, "field duration_s", "the scenario must have at least 2 frames");
+  CheckScenario(s, [&](const std::string& field) { return WhereDotted(root, field); });
+  CheckBudget(s, force_budget);
   return s;
+}
+
+double Scenario::EstimatedWork() const {
+  return static_cast<double>(NumFrames()) * render.width * render.height *
+         std::max(1, degrade.motion_blur_samples);
+}
+
+void CheckScenario(const Scenario& s, const std::function<std::string(const std::string&)>& where) {
+  auto fail = [&](const std::string& field, const std::string& what) {
+    throw InputError(s.path, where ? where(field) : "field " + field, what);
+  };
+  if (s.degrade.frame_step < 1 || s.degrade.frame_step > 100)
+    fail("degrade.frame_step", "expected a whole number in [1, 100]");
+  if (!(s.fps >= 1 && s.fps <= 1000)) fail("fps", "expected a number in [1, 1000]");
+  if (!(s.duration_s >= 0.1 && s.duration_s <= 600))
+    fail("duration_s", "expected a number in [0.1, 600]");
+  if (s.NumFrames() < 2) fail("duration_s", "the scenario must have at least 2 frames");
+  const double focal = s.render.focal_px;
+  if (focal != 0 &&
+      !(focal >= kMinFocalPerSide * s.render.width && focal <= kMaxFocalPerSide * s.render.width)) {
+    fail("render.focal_px", "expected 0 (1600 x width / 640) or a focal length in [" +
+                                Num(kMinFocalPerSide * s.render.width) + ", " +
+                                Num(kMaxFocalPerSide * s.render.width) +
+                                "] px (0.05 to 50 x width, as camera.json allows), found " +
+                                Num(focal));
+  }
+  const std::vector<double>& p = s.render.camera_position_m;
+  const std::vector<double>& a = s.render.camera_look_at_m;
+  if (p.size() != 3) fail("render.camera_position_m", "expected a list of 3 numbers");
+  if (a.size() != 3) fail("render.camera_look_at_m", "expected a list of 3 numbers");
+  const double dx = a[0] - p[0], dy = a[1] - p[1], dz = a[2] - p[2];
+  const double distance = std::sqrt(dx * dx + dy * dy + dz * dz);
+  if (!(distance >= kMinCameraDistanceM)) {
+    fail("render.camera_look_at_m",
+         "the camera looks at its own position (render.camera_position_m): at least " +
+             Num(kMinCameraDistanceM) + " m apart");
+  }
+  // Roll is fixed by the vertical: a view direction along it leaves the image axes undefined.
+  if (std::sqrt(dx * dx + dy * dy) < kMinViewTiltFromVertical * distance) {
+    fail("render.camera_look_at_m",
+         "the camera looks straight up or down (along z): its roll is undefined; keep the view "
+         "direction at least 0.06 degrees off vertical");
+  }
+  const BandNoise& tremor = s.jerkiness.tremor;
+  const double nyquist_hz = s.EffectiveFps() / 2;
+  if ((tremor.rms_rad > 0 || tremor.rms_m > 0) && !(tremor.high_hz < nyquist_hz)) {
+    fail("jerkiness.tremor.high_hz",
+         "tremor up to " + Num(tremor.high_hz) + " Hz is above the Nyquist frequency " +
+             Num(nyquist_hz) + " Hz of the frames (fps / degrade.frame_step / 2): it would alias");
+  }
+}
+
+void CheckBudget(const Scenario& s, bool force) {
+  const double work = s.EstimatedWork();
+  if (work <= kMaxScenarioWork || force) return;
+  std::ostringstream what;
+  what << "the scenario would render " << s.NumFrames() << " frames of " << s.render.width << "x"
+       << s.render.height << " px";
+  if (s.degrade.motion_blur_samples > 1)
+    what << " x " << s.degrade.motion_blur_samples << " samples";
+  what << " = " << work << " pixel samples, past the limit of " << kMaxScenarioWork
+       << " (hours of rendering and tracking); shorten duration_s, lower fps or "
+          "render.width/height, or pass --force to run it anyway";
+  throw InputError(s.path, "field duration_s", what.str());
 }
 
 std::string ScenarioToYaml(const Scenario& s) {
   YAML::Node root;
   root["name"] = s.name;
-  root["duration_s"] = s.duration_s;
-  root["fps"] = s.fps;
+  root["duration_s"] = Num(s.duration_s);
+  root["fps"] = Num(s.fps);
   root["seed"] = s.seed;
-  root["slalom"]["period_s"] = s.slalom.period_s;
-  root["slalom"]["speed_mps"] = s.slalom.speed_mps;
-  root["slalom"]["amplitude_m"] = s.slalom.amplitude_m;
-  root["slalom"]["start_x_m"] = s.slalom.start_x_m;
+  root["slalom"]["period_s"] = Num(s.slalom.period_s);
+  root["slalom"]["speed_mps"] = Num(s.slalom.speed_mps);
+  root["slalom"]["amplitude_m"] = Num(s.slalom.amplitude_m);
+  root["slalom"]["start_x_m"] = Num(s.slalom.start_x_m);
   for (int d = 0; d < kNumDofs; ++d) {
     YAML::Node motion;
-    motion["mean"] = s.dofs[d].mean;
+    motion["mean"] = Num(s.dofs[d].mean);
     motion["harmonics"] = HarmonicsNode(s.dofs[d].harmonics);
     root["dofs"][std::string(kDofNames[d])] = motion;
   }
-  root["asymmetry"]["phase_lag_rad"] = s.asymmetry.phase_lag_rad;
-  root["asymmetry"]["amplitude_mismatch"] = s.asymmetry.amplitude_mismatch;
+  root["asymmetry"]["phase_lag_rad"] = Num(s.asymmetry.phase_lag_rad);
+  root["asymmetry"]["amplitude_mismatch"] = Num(s.asymmetry.amplitude_mismatch);
   root["asymmetry"]["right_only"] = HarmonicNode(s.asymmetry.right_only);
   root["jerkiness"]["extra_harmonics"] = HarmonicsNode(s.jerkiness.extra_harmonics);
   root["jerkiness"]["tremor"] = NoiseNode(s.jerkiness.tremor, true);
-  root["jerkiness"]["hesitation"]["depth"] = s.jerkiness.hesitation.depth;
-  root["jerkiness"]["hesitation"]["duration_s"] = s.jerkiness.hesitation.duration_s;
+  root["jerkiness"]["hesitation"]["depth"] = Num(s.jerkiness.hesitation.depth);
+  root["jerkiness"]["hesitation"]["duration_s"] = Num(s.jerkiness.hesitation.duration_s);
   root["jerkiness"]["jitter"] = NoiseNode(s.jerkiness.jitter, false);
-  root["trunk"]["wobble_rms_rad"] = s.trunk.wobble_rms_rad;
-  root["trunk"]["sway_rms_m"] = s.trunk.sway_rms_m;
-  root["stance"]["extra_width_m"] = s.stance.extra_width_m;
-  root["stance"]["variation_rms_m"] = s.stance.variation_rms_m;
+  root["trunk"]["wobble_rms_rad"] = Num(s.trunk.wobble_rms_rad);
+  root["trunk"]["sway_rms_m"] = Num(s.trunk.sway_rms_m);
+  root["stance"]["extra_width_m"] = Num(s.stance.extra_width_m);
+  root["stance"]["variation_rms_m"] = Num(s.stance.variation_rms_m);
   root["arms"] = s.arms;
   const RenderSettings& r = s.render;
   root["render"]["width"] = r.width;
   root["render"]["height"] = r.height;
-  root["render"]["focal_px"] = r.focal_px;
+  root["render"]["focal_px"] = Num(r.focal_px);
   root["render"]["camera_position_m"] = Vector(r.camera_position_m);
   root["render"]["camera_look_at_m"] = Vector(r.camera_look_at_m);
-  root["render"]["texture"]["mean_grey"] = r.texture_mean_grey;
-  root["render"]["texture"]["contrast_grey"] = r.texture_contrast_grey;
-  root["render"]["texture"]["feature_size_m"] = r.texture_feature_size_m;
+  root["render"]["texture"]["mean_grey"] = Num(r.texture_mean_grey);
+  root["render"]["texture"]["contrast_grey"] = Num(r.texture_contrast_grey);
+  root["render"]["texture"]["feature_size_m"] = Num(r.texture_feature_size_m);
   root["render"]["texture"]["seed"] = r.texture_seed;
   root["render"]["texture"]["image"] = r.texture_image;
   root["render"]["lighting"] = r.lighting;
   root["render"]["background"] = r.background;
-  root["render"]["background_grey"] = r.background_grey;
+  root["render"]["background_grey"] = Num(r.background_grey);
   const DegradeOptions& d = s.degrade;
-  root["degrade"]["noise_sigma_grey"] = d.noise_sigma_grey;
-  root["degrade"]["poisson_gain"] = d.poisson_gain;
-  root["degrade"]["blur_sigma_px"] = d.blur_sigma_px;
+  root["degrade"]["noise_sigma_grey"] = Num(d.noise_sigma_grey);
+  root["degrade"]["poisson_gain"] = Num(d.poisson_gain);
+  root["degrade"]["blur_sigma_px"] = Num(d.blur_sigma_px);
   root["degrade"]["motion_blur_samples"] = d.motion_blur_samples;
-  root["degrade"]["shutter_fraction"] = d.shutter_fraction;
+  root["degrade"]["shutter_fraction"] = Num(d.shutter_fraction);
   root["degrade"]["frame_step"] = d.frame_step;
   root["degrade"]["jpeg_quality"] = d.jpeg_quality;
   root["degrade"]["seed"] = d.seed;
-  root["init_error"]["sigma_rad"] = s.init_error.sigma_rad;
-  root["init_error"]["sigma_m"] = s.init_error.sigma_m;
+  root["init_error"]["sigma_rad"] = Num(s.init_error.sigma_rad);
+  root["init_error"]["sigma_m"] = Num(s.init_error.sigma_m);
   root["init_error"]["seed"] = s.init_error.seed;
   YAML::Node offsets(YAML::NodeType::Map);
   for (int dof = 0; dof < kNumDofs; ++dof) {
     if (s.init_error.offsets[dof] != 0)
-      offsets[std::string(kDofNames[dof])] = s.init_error.offsets[dof];
+      offsets[std::string(kDofNames[dof])] = Num(s.init_error.offsets[dof]);
   }
   root["init_error"]["offsets"] = offsets;
   YAML::Emitter out;
-  out.SetDoublePrecision(17);
   out << root;
   return "# scenario '" + s.name + "', every default filled in (skiskill render)\n" +
          std::string(out.c_str()) + "\n";

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -118,17 +119,45 @@ struct Scenario {
   DegradeOptions degrade;
   InitErrorOptions init_error;
 
-  // Frames after frame_step: floor(duration x fps / frame_step) + 1... see NumFrames().
+  // Frames after frame_step: floor(duration_s x fps / frame_step) + 1 (INT_MAX for a frame_step
+  // below 1, which CheckScenario refuses).
   int NumFrames() const;
   double EffectiveFps() const { return fps / degrade.frame_step; }
+  // The rendering work, in pixel samples: NumFrames() x width x height x motion_blur_samples.
+  // Rendering and tracking time grow with it (CheckBudget).
+  double EstimatedWork() const;
 };
 
 // The default skier every scenario starts from (a parallel, smooth, symmetric slalom).
 Scenario DefaultScenario();
 
+// Scenarios whose EstimatedWork() exceeds this are refused unless forced: 1e11 pixel samples is
+// about 300 000 frames of 640x480 (tens of minutes to hours of rendering and tracking on the CPU);
+// 600 s x 1000 fps x 8192^2 (4e13, about 70 h) is far past it.
+inline constexpr double kMaxScenarioWork = 1e11;
+// The camera must be at least this far from the point it looks at.
+inline constexpr double kMinCameraDistanceM = 0.01;
+// ... and its view direction off the vertical by at least this much (horizontal / total length,
+// about 0.06 degrees): the image's roll is defined by the vertical.
+inline constexpr double kMinViewTiltFromVertical = 1e-3;
+
 // Reads a scenario file over DefaultScenario(). Strict: an unknown key, a wrong type or an
-// out-of-range value throws InputError naming the file, the line and what is allowed.
-Scenario LoadScenario(const std::string& path);
+// out-of-range value throws InputError naming the file, the line and what is allowed; then
+// CheckScenario and CheckBudget(force_budget) run on the result.
+Scenario LoadScenario(const std::string& path, bool force_budget = false);
+
+// What ranges on single keys cannot catch, for a scenario read from a file or changed in code (a
+// sweep cell): a frame_step, fps or duration out of range, fewer than 2 frames, a camera looking
+// at its own position or straight up or down, tremor at or above the Nyquist frequency of the
+// frames (fps / frame_step / 2; only when the tremor has a non-zero rms). Throws InputError naming
+// scenario.path and `where(field)` (field dotted, e.g. "jerkiness.tremor.high_hz"); without
+// `where`, "field <field>".
+void CheckScenario(const Scenario& scenario,
+                   const std::function<std::string(const std::string& field)>& where = {});
+
+// Throws InputError (naming scenario.path and the work, the limit and --force) when
+// scenario.EstimatedWork() > kMaxScenarioWork and `force` is false.
+void CheckBudget(const Scenario& scenario, bool force);
 
 // Every field, defaults filled in (scenario.resolved.yaml); LoadScenario reads it back to the same
 // scenario.
