@@ -1,6 +1,8 @@
 #include "tracker/frame_source.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -11,6 +13,12 @@ namespace fs = std::filesystem;
 
 namespace skiskill {
 namespace {
+
+std::string FrameName(int index) {
+  char name[16];
+  std::snprintf(name, sizeof(name), "%06d.png", index);
+  return name;
+}
 
 void CheckSize(const cv::Mat& grey, const Camera& camera, const std::string& name) {
   if (grey.cols != camera.width || grey.rows != camera.height) {
@@ -48,7 +56,17 @@ class VideoSource final : public FrameSource {
     origin_ = path;
     camera_ = camera;
     if (!capture_.isOpened()) throw InputError(path, "", "cannot open the video");
-    if (camera_.fps <= 0) camera_.fps = capture_.get(cv::CAP_PROP_FPS);
+    const double container_fps = capture_.get(cv::CAP_PROP_FPS);
+    if (camera_.fps <= 0) {
+      camera_.fps = container_fps;
+    } else if (container_fps > 0 && std::abs(container_fps - camera_.fps) > 0.01 * camera_.fps) {
+      // camera.json is what the user stated about this clip; containers often carry a nominal
+      // or wrong rate. It wins, but never silently.
+      std::fprintf(stderr,
+                   "skiskill: warning: %s: the video says %g fps, the camera says %g fps; using "
+                   "the camera's %g fps (frame i at t = i / %g)\n",
+                   path.c_str(), container_fps, camera_.fps, camera_.fps, camera_.fps);
+    }
     if (!(camera_.fps > 0))
       throw InputError(path, "", "the video has no frame rate; give it in camera.json");
   }
@@ -76,22 +94,75 @@ class VideoSource final : public FrameSource {
 
 }  // namespace
 
+namespace {
+
+// The frame index of a file name NNNNNN.png (exactly six digits), or -1.
+int FrameIndex(const std::string& name) {
+  if (name.size() != 10 || name.compare(6, 4, ".png") != 0) return -1;
+  int index = 0;
+  for (int i = 0; i < 6; ++i) {
+    if (name[i] < '0' || name[i] > '9') return -1;
+    index = index * 10 + (name[i] - '0');
+  }
+  return index;
+}
+
+}  // namespace
+
 std::unique_ptr<FrameSource> OpenFramesFolder(const std::string& dir_name) {
   const fs::path dir(dir_name);
-  if (!fs::is_regular_file(dir / "camera.json"))
+  const fs::path frames_dir = dir / "frames";
+  std::error_code error;
+  if (!fs::is_regular_file(dir / "camera.json", error))
     throw InputError(dir_name, "", "no camera.json in the frames folder");
-  if (!fs::is_directory(dir / "frames")) throw InputError(dir_name, "", "no frames/ folder");
-  std::vector<fs::path> files;
-  for (const auto& entry : fs::directory_iterator(dir / "frames")) {
-    const std::string extension = entry.path().extension().string();
-    if (entry.is_regular_file() && entry.path().filename().string()[0] != '.' &&
-        (extension == ".png" || extension == ".jpg" || extension == ".jpeg" ||
-         extension == ".tif" || extension == ".tiff")) {
-      files.push_back(entry.path());
+  if (!fs::is_directory(frames_dir, error)) throw InputError(dir_name, "", "no frames/ folder");
+  // Every entry but hidden ones must be a frame; names sort as numbers only when zero-padded, and
+  // frame i is at t = i / fps, so a gap or a stray name would give frames the wrong time.
+  std::vector<std::string> names;
+  fs::directory_iterator it(frames_dir, error), end;
+  if (error) {
+    throw InputError(frames_dir.string(), "", "cannot list the frames folder: " + error.message());
+  }
+  for (; it != end; it.increment(error)) {
+    if (error) break;
+    const std::string name = it->path().filename().string();
+    if (name.empty() || name[0] == '.') continue;
+    names.push_back(name);
+  }
+  if (error) {
+    throw InputError(frames_dir.string(), "", "cannot list the frames folder: " + error.message());
+  }
+  std::sort(names.begin(), names.end());
+  std::vector<int> indices;
+  for (const std::string& name : names) {
+    const fs::path file = frames_dir / name;
+    const int index = FrameIndex(name);
+    if (index < 0) {
+      throw InputError(file.string(), "",
+                       "not a frame name: frames are frames/NNNNNN.png, six digits, zero-padded, "
+                       "consecutive from 000000.png");
+    }
+    std::error_code status_error;
+    const bool regular = fs::is_regular_file(file, status_error);
+    if (status_error || !regular) {
+      throw InputError(file.string(), "",
+                       "not a readable file" +
+                           (status_error ? " (" + status_error.message() + ")" : std::string()));
+    }
+    indices.push_back(index);
+  }
+  if (indices.empty()) throw InputError(frames_dir.string(), "", "the frames folder is empty");
+  // Sorted zero-padded names are sorted indices: the first gap is the first missing frame.
+  for (size_t i = 0; i < indices.size(); ++i) {
+    if (indices[i] != static_cast<int>(i)) {
+      throw InputError((frames_dir / FrameName(static_cast<int>(i))).string(), "",
+                       "missing: frames must be consecutive from 000000.png (" +
+                           std::to_string(indices.size()) + " frames found, the last " +
+                           FrameName(indices.back()) + ")");
     }
   }
-  std::sort(files.begin(), files.end());
-  if (files.empty()) throw InputError((dir / "frames").string(), "", "the frames folder is empty");
+  std::vector<fs::path> files;
+  for (const std::string& name : names) files.push_back(frames_dir / name);
   return std::make_unique<FolderSource>(dir, std::move(files));
 }
 
@@ -100,13 +171,25 @@ std::unique_ptr<FrameSource> OpenVideo(const std::string& path, const Camera& ca
 }
 
 std::unique_ptr<FrameSource> OpenFrames(const std::string& path, const std::string& camera_path) {
-  if (fs::is_directory(path)) return OpenFramesFolder(path);
-  if (!fs::exists(path)) throw InputError(path, "", "no such frames folder or video file");
-  std::string camera_file = camera_path;
-  if (camera_file.empty()) camera_file = (fs::path(path).parent_path() / "camera.json").string();
-  if (!fs::exists(camera_file))
-    throw InputError(path, "", "a video needs a camera: --camera camera.json");
-  return OpenVideo(path, ReadCameraJson(camera_file));
+  std::error_code error;
+  if (fs::is_directory(path, error)) return OpenFramesFolder(path);
+  if (!fs::exists(path, error)) {
+    throw InputError(path, "",
+                     error ? "cannot read: " + error.message()
+                           : std::string("no such frames folder or video file"));
+  }
+  if (!camera_path.empty()) {
+    // A camera the user named must be there: say so, rather than that a video needs one.
+    if (!fs::is_regular_file(camera_path, error))
+      throw InputError(camera_path, "", "cannot read the camera file (--camera)");
+    return OpenVideo(path, ReadCameraJson(camera_path));
+  }
+  const std::string beside = (fs::path(path).parent_path() / "camera.json").string();
+  if (!fs::is_regular_file(beside, error)) {
+    throw InputError(path, "",
+                     "a video needs a camera: --camera camera.json (none at " + beside + ")");
+  }
+  return OpenVideo(path, ReadCameraJson(beside));
 }
 
 }  // namespace skiskill

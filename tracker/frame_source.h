@@ -29,16 +29,24 @@ class FrameSource {
   std::string origin_;
 };
 
-// DIR/frames/*.png (sorted by name) with DIR/camera.json. Throws InputError for a missing
-// camera.json, an empty or missing frames/ folder.
+// DIR/frames/NNNNNN.png with DIR/camera.json. The contract: six-digit zero-padded names,
+// consecutive from 000000.png; frame i is at t = i / camera.fps. Hidden entries (a leading '.')
+// are ignored. Throws InputError naming the folder or the first offending file for: a missing
+// camera.json, an empty or missing frames/ folder, a folder that cannot be listed, any other name
+// (0.png, 000003.jpg, a subfolder), an entry that is not a readable file (a broken link, a link
+// loop), or a missing frame (naming the first one missing).
 std::unique_ptr<FrameSource> OpenFramesFolder(const std::string& dir);
 
-// A video file OpenCV can read, with the given camera (its fps is used when the camera's is 0).
-// Throws InputError for an unreadable or empty video.
+// A video file OpenCV can read, with the given camera. The frame rate: the camera's (camera.json is
+// what the user states about the clip; containers often carry a nominal rate) and, only when the
+// camera's is 0, the container's. When both are known and differ by more than 1%, a warning on
+// stderr names both and says the camera's is used. Throws InputError for an unreadable or empty
+// video, or one with no frame rate from either.
 std::unique_ptr<FrameSource> OpenVideo(const std::string& path, const Camera& camera);
 
 // A folder or a video, by what `path` is. For a video, camera_path (or camera.json beside the
-// video) gives the camera.
+// video) gives the camera; a camera_path that cannot be read is an InputError naming it. A folder
+// always uses its own camera.json.
 std::unique_ptr<FrameSource> OpenFrames(const std::string& path, const std::string& camera_path);
 
 }  // namespace skiskill

@@ -1,5 +1,7 @@
 #include "tracker/tracker.h"
 
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -27,7 +29,8 @@ struct Short {
 Short RenderShort(const std::string& name, int frames) {
   Scenario scenario = DefaultScenario();
   scenario.duration_s = (frames - 1) / scenario.fps;
-  Short s{fs::temp_directory_path() / ("skiskill_tracker_" + name),
+  // Named after the test and the process: tests run in parallel, from several checkouts.
+  Short s{fs::temp_directory_path() / ("skiskill_tracker_" + name + "_" + std::to_string(getpid())),
           Generate(scenario, DefaultModelForTests())};
   fs::remove_all(s.dir);
   fs::create_directories(s.dir);
