@@ -47,7 +47,12 @@ class OsMesaContext final : public GlContext {
         [](const char* name) { return reinterpret_cast<void*>(OSMesaGetProcAddress(name)); },
         "osmesa", &gl_);
   }
-  ~OsMesaContext() override { OSMesaDestroyContext(context_); }
+  ~OsMesaContext() override {
+    // Unbind first: destroying the current context leaves Mesa's per-thread state pointing at it
+    // (LeakSanitizer reports what OSMesaMakeCurrent allocated).
+    if (OSMesaGetCurrentContext() == context_) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+    OSMesaDestroyContext(context_);
+  }
   void MakeCurrent() override {
     // The default framebuffer is never drawn to (the renderer uses its own FBO), so it is tiny.
     if (!OSMesaMakeCurrent(context_, buffer_, GL_UNSIGNED_BYTE, 4, 4)) {
@@ -91,7 +96,9 @@ class EglContext final : public GlContext {
                   "egl", &gl_);
   }
   ~EglContext() override {
-    eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    // Unbind first (only if it is this one: another context may be current on this thread).
+    if (eglGetCurrentContext() == context_)
+      eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     eglDestroyContext(display_, context_);
     // The display is shared by every context of the process (EGL reference semantics); it is
     // left initialised rather than torn down under another live context.
@@ -141,7 +148,12 @@ GlBackend ParseGlBackend(std::string_view name) {
 
 GlBackend DefaultGlBackend() {
   const char* value = std::getenv("SKISKILL_GL_BACKEND");
-  return value != nullptr && *value != '\0' ? ParseGlBackend(value) : GlBackend::kEgl;
+  if (value == nullptr || *value == '\0') return GlBackend::kEgl;
+  const std::string_view name(value);
+  if (name == "egl") return GlBackend::kEgl;
+  if (name == "osmesa") return GlBackend::kOsMesa;
+  throw InputError("", "environment variable SKISKILL_GL_BACKEND",
+                   "expected 'egl' or 'osmesa', found '" + std::string(name) + "'");
 }
 
 std::string GlContext::Description() const {
@@ -158,3 +170,14 @@ std::unique_ptr<GlContext> GlContext::Create(GlBackend backend) {
 }
 
 }  // namespace skiskill
+
+// Mesa's OSMesaDestroyContext (through Mesa 23 at least) frees neither the osmesa_buffer that
+// OSMesaMakeCurrent attached to the context nor a small per-context record made by
+// OSMesaCreateContextAttribs: 480 bytes for the first context of a process, 184 for each further
+// one, whether or not the context was unbound first (measured with a bare C program on Debian 12's
+// Mesa 22.3). No public call frees them, so LeakSanitizer is told to expect leaks whose allocation
+// stack runs through libOSMesa. Our own objects (a GlContext never destroyed) are allocated from
+// our frames and are still reported. Only read by binaries linked with a sanitizer.
+extern "C" __attribute__((visibility("default"), used)) const char* __lsan_default_suppressions() {
+  return "leak:libOSMesa.so\n";
+}

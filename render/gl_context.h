@@ -18,11 +18,14 @@ enum class GlBackend { kEgl, kOsMesa };
 std::string_view GlBackendName(GlBackend backend);
 // Parses a backend name; throws InputError (field "backend") for anything else.
 GlBackend ParseGlBackend(std::string_view name);
-// The default: EGL, the path that outlives OSMesa. SKISKILL_GL_BACKEND=osmesa overrides it.
+// The default: EGL, the path that outlives OSMesa. SKISKILL_GL_BACKEND=osmesa overrides it; any
+// other non-empty value throws InputError naming the variable. Options structs call this in their
+// default member initialisers, so the CLI builds them inside its try (tools/main.cc: exit 2).
 GlBackend DefaultGlBackend();
 
 class GlContext {
  public:
+  // Each backend unbinds its context (if current on this thread) before destroying it.
   virtual ~GlContext() = default;
   // Makes the context current on the calling thread.
   virtual void MakeCurrent() = 0;

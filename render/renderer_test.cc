@@ -1,10 +1,15 @@
 #include "render/renderer.h"
 
+#include <EGL/egl.h>
+#include <GL/osmesa.h>
+
 #include <catch2/catch.hpp>
+#include <cstdlib>
 #include <functional>
 #include <limits>
 
 #include "common/dof.h"
+#include "common/error.h"
 #include "tests/test_support.h"
 
 using namespace skiskill;
@@ -86,6 +91,57 @@ Hit CastRay(const Camera& camera, const BodyData& pose, double c, double r) {
 }
 
 }  // namespace
+
+namespace {
+
+// The context current on this thread for a backend's API, or null.
+const void* CurrentContext(GlBackend backend) {
+  return backend == GlBackend::kEgl ? static_cast<const void*>(eglGetCurrentContext())
+                                    : static_cast<const void*>(OSMesaGetCurrentContext());
+}
+
+}  // namespace
+
+TEST_CASE("SKISKILL_GL_BACKEND picks the default backend; a bad value names the variable",
+          "[render]") {
+  const char* saved = std::getenv("SKISKILL_GL_BACKEND");
+  const std::string saved_value = saved ? saved : "";
+  setenv("SKISKILL_GL_BACKEND", "osmesa", 1);
+  CHECK(DefaultGlBackend() == GlBackend::kOsMesa);
+  setenv("SKISKILL_GL_BACKEND", "", 1);
+  CHECK(DefaultGlBackend() == GlBackend::kEgl);
+  setenv("SKISKILL_GL_BACKEND", "foo", 1);
+  try {
+    DefaultGlBackend();
+    FAIL("SKISKILL_GL_BACKEND=foo was accepted");
+  } catch (const InputError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("environment variable SKISKILL_GL_BACKEND") &&
+                             Catch::Contains("found 'foo'"));
+  }
+  if (saved) {
+    setenv("SKISKILL_GL_BACKEND", saved_value.c_str(), 1);
+  } else {
+    unsetenv("SKISKILL_GL_BACKEND");
+  }
+}
+
+TEST_CASE("a context is unbound when destroyed, and another can be made after it", "[render]") {
+  for (GlBackend backend : {GlBackend::kEgl, GlBackend::kOsMesa}) {
+    for (int round = 0; round < 3; ++round) {
+      auto context = GlContext::Create(backend);
+      CHECK(context->gl().GetString(GL_VERSION) != nullptr);  // current after Create
+      CHECK(CurrentContext(backend) != nullptr);
+      context.reset();
+      CHECK(CurrentContext(backend) == nullptr);  // unbound, not left dangling
+    }
+    // Two at once: destroying the one not current leaves the current one working.
+    auto first = GlContext::Create(backend);
+    auto second = GlContext::Create(backend);
+    first.reset();
+    second->MakeCurrent();
+    CHECK(second->gl().GetString(GL_RENDERER) != nullptr);
+  }
+}
 
 TEST_CASE("both GL backends make a 3.3 core context", "[render]") {
   for (GlBackend backend : {GlBackend::kEgl, GlBackend::kOsMesa}) {
