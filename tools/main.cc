@@ -1,11 +1,18 @@
 // skiskill: one program, a table of subcommands, each a thin layer over a tested Run* function.
 // Exit status: 0 done, 1 the work failed, 2 bad usage or bad input, 3 (run, sweep) the pipeline
 // ran but a ranking disagreed with the expected order.
+//
+// Every exception ends here as a message and a status: InputError -> "skiskill CMD: error: ..."
+// (2), RunError -> "skiskill CMD: failed: ..." (1), anything else -> "skiskill CMD: internal
+// error: ..." (1). std::terminate is never reached: defining the commands (whose option structs
+// read SKISKILL_GL_BACKEND in their default member initialisers) runs inside the same guard.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <exception>
 #include <functional>
 #include <iostream>
 #include <map>
+#include <string>
 
 #include "common/error.h"
 #include "tools/commands.h"
@@ -18,9 +25,29 @@ struct Command {
   std::function<std::function<int()>(CLI::App*)> define;  // adds options, returns the action
 };
 
-}  // namespace
+// Runs `body`, turning any exception into a message on stderr and an exit status. `name` is the
+// subcommand ("" before one is known).
+int Guarded(const std::string& name, const std::function<int()>& body) {
+  const std::string prefix = name.empty() ? "skiskill" : "skiskill " + name;
+  try {
+    return body();
+  } catch (const skiskill::InputError& e) {
+    std::fprintf(stderr, "%s: error: %s\n", prefix.c_str(), e.what());
+    return 2;
+  } catch (const skiskill::RunError& e) {
+    std::fprintf(stderr, "%s: failed: %s\n", prefix.c_str(), e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: internal error: %s\n", prefix.c_str(), e.what());
+    return 1;
+  } catch (...) {
+    std::fprintf(stderr, "%s: internal error: an exception that is not a std::exception\n",
+                 prefix.c_str());
+    return 1;
+  }
+}
 
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   CLI::App app{
       "skiskill: judges skill in skiing from video (Kondo et al. 1996), and proves it on synthetic "
       "skiers"};
@@ -39,7 +66,11 @@ int main(int argc, char** argv) {
   std::map<CLI::App*, std::function<int()>> actions;
   for (const Command& command : commands) {
     CLI::App* sub = app.add_subcommand(command.name, command.help);
-    actions[sub] = command.define(sub);
+    const int status = Guarded("", [&] {
+      actions[sub] = command.define(sub);
+      return 0;
+    });
+    if (status != 0) return status;
   }
   try {
     app.parse(argc, argv);
@@ -49,18 +80,13 @@ int main(int argc, char** argv) {
   }
   for (auto& [sub, action] : actions) {
     if (!sub->parsed()) continue;
-    try {
-      return action();
-    } catch (const skiskill::InputError& e) {
-      std::fprintf(stderr, "skiskill %s: error: %s\n", sub->get_name().c_str(), e.what());
-      return 2;
-    } catch (const skiskill::RunError& e) {
-      std::fprintf(stderr, "skiskill %s: failed: %s\n", sub->get_name().c_str(), e.what());
-      return 1;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "skiskill %s: failed: %s\n", sub->get_name().c_str(), e.what());
-      return 1;
-    }
+    return Guarded(sub->get_name(), action);
   }
   return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return Guarded("", [&] { return Main(argc, argv); });
 }
