@@ -287,3 +287,37 @@ TEST_CASE("evaluate refuses absurd positions naming the file and column, never r
   CHECK(r.err.find(path) != std::string::npos);
   CHECK(r.err.find("column r_upper_leg.rx") != std::string::npos);
 }
+
+TEST_CASE("a bad SKISKILL_GL_BACKEND is exit 2 naming the variable, never an abort", "[cli]") {
+  const Result result = Skiskill("--version", "SKISKILL_GL_BACKEND=foo");
+  CHECK(result.status == 2);
+  CHECK_THAT(result.err, Catch::Contains("SKISKILL_GL_BACKEND") && Catch::Contains("'foo'"));
+}
+
+TEST_CASE("a scenario past the work budget is refused before any work, and --force runs it",
+          "[cli]") {
+  // 600 s at 1000 fps of 8192 x 8192 px: about 70 hours.
+  const std::string scenario = Write(
+      "huge.yaml", "name: huge\nduration_s: 600\nfps: 1000\nrender: {width: 8192, height: 8192}\n");
+  const fs::path out = Scratch("huge_out");
+  const Result r = Skiskill("render " + scenario + " --out " + out.string() + " --quiet");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::Contains(scenario) && Catch::Contains("--force"));
+  CHECK_FALSE(fs::exists(out));
+}
+
+TEST_CASE("a sweep cell that makes a scenario invalid fails naming the key, and the sweep exits 1",
+          "[cli]") {
+  // The camera moved onto the point it looks at.
+  const std::string sweep =
+      Write("camera_sweep.yaml", "ladder: " + std::string(SKISKILL_SOURCE_DIR) +
+                                     "/scenarios/knobs/pairs/smoothness.yaml\n"
+                                     "cells:\n  - {camera_x_m: 0}\n");
+  const fs::path out = Scratch("camera_sweep_out");
+  const Result r = Skiskill("sweep " + sweep + " --out " + out.string() + " --no-figures --quiet");
+  INFO(r.err);
+  CHECK(r.status == 1);
+  CHECK_THAT(r.err, Catch::Contains("c000") && Catch::Contains("camera"));
+  const nlohmann::json summary = nlohmann::json::parse(ReadFileOrThrow(out / "summary.json"));
+  CHECK(summary["cells_failed"] == 1);
+}

@@ -16,8 +16,9 @@ namespace skiskill {
 namespace {
 
 constexpr const char* kForceHelp =
-    "write into an --out folder that holds files skiskill did not write; they are kept, and only "
-    "skiskill's own files are replaced";
+    "go on despite a refusal that is about size or place, not correctness: run a scenario past the "
+    "work budget (scenarios/README.md), or write into an --out folder holding files skiskill did "
+    "not write (they are kept; only skiskill's own files are replaced)";
 
 }  // namespace
 

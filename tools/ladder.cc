@@ -29,13 +29,11 @@ Ladder LoadLadder(const std::string& path) {
     skier.name = item.String("name", "");
     if (skier.name.empty()) throw InputError(path, item.Where("name"), "every skier needs a name");
     // The name becomes a folder under --out: a name, never a path.
-    const bool allowed_characters =
-        std::all_of(skier.name.begin(), skier.name.end(), [](char c) {
-          return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                 c == '_' || c == '.' || c == '-';
-        });
-    if (!allowed_characters || skier.name == "." || skier.name == ".." ||
-        skier.name.size() > 64) {
+    const bool allowed_characters = std::all_of(skier.name.begin(), skier.name.end(), [](char c) {
+      return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+             c == '_' || c == '.' || c == '-';
+    });
+    if (!allowed_characters || skier.name == "." || skier.name == ".." || skier.name.size() > 64) {
       throw InputError(path, item.Where("name"),
                        "skier name '" + skier.name +
                            "' is not allowed: use 1 to 64 of A-Z a-z 0-9 _ . - (not '.' or '..'), "
@@ -62,32 +60,28 @@ Ladder LoadLadder(const std::string& path) {
   }
   if (ladder.skiers.empty()) throw InputError(path, "field skiers", "the ladder lists no skiers");
   if (root.Has("check")) {
-    const YAML::Node check = root.node()["check"];
-    if (!check.IsSequence())
-      throw InputError(path, root.Where("check"), "expected a list of presets");
+    const std::vector<std::string> presets = root.StringList("check");
     ladder.check_presets.clear();
-    for (const YAML::Node& item : check) {
-      const std::string preset = item.as<std::string>();
+    for (size_t i = 0; i < presets.size(); ++i) {
+      const std::string& preset = presets[i];
       if (std::find(kPresetNames.begin(), kPresetNames.end(), preset) == kPresetNames.end()) {
-        throw InputError(path, root.Where("check"), "unknown preset '" + preset + "'");
+        throw InputError(path, root.ItemWhere("check", i), "unknown preset '" + preset + "'");
       }
       ladder.check_presets.push_back(preset);
     }
   }
   if (root.Has("expected_order")) {
-    const YAML::Node order = root.node()["expected_order"];
-    if (!order.IsSequence())
-      throw InputError(path, root.Where("expected_order"), "expected a list of skier names");
-    for (const YAML::Node& item : order) {
-      const std::string name = item.as<std::string>();
+    const std::vector<std::string> order = root.StringList("expected_order");
+    for (size_t i = 0; i < order.size(); ++i) {
+      const std::string& name = order[i];
       const bool known = std::any_of(ladder.skiers.begin(), ladder.skiers.end(),
                                      [&](const LadderSkier& s) { return s.name == name; });
       if (!known)
-        throw InputError(path, root.Where("expected_order"),
+        throw InputError(path, root.ItemWhere("expected_order", i),
                          "names an unknown skier '" + name + "'");
       if (std::find(ladder.expected_order.begin(), ladder.expected_order.end(), name) !=
           ladder.expected_order.end()) {
-        throw InputError(path, root.Where("expected_order"), "names '" + name + "' twice");
+        throw InputError(path, root.ItemWhere("expected_order", i), "names '" + name + "' twice");
       }
       ladder.expected_order.push_back(name);
     }

@@ -171,8 +171,13 @@ RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
     SkierInput input;
     input.skier = skier;
     if (!skier.scenario_path.empty()) {
-      input.scenario = LoadScenario(skier.scenario_path);
-      if (request.adjust_scenario) request.adjust_scenario(&*input.scenario);
+      input.scenario = LoadScenario(skier.scenario_path, request.force);
+      if (request.adjust_scenario) {
+        // A sweep's factors change the scenario: it is checked again as a whole.
+        request.adjust_scenario(&*input.scenario);
+        CheckScenario(*input.scenario);
+        CheckBudget(*input.scenario, request.force);
+      }
       input.motion = Generate(*input.scenario, model);
       input_paths.push_back(skier.scenario_path);
     } else {

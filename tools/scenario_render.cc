@@ -75,7 +75,7 @@ RenderResult RunRender(const RenderRequest& request, ProgressReporter* progress)
   if (request.out_dir.empty()) throw InputError("", "--out", "an output folder is required");
   const BodyModel model = LoadBodyModel(request.body_model_path);
   if (!request.scenario_path.empty()) {
-    const Scenario scenario = LoadScenario(request.scenario_path);
+    const Scenario scenario = LoadScenario(request.scenario_path, request.force);
     // Bad input (a joint limit) fails here, before any folder is made.
     const GeneratedMotion motion = Generate(scenario, model);
     StagedDirectory out(request.out_dir, {"render",
