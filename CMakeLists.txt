@@ -11,9 +11,15 @@ endif()
 option(SKISKILL_BUILD_TESTS "Build the Catch2 tests" ON)
 option(SKISKILL_BUILD_BENCH "Build the Google Benchmark programs" OFF)
 option(SKISKILL_WERROR "Treat warnings as errors (CI turns this on)" OFF)
+set(SKISKILL_SANITIZE "" CACHE STRING
+    "Sanitizers for every project target, a comma list of address, undefined, leak, thread (empty: none)")
+option(SKISKILL_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang: CC=clang CXX=clang++)" OFF)
 
-# -Wno-restrict: GCC 12 reports false positives inside std::string concatenation (GCC PR 105329).
-set(SKISKILL_WARNINGS -Wall -Wextra -Wpedantic -Wno-missing-field-initializers -Wno-restrict)
+set(SKISKILL_WARNINGS -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 reports false positives inside std::string concatenation (GCC PR 105329).
+  list(APPEND SKISKILL_WARNINGS -Wno-restrict)
+endif()
 if(SKISKILL_WERROR)
   list(APPEND SKISKILL_WARNINGS -Werror)
 endif()
@@ -36,6 +42,8 @@ if(SKISKILL_BUILD_TESTS)
 endif()
 
 include(cmake/skiskill_helpers.cmake)
+# Before any target: the flags apply to the compile and link of every target below.
+skiskill_enable_sanitizers("${SKISKILL_SANITIZE}" ${SKISKILL_FUZZ})
 
 add_subdirectory(common)
 add_subdirectory(body)
@@ -46,6 +54,10 @@ add_subdirectory(tracker)
 add_subdirectory(tools)
 if(SKISKILL_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(SKISKILL_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
 endif()
 if(SKISKILL_BUILD_BENCH)
   find_package(benchmark REQUIRED)

@@ -28,3 +28,53 @@ function(skiskill_add_test)
   catch_discover_tests(${target} TEST_PREFIX "${ARG_NAME}: " WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
                        PROPERTIES TIMEOUT 900)
 endfunction()
+
+# skiskill_enable_sanitizers(<comma list> <fuzz ON/OFF>)
+#
+# -DSKISKILL_SANITIZE=address,undefined (or thread, or leak) adds -fsanitize=<list> to the compile
+# and link of every target defined after the call (add_compile_options / add_link_options), with
+# -fsanitize=float-cast-overflow beside `undefined` (GCC's `undefined` leaves it out),
+# -fno-sanitize-recover=all (a report aborts: CI fails on any) and -fno-omit-frame-pointer (whole
+# stacks). SKISKILL_FUZZ adds -fsanitize=fuzzer-no-link (clang's coverage for libFuzzer) to every
+# target; the fuzz targets themselves link with -fsanitize=fuzzer.
+function(skiskill_enable_sanitizers list fuzz)
+  string(REPLACE "," ";" sanitizers "${list}")
+  list(TRANSFORM sanitizers STRIP)
+  list(REMOVE_ITEM sanitizers "")
+  set(known address undefined leak thread)
+  foreach(sanitizer ${sanitizers})
+    if(NOT sanitizer IN_LIST known)
+      message(FATAL_ERROR "SKISKILL_SANITIZE: unknown sanitizer '${sanitizer}' (allowed: ${known})")
+    endif()
+  endforeach()
+  if("thread" IN_LIST sanitizers AND ("address" IN_LIST sanitizers OR "leak" IN_LIST sanitizers))
+    message(FATAL_ERROR "SKISKILL_SANITIZE: thread cannot be combined with address or leak")
+  endif()
+  if(fuzz)
+    if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+      message(FATAL_ERROR "SKISKILL_FUZZ needs clang (libFuzzer): configure a separate folder with "
+                          "CC=clang CXX=clang++ cmake -S . -B build-fuzz -DSKISKILL_FUZZ=ON")
+    endif()
+  endif()
+  set(flags "")
+  if(sanitizers)
+    list(JOIN sanitizers "," joined)
+    list(APPEND flags -fsanitize=${joined})
+    if("undefined" IN_LIST sanitizers)
+      list(APPEND flags -fsanitize=float-cast-overflow)
+    endif()
+    list(APPEND flags -fno-sanitize-recover=all -fno-omit-frame-pointer)
+    message(STATUS "skiskill: sanitizers ${joined}")
+  endif()
+  if(fuzz)
+    list(APPEND flags -fsanitize=fuzzer-no-link)
+    if(NOT sanitizers)
+      list(APPEND flags -fno-omit-frame-pointer)
+    endif()
+  endif()
+  if(flags)
+    add_compile_options(${flags})
+    add_link_options(${flags})
+  endif()
+  set(SKISKILL_SANITIZERS "${sanitizers}" PARENT_SCOPE)
+endfunction()

@@ -1,0 +1,93 @@
+// A sweep's cells/<id>/cell.json, as `skiskill sweep` (and `sweep --merge`) reads it back:
+// tools/sweep_command.cc has no public entry point for it (ReadCells and WriteResults are file
+// static), so this target repeats what they do to a cell: nlohmann::ordered_json::parse of the
+// text, the sort by ["index"], and every field access of WriteResults and of the summary, on a
+// const cell, for a sweep with the one factor noise_sigma_grey (tests/small_sweep.yaml).
+//
+// As the code stands, any malformed cell.json crashes: parse and type errors are
+// nlohmann::json::exception, not InputError, and const operator[] on a missing key is an assertion
+// (undefined behaviour under NDEBUG). Those findings are kept in fuzz/regressions/cell_json/open/.
+// With SKISKILL_FUZZ_CELL_ASSUME_FIX=1 (what .ci/fuzz.sh sets) the target models the proposed fix
+// instead: parse and type errors become InputError and fields are read with at(), so fuzzing can
+// go on to whatever else is there.
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "fuzz/fuzz_support.h"
+
+using namespace skiskill;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+const bool kAssumeFix = [] {
+  const char* value = std::getenv("SKISKILL_FUZZ_CELL_ASSUME_FIX");
+  return value && std::string(value) == "1";
+}();
+
+// cell[key] as WriteResults does it (const operator[]), or at() under the fix.
+const Json& Field(const Json& json, const char* key) { return kAssumeFix ? json.at(key) : json[key]; }
+
+std::string Number(double value) {  // tools/sweep_command.cc's
+  std::ostringstream out;
+  out.precision(10);
+  out << value;
+  return out.str();
+}
+
+void WriteResultsOfOneCell(const Json& cell) {
+  const std::vector<std::string> factors = {"noise_sigma_grey"};
+  std::ostringstream tidy, timings;
+  std::string prefix = Field(cell, "id").get<std::string>();
+  for (const std::string& factor : factors)
+    prefix += "," + Number(Field(Field(cell, "values"), factor.c_str()).get<double>());
+  timings << Field(cell, "id").get<std::string>() << ","
+          << Number(Field(cell, "wall_s").get<double>()) << "\n";
+  tidy << prefix << ",*,failed," << (Field(cell, "failed").get<bool>() ? 1 : 0) << "\n";
+  if (Field(cell, "failed").get<bool>()) return;
+  for (const auto& [preset, a] : Field(cell, "agreement").items()) {
+    tidy << prefix << ",*,agrees." << preset << "," << (Field(a, "agrees").get<bool>() ? 1 : 0);
+    tidy << (Field(a, "matches_truth").get<bool>() ? 1 : 0) << "\n";
+    if (a.contains("kendall_tau")) {
+      tidy << Number(Field(a, "kendall_tau").get<double>());
+      tidy << Number(Field(a, "spearman_rho").get<double>()) << "\n";
+    }
+  }
+  for (const Json& skier : Field(cell, "skiers")) {
+    const std::string name = Field(skier, "name").get<std::string>();
+    for (const auto& [dof, value] : Field(skier, "velocity_correlation").items())
+      tidy << name << dof << (value.is_null() ? "" : Number(value.get<double>())) << "\n";
+    for (const auto& [dof, value] : Field(skier, "velocity_rmse").items())
+      tidy << name << dof << Number(value.get<double>()) << "\n";
+    for (const char* metric : {"smoothness_tracked", "smoothness_truth",
+                               "smoothness_resampled_tracked", "smoothness_resampled_truth"})
+      tidy << Number(Field(skier, metric).get<double>()) << "\n";
+  }
+  // The summary: the cell's factor values against the levels, and each checked preset's agreement.
+  const bool baseline = Field(Field(cell, "values"), "noise_sigma_grey").get<double>() == 0;
+  for (const char* preset : {"smoothness", "combined"}) {
+    const bool agrees = !Field(cell, "failed").get<bool>() &&
+                        Field(Field(Field(cell, "agreement"), preset), "agrees").get<bool>();
+    tidy << baseline << agrees;
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string text(fuzz::AsText(data, size));
+  fuzz::Expected([&] {
+    try {
+      std::vector<Json> cells = {Json::parse(text), Json::parse(text)};  // ReadCells: two cells
+      std::sort(cells.begin(), cells.end(), [](const Json& a, const Json& b) {
+        return Field(a, "index") < Field(b, "index");
+      });
+      for (const Json& cell : cells) WriteResultsOfOneCell(cell);
+    } catch (const nlohmann::json::exception& e) {
+      if (!kAssumeFix) throw;
+      throw InputError("cell.json", "", e.what());  // the proposed fix
+    }
+  });
+  return 0;
+}
