@@ -13,14 +13,14 @@
 using namespace skiskill;
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const int columns = 1 + kNumDofs;
+  if (size < columns * sizeof(double)) return 0;  // not one whole row
   std::vector<double> numbers(size / sizeof(double));
   std::memcpy(numbers.data(), data, numbers.size() * sizeof(double));
   for (double& v : numbers) {
     if (!std::isfinite(v)) v = 0;
   }
-  const int columns = 1 + kNumDofs;
   const int rows = static_cast<int>(numbers.size() / columns);
-  if (rows < 1) return 0;
   std::vector<double> times(rows);
   for (int i = 0; i < rows; ++i) times[i] = numbers[i * columns];
   std::sort(times.begin(), times.end());

@@ -4,7 +4,8 @@
 set -euo pipefail
 packages=(build-essential cmake pkg-config libosmesa6-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libeigen3-dev
           libopencv-dev libassimp-dev libglm-dev catch2 libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
-          libbenchmark-dev python3-matplotlib time)
+          libbenchmark-dev python3-matplotlib time
+          clang libclang-rt-14-dev)  # clang + libFuzzer runtime: .ci/fuzz.sh (GCC's sanitizer runtimes come with gcc)
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")

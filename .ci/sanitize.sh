@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# CI sanitizer jobs (run by .ci/run after the main tests; also runnable alone):
+#   asan: build-asan with -DSKISKILL_SANITIZE=address,undefined, the module unit tests, the cli
+#         tests and a reduced end-to-end set; any ASan/UBSan/LSan report fails the job.
+#   tsan: build-tsan with -DSKISKILL_SANITIZE=thread, only the skiskill program, run on the --jobs
+#         paths: `skiskill run --jobs 2` on a two-skier ladder, `skiskill sweep --jobs 2` on
+#         tests/small_sweep.yaml; any data race fails the job.
+# Usage: bash .ci/sanitize.sh [asan] [tsan]   (default: both)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$PWD
+jobs=("$@")
+[ ${#jobs[@]} -eq 0 ] && jobs=(asan tsan)
+
+header() { printf '\n==== %s ====\n' "$*"; }
+
+# Unit tests: every case of the modules' Catch2 executables and of the CLI.
+asan_unit='^(common|body|render|scenarios|evaluator|tracker|cli): '
+# Reduced end-to-end set: two scenario files rendered by the program, and the sweep test case that
+# runs a cell end to end.
+asan_e2e='^scenario_file: (paper/expert_a|knobs/smoothness/jerk4) '
+
+asan() {
+  header "sanitizer job: AddressSanitizer + UndefinedBehaviorSanitizer (build-asan)"
+  local start=$SECONDS
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSKISKILL_SANITIZE=address,undefined
+  # Only what the selection below runs (not test_tracking, test_sweep): less to build.
+  cmake --build build-asan -j2 --target skiskill test_common test_body test_render test_scenarios \
+    test_evaluator test_tracker test_cli
+  echo "asan: built in $((SECONDS - start)) s"
+  export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1
+  export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+  export LSAN_OPTIONS="suppressions=$root/.ci/lsan.supp:print_suppressions=0"
+  ctest --test-dir build-asan --output-on-failure -j2 -R "$asan_unit|$asan_e2e"
+  echo "asan: done in $((SECONDS - start)) s"
+}
+
+# Runs build-tsan/skiskill "$@". Exit 0, or 3 (a ranking disagreed: the pipeline ran, which is all
+# this job asks) passes; anything else, a ThreadSanitizer report (exit 66) included, fails.
+tsan_run() {
+  local start=$SECONDS rc=0
+  echo "tsan: skiskill $*"
+  build-tsan/skiskill "$@" || rc=$?
+  echo "tsan: exit $rc after $((SECONDS - start)) s"
+  if [ "$rc" -ne 0 ] && [ "$rc" -ne 3 ]; then
+    echo "tsan: FAILED: skiskill $* exited with $rc" >&2
+    return 1
+  fi
+}
+
+tsan() {
+  header "sanitizer job: ThreadSanitizer on the --jobs paths (build-tsan, skiskill only)"
+  local start=$SECONDS
+  cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSKISKILL_SANITIZE=thread \
+        -DSKISKILL_BUILD_TESTS=OFF
+  cmake --build build-tsan -j2 --target skiskill
+  echo "tsan: built in $((SECONDS - start)) s"
+  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$root/.ci/tsan.supp"
+  local out=build-tsan/runs
+  rm -rf "$out"
+  tsan_run run scenarios/knobs/pairs/smoothness.yaml --jobs 2 --out "$out/run" --no-figures --quiet
+  tsan_run sweep tests/small_sweep.yaml --jobs 2 --out "$out/sweep" --no-figures --quiet
+  echo "tsan: done in $((SECONDS - start)) s"
+}
+
+for job in "${jobs[@]}"; do
+  case "$job" in
+    asan) asan ;;
+    tsan) tsan ;;
+    *) echo "sanitize.sh: unknown job '$job' (asan, tsan)" >&2; exit 2 ;;
+  esac
+done
