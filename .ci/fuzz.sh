@@ -22,7 +22,7 @@ echo "fuzz: built in $((SECONDS - start)) s"
 
 export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
-export SKISKILL_FUZZ_CELL_ASSUME_FIX=1  # fuzz/cell_json_fuzz.cc: fuzz past the known open findings
+export SKISKILL_FUZZ_TOLERATE_OPEN=1  # fuzz past the open findings (fuzz/regressions/README.md)
 ctest --test-dir build-fuzz --output-on-failure -j2 -L fuzz
 
 work=build-fuzz/run

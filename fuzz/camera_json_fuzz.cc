@@ -1,6 +1,12 @@
 // camera.json reader (CameraFromJsonText, what ReadCameraJson does after reading the file).
 // Property: a camera that reads, written with CameraToJson and read again, is bit-identical (size,
 // intrinsics, fps and every entry of cam_from_world).
+//
+// Open finding (fuzz/regressions/README.md): the translation of cam_from_world is recomputed
+// through two inversions and comes back a few ulp off for a rotated camera. Under
+// SKISKILL_FUZZ_TOLERATE_OPEN=1 the translation need only agree to 1e-12 relative.
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "body/camera.h"
@@ -34,6 +40,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const Eigen::Matrix4d a = first.cam_from_world.matrix(), b = second.cam_from_world.matrix();
   for (int r = 0; r < 4; ++r) {
     for (int c = 0; c < 4; ++c) {
+      if (c == 3 && r < 3 && fuzz::TolerateOpenFindings() &&
+          std::abs(a(r, c) - b(r, c)) <= 1e-12 * std::max({1.0, std::abs(a(r, c)), std::abs(b(r, c))}))
+        continue;
       if (!SameBits(a(r, c), b(r, c))) {
         char message[200];
         std::snprintf(message, sizeof(message),

@@ -7,7 +7,7 @@
 // As the code stands, any malformed cell.json crashes: parse and type errors are
 // nlohmann::json::exception, not InputError, and const operator[] on a missing key is an assertion
 // (undefined behaviour under NDEBUG). Those findings are kept in fuzz/regressions/cell_json/open/.
-// With SKISKILL_FUZZ_CELL_ASSUME_FIX=1 (what .ci/fuzz.sh sets) the target models the proposed fix
+// With SKISKILL_FUZZ_TOLERATE_OPEN=1 (what .ci/fuzz.sh sets) the target models the proposed fix
 // instead: parse and type errors become InputError and fields are read with at(), so fuzzing can
 // go on to whatever else is there.
 #include <cstdlib>
@@ -21,10 +21,7 @@ using Json = nlohmann::ordered_json;
 
 namespace {
 
-const bool kAssumeFix = [] {
-  const char* value = std::getenv("SKISKILL_FUZZ_CELL_ASSUME_FIX");
-  return value && std::string(value) == "1";
-}();
+const bool kAssumeFix = fuzz::TolerateOpenFindings();
 
 // cell[key] as WriteResults does it (const operator[]), or at() under the fix.
 const Json& Field(const Json& json, const char* key) { return kAssumeFix ? json.at(key) : json[key]; }

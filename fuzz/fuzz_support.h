@@ -84,6 +84,17 @@ inline std::string_view AsText(const uint8_t* data, size_t size) {
   std::abort();
 }
 
+// SKISKILL_FUZZ_TOLERATE_OPEN=1 (set by .ci/fuzz.sh and the seed CTests): the targets let the
+// open findings of fuzz/regressions/README.md pass, so fuzzing goes on past them to new ones. The
+// regression CTests run without it: each open finding must still fail there.
+inline bool TolerateOpenFindings() {
+  static const bool tolerate = [] {
+    const char* value = std::getenv("SKISKILL_FUZZ_TOLERATE_OPEN");
+    return value && std::string(value) == "1";
+  }();
+  return tolerate;
+}
+
 // Runs `body`; true when it returned, false when it threw the project's InputError or RunError.
 template <typename Body>
 bool Expected(Body&& body) {
