@@ -35,10 +35,16 @@ for target in "${targets[@]}"; do
   artifacts=$work/../artifacts/$target
   mkdir -p "$corpus" "$artifacts"
   bash fuzz/seed_corpus.sh "$target" "$corpus"
+  case "$target" in
+    scenario | ladder | sweep | body_model) dict=(-dict=fuzz/dicts/yaml.dict) ;;
+    trajectory_csv) dict=(-dict=fuzz/dicts/csv.dict) ;;
+    camera_json | cell_json) dict=(-dict=fuzz/dicts/json.dict) ;;
+    *) dict=() ;;
+  esac
   log=$work/$target.log
   rc=0
   build-fuzz/fuzz/fuzz_"$target" "$corpus" -max_total_time="$seconds" -timeout=20 \
-    -rss_limit_mb=2560 -max_len=16384 -print_final_stats=1 -artifact_prefix="$artifacts/" \
+    -rss_limit_mb=2560 -max_len=16384 -print_final_stats=1 -artifact_prefix="$artifacts/" "${dict[@]}" \
     >"$log" 2>&1 || rc=$?
   tail -n 25 "$log"
   last=$(grep -E '^#[0-9]+' "$log" | tail -n 1 || true)

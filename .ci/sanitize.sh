@@ -51,8 +51,9 @@ tsan_run() {
 tsan() {
   header "sanitizer job: ThreadSanitizer on the --jobs paths (build-tsan, skiskill only)"
   local start=$SECONDS
-  cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSKISKILL_SANITIZE=thread \
-        -DSKISKILL_BUILD_TESTS=OFF
+  # -g1: line tables for the reports, less to compile than -g.
+  cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" \
+        -DSKISKILL_SANITIZE=thread -DSKISKILL_BUILD_TESTS=OFF
   cmake --build build-tsan -j2 --target skiskill
   echo "tsan: built in $((SECONDS - start)) s"
   export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$root/.ci/tsan.supp"
