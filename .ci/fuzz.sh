@@ -46,10 +46,11 @@ for target in "${targets[@]}"; do
   build-fuzz/fuzz/fuzz_"$target" "$corpus" -max_total_time="$seconds" -timeout=20 \
     -rss_limit_mb=2560 -max_len=16384 -print_final_stats=1 -artifact_prefix="$artifacts/" "${dict[@]}" \
     >"$log" 2>&1 || rc=$?
-  tail -n 25 "$log"
-  last=$(grep -E '^#[0-9]+' "$log" | tail -n 1 || true)
-  runs=$(grep -E '^stat::number_of_executed_units:' "$log" | awk '{print $2}' || true)
-  speed=$(grep -E '^stat::average_exec_per_sec:' "$log" | awk '{print $2}' || true)
+  # The end of the log without libFuzzer's progress lines: final stats, or the finding.
+  grep -av -E 'NEW_FUNC|^#[0-9]+.*(NEW|REDUCE|pulse)|# Uses: ' "$log" | tail -n 30 || true
+  last=$(grep -aE '^#[0-9]+' "$log" | tail -n 1 || true)
+  runs=$(grep -aE '^stat::number_of_executed_units:' "$log" | awk '{print $2}' || true)
+  speed=$(grep -aE '^stat::average_exec_per_sec:' "$log" | awk '{print $2}' || true)
   cov=$(sed -nE 's/.* cov: ([0-9]+).*/\1/p' <<<"$last")
   ft=$(sed -nE 's/.* ft: ([0-9]+).*/\1/p' <<<"$last")
   summary+=("$(printf '%-22s %10s %8s %7s %7s  %s' "$target" "${runs:-?}" "${speed:-?}" "${cov:-?}" \
