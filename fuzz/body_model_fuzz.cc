@@ -2,6 +2,11 @@
 // workspace, where meshes/ links to the source tree's meshes, so a model naming meshes/*.obj loads
 // them with assimp like the real one. Mesh paths that leave that folder for devices or /proc are
 // skipped (a read of /dev/zero never ends; that is not the YAML reader's business).
+//
+// Open finding (fuzz/regressions/README.md): a missing vector key escapes as YAML::InvalidNode
+// from the error path; under SKISKILL_FUZZ_TOLERATE_OPEN=1 that exception counts as expected.
+#include <yaml-cpp/yaml.h>
+
 #include "body/body_model.h"
 #include "fuzz/fuzz_support.h"
 
@@ -14,7 +19,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;
   const std::string path = fuzz::WriteInput("body/model/fuzz_model.yaml", text);
   BodyModel model;
-  if (!fuzz::Expected([&] { model = LoadBodyModel(path); })) return 0;
+  try {
+    if (!fuzz::Expected([&] { model = LoadBodyModel(path); })) return 0;
+  } catch (const YAML::InvalidNode&) {
+    if (!fuzz::TolerateOpenFindings()) throw;
+    return 0;
+  }
   for (int i = 0; i < kNumParts; ++i) {
     if (i > 0 && (model.parts[i].parent < 0 || model.parts[i].parent >= i))
       fuzz::Fail("LoadBodyModel: a parent does not precede its child");

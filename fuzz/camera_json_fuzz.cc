@@ -6,7 +6,8 @@
 // through two inversions and comes back a few ulp off for a rotated camera. Under
 // SKISKILL_FUZZ_TOLERATE_OPEN=1 the translation need only agree to 1e-5 relative (the reader accepts rotations 1e-6 off
 // orthonormal, which the inversions then spread into the translation). And a whole width or
-// height beyond INT_MAX reaches static_cast<int> (undefined behaviour): skipped.
+// height beyond INT_MAX reaches static_cast<int> (undefined behaviour): skipped. And a number
+// too large for a double (1e4002) escapes the parse as nlohmann::json::out_of_range: expected.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -38,7 +39,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
   }
   Camera first;
-  if (!fuzz::Expected([&] { first = CameraFromJsonText(text, "camera.json"); })) return 0;
+  try {
+    if (!fuzz::Expected([&] { first = CameraFromJsonText(text, "camera.json"); })) return 0;
+  } catch (const nlohmann::json::out_of_range&) {  // open: a number too large to parse (1e4002)
+    if (!fuzz::TolerateOpenFindings()) throw;
+    return 0;
+  }
   const std::string written = CameraToJson(first);
   Camera second;
   try {
