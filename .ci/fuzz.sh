@@ -23,7 +23,7 @@ echo "fuzz: built in $((SECONDS - start)) s"
 export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 export SKISKILL_FUZZ_TOLERATE_OPEN=1  # fuzz past the open findings (fuzz/regressions/README.md)
-ctest --test-dir build-fuzz --output-on-failure -j2 -L fuzz
+ctest --test-dir build-fuzz --output-on-failure -j2 --no-tests=error -L fuzz
 
 work=build-fuzz/run
 rm -rf "$work"

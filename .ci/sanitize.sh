@@ -14,8 +14,9 @@ jobs=("$@")
 
 header() { printf '\n==== %s ====\n' "$*"; }
 
-# Unit tests: every case of the modules' Catch2 executables and of the CLI.
-asan_unit='^(common|body|render|scenarios|evaluator|tracker|cli): '
+# Unit tests: every case of the modules' Catch2 executables and of the CLI (catch_discover_tests
+# names them "common:<case>", the prefix's space lost).
+asan_unit='^(common|body|render|scenarios|evaluator|tracker|cli):'
 # Reduced end-to-end set: two scenario files rendered by the program, and the sweep test case that
 # runs a cell end to end.
 asan_e2e='^scenario_file: (paper/expert_a|knobs/smoothness/jerk4) '
@@ -31,7 +32,7 @@ asan() {
   export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1
   export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
   export LSAN_OPTIONS="suppressions=$root/.ci/lsan.supp:print_suppressions=0"
-  ctest --test-dir build-asan --output-on-failure -j2 -R "$asan_unit|$asan_e2e"
+  ctest --test-dir build-asan --output-on-failure -j2 --no-tests=error -R "$asan_unit|$asan_e2e"
   echo "asan: done in $((SECONDS - start)) s"
 }
 

@@ -3,8 +3,9 @@
 // them with assimp like the real one. Mesh paths that leave that folder for devices or /proc are
 // skipped (a read of /dev/zero never ends; that is not the YAML reader's business).
 //
-// Open finding (fuzz/regressions/README.md): a missing vector key escapes as YAML::InvalidNode
-// from the error path; under SKISKILL_FUZZ_TOLERATE_OPEN=1 that exception counts as expected.
+// Open finding (fuzz/regressions/README.md): yaml-cpp's own exceptions (YAML::InvalidNode for a
+// missing vector key, YAML::BadConversion for a value of the wrong type) escape LoadBodyModel;
+// under SKISKILL_FUZZ_TOLERATE_OPEN=1 any YAML::Exception counts as expected.
 #include <yaml-cpp/yaml.h>
 
 #include "body/body_model.h"
@@ -21,7 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   BodyModel model;
   try {
     if (!fuzz::Expected([&] { model = LoadBodyModel(path); })) return 0;
-  } catch (const YAML::InvalidNode&) {
+  } catch (const YAML::Exception&) {
     if (!fuzz::TolerateOpenFindings()) throw;
     return 0;
   }
