@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "evaluator/evaluator.h"
 #include "fuzz/fuzz_support.h"
 
 using namespace skiskill;
@@ -61,11 +62,12 @@ void WriteResultsOfOneCell(const Json& cell) {
                                "smoothness_resampled_tracked", "smoothness_resampled_truth"})
       tidy << Number(Field(skier, metric).get<double>()) << "\n";
   }
-  // The summary: the cell's factor values against the levels, and each checked preset's agreement.
+  // The summary: the cell's factor values against the levels, and every preset's agreement.
   const bool baseline = Field(Field(cell, "values"), "noise_sigma_grey").get<double>() == 0;
-  for (const char* preset : {"smoothness", "combined"}) {
-    const bool agrees = !Field(cell, "failed").get<bool>() &&
-                        Field(Field(Field(cell, "agreement"), preset), "agrees").get<bool>();
+  for (std::string_view preset : kPresetNames) {
+    const bool agrees =
+        !Field(cell, "failed").get<bool>() &&
+        Field(Field(Field(cell, "agreement"), std::string(preset).c_str()), "agrees").get<bool>();
     tidy << baseline << agrees;
   }
 }
