@@ -3,6 +3,7 @@
 #include <yaml-cpp/depthguard.h>
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -235,13 +236,39 @@ bool YamlMap::Boolean(const char* key, bool fallback) const {
   return value;
 }
 
+// Why `text` is not a one-line UTF-8 text (a control character, a malformed sequence), or "".
+static std::string TextProblem(const std::string& text) {
+  for (size_t i = 0; i < text.size();) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c < 0x20 || c == 0x7f) return "contains a control character (code " + std::to_string(c) + ")";
+    int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xe ? 2 : (c >> 3) == 0x1e ? 3 : -1;
+    if (extra < 0 || (extra > 0 && (c == 0xc0 || c == 0xc1 || c > 0xf4)))
+      return "is not valid UTF-8 (byte " + std::to_string(i) + ")";
+    uint32_t code = extra == 0 ? c : c & (0x3f >> extra);
+    for (int k = 1; k <= extra; ++k) {
+      if (i + k >= text.size() || (static_cast<unsigned char>(text[i + k]) >> 6) != 0x2)
+        return "is not valid UTF-8 (byte " + std::to_string(i) + ")";
+      code = (code << 6) | (static_cast<unsigned char>(text[i + k]) & 0x3f);
+    }
+    const uint32_t smallest[] = {0, 0x80, 0x800, 0x10000};
+    if (code < smallest[extra] || code > 0x10ffff || (code >= 0xd800 && code <= 0xdfff))
+      return "is not valid UTF-8 (byte " + std::to_string(i) + ")";
+    i += extra + 1;
+  }
+  return "";
+}
+
 std::string YamlMap::String(const char* key, const std::string& fallback) const {
   if (!Has(key)) return fallback;
   if (!node_[key].IsScalar()) {
     throw InputError(path_, Where(key),
                      std::string("expected a text value, found ") + KindName(node_[key]));
   }
-  return node_[key].Scalar();
+  // Names and paths end up in file names, comments and messages: one line of UTF-8.
+  const std::string value = node_[key].Scalar();
+  if (const std::string problem = TextProblem(value); !problem.empty())
+    throw InputError(path_, Where(key), "the text " + problem);
+  return value;
 }
 
 std::string YamlMap::Choice(const char* key, const std::string& fallback,

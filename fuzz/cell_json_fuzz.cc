@@ -16,13 +16,14 @@
 
 #include "evaluator/evaluator.h"
 #include "fuzz/fuzz_support.h"
+#include "tools/sweep_command.h"
 
 using namespace skiskill;
 using Json = nlohmann::ordered_json;
 
 namespace {
 
-const bool kAssumeFix = fuzz::TolerateOpenFindings();
+const bool kAssumeFix = true;  // accessed with at(): ParseCellJson has checked every field
 
 // cell[key] as WriteResults does it (const operator[]), or at() under the fix.
 const Json& Field(const Json& json, const char* key) { return kAssumeFix ? json.at(key) : json[key]; }
@@ -77,16 +78,13 @@ void WriteResultsOfOneCell(const Json& cell) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(fuzz::AsText(data, size));
   fuzz::Expected([&] {
-    try {
-      std::vector<Json> cells = {Json::parse(text), Json::parse(text)};  // ReadCells: two cells
-      std::sort(cells.begin(), cells.end(), [](const Json& a, const Json& b) {
-        return Field(a, "index") < Field(b, "index");
-      });
-      for (const Json& cell : cells) WriteResultsOfOneCell(cell);
-    } catch (const nlohmann::json::exception& e) {
-      if (!kAssumeFix) throw;
-      throw InputError("cell.json", "", e.what());  // the proposed fix
-    }
+    // The real reader: every field the results use is checked, or InputError. What it accepts,
+    // every access of WriteResults must then take without an exception.
+    const Json cell = ParseCellJson(text, "cell.json", {"noise_sigma_grey"});
+    std::vector<Json> cells = {cell, cell};
+    std::sort(cells.begin(), cells.end(),
+              [](const Json& a, const Json& b) { return a.at("index") < b.at("index"); });
+    for (const Json& c : cells) WriteResultsOfOneCell(c);
   });
   return 0;
 }

@@ -234,20 +234,83 @@ Json RunCell(const Sweep& sweep, const SweepCell& cell, const fs::path& cell_dir
   return json;
 }
 
-// A cell.json, parsed; InputError naming the file when it is not one.
-Json ReadCellFile(const fs::path& file) {
-  Json json;
-  try {
-    json = Json::parse(ReadFileOrThrow(file));
-    if (!json.is_object() || !json.at("id").is_string() || !json.at("key").is_string() ||
-        !json.at("failed").is_boolean() || !json.at("values").is_object() ||
-        !json.at("wall_s").is_number()) {
-      throw InputError(file.string(), "", "is not a sweep cell (id, key, failed, values, wall_s)");
+}  // namespace
+
+Json ParseCellJson(const std::string& text, const std::string& path,
+                   const std::vector<std::string>& factors) {
+  Json json = Json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (json.is_discarded()) throw InputError(path, "", "is not JSON (a sweep cell.json)");
+  auto fail = [&](const std::string& field, const std::string& what) -> void {
+    throw InputError(path, "field " + field, what);
+  };
+  auto need = [&](const Json& object, const std::string& where, const char* key,
+                  bool (Json::*is)() const noexcept, const char* kind) -> const Json& {
+    if (!object.is_object()) fail(where, "expected an object");
+    const auto it = object.find(key);
+    const std::string field = where.empty() ? key : where + "." + key;
+    if (it == object.end()) fail(field, std::string("missing (expected ") + kind + ")");
+    if (!((*it).*is)()) fail(field, std::string("expected ") + kind);
+    return *it;
+  };
+  auto finite = [&](const Json& value, const std::string& field) {
+    if (!std::isfinite(value.get<double>())) fail(field, "expected a finite number");
+  };
+  need(json, "", "id", &Json::is_string, "text");
+  need(json, "", "key", &Json::is_string, "text");
+  need(json, "", "index", &Json::is_number_integer, "a whole number");
+  const bool failed = need(json, "", "failed", &Json::is_boolean, "true or false").get<bool>();
+  finite(need(json, "", "wall_s", &Json::is_number, "a number"), "wall_s");
+  const Json& values = need(json, "", "values", &Json::is_object, "an object");
+  for (const std::string& factor : factors)
+    finite(need(values, "values", factor.c_str(), &Json::is_number, "a number"), "values." + factor);
+  if (failed) {
+    need(json, "", "message", &Json::is_string, "text");
+    return json;
+  }
+  const Json& lost = need(json, "", "tracks_lost", &Json::is_array, "a list");
+  for (const Json& name : lost) {
+    if (!name.is_string()) fail("tracks_lost", "expected a list of names");
+  }
+  const Json& agreement = need(json, "", "agreement", &Json::is_object, "an object");
+  for (std::string_view preset : kPresetNames) {
+    const std::string where = "agreement." + std::string(preset);
+    const Json& entry = need(agreement, "agreement", std::string(preset).c_str(),
+                             &Json::is_object, "an object");
+    need(entry, where, "agrees", &Json::is_boolean, "true or false");
+    need(entry, where, "matches_truth", &Json::is_boolean, "true or false");
+    if (entry.contains("kendall_tau")) {
+      finite(need(entry, where, "kendall_tau", &Json::is_number, "a number"), where + ".kendall_tau");
+      finite(need(entry, where, "spearman_rho", &Json::is_number, "a number"),
+             where + ".spearman_rho");
     }
-  } catch (const Json::exception& e) {
-    throw InputError(file.string(), "", std::string("is not a sweep cell: ") + e.what());
+  }
+  for (const Json& skier : need(json, "", "skiers", &Json::is_array, "a list")) {
+    need(skier, "skiers[]", "name", &Json::is_string, "text");
+    if (skier.contains("lost")) {
+      need(skier, "skiers[]", "lost", &Json::is_boolean, "true or false");
+      if (skier["lost"].get<bool>()) continue;
+    }
+    for (const auto& [dof, value] :
+         need(skier, "skiers[]", "velocity_correlation", &Json::is_object, "an object").items()) {
+      if (!value.is_null() && !value.is_number())
+        fail("skiers[].velocity_correlation." + dof, "expected a number or null");
+    }
+    for (const auto& [dof, value] :
+         need(skier, "skiers[]", "velocity_rmse", &Json::is_object, "an object").items()) {
+      if (!value.is_number()) fail("skiers[].velocity_rmse." + dof, "expected a number");
+    }
+    for (const char* metric : {"smoothness_tracked", "smoothness_truth",
+                               "smoothness_resampled_tracked", "smoothness_resampled_truth"})
+      need(skier, "skiers[]", metric, &Json::is_number, "a number");
   }
   return json;
+}
+
+namespace {
+
+// A cell.json of `sweep`, parsed and checked; InputError naming the file when it is not one.
+Json ReadCellFile(const fs::path& file, const Sweep& sweep) {
+  return ParseCellJson(ReadFileOrThrow(file), file.string(), sweep.factors);
 }
 
 // The finished cells of `sweep` in `dir` (cell.json whose key is the cell's key now), by index;
@@ -257,7 +320,7 @@ std::vector<Json> ReadCells(const Sweep& sweep, const fs::path& dir) {
   for (const SweepCell& cell : sweep.cells) {
     const fs::path file = dir / "cells" / cell.id / "cell.json";
     if (!fs::is_regular_file(file)) continue;
-    Json json = ReadCellFile(file);
+    Json json = ReadCellFile(file, sweep);
     if (json["key"] == cell.key && json["id"] == cell.id) cells[cell.index] = std::move(json);
   }
   return cells;
@@ -616,7 +679,7 @@ void MergeSweep(const std::string& sweep_path, const std::vector<std::string>& s
     for (const auto& entry : fs::directory_iterator(fs::path(dir) / "cells")) {
       const fs::path file = entry.path() / "cell.json";
       if (!fs::is_regular_file(file)) continue;
-      const Json json = ReadCellFile(file);
+      const Json json = ReadCellFile(file, sweep);
       const std::string id = json["id"].get<std::string>();
       const auto cell = std::find_if(sweep.cells.begin(), sweep.cells.end(),
                                      [&](const SweepCell& c) { return c.id == id; });

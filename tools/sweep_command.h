@@ -5,6 +5,7 @@
 #pragma once
 
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,12 @@ struct SweepSummary {
   std::vector<FailedCell> failed;  // cells that could not be computed; rerun on the next run
   double wall_s = 0;
 };
+
+// A sweep's cells/ID/cell.json from `text`, with every field the results are made of checked
+// (types, finite numbers, every preset, each of `factors`). Throws InputError naming `path` and
+// the field.
+nlohmann::ordered_json ParseCellJson(const std::string& text, const std::string& path,
+                                     const std::vector<std::string>& factors);
 
 // Runs the sweep's cells into out_dir/cells/ID/ (a finished cell whose key is unchanged is not run
 // again; a failed one is), then writes out_dir/sweep.csv (tidy: cell, factors, skier, metric,
