@@ -240,8 +240,13 @@ bool YamlMap::Boolean(const char* key, bool fallback) const {
 static std::string TextProblem(const std::string& text) {
   for (size_t i = 0; i < text.size();) {
     const unsigned char c = static_cast<unsigned char>(text[i]);
-    if (c < 0x20 || c == 0x7f) return "contains a control character (code " + std::to_string(c) + ")";
-    int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xe ? 2 : (c >> 3) == 0x1e ? 3 : -1;
+    if (c < 0x20 || c == 0x7f)
+      return "contains a control character (code " + std::to_string(c) + ")";
+    int extra = c < 0x80           ? 0
+                : (c >> 5) == 0x6  ? 1
+                : (c >> 4) == 0xe  ? 2
+                : (c >> 3) == 0x1e ? 3
+                                   : -1;
     if (extra < 0 || (extra > 0 && (c == 0xc0 || c == 0xc1 || c > 0xf4)))
       return "is not valid UTF-8 (byte " + std::to_string(i) + ")";
     uint32_t code = extra == 0 ? c : c & (0x3f >> extra);

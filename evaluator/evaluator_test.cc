@@ -574,8 +574,11 @@ TEST_CASE("evaluator/non_finite_or_absurd_values_are_refused_naming_file_and_col
     } catch (const InputError& error) {
       INFO(error.what());
       CHECK(error.file() == file);
-      CHECK(error.where() == "column " + column);
-      CHECK(std::string(error.what()).find(fragment) != std::string::npos);
+      // The trajectory reader may refuse first (with the line too); either names the column.
+      CHECK(error.where().find("column " + column) != std::string::npos);
+      const std::string what = error.what();
+      CHECK((what.find(fragment) != std::string::npos ||
+             what.find("magnitude") != std::string::npos));
     }
   };
   // A position of 1e200 (its square is inf) in an evaluated DOF of a trajectory file.

@@ -26,7 +26,9 @@ namespace {
 const bool kAssumeFix = true;  // accessed with at(): ParseCellJson has checked every field
 
 // cell[key] as WriteResults does it (const operator[]), or at() under the fix.
-const Json& Field(const Json& json, const char* key) { return kAssumeFix ? json.at(key) : json[key]; }
+const Json& Field(const Json& json, const char* key) {
+  return kAssumeFix ? json.at(key) : json[key];
+}
 
 std::string Number(double value) {  // tools/sweep_command.cc's
   std::ostringstream out;

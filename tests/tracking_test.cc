@@ -20,6 +20,7 @@ TrackAccuracy RenderAndTrack(const Scenario& scenario, const std::string& tag) {
   const fs::path frames = fs::temp_directory_path() / ("skiskill_fly_" + tag);
   const fs::path track = fs::temp_directory_path() / ("skiskill_fly_" + tag + "_track");
   fs::remove_all(frames);
+  fs::remove_all(track);
   fs::create_directories(frames);
   const GeneratedMotion truth = Generate(scenario, DefaultModelForTests());
   RenderScenarioInto(scenario, truth, DefaultModelForTests(), DefaultGlBackend(), false, 0,

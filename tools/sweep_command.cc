@@ -262,7 +262,8 @@ Json ParseCellJson(const std::string& text, const std::string& path,
   finite(need(json, "", "wall_s", &Json::is_number, "a number"), "wall_s");
   const Json& values = need(json, "", "values", &Json::is_object, "an object");
   for (const std::string& factor : factors)
-    finite(need(values, "values", factor.c_str(), &Json::is_number, "a number"), "values." + factor);
+    finite(need(values, "values", factor.c_str(), &Json::is_number, "a number"),
+           "values." + factor);
   if (failed) {
     need(json, "", "message", &Json::is_string, "text");
     return json;
@@ -274,12 +275,13 @@ Json ParseCellJson(const std::string& text, const std::string& path,
   const Json& agreement = need(json, "", "agreement", &Json::is_object, "an object");
   for (std::string_view preset : kPresetNames) {
     const std::string where = "agreement." + std::string(preset);
-    const Json& entry = need(agreement, "agreement", std::string(preset).c_str(),
-                             &Json::is_object, "an object");
+    const Json& entry =
+        need(agreement, "agreement", std::string(preset).c_str(), &Json::is_object, "an object");
     need(entry, where, "agrees", &Json::is_boolean, "true or false");
     need(entry, where, "matches_truth", &Json::is_boolean, "true or false");
     if (entry.contains("kendall_tau")) {
-      finite(need(entry, where, "kendall_tau", &Json::is_number, "a number"), where + ".kendall_tau");
+      finite(need(entry, where, "kendall_tau", &Json::is_number, "a number"),
+             where + ".kendall_tau");
       finite(need(entry, where, "spearman_rho", &Json::is_number, "a number"),
              where + ".spearman_rho");
     }
