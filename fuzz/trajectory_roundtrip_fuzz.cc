@@ -18,6 +18,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::vector<double> numbers(size / sizeof(double));
   std::memcpy(numbers.data(), data, numbers.size() * sizeof(double));
   for (double& v : numbers) {
+    // The reader's domain (common/trajectory.h): finite and at most kMaxTrajectoryMagnitude.
+    if (!std::isfinite(v) || std::abs(v) > kMaxTrajectoryMagnitude) v = std::fmod(v, kMaxTrajectoryMagnitude);
     if (!std::isfinite(v)) v = 0;
   }
   const int rows = static_cast<int>(numbers.size() / columns);
