@@ -48,3 +48,8 @@ add_test(NAME "slurm_script: runs as written with no Slurm variables set"
          COMMAND /bin/sh -c "rm -rf slurm_shards && SKISKILL=$<TARGET_FILE:skiskill> bash ${PROJECT_SOURCE_DIR}/tools/slurm_sweep.sbatch ${PROJECT_SOURCE_DIR}/tests/tiny_sweep.yaml slurm_shards && test -f slurm_shards/0/summary.json && rm -rf slurm_shards"
          WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 set_tests_properties("slurm_script: runs as written with no Slurm variables set" PROPERTIES TIMEOUT 300)
+
+# Every subcommand, bad input by the table: exit 2, the message names the input, no output.
+skiskill_add_test(NAME bad_input SRCS bad_input_test.cc DEPS skiskill_common)
+add_dependencies(test_bad_input skiskill)
+target_compile_definitions(test_bad_input PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>")

@@ -30,7 +30,8 @@ std::function<int()> DefineRunCommand(CLI::App* app) {
   app->add_option("ladder", request->ladder_path,
                   "ladder file (default: the built-in paper ladder)");
   app->add_option("--out", request->out_dir, "output folder")->capture_default_str();
-  app->add_option("--jobs", request->jobs, "skiers in parallel (default: the number of cores)");
+  app->add_option("--jobs", request->jobs, "skiers in parallel (default: the number of cores)")
+      ->check(CLI::Range(0, 256));
   app->add_option("--backend", *backend, "GL backend: egl or osmesa")->capture_default_str();
   app->add_flag("--keep-frames", request->keep_frames, "keep each skier's rendered frames");
   app->add_flag("--no-figures", *no_figures, "skip the PNG figures and report.html");
@@ -81,7 +82,8 @@ std::function<int()> DefineSweepCommand(CLI::App* app) {
   app->add_option("sweep", request->sweep_path, "sweep file (YAML)");
   app->add_option("--out", request->out_dir,
                   "output folder (a finished cell there is not run again)");
-  app->add_option("--jobs", request->jobs, "cells in parallel (default: the number of cores)");
+  app->add_option("--jobs", request->jobs, "cells in parallel (default: the number of cores)")
+      ->check(CLI::Range(0, 256));
   app->add_option("--shard", *shard, "i/N: run every N-th cell from cell i (for a job array)")
       ->capture_default_str();
   app->add_flag("--no-figures", *no_figures, "skip the PNG figures");
@@ -150,7 +152,8 @@ std::function<int()> DefineRenderCommand(CLI::App* app) {
   app->add_option("--body", request->body_model_path, "body model file")->capture_default_str();
   app->add_option("--backend", *backend, "GL backend: egl or osmesa")->capture_default_str();
   app->add_option("--overlay-every", request->overlay_every,
-                  "write overlay/ (model outline) every N frames");
+                  "write overlay/ (model outline) every N frames")
+      ->check(CLI::Range(0, 1000000));
   app->add_flag("--no-ground-truth", *no_truth, "skip parts/, depth/ and flow/");
   app->add_flag("--force", request->force, kForceHelp);
   app->add_flag("--quiet", *quiet, "no progress lines");
@@ -181,7 +184,8 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
   app->add_option("--camera", request->camera_path, "camera.json for a video file");
   app->add_option("--body", request->body_model_path, "body model file")->capture_default_str();
   app->add_option("--backend", *backend, "GL backend: egl or osmesa")->capture_default_str();
-  app->add_option("--overlay-every", request->overlay_every, "write overlay/ every N frames");
+  app->add_option("--overlay-every", request->overlay_every, "write overlay/ every N frames")
+      ->check(CLI::Range(0, 1000000));
   app->add_option("--levels", o.pyramid_levels, "pyramid levels")->capture_default_str();
   app->add_option("--iterations", o.iterations_per_level,
                   "Gauss-Newton iterations per coarse level")
