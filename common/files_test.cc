@@ -4,12 +4,13 @@
 #include <stdexcept>
 
 #include "common/error.h"
+#include "tests/temp_folder.h"
 
 namespace fs = std::filesystem;
 using namespace skiskill;
 
 TEST_CASE("a file is written whole through a temporary and a rename", "[common]") {
-  const fs::path dir = fs::temp_directory_path() / "skiskill_common_atomic_write";
+  const fs::path dir = TestTemp() / "skiskill_common_atomic_write";
   fs::remove_all(dir);
   fs::create_directories(dir);
   WriteFileAtomically(dir / "a.txt", "first");

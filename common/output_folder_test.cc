@@ -10,6 +10,7 @@
 
 #include "common/error.h"
 #include "common/files.h"
+#include "tests/temp_folder.h"
 
 namespace fs = std::filesystem;
 using namespace skiskill;
@@ -18,7 +19,7 @@ namespace {
 
 // A fresh, empty folder of this test's own under the temp folder.
 fs::path FreshDir(const std::string& test) {
-  const fs::path dir = fs::temp_directory_path() / ("skiskill_output_" + test);
+  const fs::path dir = TestTemp() / ("skiskill_output_" + test);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -68,8 +69,7 @@ long DeadPid() {
 
 }  // namespace
 
-TEST_CASE("a new output appears only when committed, with a marker listing its files",
-          "[common]") {
+TEST_CASE("a new output appears only when committed, with a marker listing its files", "[common]") {
   const fs::path dir = FreshDir("new");
   const fs::path out = dir / "out";
   try {
@@ -170,14 +170,14 @@ TEST_CASE("paths that must never be replaced are refused", "[common]") {
   };
   for (const Case& c : cases) {
     INFO(c.out);
-    const std::string message = InputErrorOf([&] {
-      CheckOutputPath(c.out, {dir / "inputs" / "scenario.yaml"});
-    });
+    const std::string message =
+        InputErrorOf([&] { CheckOutputPath(c.out, {dir / "inputs" / "scenario.yaml"}); });
     CHECK(message.find(c.fragment) != std::string::npos);
   }
   // A folder that lies inside an input folder (tracking a clip into the clip).
-  CHECK(InputErrorOf([&] { CheckOutputPath(dir / "inputs" / "out", {dir / "inputs"}); })
-            .find("lies inside the input") != std::string::npos);
+  CHECK(InputErrorOf([&] {
+          CheckOutputPath(dir / "inputs" / "out", {dir / "inputs"});
+        }).find("lies inside the input") != std::string::npos);
   // The home folder.
   const char* home = std::getenv("HOME");
   const std::string saved_home = home ? home : "";
@@ -255,8 +255,9 @@ TEST_CASE("a store (sweep) is created whole, resumed, and not taken over by anot
   CHECK(InputErrorOf([&] { WriteOutput(out, {"a.txt"}, "x"); }).find("'skiskill sweep'") !=
         std::string::npos);
   WriteOutput(dir / "frames", {"a.txt"}, "x");
-  CHECK(InputErrorOf([&] { OutputStore store(dir / "frames", {"sweep", {}, false}); })
-            .find("'skiskill render'") != std::string::npos);
+  CHECK(InputErrorOf([&] {
+          OutputStore store(dir / "frames", {"sweep", {}, false});
+        }).find("'skiskill render'") != std::string::npos);
   // A folder that is not skiskill's.
   Put(dir / "mine" / "notes.txt", "mine");
   CHECK_FALSE(InputErrorOf([&] { OutputStore store(dir / "mine", {"sweep", {}, false}); }).empty());

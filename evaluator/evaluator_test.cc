@@ -11,6 +11,7 @@
 #include "common/error.h"
 #include "common/trajectory.h"
 #include "evaluator/signal.h"
+#include "tests/temp_folder.h"
 
 namespace fs = std::filesystem;
 using namespace skiskill;
@@ -57,7 +58,7 @@ SkierMotion Synthetic(const std::string& name, double jerk, double lag, int fram
 }
 
 std::string WriteCsv(const Trajectory& trajectory, const std::string& name) {
-  const fs::path path = fs::temp_directory_path() / name;
+  const fs::path path = TestTemp() / name;
   WriteTrajectoryCsv(path, trajectory);
   return path.string();
 }
@@ -145,7 +146,7 @@ TEST_CASE("evaluator/velocity_files_non_uniform_t_is_refused_a_missing_column_na
   velocity.t_s[40] += 0.01;
   CHECK_THROWS_WITH(MotionFromVelocityCsv(WriteCsv(velocity, "skiskill_v2.csv"), "v"),
                     Catch::Contains("not uniformly sampled") && Catch::Contains("line 42"));
-  const fs::path path = fs::temp_directory_path() / "skiskill_v3.csv";
+  const fs::path path = TestTemp() / "skiskill_v3.csv";
   std::ofstream(path) << "t,trunk.tx\n0,1\n0.1,2\n";
   CHECK_THROWS_WITH(MotionFromVelocityCsv(path.string(), "v"),
                     Catch::Contains("missing column 'trunk.ty'"));
@@ -165,7 +166,7 @@ TEST_CASE("evaluator/presets_weigh_eq_12_as_the_paper_does", "[evaluator]") {
 }
 
 TEST_CASE("evaluator/a_weights_file_sets_alpha_and_beta_by_name", "[evaluator]") {
-  const fs::path path = fs::temp_directory_path() / "skiskill_weights.yaml";
+  const fs::path path = TestTemp() / "skiskill_weights.yaml";
   std::ofstream(path) << "alpha: {knee_flexion: 1.0}\nbeta: {trunk.rz: 0.5}\n";
   const Weights w = ReadWeightsFile(path.string());
   CHECK(w.alpha[3] == 1.0);

@@ -8,6 +8,7 @@
 
 #include "common/error.h"
 #include "common/files.h"
+#include "tests/temp_folder.h"
 
 namespace fs = std::filesystem;
 using namespace skiskill;
@@ -36,7 +37,7 @@ TEST_CASE("a rendered sequence has DESIGN.md's folder and files, the same bytes 
   const Trajectory truth = Walk(4, 30);
   std::string first_bytes;
   for (int run = 0; run < 2; ++run) {
-    const fs::path dir = fs::temp_directory_path() / ("skiskill_seq_" + std::to_string(run));
+    const fs::path dir = TestTemp() / ("skiskill_seq_" + std::to_string(run));
     fs::remove_all(dir);
     fs::create_directories(dir);
     SequenceOptions options;
@@ -87,8 +88,7 @@ TEST_CASE("motion blur averages poses across the shutter", "[render]") {
     q[DofIndexOrDie("trunk.ty")] = 3.0 * t;
     return q;
   };
-  const fs::path sharp = fs::temp_directory_path() / "skiskill_sharp",
-                 blurred = fs::temp_directory_path() / "skiskill_blur";
+  const fs::path sharp = TestTemp() / "skiskill_sharp", blurred = TestTemp() / "skiskill_blur";
   for (const fs::path& dir : {sharp, blurred}) {
     fs::remove_all(dir);
     fs::create_directories(dir);

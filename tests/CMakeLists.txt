@@ -53,3 +53,8 @@ set_tests_properties("slurm_script: runs as written with no Slurm variables set"
 skiskill_add_test(NAME bad_input SRCS bad_input_test.cc DEPS skiskill_common)
 add_dependencies(test_bad_input skiskill)
 target_compile_definitions(test_bad_input PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>")
+
+# The same bytes across --jobs values and GL backends.
+skiskill_add_test(NAME determinism SRCS determinism_test.cc DEPS skiskill_common nlohmann_json::nlohmann_json)
+add_dependencies(test_determinism skiskill)
+target_compile_definitions(test_determinism PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>")

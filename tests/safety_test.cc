@@ -16,6 +16,7 @@
 
 #include "common/files.h"
 #include "common/output_folder.h"
+#include "tests/temp_folder.h"
 
 namespace fs = std::filesystem;
 using namespace skiskill;
@@ -24,7 +25,7 @@ namespace {
 
 // This test case's own fresh folder.
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("skiskill_safety_" + name);
+  const fs::path dir = TestTemp() / ("skiskill_safety_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

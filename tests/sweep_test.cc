@@ -7,6 +7,7 @@
 
 #include "common/error.h"
 #include "common/files.h"
+#include "tests/temp_folder.h"
 #include "tools/sweep_command.h"
 
 namespace fs = std::filesystem;
@@ -17,7 +18,7 @@ namespace {
 const std::string kSweep = std::string(SKISKILL_SOURCE_DIR) + "/tests/small_sweep.yaml";
 
 fs::path Fresh(const std::string& name) {
-  const fs::path path = fs::temp_directory_path() / ("skiskill_sweep_" + name);
+  const fs::path path = TestTemp() / ("skiskill_sweep_" + name);
   fs::remove_all(path);
   return path;
 }
@@ -59,7 +60,7 @@ TEST_CASE("a small sweep: the noise-free cell agrees and a rerun is identical", 
   CHECK_THROWS_WITH(
       MergeSweep(kSweep, {s0.string()}, Fresh("half").string(), false, false, nullptr),
       Catch::Contains("1 of the sweep's 2 cells") && Catch::Contains("c001"));
-  CHECK_FALSE(fs::exists(fs::temp_directory_path() / "skiskill_sweep_half"));
+  CHECK_FALSE(fs::exists(TestTemp() / "skiskill_sweep_half"));
   // The same shard twice is refused, not merged with a cell missing and another doubled.
   CHECK_THROWS_WITH(MergeSweep(kSweep, {s0.string(), s0.string()}, Fresh("twice").string(), false,
                                false, nullptr),
@@ -146,7 +147,7 @@ TEST_CASE("sweep factor values outside their key's range are refused by name", "
 }
 
 TEST_CASE("a sweep with an unknown factor is refused with the allowed ones", "[sweep]") {
-  const fs::path path = fs::temp_directory_path() / "skiskill_bad_sweep.yaml";
+  const fs::path path = TestTemp() / "skiskill_bad_sweep.yaml";
   std::ofstream(path) << "ladder: " << SKISKILL_SOURCE_DIR
                       << "/scenarios/paper/ladder.yaml\ngrid:\n  noise: [1]\n";
   CHECK_THROWS_WITH(LoadSweep(path.string()), Catch::Contains("unknown factor 'noise'") &&
@@ -154,7 +155,7 @@ TEST_CASE("a sweep with an unknown factor is refused with the allowed ones", "[s
 }
 
 TEST_CASE("a grid makes every combination, the last factor fastest", "[sweep]") {
-  const fs::path path = fs::temp_directory_path() / "skiskill_grid_sweep.yaml";
+  const fs::path path = TestTemp() / "skiskill_grid_sweep.yaml";
   std::ofstream(path) << "ladder: " << SKISKILL_SOURCE_DIR
                       << "/scenarios/paper/ladder.yaml\ngrid:\n"
                       << "  noise_sigma_grey: [0, 4]\n  fps: [15, 30, 60]\n";

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "scenarios/generator.h"
+#include "tests/temp_folder.h"
 #include "tests/test_support.h"
 #include "tools/accuracy.h"
 #include "tools/ladder.h"
@@ -17,8 +18,8 @@ namespace {
 
 // Renders `scenario` (frames only) and tracks it from its init.csv; returns the accuracy.
 TrackAccuracy RenderAndTrack(const Scenario& scenario, const std::string& tag) {
-  const fs::path frames = fs::temp_directory_path() / ("skiskill_fly_" + tag);
-  const fs::path track = fs::temp_directory_path() / ("skiskill_fly_" + tag + "_track");
+  const fs::path frames = TestTemp() / ("skiskill_fly_" + tag);
+  const fs::path track = TestTemp() / ("skiskill_fly_" + tag + "_track");
   fs::remove_all(frames);
   fs::remove_all(track);
   fs::create_directories(frames);

@@ -1,0 +1,29 @@
+// Each test process's own scratch folder: ctest runs test cases as parallel processes (and two
+// builds may test at once), so every test writes under a name no other process can have. The
+// folder is removed when the process exits.
+#pragma once
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+
+namespace skiskill {
+
+inline const std::filesystem::path& TestTemp() {
+  static const struct Folder {
+    std::filesystem::path path;
+    Folder()
+        : path(std::filesystem::temp_directory_path() /
+               ("skiskill_test_" + std::to_string(getpid()))) {
+      std::filesystem::create_directories(path);
+    }
+    ~Folder() {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
+  } folder;
+  return folder.path;
+}
+
+}  // namespace skiskill
