@@ -1,6 +1,7 @@
 #include "tools/scenario_render.h"
 
 #include <filesystem>
+#include <sstream>
 
 #include "common/error.h"
 #include "common/files.h"
@@ -105,6 +106,15 @@ RenderResult RunRender(const RenderRequest& request, ProgressReporter* progress)
   Camera camera =
       request.camera_path.empty() ? DefaultCamera() : ReadCameraJson(request.camera_path);
   camera.fps = FpsOfUniformTrajectory(truth, request.trajectory_path);
+  // The same work budget as a scenario's: frames x pixels (a 10^6-row file would be ~50 GB).
+  const double work = static_cast<double>(truth.num_frames()) * camera.width * camera.height;
+  if (work > kMaxScenarioWork && !request.force) {
+    std::ostringstream what;
+    what << truth.num_frames() << " frames of " << camera.width << "x" << camera.height
+         << " px = " << work << " pixel samples, past the limit of " << kMaxScenarioWork
+         << " (hours of rendering and tens of GB of frames): pass --force to render it anyway";
+    throw InputError(request.trajectory_path, "", what.str());
+  }
   RenderOptions render_options;
   render_options.backend = request.backend;
   SequenceOptions options;
