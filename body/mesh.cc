@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <assimp/Importer.hpp>
+#include <mutex>
 
 #include "common/error.h"
 
@@ -41,6 +42,10 @@ Eigen::Vector2f EstimateUvExtent(const Mesh& mesh) {
 }  // namespace
 
 Mesh LoadMesh(const std::string& path) {
+  // Assimp's importer shares globals of its library (DefaultIOSystem): two loads on two threads
+  // race (ThreadSanitizer, `sweep --jobs 2`). Meshes load once per body model: one at a time.
+  static std::mutex assimp_mutex;
+  std::lock_guard<std::mutex> lock(assimp_mutex);
   Assimp::Importer importer;
   const aiScene* scene =
       importer.ReadFile(path, aiProcess_Triangulate | aiProcess_GenSmoothNormals |
