@@ -58,6 +58,7 @@ tsan() {
   cmake --build build-tsan -j2 --target skiskill
   echo "tsan: built in $((SECONDS - start)) s"
   export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$root/.ci/tsan.supp"
+  export LP_NUM_THREADS=0  # no llvmpipe worker threads: the threads are skiskill's (.ci/tsan.supp)
   local out=build-tsan/runs
   rm -rf "$out"
   tsan_run run scenarios/knobs/pairs/smoothness.yaml --jobs 2 --out "$out/run" --no-figures --quiet
