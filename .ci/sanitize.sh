@@ -4,7 +4,9 @@
 #         tests and a reduced end-to-end set; any ASan/UBSan/LSan report fails the job.
 #   tsan: build-tsan with -DSKISKILL_SANITIZE=thread, only the skiskill program, run on the --jobs
 #         paths: `skiskill run --jobs 2` on a two-skier ladder, `skiskill sweep --jobs 2` on
-#         tests/small_sweep.yaml; any data race fails the job.
+#         tests/small_sweep.yaml; any data race fails the job, but for those .ci/tsan.supp lists
+#         (inside uninstrumented Mesa/LLVM/OpenCV/GDAL, and one open finding in assimp).
+# LeakSanitizer: .ci/lsan.supp suppresses the 480 bytes Mesa keeps under OSMesaMakeCurrent.
 # Usage: bash .ci/sanitize.sh [asan] [tsan]   (default: both)
 set -euo pipefail
 cd "$(dirname "$0")/.."
