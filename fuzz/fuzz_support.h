@@ -20,6 +20,8 @@
 #include <string>
 #include <string_view>
 
+#include <yaml-cpp/yaml.h>
+
 #include "common/error.h"
 
 namespace skiskill::fuzz {
@@ -104,6 +106,9 @@ bool Expected(Body&& body) {
   } catch (const InputError&) {
     return false;
   } catch (const RunError&) {
+    return false;
+  } catch (const YAML::Exception&) {  // open finding 8 (and 6): yaml-cpp's exceptions escape
+    if (!TolerateOpenFindings()) throw;
     return false;
   }
 }
