@@ -2,12 +2,8 @@
 // workspace, where meshes/ links to the source tree's meshes, so a model naming meshes/*.obj loads
 // them with assimp like the real one. Mesh paths that leave that folder for devices or /proc are
 // skipped (a read of /dev/zero never ends; that is not the YAML reader's business).
-//
-// Open finding (fuzz/regressions/README.md): yaml-cpp's own exceptions (YAML::InvalidNode for a
-// missing vector key, YAML::BadConversion for a value of the wrong type) escape LoadBodyModel;
-// under SKISKILL_FUZZ_TOLERATE_OPEN=1 any YAML::Exception counts as expected.
-#include <yaml-cpp/yaml.h>
-
+// Anything but InputError or RunError escaping LoadBodyModel is a finding (yaml-cpp's own
+// exceptions did: fuzz/regressions/body_model/).
 #include "body/body_model.h"
 #include "fuzz/fuzz_support.h"
 
@@ -20,12 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;
   const std::string path = fuzz::WriteInput("body/model/fuzz_model.yaml", text);
   BodyModel model;
-  try {
-    if (!fuzz::Expected([&] { model = LoadBodyModel(path); })) return 0;
-  } catch (const YAML::Exception&) {
-    if (!fuzz::TolerateOpenFindings()) throw;
-    return 0;
-  }
+  if (!fuzz::Expected([&] { model = LoadBodyModel(path); })) return 0;
   for (int i = 0; i < kNumParts; ++i) {
     if (i > 0 && (model.parts[i].parent < 0 || model.parts[i].parent >= i))
       fuzz::Fail("LoadBodyModel: a parent does not precede its child");

@@ -1,15 +1,9 @@
-// A sweep's cells/<id>/cell.json, as `skiskill sweep` (and `sweep --merge`) reads it back:
-// tools/sweep_command.cc has no public entry point for it (ReadCells and WriteResults are file
-// static), so this target repeats what they do to a cell: nlohmann::ordered_json::parse of the
-// text, the sort by ["index"], and every field access of WriteResults and of the summary, on a
-// const cell, for a sweep with the one factor noise_sigma_grey (tests/small_sweep.yaml).
-//
-// As the code stands, any malformed cell.json crashes: parse and type errors are
-// nlohmann::json::exception, not InputError, and const operator[] on a missing key is an assertion
-// (undefined behaviour under NDEBUG). Those findings are kept in fuzz/regressions/cell_json/open/.
-// With SKISKILL_FUZZ_TOLERATE_OPEN=1 (what .ci/fuzz.sh sets) the target models the proposed fix
-// instead: parse and type errors become InputError and fields are read with at(), so fuzzing can
-// go on to whatever else is there.
+// A sweep's cells/<id>/cell.json as `skiskill sweep` and `sweep merge` read it back: through
+// ParseCellJson (tools/sweep_command.h), which checks every field the results use, or throws
+// InputError. Property: what it accepts, every field access of WriteResults and of the summary
+// (repeated here with at(), for a sweep with the one factor noise_sigma_grey) takes without an
+// exception. Malformed cells once crashed the program (a heap-use-after-free in sweep merge):
+// fuzz/regressions/cell_json/.
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <sstream>

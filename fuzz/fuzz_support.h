@@ -107,9 +107,6 @@ bool Expected(Body&& body) {
     return false;
   } catch (const RunError&) {
     return false;
-  } catch (const YAML::Exception&) {  // open finding 8 (and 6): yaml-cpp's exceptions escape
-    if (!TolerateOpenFindings()) throw;
-    return false;
   }
 }
 

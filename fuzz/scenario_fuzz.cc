@@ -1,34 +1,18 @@
 // Scenario YAML reader (LoadScenario). Property: a scenario that loads, written with
 // ScenarioToYaml and loaded again, is the same scenario (the same ScenarioToYaml text, which holds
 // every field at 17 significant digits).
-//
-// Open findings (fuzz/regressions/README.md): a control character (newline) in the name breaks
-// the comment line ScenarioToYaml starts with; bytes that are not UTF-8 come back changed. Under
-// SKISKILL_FUZZ_TOLERATE_OPEN=1, scenarios with such strings skip the round trip.
+// (A newline in the name, or bytes that are not UTF-8, broke it: text values are now refused
+// unless they are one line of UTF-8; fuzz/regressions/scenario/.)
 #include "fuzz/fuzz_support.h"
 #include "scenarios/scenario.h"
 
 using namespace skiskill;
 
-namespace {
-
-// Printable ASCII only: what the open findings above do not touch.
-bool PlainAscii(const std::string& text) {
-  for (unsigned char c : text) {
-    if (c < 0x20 || c >= 0x7f) return false;
-  }
-  return true;
-}
-
-}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = fuzz::WriteInput("scenario.yaml", fuzz::AsText(data, size));
   Scenario first;
   if (!fuzz::Expected([&] { first = LoadScenario(path); })) return 0;
-  if (fuzz::TolerateOpenFindings() &&
-      !(PlainAscii(first.name) && PlainAscii(first.render.texture_image)))
-    return 0;
   const std::string text = ScenarioToYaml(first);
   const std::string again_path = fuzz::WriteInput("scenario.resolved.yaml", text);
   Scenario second;
