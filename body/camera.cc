@@ -1,5 +1,6 @@
 #include "body/camera.h"
 
+#include <Eigen/SVD>
 #include <charconv>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -210,6 +211,13 @@ Camera CameraFromJsonText(const std::string& text, const std::string& path) {
     throw InputError(path, "field world_from_cam.rotation",
                      "not a rotation (orthonormal within 1e-6, det +1): |R^T R - I| = " +
                          Text(error) + ", det " + Text(r.determinant()));
+  }
+  // Accepted within 1e-6, used exactly: the nearest rotation (U V^T of the SVD), so that the pose's
+  // inverse (a transpose) is exact and a camera written back reads to the same pose to rounding,
+  // not to 1e-6.
+  if (error > 1e-14) {  // (an orthonormal matrix to rounding is kept as it is, bit for bit)
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    world_from_cam.linear() = svd.matrixU() * svd.matrixV().transpose();
   }
   camera.cam_from_world = world_from_cam.inverse();
   return camera;

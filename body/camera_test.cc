@@ -151,3 +151,18 @@ TEST_CASE("a camera cannot look at its own centre", "[body]") {
   CHECK_THROWS_AS(CamFromWorldLookAt({1, 2, 3}, {1, 2, 3}), RunError);
   CHECK_THROWS_AS(CamFromWorldLookAt({1, 2, 3}, {1, 2, NAN}), RunError);
 }
+
+TEST_CASE("a rotation read a little off orthonormal is used as the nearest rotation", "[body]") {
+  // 3e-7 off: accepted (within 1e-6), and then exact, so that writing it back gives the same pose.
+  const std::string text =
+      R"({"width": 640, "height": 480, "fx": 1600, "fy": 1600, "cx": 319.5, "cy": 239.5, "fps": 30,
+ "world_from_cam": {"rotation": [[0, 0.6000003, -0.8], [1, 0, 0], [0, -0.8, -0.6]],
+                    "translation": [12.0, 1.5, 3.2]}})";
+  const Camera first = CameraFromJsonText(text, "camera.json");
+  const Eigen::Matrix3d r = first.cam_from_world.linear();
+  CHECK((r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-14);
+  CHECK(first.CentreInWorld().isApprox(Eigen::Vector3d(12.0, 1.5, 3.2), 1e-12));
+  const Camera second = CameraFromJsonText(CameraToJson(first), "written");
+  CHECK((second.cam_from_world.matrix() - first.cam_from_world.matrix()).cwiseAbs().maxCoeff() <
+        1e-12);
+}

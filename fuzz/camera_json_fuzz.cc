@@ -1,18 +1,15 @@
 // camera.json reader (CameraFromJsonText, what ReadCameraJson does after reading the file).
-// Property: a camera that reads, written with CameraToJson and read again, is bit-identical (size,
-// intrinsics, fps and every entry of cam_from_world).
-//
-// Open finding (fuzz/regressions/README.md): the translation of cam_from_world is recomputed
-// through two inversions and comes back a few ulp off for a rotated camera. Under
-// SKISKILL_FUZZ_TOLERATE_OPEN=1 the translation need only agree to 1e-5 relative (the reader accepts rotations 1e-6 off
-// orthonormal, which the inversions then spread into the translation). And a whole width or
-// height beyond INT_MAX reaches static_cast<int> (undefined behaviour): skipped. And a number
-// too large for a double (1e4002) escapes the parse as nlohmann::json::out_of_range: expected.
+// Property: a camera that reads, written with CameraToJson and read again, is the same camera:
+// size, intrinsics and fps bit-identical, and every entry of cam_from_world equal to 1e-12
+// relative. (The file holds world_from_cam, the program cam_from_world: the translation passes
+// through two inversions and may come back a few ulp off, which no bit-exact test can demand. The
+// reader used to keep a rotation up to 1e-6 off orthonormal, so that the inversions moved the
+// camera centre by up to 1e-6 relative:
+// fuzz/regressions/camera_json/rotated-translation-drifts.json. It now uses the nearest rotation.)
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstring>
-
-#include <climits>
 #include <nlohmann/json.hpp>
 
 #include "body/camera.h"
@@ -28,23 +25,8 @@ bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) =
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(fuzz::AsText(data, size));
-  if (fuzz::TolerateOpenFindings()) {
-    const nlohmann::json json = nlohmann::json::parse(text, nullptr, false);
-    if (json.is_object()) {
-      for (const char* key : {"width", "height"}) {
-        if (json.contains(key) && json[key].is_number() &&
-            std::abs(json[key].get<double>()) > static_cast<double>(INT_MAX))
-          return 0;
-      }
-    }
-  }
   Camera first;
-  try {
-    if (!fuzz::Expected([&] { first = CameraFromJsonText(text, "camera.json"); })) return 0;
-  } catch (const nlohmann::json::out_of_range&) {  // open: a number too large to parse (1e4002)
-    if (!fuzz::TolerateOpenFindings()) throw;
-    return 0;
-  }
+  if (!fuzz::Expected([&] { first = CameraFromJsonText(text, "camera.json"); })) return 0;
   const std::string written = CameraToJson(first);
   Camera second;
   try {
@@ -61,14 +43,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const Eigen::Matrix4d a = first.cam_from_world.matrix(), b = second.cam_from_world.matrix();
   for (int r = 0; r < 4; ++r) {
     for (int c = 0; c < 4; ++c) {
-      if (c == 3 && r < 3 && fuzz::TolerateOpenFindings() &&
-          std::abs(a(r, c) - b(r, c)) <= 1e-5 * std::max({1.0, std::abs(a(r, c)), std::abs(b(r, c))}))
-        continue;
-      if (!SameBits(a(r, c), b(r, c))) {
+      if (!(std::abs(a(r, c) - b(r, c)) <=
+            1e-12 * std::max({1.0, std::abs(a(r, c)), std::abs(b(r, c))}))) {
         char message[200];
         std::snprintf(message, sizeof(message),
-                      "camera round trip: cam_from_world(%d, %d) %.17g became %.17g", r, c,
-                      a(r, c), b(r, c));
+                      "camera round trip: cam_from_world(%d, %d) %.17g became %.17g", r, c, a(r, c),
+                      b(r, c));
         fuzz::Fail(message + ("\n" + written));
       }
     }
