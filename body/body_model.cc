@@ -78,7 +78,7 @@ BodyModel LoadBodyModel(const std::string& path) {
       if (c == kNumJointCoordinates || !dof) {
         throw InputError(
             path, node.ItemWhere("dofs", i),
-            "'" + coordinate + "' is not one of DESIGN.md's 22 parameters for " + name);
+            "'" + coordinate + "' is not one of docs/contracts.md's 22 parameters for " + name);
       }
       if (part.dof[c] >= 0)
         throw InputError(path, node.ItemWhere("dofs", i), "'" + coordinate + "' listed twice");

@@ -1,5 +1,5 @@
-// The articulated skier (DESIGN.md "World, camera, body"): an immutable BodyModel (tree, joint
-// offsets, limits, meshes) beside a scratch BodyData (part poses, joint axes) that
+// The articulated skier (docs/contracts.md "World, camera, body"): an immutable BodyModel (tree,
+// joint offsets, limits, meshes) beside a scratch BodyData (part poses, joint axes) that
 // ForwardKinematics fills and PointJacobian reads. Nothing here allocates per call.
 #pragma once
 
@@ -54,7 +54,7 @@ struct BodyModel {
 
 // Loads a body model file (YAML, see body/model/skier.yaml) and its meshes. Throws InputError
 // naming the file and field: an unknown part or DOF, a part without a parent, a DOF set that is
-// not DESIGN.md's 22, a limit with lower > upper, an unreadable mesh.
+// not docs/contracts.md's 22, a limit with lower > upper, an unreadable mesh.
 BodyModel LoadBodyModel(const std::string& path);
 
 // body/model/skier.yaml in the source tree (compiled in).
@@ -69,7 +69,7 @@ struct BodyData {
   std::array<Eigen::Vector3d, kNumDofs> origin_in_world;
 };
 
-// Each part's pose in W for the 22 parameters q (DESIGN.md order).
+// Each part's pose in W for the 22 parameters q (docs/contracts.md order).
 void ForwardKinematics(const BodyModel& model, const DofVector& q, BodyData* data);
 
 // d(point_in_world)/dq for a point fixed on `part`, at the pose last given to ForwardKinematics
@@ -83,7 +83,7 @@ Eigen::Matrix3d RotationZyx(double rz, double ry, double rx);
 // Index of a part name in kPartNames, or -1.
 int PartIndex(std::string_view name);
 
-// The first DOF (in DESIGN.md order) of q outside its limits, or -1.
+// The first DOF (in docs/contracts.md order) of q outside its limits, or -1.
 int FirstDofOutsideLimits(const BodyModel& model, const DofVector& q, double tolerance = 1e-9);
 
 // q with every DOF clamped into its limits.

@@ -39,7 +39,8 @@ Eigen::Vector3d FootInWorld(const DofVector& q, const char* lower_leg) {
 
 }  // namespace
 
-TEST_CASE("the default model has DESIGN.md's parts, DOFs and a few thousand triangles", "[body]") {
+TEST_CASE("the default model has docs/contracts.md's parts, DOFs and a few thousand triangles",
+          "[body]") {
   const BodyModel& model = DefaultModelForTests();
   CHECK(model.parts[PartIndex("r_lower_leg")].parent == PartIndex("r_upper_leg"));
   CHECK(model.parts[PartIndex("l_upper_arm")].joint_in_parent.isApprox(
@@ -156,7 +157,7 @@ TEST_CASE("a malformed body model file is refused with file and field", "[body]"
     copy.replace(copy.find(from), from.size(), to);
     return copy;
   };
-  expect_error(replaced("dofs: [ry]", "dofs: [ry, rx]"), "not one of DESIGN.md's 22");
+  expect_error(replaced("dofs: [ry]", "dofs: [ry, rx]"), "not one of docs/contracts.md's 22");
   expect_error(replaced("l_lower_leg.ry: [0.0, 2.5]", "l_lower_leg.ry: [2.5, 0.0]"),
                "line 77, field limits.l_lower_leg.ry: the lower limit must be below the upper");
   expect_error(replaced("l_lower_leg.ry: [0.0, 2.5]", "l_lower_leg.ry: [1.0, 1.0]"),

@@ -1,5 +1,6 @@
-// Pinhole camera (DESIGN.md): OpenCV's camera frame (x right, y down, z forward), no distortion,
-// with its pose in W and the frame rate of the sequence it films. camera.json reads and writes it.
+// Pinhole camera (docs/contracts.md): OpenCV's camera frame (x right, y down, z forward), no
+// distortion, with its pose in W and the frame rate of the sequence it films. camera.json reads and
+// writes it.
 #pragma once
 
 #include <Eigen/Core>
@@ -35,7 +36,7 @@ struct Camera {
   Camera HalvedForPyramid() const;
 };
 
-// DESIGN.md's default: at W (15, 0, 0.9), looking along -x; 640x480, f = 1600 px.
+// docs/contracts.md's default: at W (15, 0, 0.9), looking along -x; 640x480, f = 1600 px.
 Camera DefaultCamera();
 
 // A camera at `centre_in_world` looking at `target_in_world` with no roll (image down = -z_W as

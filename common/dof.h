@@ -1,5 +1,5 @@
-// The 22 motion parameters of DESIGN.md (Table 1 of the paper): names, order and the groups the
-// evaluator scores. This is the one vocabulary every layer shares.
+// The 22 motion parameters of docs/contracts.md (Table 1 of the paper): names, order and the groups
+// the evaluator scores. This is the one vocabulary every layer shares.
 #pragma once
 
 #include <array>

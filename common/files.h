@@ -1,4 +1,5 @@
-// Whole-or-nothing output (DESIGN.md: every file a command writes is written whole or not at all).
+// Whole-or-nothing output (docs/contracts.md: every file a command writes is written whole or not
+// at all).
 #pragma once
 
 #include <filesystem>

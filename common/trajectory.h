@@ -1,5 +1,6 @@
-// Trajectory and velocity CSV files (DESIGN.md, "Files"): header `t,` then the 22 DOF names in any
-// order; one row per frame; t in seconds, strictly increasing; metres and radians (or their rates).
+// Trajectory and velocity CSV files (docs/contracts.md, "Files"): header `t,` then the 22 DOF names
+// in any order; one row per frame; t in seconds, strictly increasing; metres and radians (or their
+// rates).
 #pragma once
 
 #include <Eigen/Core>

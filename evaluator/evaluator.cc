@@ -13,8 +13,8 @@
 namespace skiskill {
 namespace {
 
-// DESIGN.md's default leg, for the stance and centring criteria: hips at (0, +-0.09, 0) of the
-// pelvis, thigh 0.42 m, shank with foot 0.45 m.
+// docs/contracts.md's default leg, for the stance and centring criteria: hips at (0, +-0.09, 0) of
+// the pelvis, thigh 0.42 m, shank with foot 0.45 m.
 constexpr double kHipHalfWidth_m = 0.09, kThigh_m = 0.42, kShank_m = 0.45;
 // Scales of the criteria that are ratios to a reference (see evaluator/README.md).
 constexpr double kCentringScale_m = 0.10;

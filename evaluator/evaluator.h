@@ -1,6 +1,6 @@
 // Skill scores from motion series (section 8 of the paper, and the criteria of its Table 2 that it
-// left out), rankings and their agreement with an expected order. Knows nothing but DESIGN.md's
-// DOF names: the series may come from the truth, a tracker or motion capture.
+// left out), rankings and their agreement with an expected order. Knows nothing but
+// docs/contracts.md's DOF names: the series may come from the truth, a tracker or motion capture.
 #pragma once
 
 #include <Eigen/Core>
@@ -165,7 +165,7 @@ EvaluationReport Evaluate(const std::vector<SkierMotion>& motions, const Evaluat
 const std::vector<std::string>* FindRanking(const EvaluationReport& report,
                                             std::string_view preset);
 
-// DESIGN.md's report shape (extra fields beside the required ones). Nulls, never NaN.
+// docs/contracts.md's report shape (extra fields beside the required ones). Nulls, never NaN.
 nlohmann::ordered_json ReportToJson(const EvaluationReport& report);
 // One row per skier: name, the presets' scores, the 4 similarities, the 11 ratios, the 7 criteria.
 std::string ReportToCsv(const EvaluationReport& report);

@@ -1,5 +1,5 @@
-// Renders a whole trajectory into DESIGN.md's frames folder: frames/, parts/, depth/, flow/,
-// camera.json, truth.csv (and overlay/ when asked).
+// Renders a whole trajectory into docs/contracts.md's frames folder: frames/, parts/, depth/,
+// flow/, camera.json, truth.csv (and overlay/ when asked).
 //
 // File formats (frame i is at t = i / fps; names are %06d):
 //   frames/i.png   8-bit grey

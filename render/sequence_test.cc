@@ -29,7 +29,7 @@ Trajectory Walk(int frames, double fps) {
 
 }  // namespace
 
-TEST_CASE("a rendered sequence has DESIGN.md's folder and files, the same bytes twice",
+TEST_CASE("a rendered sequence has docs/contracts.md's folder and files, the same bytes twice",
           "[render]") {
   const BodyModel model = LoadBodyModel(DefaultBodyModelPath());
   Camera camera = DefaultCamera();

@@ -176,7 +176,7 @@ Scenario LoadScenario(const std::string& path, bool force_budget) {
     const std::optional<int> dof = DofIndex(name);
     if (!dof)
       throw InputError(path, dofs.Where(name.c_str()),
-                       "unknown DOF '" + name + "' (DESIGN.md's 22 names)");
+                       "unknown DOF '" + name + "' (docs/contracts.md's 22 names)");
     const YamlMap motion = dofs.Map(name.c_str());
     motion.AllowOnly({"mean", "harmonics"});
     const double range = IsTranslationDof(*dof) ? 200.0 : 3.2;

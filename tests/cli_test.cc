@@ -83,7 +83,7 @@ std::string Write(const std::string& name, const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("render --trajectory writes DESIGN.md's frames folder", "[cli]") {
+TEST_CASE("render --trajectory writes docs/contracts.md's frames folder", "[cli]") {
   const std::string trajectory = Write("walk.csv", TrajectoryText(3));
   const fs::path out = Scratch("walk_out");
   const Result r = Skiskill("render --trajectory " + trajectory + " --out " + out.string() +
@@ -167,7 +167,8 @@ TEST_CASE("the paper ladder's ground truth ranks as expected by smoothness and c
         std::vector<std::string>{"expert_b", "expert_a", "beginner", "intermediate"});
 }
 
-TEST_CASE("evaluate takes skiers in command-line order and prints DESIGN.md's JSON", "[cli]") {
+TEST_CASE("evaluate takes skiers in command-line order and prints docs/contracts.md's JSON",
+          "[cli]") {
   const Ladder ladder = LoadLadder(DefaultLadderPath());
   std::string arguments = "evaluate";
   for (const LadderSkier& skier : ladder.skiers) {

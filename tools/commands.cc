@@ -148,7 +148,7 @@ std::function<int()> DefineRenderCommand(CLI::App* app) {
                   "trajectory CSV to render instead of a scenario");
   app->add_option("--out", request->out_dir, "output frames folder")->required();
   app->add_option("--camera", request->camera_path,
-                  "camera.json for --trajectory (default: DESIGN.md's camera)");
+                  "camera.json for --trajectory (default: docs/contracts.md's camera)");
   app->add_option("--body", request->body_model_path, "body model file")->capture_default_str();
   app->add_option("--backend", *backend, "GL backend: egl or osmesa")->capture_default_str();
   app->add_option("--overlay-every", request->overlay_every,
@@ -175,7 +175,8 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
   auto quiet = std::make_shared<bool>(false);
   auto no_smooth = std::make_shared<bool>(false);
   TrackerOptions& o = request->options;
-  app->add_option("input", request->input, "frames folder (DESIGN.md) or video file")->required();
+  app->add_option("input", request->input, "frames folder (docs/contracts.md) or video file")
+      ->required();
   app->add_option("--out", request->out_dir, "output folder")->required();
   app->add_option("--init", request->init_path,
                   "first pose: a trajectory CSV with one row (default: truth.csv's first row)");

@@ -1,5 +1,5 @@
-// A ladder (DESIGN.md): skiers, each a scenario or a trajectory CSV, and the order expected of
-// them, best first.
+// A ladder (docs/contracts.md): skiers, each a scenario or a trajectory CSV, and the order expected
+// of them, best first.
 #pragma once
 
 #include <string>

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes the default skier's part meshes (OBJ, UV-mapped) into body/model/meshes/.
 
-Each part is built in its own frame (DESIGN.md: x forward, y left, z up; origin at the joint with
+Each part is built in its own frame (docs/contracts.md: x forward, y left, z up; origin at the joint with
 its parent; limbs hang along -z). Shapes are closed surfaces of revolution with elliptic rings:
 tapered limbs, a trunk wider at the shoulders than at the waist, a neck and a head, hands, and feet
 that point forward. UVs: u runs once around each surface (0..1, seam duplicated), v along it.

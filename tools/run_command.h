@@ -64,8 +64,8 @@ struct RunReport {
 // and the others are ranked; the CLI then exits 1.
 RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress);
 
-// report.json: DESIGN.md's shape from the tracked data, with the truth's scores and rankings,
-// per-skier tracking accuracy and the time each stage took.
+// report.json: docs/contracts.md's shape from the tracked data, with the truth's scores and
+// rankings, per-skier tracking accuracy and the time each stage took.
 nlohmann::ordered_json RunReportToJson(const RunReport& report);
 
 }  // namespace skiskill

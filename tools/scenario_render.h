@@ -1,5 +1,6 @@
 // Glue between a scenario and the renderer: its camera, its render options, and the whole render
-// of a scenario or a trajectory into DESIGN.md's frames folder (RunRender, `skiskill render`).
+// of a scenario or a trajectory into docs/contracts.md's frames folder (RunRender, `skiskill
+// render`).
 #pragma once
 
 #include <string>
@@ -14,8 +15,8 @@
 
 namespace skiskill {
 
-// The scenario's camera: DESIGN.md's default scaled to its image size (focal 1600 x width/640
-// unless focal_px), placed and aimed as it says, at its effective frame rate.
+// The scenario's camera: docs/contracts.md's default scaled to its image size (focal 1600 x
+// width/640 unless focal_px), placed and aimed as it says, at its effective frame rate.
 Camera ScenarioCamera(const Scenario& scenario);
 RenderOptions ScenarioRenderOptions(const Scenario& scenario, GlBackend backend);
 
@@ -23,7 +24,7 @@ struct RenderRequest {
   std::string scenario_path;    // a scenario file, or
   std::string trajectory_path;  // a trajectory CSV (uniform t from 0)
   std::string out_dir;
-  std::string camera_path;  // trajectory mode: camera.json to use (default: DESIGN.md's)
+  std::string camera_path;  // trajectory mode: camera.json to use (default: docs/contracts.md's)
   std::string body_model_path = DefaultBodyModelPath();
   GlBackend backend = DefaultGlBackend();
   bool ground_truth = true;  // parts/, depth/, flow/

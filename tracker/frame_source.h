@@ -1,5 +1,5 @@
-// Where the tracker's frames come from: a frames folder (DESIGN.md) or a video file. Frames are
-// streamed one at a time, 8-bit grey, so memory does not grow with the sequence.
+// Where the tracker's frames come from: a frames folder (docs/contracts.md) or a video file. Frames
+// are streamed one at a time, 8-bit grey, so memory does not grow with the sequence.
 #pragma once
 
 #include <memory>

@@ -1,4 +1,4 @@
-# The default skier of DESIGN.md: 1.70 m tall, 9 parts, 22 motion parameters.
+# The default skier of docs/contracts.md: 1.70 m tall, 9 parts, 22 motion parameters.
 # Every part's frame is parallel to W at zero pose (x forward, y left, z up); a joint's rotation is
 # Rz(rz)·Ry(ry)·Rx(rx) relative to its parent. Lengths in metres, limits in radians (translations in
 # metres). Mesh paths are relative to this file.
