@@ -34,8 +34,16 @@ sigset_t InterruptSignals() {
   }
   std::lock_guard<std::mutex> lock(InterruptCleanupMutex());
   for (const fs::path& folder : Registered()) {
-    std::error_code ignored;
-    fs::remove_all(folder, ignored);
+    // Moved out of the writers' way first: a thread still writing into the folder would otherwise
+    // add a file while remove_all empties it, and the folder would stay. The new name still reads
+    // as a staging folder of this process, for the next command to remove if anything is left.
+    std::error_code error;
+    const fs::path doomed = folder.parent_path() / (".interrupted" + folder.filename().string());
+    fs::rename(folder, doomed, error);
+    const fs::path& target = error ? folder : doomed;
+    for (int attempt = 0; attempt < 5 && fs::exists(target, error); ++attempt) {
+      fs::remove_all(target, error);
+    }
   }
   std::fprintf(stderr,
                "\nskiskill: interrupted (signal %d): partial output removed, the previous "
