@@ -2,8 +2,10 @@
 
 #include <yaml-cpp/depthguard.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -86,6 +88,87 @@ class StructureCheck {
   int visited_ = 0;
 };
 
+// The line (from 1) of a ',' that yaml-cpp 0.7 may never return from (found by fuzzing), or 0: a
+// ',' outside any [list] or {map}, outside quotes, comments and block scalars, that begins a line
+// or follows a closing quote or bracket. It is never valid YAML there, and the files skiskill
+// reads never need it.
+int LineOfStrayComma(const std::string& text) {
+  int line = 1, depth = 0;
+  char quote = 0;            // inside '...' or "..."
+  bool line_start = true;    // only blanks so far on this line
+  bool after_close = false;  // a closing quote or bracket, then only blanks
+  int block_indent = -1;     // inside a block scalar (| or >): its key's indentation
+  int indent = 0;
+  char last_token_char = 0;  // the last character outside blanks, quotes and comments
+  for (size_t at = 0; at < text.size(); ++at) {
+    const char c = text[at];
+    if (c == '\n') {
+      ++line, line_start = true, after_close = false, indent = 0;
+      continue;
+    }
+    if (block_indent >= 0) {  // a block scalar's lines are text, up to a line indented no deeper
+      if (line_start && c == ' ') {
+        ++indent;
+        continue;
+      }
+      if (line_start && c != '\r' && c != '\t' && indent <= block_indent) {
+        block_indent = -1;
+      } else {
+        line_start = false;
+        continue;
+      }
+    }
+    if (quote) {
+      if (c == quote && !(quote == '"' && text[at - 1] == '\\'))
+        quote = 0, after_close = depth == 0;
+      continue;
+    }
+    if (c == ' ' || c == '\t' || c == '\r') {
+      if (line_start && c == ' ') ++indent;
+      continue;
+    }
+    const bool first = line_start;
+    line_start = false;
+    if (c == '#' && (first || at == 0 || text[at - 1] == ' ' || text[at - 1] == '\t')) {
+      at = std::min(text.size(), text.find('\n', at)) - 1;
+      continue;
+    }
+    if (c == ',' && depth == 0 && (first || after_close)) return line;
+    after_close = false;
+    // A document marker, an anchor or a tag: a ',' right after one is stray too.
+    if (depth == 0 && first &&
+        (text.compare(at, 3, "---") == 0 || text.compare(at, 3, "...") == 0)) {
+      at += 2;
+      after_close = true;
+      continue;
+    }
+    if ((c == '&' || c == '!') && (first || text[at - 1] == ' ' || text[at - 1] == '\t')) {
+      while (at + 1 < text.size() && !strchr(" \t\r\n", text[at + 1])) ++at;
+      after_close = depth == 0;
+      continue;
+    }
+    const char previous = last_token_char;
+    last_token_char = c;
+    if ((c == '\'' || c == '"') && (first || strchr("[{,", previous) ||
+                                    (strchr(":-?", previous) && strchr(" \t", text[at - 1])))) {
+      quote = c;
+    } else if (c == '[' || c == '{') {
+      ++depth;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+      after_close = depth == 0;
+    } else if ((c == '|' || c == '>') && depth == 0 && at > 0 && text[at - 1] == ' ') {
+      // A block scalar when nothing but indicators and a comment follow on the line.
+      size_t end = at + 1;
+      while (end < text.size() && strchr("+-0123456789", text[end])) ++end;
+      while (end < text.size() && (text[end] == ' ' || text[end] == '\t')) ++end;
+      if (end >= text.size() || text[end] == '\n' || text[end] == '\r' || text[end] == '#')
+        block_indent = indent;
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 YAML::Node LoadYamlFile(const std::string& path) {
@@ -104,6 +187,12 @@ YAML::Node LoadYamlFile(const std::string& path) {
   std::ostringstream text;
   text << file.rdbuf();
   if (file.bad()) throw InputError(path, "", "cannot read the file");
+  // yaml-cpp 0.7 never returns from some documents with a stray ',' (found by fuzzing): refused
+  // before they are parsed.
+  if (const int line = LineOfStrayComma(text.str()); line > 0) {
+    throw InputError(path, "line " + std::to_string(line),
+                     "not valid YAML: a ',' outside a [list] or {map} (it separates their items)");
+  }
   std::vector<YAML::Node> documents;
   try {
     documents = YAML::LoadAll(text.str());

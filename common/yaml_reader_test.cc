@@ -161,3 +161,20 @@ TEST_CASE("a list of names is read item by item, a bad item named by its line", 
   ExpectError(dir, "order: a\n", "line 1, field order: expected a list of text values",
               [](const YamlMap& m) { m.StringList("order"); });
 }
+
+TEST_CASE("a stray ',' that yaml-cpp would never return from is refused by line", "[common]") {
+  const fs::path dir = FreshDir("yaml_stray_comma");
+  // Each of these hangs yaml-cpp 0.7's parser (found by fuzzing).
+  for (const char* text : {",", "  ,", "# c\n,name: x\n", "---\n,", "--- ,", "&a ,", "!!map ,",
+                           "\"x\"\n,", "[1]\n,", "'x'\n,", "name: r\n adder 'x', y\n,  z: {t"}) {
+    INFO(text);
+    ExpectLoadError(dir, text, "a ',' outside a [list] or {map}");
+  }
+  // Commas where YAML allows them still read.
+  const std::string path = Write(dir, "ok.yaml",
+                                 "name: say 'hi', then go\nlist: [1, 2]\nmap: {a: 1, b: 2}\n"
+                                 "text: |\n  one\n  , two\nquoted: \"a, b\"\n");
+  const YamlMap root(LoadYamlFile(path), path, "");
+  CHECK(root.String("name", "") == "say 'hi', then go");
+  CHECK(root.String("quoted", "") == "a, b");
+}
