@@ -1,6 +1,8 @@
 #include "common/yaml_reader.h"
 
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 #include <algorithm>
 #include <cmath>
@@ -86,6 +88,43 @@ class StructureCheck {
  private:
   const std::string& path_;
   int visited_ = 0;
+};
+
+// Counts the parser's events and gives up past a limit: yaml-cpp 0.7 loops for ever, making nodes,
+// on some malformed documents (found by fuzzing), and a document can hold no more nodes than it
+// has bytes.
+class BoundedEvents : public YAML::EventHandler {
+ public:
+  struct TooMany {
+    YAML::Mark mark;
+  };
+  explicit BoundedEvents(size_t limit) : limit_(limit) {}
+  void OnDocumentStart(const YAML::Mark& mark) override { Count(mark); }
+  void OnDocumentEnd() override { Count(last_); }
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { Count(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { Count(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    Count(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    Count(mark);
+  }
+  void OnSequenceEnd() override { Count(last_); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    Count(mark);
+  }
+  void OnMapEnd() override { Count(last_); }
+
+ private:
+  void Count(const YAML::Mark& mark) {
+    last_ = mark;
+    if (++events_ > limit_) throw TooMany{mark};
+  }
+  size_t limit_, events_ = 0;
+  YAML::Mark last_;
 };
 
 // The line (from 1) of a ',' that yaml-cpp 0.7 may never return from (found by fuzzing), or 0: a
@@ -192,6 +231,21 @@ YAML::Node LoadYamlFile(const std::string& path) {
   if (const int line = LineOfStrayComma(text.str()); line > 0) {
     throw InputError(path, "line " + std::to_string(line),
                      "not valid YAML: a ',' outside a [list] or {map} (it separates their items)");
+  }
+  // A first pass that only counts events, so that a document yaml-cpp would never finish is
+  // refused instead of hanging.
+  try {
+    std::istringstream in(text.str());
+    YAML::Parser parser(in);
+    BoundedEvents events(2 * text.str().size() + 64);
+    while (parser.HandleNextDocument(events)) {
+    }
+  } catch (const BoundedEvents::TooMany& e) {
+    throw InputError(path, "line " + std::to_string(e.mark.line + 1),
+                     "not valid YAML: the parser does not come to an end here (a malformed "
+                     "document)");
+  } catch (const YAML::Exception&) {
+    // Reported with its line by the real parse below.
   }
   std::vector<YAML::Node> documents;
   try {
