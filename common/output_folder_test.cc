@@ -17,13 +17,7 @@ using namespace skiskill;
 
 namespace {
 
-// A fresh, empty folder of this test's own under the temp folder.
-fs::path FreshDir(const std::string& test) {
-  const fs::path dir = TestTemp() / ("skiskill_output_" + test);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path FreshDir(const std::string& test) { return FreshTestDir(test); }
 
 void Put(const fs::path& path, const std::string& text) {
   fs::create_directories(path.parent_path());

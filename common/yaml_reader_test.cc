@@ -7,20 +7,14 @@
 #include <fstream>
 
 #include "common/error.h"
+#include "tests/temp_folder.h"
 
 namespace fs = std::filesystem;
 using namespace skiskill;
 
 namespace {
 
-// A fresh folder for one test (named after it, and the process: tests run in parallel).
-fs::path FreshDir(const std::string& test) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("skiskill_" + test + "_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path FreshDir(const std::string& test) { return FreshTestDir(test); }
 
 std::string Write(const fs::path& dir, const std::string& name, const std::string& text) {
   const fs::path path = dir / name;

@@ -23,13 +23,7 @@ using namespace skiskill;
 
 namespace {
 
-// This test case's own fresh folder.
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir = TestTemp() / ("skiskill_safety_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path FreshDir(const std::string& test) { return FreshTestDir(test); }
 
 void Put(const fs::path& path, const std::string& text) {
   fs::create_directories(path.parent_path());

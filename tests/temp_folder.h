@@ -26,4 +26,12 @@ inline const std::filesystem::path& TestTemp() {
   return folder.path;
 }
 
+// A fresh, empty folder for one test, named after it, inside TestTemp().
+inline std::filesystem::path FreshTestDir(const std::string& test) {
+  const std::filesystem::path dir = TestTemp() / test;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
 }  // namespace skiskill
