@@ -19,16 +19,11 @@ namespace {
 
 fs::path FreshDir(const std::string& test) { return FreshTestDir(test); }
 
-void Put(const fs::path& path, const std::string& text) {
-  fs::create_directories(path.parent_path());
-  std::ofstream(path) << text;
-}
-
 // Writes `files` through a staged folder into `out` and commits.
 void WriteOutput(const fs::path& out, const std::vector<std::string>& files,
                  const std::string& content, bool force = false) {
   StagedDirectory staged(out, {"render", {}, force});
-  for (const std::string& file : files) Put(staged.path() / file, content);
+  for (const std::string& file : files) WriteTestFile(staged.path() / file, content);
   staged.Commit();
 }
 
@@ -68,7 +63,7 @@ TEST_CASE("a new output appears only when committed, with a marker listing its f
   const fs::path out = dir / "out";
   try {
     StagedDirectory staged(out, {"render", {}, false});
-    Put(staged.path() / "a.txt", "half");
+    WriteTestFile(staged.path() / "a.txt", "half");
     throw std::runtime_error("failure mid-way");
   } catch (const std::runtime_error&) {
   }
@@ -103,7 +98,7 @@ TEST_CASE("a folder that holds other files is refused untouched, and --force kee
           "[common]") {
   const fs::path dir = FreshDir("foreign");
   const fs::path out = dir / "out";
-  Put(out / "notes.txt", "mine");
+  WriteTestFile(out / "notes.txt", "mine");
   const std::string message = InputErrorOf([&] { WriteOutput(out, {"a.txt"}, "x"); });
   CHECK(message.find("not a skiskill output folder") != std::string::npos);
   CHECK(message.find("notes.txt") != std::string::npos);
@@ -132,7 +127,7 @@ TEST_CASE("a file added to a skiskill output is never removed", "[common]") {
   const fs::path dir = FreshDir("added");
   const fs::path out = dir / "out";
   WriteOutput(out, {"a.txt"}, "ours");
-  Put(out / "frames" / "my_note.txt", "mine");
+  WriteTestFile(out / "frames" / "my_note.txt", "mine");
   CHECK(InputErrorOf([&] { WriteOutput(out, {"a.txt"}, "x"); }).find("frames/my_note.txt") !=
         std::string::npos);
   CHECK(ReadFileOrThrow(out / "frames" / "my_note.txt") == "mine");
@@ -142,8 +137,8 @@ TEST_CASE("a file added to a skiskill output is never removed", "[common]") {
 
 TEST_CASE("paths that must never be replaced are refused", "[common]") {
   const fs::path dir = FreshDir("refused");
-  Put(dir / "a_file", "precious");
-  Put(dir / "inputs" / "scenario.yaml", "name: x\n");
+  WriteTestFile(dir / "a_file", "precious");
+  WriteTestFile(dir / "inputs" / "scenario.yaml", "name: x\n");
   fs::create_directories(dir / "work" / "sub");
   const fs::path cwd = fs::current_path();
   fs::current_path(dir / "work" / "sub");
@@ -213,7 +208,7 @@ TEST_CASE("stale staging folders of dead processes are cleaned, and an old outpu
   WriteOutputMarker(stale, partial);
   // A folder with the same pattern that is not skiskill's: never touched.
   const fs::path not_ours = dir / (".data.partial-" + std::to_string(dead));
-  Put(not_ours / "important.txt", "keep");
+  WriteTestFile(not_ours / "important.txt", "keep");
   // An old output moved aside by a swap that was interrupted: put back.
   const fs::path aside = dir / (".kept.old-" + std::to_string(dead));
   fs::rename(dir / "template", aside);
@@ -237,7 +232,7 @@ TEST_CASE("a store (sweep) is created whole, resumed, and not taken over by anot
   const fs::path out = dir / "study";
   {
     OutputStore store(out, {"sweep", {}, false});
-    Put(store.path() / "cells" / "c000" / "cell.json", "{}");
+    WriteTestFile(store.path() / "cells" / "c000" / "cell.json", "{}");
     store.UpdateMarker();
   }
   CHECK(ReadOutputMarker(out)->files == std::vector<std::string>{"cells/c000/cell.json"});
@@ -253,7 +248,7 @@ TEST_CASE("a store (sweep) is created whole, resumed, and not taken over by anot
           OutputStore store(dir / "frames", {"sweep", {}, false});
         }).find("'skiskill render'") != std::string::npos);
   // A folder that is not skiskill's.
-  Put(dir / "mine" / "notes.txt", "mine");
+  WriteTestFile(dir / "mine" / "notes.txt", "mine");
   CHECK_FALSE(InputErrorOf([&] { OutputStore store(dir / "mine", {"sweep", {}, false}); }).empty());
   CHECK(ReadFileOrThrow(dir / "mine" / "notes.txt") == "mine");
   fs::remove_all(dir);
@@ -261,10 +256,11 @@ TEST_CASE("a store (sweep) is created whole, resumed, and not taken over by anot
 
 TEST_CASE("a malformed marker is reported, never trusted", "[common]") {
   const fs::path dir = FreshDir("bad_marker");
-  Put(dir / "out" / kOutputMarkerName, "{\"command\": \"render\"}");
+  WriteTestFile(dir / "out" / kOutputMarkerName, "{\"command\": \"render\"}");
   CHECK(InputErrorOf([&] { ReadOutputMarker(dir / "out"); }).find("not a skiskill output marker") !=
         std::string::npos);
-  Put(dir / "out" / kOutputMarkerName,
+  WriteTestFile(
+      dir / "out" / kOutputMarkerName,
       "{\"command\": \"render\", \"version\": \"0\", \"complete\": true, \"files\": [\"../x\"]}");
   CHECK(InputErrorOf([&] { ReadOutputMarker(dir / "out"); }).find("not a path inside") !=
         std::string::npos);

@@ -25,11 +25,6 @@ namespace {
 
 fs::path FreshDir(const std::string& test) { return FreshTestDir(test); }
 
-void Put(const fs::path& path, const std::string& text) {
-  fs::create_directories(path.parent_path());
-  std::ofstream(path) << text;
-}
-
 struct Result {
   int status = -1;
   std::string err;
@@ -76,16 +71,16 @@ bool NoStagingLeft(const fs::path& parent) {
 // A study folder with a scenario, a two-skier ladder and a sweep over it.
 fs::path MakeStudy(const fs::path& root) {
   const fs::path study = root / "study";
-  Put(study / "short.yaml", "name: short\nduration_s: 0.2\nfps: 15\n");
-  Put(study / "long.yaml", "name: long\nduration_s: 3.0\nfps: 30\n");
-  Put(study / "smooth.yaml", "name: smooth\nduration_s: 2.0\nfps: 15\n");
-  Put(study / "jerky.yaml",
-      "name: jerky\nduration_s: 2.0\nfps: 15\njerkiness:\n  hesitation: {depth: 0.8}\n"
-      "  extra_harmonics: [{order: 5, amplitude: 0.2}]\n");
-  Put(study / "ladder.yaml",
-      "skiers:\n  - {name: smooth, scenario: smooth.yaml}\n  - {name: jerky, scenario: "
-      "jerky.yaml}\n");
-  Put(study / "sweep.yaml", "ladder: ladder.yaml\ngrid:\n  noise_sigma_grey: [0]\n");
+  WriteTestFile(study / "short.yaml", "name: short\nduration_s: 0.2\nfps: 15\n");
+  WriteTestFile(study / "long.yaml", "name: long\nduration_s: 3.0\nfps: 30\n");
+  WriteTestFile(study / "smooth.yaml", "name: smooth\nduration_s: 2.0\nfps: 15\n");
+  WriteTestFile(study / "jerky.yaml",
+                "name: jerky\nduration_s: 2.0\nfps: 15\njerkiness:\n  hesitation: {depth: 0.8}\n"
+                "  extra_harmonics: [{order: 5, amplitude: 0.2}]\n");
+  WriteTestFile(study / "ladder.yaml",
+                "skiers:\n  - {name: smooth, scenario: smooth.yaml}\n  - {name: jerky, scenario: "
+                "jerky.yaml}\n");
+  WriteTestFile(study / "sweep.yaml", "ladder: ladder.yaml\ngrid:\n  noise_sigma_grey: [0]\n");
   return study;
 }
 
@@ -113,10 +108,10 @@ TEST_CASE(
   REQUIRE(
       Skiskill(root, "render '" + (study / "short.yaml").string() + "' --out study/clip").status ==
       0);
-  Put(root / "unrelated" / "thesis.tex", "years of work");
-  Put(root / "a_file.txt", "precious");
+  WriteTestFile(root / "unrelated" / "thesis.tex", "years of work");
+  WriteTestFile(root / "a_file.txt", "precious");
   fs::create_directories(root / "cwd");
-  Put(root / "cwd" / "notes.txt", "mine");
+  WriteTestFile(root / "cwd" / "notes.txt", "mine");
   const auto before = Snapshot(root);
   for (const Command& command : Commands(study)) {
     const struct {
@@ -149,10 +144,11 @@ TEST_CASE(
 TEST_CASE("a skier's name is a name, never a path", "[safety]") {
   const fs::path root = FreshDir("names");
   const fs::path study = MakeStudy(root);
-  Put(root / "victim" / "keep.txt", "keep");
+  WriteTestFile(root / "victim" / "keep.txt", "keep");
   for (const std::string& name : {"/" + (root / "victim").string(), std::string("../../victim"),
                                   std::string(".."), std::string("a b"), std::string("")}) {
-    Put(study / "bad_ladder.yaml", "skiers:\n  - {name: '" + name + "', scenario: smooth.yaml}\n");
+    WriteTestFile(study / "bad_ladder.yaml",
+                  "skiers:\n  - {name: '" + name + "', scenario: smooth.yaml}\n");
     const Result r = Skiskill(root, "run study/bad_ladder.yaml --out out --no-figures");
     INFO(name << ": " << r.err);
     CHECK(r.status == 2);
@@ -173,7 +169,7 @@ TEST_CASE("rerunning into its own output is a one-liner, and --force keeps other
   CHECK(IsWholeOutput(root / "frames"));
   REQUIRE(Skiskill(root, render + " --out frames").status == 0);
   CHECK(IsWholeOutput(root / "frames"));
-  Put(root / "frames" / "README.txt", "my notes");
+  WriteTestFile(root / "frames" / "README.txt", "my notes");
   const Result refused = Skiskill(root, render + " --out frames");
   CHECK(refused.status == 2);
   CHECK(refused.err.find("README.txt") != std::string::npos);
