@@ -38,12 +38,49 @@ asan() {
   echo "asan: done in $((SECONDS - start)) s"
 }
 
+# How build-tsan/skiskill is started: plainly, or under `setarch -R` (below).
+tsan_launcher=()
+
+# clang 14's ThreadSanitizer needs the address space of a kernel with at most 28 bits of mmap
+# randomisation; on a kernel with more (vm.mmap_rnd_bits = 32, the default of many newer kernels)
+# every instrumented program dies at start with "FATAL: ThreadSanitizer: unexpected memory
+# mapping". Probe once; if that is what happens, run without address-space randomisation
+# (setarch -R), or, as root, lower vm.mmap_rnd_bits to 28. If neither helps, the job fails and
+# says why: it never passes without having run.
+tsan_probe() {
+  local probe=build-tsan/probe.log
+  if build-tsan/skiskill --version >"$probe" 2>&1; then
+    echo "tsan: probe ok (vm.mmap_rnd_bits=$(cat /proc/sys/vm/mmap_rnd_bits 2>/dev/null || echo '?'))"
+    return 0
+  fi
+  cat "$probe"
+  if ! grep -q "unexpected memory mapping" "$probe"; then
+    echo "tsan: FAILED: the instrumented skiskill does not start (above)" >&2
+    return 1
+  fi
+  echo "tsan: this kernel randomises mmap with $(cat /proc/sys/vm/mmap_rnd_bits 2>/dev/null || echo '?')" \
+       "bits, more than clang 14's ThreadSanitizer supports; trying setarch -R"
+  if setarch "$(uname -m)" -R build-tsan/skiskill --version >"$probe" 2>&1; then
+    tsan_launcher=(setarch "$(uname -m)" -R)
+    echo "tsan: running under setarch -R"
+    return 0
+  fi
+  cat "$probe"
+  if [ "$(id -u)" -eq 0 ] && sysctl -w vm.mmap_rnd_bits=28 && build-tsan/skiskill --version >"$probe" 2>&1; then
+    echo "tsan: running with vm.mmap_rnd_bits lowered to 28"
+    return 0
+  fi
+  cat "$probe"
+  echo "tsan: FAILED: ThreadSanitizer cannot run on this kernel (no setarch -R, no sysctl)" >&2
+  return 1
+}
+
 # Runs build-tsan/skiskill "$@". Exit 0, or 3 (a ranking disagreed: the pipeline ran, which is all
 # this job asks) passes; anything else, a ThreadSanitizer report (exit 66) included, fails.
 tsan_run() {
   local start=$SECONDS rc=0
   echo "tsan: skiskill $*"
-  build-tsan/skiskill "$@" || rc=$?
+  "${tsan_launcher[@]}" build-tsan/skiskill "$@" || rc=$?
   echo "tsan: exit $rc after $((SECONDS - start)) s"
   if [ "$rc" -ne 0 ] && [ "$rc" -ne 3 ]; then
     echo "tsan: FAILED: skiskill $* exited with $rc" >&2
@@ -61,6 +98,7 @@ tsan() {
   echo "tsan: built in $((SECONDS - start)) s"
   export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$root/.ci/tsan.supp"
   export LP_NUM_THREADS=0  # no llvmpipe worker threads: the threads are skiskill's (.ci/tsan.supp)
+  tsan_probe
   local out=build-tsan/runs
   rm -rf "$out"
   tsan_run run scenarios/knobs/pairs/smoothness.yaml --jobs 2 --out "$out/run" --no-figures --quiet
