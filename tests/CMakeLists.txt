@@ -58,3 +58,9 @@ target_compile_definitions(test_bad_input PRIVATE SKISKILL_EXE="$<TARGET_FILE:sk
 skiskill_add_test(NAME determinism SRCS determinism_test.cc DEPS skiskill_common nlohmann_json::nlohmann_json)
 add_dependencies(test_determinism skiskill)
 target_compile_definitions(test_determinism PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>")
+
+# tools/error_budget.py re-implements the tracker's smoother to split the smoothness error; it must
+# reproduce the velocities the C++ smoother wrote for the committed paper run.
+add_test(NAME "error_budget: its smoother reproduces tracker/smoother.cc on results/paper"
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/error_budget.py
+                 ${PROJECT_SOURCE_DIR}/results/paper --check-smoother)
