@@ -92,7 +92,12 @@ std::string CameraToJson(const Camera& camera) {
   }
   const Eigen::Vector3d t = world_from_cam.translation();
   json["world_from_cam"] = {{"rotation", rotation}, {"translation", {t.x(), t.y(), t.z()}}};
-  json["model"] = "pinhole";
+  if (camera.HasDistortion()) {
+    json["model"] = "opencv";
+    json["distortion"] = camera.distortion;
+  } else {
+    json["model"] = "pinhole";
+  }
   return json.dump(2) + "\n";
 }
 
@@ -220,6 +225,33 @@ Camera CameraFromJsonText(const std::string& text, const std::string& path) {
     world_from_cam.linear() = svd.matrixU() * svd.matrixV().transpose();
   }
   camera.cam_from_world = world_from_cam.inverse();
+
+  std::string model = "pinhole";
+  if (json.contains("model")) {
+    if (!json.at("model").is_string() ||
+        (json.at("model") != "pinhole" && json.at("model") != "opencv")) {
+      throw InputError(path, "field model", "expected \"pinhole\" or \"opencv\"");
+    }
+    model = json.at("model").get<std::string>();
+  }
+  if (json.contains("distortion")) {
+    const nlohmann::json& distortion = json.at("distortion");
+    if (!distortion.is_array() || distortion.size() != camera.distortion.size()) {
+      throw InputError(path, "field distortion",
+                       "expected 5 numbers, OpenCV's [k1, k2, p1, p2, k3]");
+    }
+    for (size_t i = 0; i < camera.distortion.size(); ++i) {
+      camera.distortion[i] = number(distortion[i], "distortion", -kMaxDistortionCoefficient,
+                                    kMaxDistortionCoefficient, " (OpenCV's k1, k2, p1, p2, k3)");
+    }
+    if (model == "pinhole" && camera.HasDistortion()) {
+      throw InputError(path, "field distortion",
+                       "a \"pinhole\" camera has no distortion (say \"model\": \"opencv\")");
+    }
+  } else if (model == "opencv") {
+    throw InputError(path, "field distortion",
+                     "missing (\"model\": \"opencv\" needs [k1, k2, p1, p2, k3])");
+  }
   return camera;
 }
 

@@ -1,10 +1,12 @@
-// Pinhole camera (docs/contracts.md): OpenCV's camera frame (x right, y down, z forward), no
-// distortion, with its pose in W and the frame rate of the sequence it films. camera.json reads and
-// writes it.
+// Pinhole camera (docs/contracts.md): OpenCV's camera frame (x right, y down, z forward), with its
+// pose in W and the frame rate of the sequence it films. camera.json reads and writes it. A real
+// lens's distortion is carried beside (OpenCV's k1, k2, p1, p2, k3) and undone on the input frames
+// (tracker/undistort.h), so everything that projects works with the pinhole alone.
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <string>
 
 namespace skiskill {
@@ -16,6 +18,16 @@ struct Camera {
   double cx = 319.5, cy = 239.5;  // principal point, pixels (pixel centres at integers)
   double fps = 30;                // frames per second: frame i is at t = i / fps
   Eigen::Isometry3d cam_from_world = Eigen::Isometry3d::Identity();
+  // Lens distortion of the frames as filmed, OpenCV's model and order (k1, k2, p1, p2, k3; all 0:
+  // none). The projections below are the pinhole's: frames are undistorted before use.
+  std::array<double, 5> distortion{};
+
+  bool HasDistortion() const {
+    for (double k : distortion) {
+      if (k != 0) return true;
+    }
+    return false;
+  }
 
   // Pixel of a point given in the camera frame (z > 0).
   Eigen::Vector2d ProjectFromCam(const Eigen::Vector3d& point_in_cam) const {
@@ -57,10 +69,13 @@ inline constexpr double kMaxFps = 10000;
 inline constexpr double kMaxCameraTranslationM = 1e4;  // |each coordinate| of the centre
 inline constexpr double kRotationTolerance = 1e-6;     // max |R^T R - I| entry
 inline constexpr double kMinLookAtDistanceM = 1e-6;
+inline constexpr double kMaxDistortionCoefficient = 100;  // |each of k1, k2, p1, p2, k3|
 
 // camera.json: {"width", "height", "fx", "fy", "cx", "cy", "fps",
-//               "world_from_cam": {"rotation": [[3x3 row-major]], "translation": [x, y, z]}}
-// translation is the camera centre in W; rotation's columns are the camera axes in W.
+//               "world_from_cam": {"rotation": [[3x3 row-major]], "translation": [x, y, z]},
+//               "model": "pinhole" | "opencv", "distortion": [k1, k2, p1, p2, k3]}
+// translation is the camera centre in W; rotation's columns are the camera axes in W. "model" and
+// "distortion" are optional: "opencv" needs "distortion", "pinhole" refuses a non-zero one.
 std::string CameraToJson(const Camera& camera);
 // Throws InputError naming the file and field (and the allowed range): missing, wrong type, a key
 // repeated in one object, any value outside the ranges above, a rotation that is not orthonormal.

@@ -166,3 +166,34 @@ TEST_CASE("a rotation read a little off orthonormal is used as the nearest rotat
   CHECK((second.cam_from_world.matrix() - first.cam_from_world.matrix()).cwiseAbs().maxCoeff() <
         1e-12);
 }
+
+TEST_CASE("camera.json carries lens distortion, and refuses it on a pinhole", "[body]") {
+  Camera camera = DefaultCamera();
+  camera.distortion = {-0.21, 0.05, 0.001, -0.0005, 0.0};
+  const std::string text = CameraToJson(camera);
+  CHECK(text.find("\"opencv\"") != std::string::npos);
+  const Camera read = CameraFromJsonText(text, "camera.json");
+  for (int i = 0; i < 5; ++i) CHECK(read.distortion[i] == camera.distortion[i]);
+  CHECK(read.HasDistortion());
+  CHECK_FALSE(CameraFromJsonText(CameraToJson(DefaultCamera()), "c.json").HasDistortion());
+
+  auto expect = [](std::string text, const std::string& from, const std::string& to,
+                   const std::string& fragment) {
+    text.replace(text.find(from), from.size(), to);
+    try {
+      CameraFromJsonText(text, "cam.json");
+      FAIL("expected an error");
+    } catch (const InputError& e) {
+      INFO(e.what());
+      CHECK(std::string(e.what()).find(fragment) != std::string::npos);
+    }
+  };
+  expect(text, "\"opencv\"", "\"pinhole\"", "field distortion: a \"pinhole\" camera has no");
+  expect(text, "\"opencv\"", "\"fisheye\"", "field model: expected \"pinhole\" or \"opencv\"");
+  expect(text, "-0.21", "\"a\"", "field distortion: expected a number in [-100, 100]");
+  expect(text, "-0.21", "1e300", "field distortion: expected a number in [-100, 100]");
+  const std::string pinhole = CameraToJson(DefaultCamera());
+  expect(pinhole, "\"pinhole\"", "\"opencv\"", "field distortion: missing");
+  expect(pinhole, "\"model\"", "\"distortion\": [0, 0], \"model\"",
+         "field distortion: expected 5 numbers");
+}
