@@ -69,6 +69,29 @@ Eigen::Isometry3d CamFromWorldLookAt(const Eigen::Vector3d& centre_in_world,
   return world_from_cam.inverse();
 }
 
+Eigen::Vector2d DistortNormalized(const Eigen::Vector2d& xy, const std::array<double, 5>& k) {
+  const double x = xy.x(), y = xy.y(), r2 = x * x + y * y;
+  const double radial = 1 + r2 * (k[0] + r2 * (k[1] + r2 * k[4]));
+  return {x * radial + 2 * k[2] * x * y + k[3] * (r2 + 2 * x * x),
+          y * radial + k[2] * (r2 + 2 * y * y) + 2 * k[3] * x * y};
+}
+
+Eigen::Vector2d UndistortNormalized(const Eigen::Vector2d& distorted,
+                                    const std::array<double, 5>& k) {
+  Eigen::Vector2d xy = distorted;
+  for (int iteration = 0; iteration < 50; ++iteration) {
+    const double x = xy.x(), y = xy.y(), r2 = x * x + y * y;
+    const double radial = 1 + r2 * (k[0] + r2 * (k[1] + r2 * k[4]));
+    const Eigen::Vector2d tangential(2 * k[2] * x * y + k[3] * (r2 + 2 * x * x),
+                                     k[2] * (r2 + 2 * y * y) + 2 * k[3] * x * y);
+    const Eigen::Vector2d next = (distorted - tangential) / radial;
+    const bool converged = (next - xy).norm() < 1e-12;
+    xy = next;
+    if (converged) break;
+  }
+  return xy;
+}
+
 Camera DefaultCamera() {
   Camera camera;
   camera.cam_from_world = CamFromWorldLookAt({15, 0, 0.9}, {0, 0, 0.9});

@@ -48,6 +48,16 @@ struct Camera {
   Camera HalvedForPyramid() const;
 };
 
+// OpenCV's lens model on normalised image coordinates (x/z, y/z): r² = x² + y²,
+//   x' = x (1 + k1 r² + k2 r⁴ + k3 r⁶) + 2 p1 x y + p2 (r² + 2 x²),
+//   y' = y (1 + k1 r² + k2 r⁴ + k3 r⁶) + p1 (r² + 2 y²) + 2 p2 x y,
+// with distortion = (k1, k2, p1, p2, k3): where the lens puts the ray of the pinhole point (x, y).
+Eigen::Vector2d DistortNormalized(const Eigen::Vector2d& xy, const std::array<double, 5>& k);
+// Its inverse by fixed-point iteration, as OpenCV's undistortPoints (converged to 1e-12, or the
+// last of 50 iterations).
+Eigen::Vector2d UndistortNormalized(const Eigen::Vector2d& distorted_xy,
+                                    const std::array<double, 5>& k);
+
 // docs/contracts.md's default: at W (15, 0, 0.9), looking along -x; 640x480, f = 1600 px.
 Camera DefaultCamera();
 

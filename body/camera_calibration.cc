@@ -18,8 +18,8 @@ Camera CameraFromParams(const Params& p, const MarkerCalibrationOptions& options
   camera.width = options.width;
   camera.height = options.height;
   camera.fx = camera.fy = p[2];
-  camera.cx = (options.width - 1) / 2.0;
-  camera.cy = (options.height - 1) / 2.0;
+  camera.cx = options.cx >= 0 ? options.cx : (options.width - 1) / 2.0;
+  camera.cy = options.cy >= 0 ? options.cy : (options.height - 1) / 2.0;
   camera.fps = options.fps;
   const Eigen::Vector3d centre(p[3], p[4], p[0]);
   const Eigen::Vector3d forward(-std::cos(p[1]), 0, -std::sin(p[1]));
@@ -155,6 +155,8 @@ bool MarkerCalibrationOptions::Check(std::string* why) const {
                "given (a one-parameter family of cameras sees them alike)",
            false;
   if (max_iterations < 1) return *why = "max_iterations must be >= 1", false;
+  if (!(std::isfinite(cx) && std::isfinite(cy) && cx < 2 * width && cy < 2 * height))
+    return *why = "the principal point must lie within twice the image size", false;
   return true;
 }
 
@@ -183,7 +185,8 @@ MarkerCalibration CalibrateFromMarkers(const std::vector<Eigen::Vector2d>& marke
   }
   const bool focal_known = options.focal_px > 0, height_known = options.height_m > 0;
   std::array<bool, kNumUnknowns> free = {!height_known, true, !focal_known, true, true};
-  const double cx = (options.width - 1) / 2.0, cy = (options.height - 1) / 2.0;
+  const double cx = options.cx >= 0 ? options.cx : (options.width - 1) / 2.0;
+  const double cy = options.cy >= 0 ? options.cy : (options.height - 1) / 2.0;
   Fit best;
   const double focal_starts[] = {0.7, 1.2, 2.5, 5.0};
   const double pitch_starts_deg[] = {1, 5, 10, 20, 35};

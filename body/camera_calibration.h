@@ -27,6 +27,7 @@ struct MarkerCalibrationOptions {
   int width = 640;       // image size, pixels
   int height = 480;
   double fps = 30;           // frames per second of the clip, written into the camera
+  double cx = -1, cy = -1;   // principal point, pixels; < 0: the image centre
   double focal_px = 0;       // > 0: the focal length is known (fx = fy), pixels
   double height_m = 0;       // > 0: the camera centre's height above the snow is known, m
   int max_iterations = 200;  // Levenberg-Marquardt iterations per start
@@ -37,7 +38,7 @@ struct MarkerCalibrationOptions {
 // The paper's set-up, solved. W as docs/contracts.md has it (x along the line toward the camera,
 // y to the left, z up) with its origin at the first marker given, on the snow: marker i is at
 // W (-i * spacing_m, 0, 0). The camera looks along -x (no yaw, no roll), pitched down by pitch_rad,
-// with square pixels and its principal point at the image centre.
+// with square pixels and its principal point at (cx, cy) (by default the image centre).
 struct MarkerCalibration {
   Camera camera;
   double height_m = 0;    // the camera centre's height above the snow

@@ -197,3 +197,20 @@ TEST_CASE("camera.json carries lens distortion, and refuses it on a pinhole", "[
   expect(pinhole, "\"model\"", "\"distortion\": [0, 0], \"model\"",
          "field distortion: expected 5 numbers");
 }
+
+TEST_CASE("the lens model matches hand-computed values and undistorts back", "[body]") {
+  const std::array<double, 5> k = {-0.2, 0.05, 0.001, -0.002, 0.01};
+  // x = 0.3, y = -0.2: r² = 0.13, radial = 1 - 0.026 + 0.000845 + 0.00002197 = 0.97486697.
+  const Eigen::Vector2d d = DistortNormalized({0.3, -0.2}, k);
+  CHECK(d.x() ==
+        Approx(0.3 * 0.97486697 + 2 * 0.001 * 0.3 * -0.2 - 0.002 * (0.13 + 0.18)).epsilon(1e-9));
+  CHECK(d.y() ==
+        Approx(-0.2 * 0.97486697 + 0.001 * (0.13 + 0.08) + 2 * -0.002 * 0.3 * -0.2).epsilon(1e-9));
+  for (double x = -0.5; x <= 0.5; x += 0.1) {
+    for (double y = -0.4; y <= 0.4; y += 0.1) {
+      const Eigen::Vector2d back = UndistortNormalized(DistortNormalized({x, y}, k), k);
+      CHECK((back - Eigen::Vector2d(x, y)).norm() < 1e-10);
+    }
+  }
+  CHECK(DistortNormalized({0.3, -0.2}, {}) == Eigen::Vector2d(0.3, -0.2));
+}

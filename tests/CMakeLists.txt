@@ -64,3 +64,8 @@ target_compile_definitions(test_determinism PRIVATE SKISKILL_EXE="$<TARGET_FILE:
 add_test(NAME "error_budget: its smoother reproduces tracker/smoother.cc on results/paper"
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/error_budget.py
                  ${PROJECT_SOURCE_DIR}/results/paper --check-smoother)
+
+# skiskill camera: each mode reads back to its camera; bad input exit 2 and nothing written.
+skiskill_add_test(NAME camera_cli SRCS camera_cli_test.cc DEPS skiskill_body)
+add_dependencies(test_camera_cli skiskill)
+target_compile_definitions(test_camera_cli PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>")

@@ -13,5 +13,6 @@ std::function<int()> DefineRenderCommand(CLI::App* app);
 std::function<int()> DefineTrackCommand(CLI::App* app);
 std::function<int()> DefineEvaluateCommand(CLI::App* app);
 std::function<int()> DefineSweepCommand(CLI::App* app);
+std::function<int()> DefineCameraCommand(CLI::App* app);  // tools/camera_command.cc
 
 }  // namespace skiskill

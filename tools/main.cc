@@ -63,6 +63,8 @@ int Main(int argc, char** argv) {
        skiskill::DefineTrackCommand},
       {"evaluate", "scores and ranking as JSON on stdout", skiskill::DefineEvaluateCommand},
       {"sweep", "a sensitivity study over a grid of options", skiskill::DefineSweepCommand},
+      {"camera", "camera.json from a focal length and a pose, or from slalom markers",
+       skiskill::DefineCameraCommand},
   };
   std::map<CLI::App*, std::function<int()>> actions;
   for (const Command& command : commands) {

@@ -105,6 +105,11 @@ RenderResult RunRender(const RenderRequest& request, ProgressReporter* progress)
   }
   Camera camera =
       request.camera_path.empty() ? DefaultCamera() : ReadCameraJson(request.camera_path);
+  if (camera.HasDistortion()) {
+    throw InputError(request.camera_path, "field distortion",
+                     "the renderer draws pinhole frames: a camera with lens distortion cannot be "
+                     "rendered (set \"model\": \"pinhole\" and drop \"distortion\")");
+  }
   camera.fps = FpsOfUniformTrajectory(truth, request.trajectory_path);
   // The same work budget as a scenario's: frames x pixels (a 10^6-row file would be ~50 GB).
   const double work = static_cast<double>(truth.num_frames()) * camera.width * camera.height;

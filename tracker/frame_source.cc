@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
+#include "tracker/undistort.h"
 
 namespace fs = std::filesystem;
 
@@ -163,11 +164,11 @@ std::unique_ptr<FrameSource> OpenFramesFolder(const std::string& dir_name) {
   }
   std::vector<fs::path> files;
   for (const std::string& name : names) files.push_back(frames_dir / name);
-  return std::make_unique<FolderSource>(dir, std::move(files));
+  return Undistorted(std::make_unique<FolderSource>(dir, std::move(files)));
 }
 
 std::unique_ptr<FrameSource> OpenVideo(const std::string& path, const Camera& camera) {
-  return std::make_unique<VideoSource>(path, camera);
+  return Undistorted(std::make_unique<VideoSource>(path, camera));
 }
 
 std::unique_ptr<FrameSource> OpenFrames(const std::string& path, const std::string& camera_path) {

@@ -1,5 +1,7 @@
 // Where the tracker's frames come from: a frames folder (docs/contracts.md) or a video file. Frames
-// are streamed one at a time, 8-bit grey, so memory does not grow with the sequence.
+// are streamed one at a time, 8-bit grey, so memory does not grow with the sequence. A camera with
+// lens distortion has its frames undistorted on the way (tracker/undistort.h): camera() is then
+// the pinhole the tracker projects with.
 #pragma once
 
 #include <memory>
