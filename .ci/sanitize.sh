@@ -18,7 +18,7 @@ header() { printf '\n==== %s ====\n' "$*"; }
 
 # Unit tests: every case of the modules' Catch2 executables and of the CLI (catch_discover_tests
 # names them "common:<case>", the prefix's space lost).
-asan_unit='^(common|body|render|scenarios|evaluator|tracker|cli|bad_input):'
+asan_unit='^(common|body|render|scenarios|evaluator|tracker|cli|bad_input|camera_cli|fit):'
 # Reduced end-to-end set: two scenario files rendered by the program, and the sweep test case that
 # runs a cell end to end.
 asan_e2e='^scenario_file: (paper/expert_a|knobs/smoothness/jerk4) '
@@ -29,7 +29,7 @@ asan() {
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSKISKILL_SANITIZE=address,undefined
   # Only what the selection below runs (not test_tracking, test_sweep): less to build.
   cmake --build build-asan -j2 --target skiskill test_common test_body test_render test_scenarios \
-    test_evaluator test_tracker test_cli test_bad_input
+    test_evaluator test_tracker test_cli test_bad_input test_camera_cli test_fit
   echo "asan: built in $((SECONDS - start)) s"
   export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1
   export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1

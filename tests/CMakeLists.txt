@@ -69,3 +69,14 @@ add_test(NAME "error_budget: its smoother reproduces tracker/smoother.cc on resu
 skiskill_add_test(NAME camera_cli SRCS camera_cli_test.cc DEPS skiskill_body)
 add_dependencies(test_camera_cli skiskill)
 target_compile_definitions(test_camera_cli PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>")
+
+# skiskill fit: the pose helpers and the headless command; the page itself in headless Chromium
+# (tests/browser, driven by playwright-core; tools/install_deps.sh installs both).
+skiskill_add_test(NAME fit SRCS fit_test.cc DEPS skiskill_app)
+add_dependencies(test_fit skiskill)
+target_compile_definitions(test_fit PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>")
+find_program(NODE_EXECUTABLE node REQUIRED)
+add_test(NAME "fit_page: drag, slider, save and quit in headless Chromium"
+         COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/browser/fit_page_test.mjs
+                 $<TARGET_FILE:skiskill> ${PROJECT_BINARY_DIR}/fit_page_test)
+set_tests_properties("fit_page: drag, slider, save and quit in headless Chromium" PROPERTIES TIMEOUT 120)

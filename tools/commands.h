@@ -14,5 +14,6 @@ std::function<int()> DefineTrackCommand(CLI::App* app);
 std::function<int()> DefineEvaluateCommand(CLI::App* app);
 std::function<int()> DefineSweepCommand(CLI::App* app);
 std::function<int()> DefineCameraCommand(CLI::App* app);  // tools/camera_command.cc
+std::function<int()> DefineFitCommand(CLI::App* app);     // tools/fit_command.cc
 
 }  // namespace skiskill

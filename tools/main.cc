@@ -65,6 +65,8 @@ int Main(int argc, char** argv) {
       {"sweep", "a sensitivity study over a grid of options", skiskill::DefineSweepCommand},
       {"camera", "camera.json from a focal length and a pose, or from slalom markers",
        skiskill::DefineCameraCommand},
+      {"fit", "the hand fit of the first pose: a local web page, or headless",
+       skiskill::DefineFitCommand},
   };
   std::map<CLI::App*, std::function<int()>> actions;
   for (const Command& command : commands) {

@@ -1,0 +1,429 @@
+#include "tools/fit_command.h"
+
+#include <httplib.h>
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <filesystem>
+#include <future>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <thread>
+
+#include "common/error.h"
+#include "common/files.h"
+#include "common/output_folder.h"
+#include "common/trajectory.h"
+#include "render/overlay.h"
+#include "tools/commands.h"
+#include "tools/fit_page.h"
+
+namespace fs = std::filesystem;
+
+namespace skiskill {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kMaxCachedFrames = 2000;  // frames kept in memory (640x480 grey: 600 MB)
+
+// Runs tasks one at a time on a thread of its own, each call waiting for its task's result (an
+// exception thrown by the task is rethrown to the caller).
+class SerialExecutor {
+ public:
+  SerialExecutor() : thread_([this] { Loop(); }) {}
+  ~SerialExecutor() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      done_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+  void Run(const std::function<void()>& task) {
+    std::packaged_task<void()> packaged(task);
+    std::future<void> result = packaged.get_future();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      tasks_.push_back(std::move(packaged));
+    }
+    wake_.notify_all();
+    result.get();
+  }
+
+ private:
+  void Loop() {
+    for (;;) {
+      std::packaged_task<void()> task;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [&] { return done_ || !tasks_.empty(); });
+        if (tasks_.empty()) return;
+        task = std::move(tasks_.front());
+        tasks_.pop_front();
+      }
+      task();
+    }
+  }
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<std::packaged_task<void()>> tasks_;
+  bool done_ = false;
+  std::thread thread_;
+};
+
+std::string PoseCsv(const DofVector& q) {
+  std::ostringstream out;
+  out.precision(17);
+  for (int d = 0; d < kNumDofs; ++d) out << (d ? "," : "") << q[d];
+  return out.str();
+}
+
+}  // namespace
+
+FitSession::FitSession(const BodyModel& model, std::unique_ptr<FrameSource> source,
+                       GlBackend backend)
+    : model_(model), source_(std::move(source)), backend_(backend) {}
+
+FitSession::~FitSession() = default;
+
+int FitSession::frame_count() const {
+  return source_->size() >= 0 ? source_->size() : static_cast<int>(frames_.size());
+}
+
+const cv::Mat& FitSession::Frame(int index) {
+  if (index < 0) throw InputError(source_->origin(), "frame", "a frame index is >= 0");
+  while (static_cast<int>(frames_.size()) <= index && !source_done_) {
+    if (frames_.size() >= kMaxCachedFrames) {
+      throw InputError(
+          source_->origin(), "frame",
+          "fit reads at most the first " + std::to_string(kMaxCachedFrames) + " frames of a clip");
+    }
+    cv::Mat grey;
+    if (!source_->Next(&grey)) {
+      source_done_ = true;
+      break;
+    }
+    frames_.push_back(grey.clone());
+  }
+  if (index >= static_cast<int>(frames_.size())) {
+    throw InputError(source_->origin(), "frame",
+                     "frame " + std::to_string(index) + " is past the clip's end (" +
+                         std::to_string(frames_.size()) + " frames)");
+  }
+  return frames_[index];
+}
+
+std::vector<unsigned char> FitSession::OverlayPng(int index, const DofVector& pose) {
+  const cv::Mat& grey = Frame(index);
+  if (!renderer_) {
+    RenderOptions options;
+    options.backend = backend_;
+    options.background = Background::kUniform;
+    renderer_ = std::make_unique<Renderer>(model_, options);
+  }
+  BodyData data;
+  ForwardKinematics(model_, pose, &data);
+  RenderedFrame frame;
+  renderer_->Render(camera(), data, nullptr, true, &frame);
+  std::vector<unsigned char> png;
+  cv::imencode(".png", DrawModelOutline(grey, frame.part_id), png,
+               {cv::IMWRITE_PNG_COMPRESSION, 1});
+  return png;
+}
+
+DofVector FitSession::MovePelvis(const DofVector& pose, double dx_px, double dy_px,
+                                 double depth_m) const {
+  const Camera& cam = camera();
+  const Eigen::Vector3d pelvis_in_world = pose.head<3>();
+  Eigen::Vector3d pelvis_in_cam = cam.cam_from_world * pelvis_in_world;
+  if (pelvis_in_cam.z() <= 0.1) {
+    throw InputError("", "pose", "the pelvis is behind the camera: move it in front first");
+  }
+  // Across the image at the pelvis's depth, then along the line of sight through it.
+  pelvis_in_cam.x() += dx_px * pelvis_in_cam.z() / cam.fx;
+  pelvis_in_cam.y() += dy_px * pelvis_in_cam.z() / cam.fy;
+  const double distance = pelvis_in_cam.norm();
+  pelvis_in_cam *= std::max(0.5, distance + depth_m) / distance;
+  DofVector moved = pose;
+  moved.head<3>() = cam.cam_from_world.inverse() * pelvis_in_cam;
+  return ClampToLimits(model_, moved);
+}
+
+DofVector RoughPose(const BodyModel& model, double x_m, double y_m, double heading_rad) {
+  DofVector q = DofVector::Zero();
+  q[5] = heading_rad;
+  BodyData data;
+  ForwardKinematics(model, q, &data);
+  double lowest = 0;
+  for (int part = 0; part < kNumParts; ++part) {
+    for (const Eigen::Vector3f& v : model.meshes[part].positions_in_part)
+      lowest = std::min(lowest, (data.world_from_part[part] * v.cast<double>()).z());
+  }
+  q[0] = x_m;
+  q[1] = y_m;
+  q[2] = -lowest;  // the lowest point of the standing model on the snow
+  return ClampToLimits(model, q);
+}
+
+DofVector ParsePose(const std::string& text, const BodyModel& model) {
+  std::vector<std::string> fields;
+  std::istringstream in(text);
+  for (std::string field; std::getline(in, field, ',');) fields.push_back(field);
+  if (fields.size() != kNumDofs || (!text.empty() && text.back() == ',')) {
+    throw InputError("", "pose", "expected 22 comma-separated numbers in docs/contracts.md order");
+  }
+  DofVector q;
+  for (int d = 0; d < kNumDofs; ++d) {
+    size_t used = 0;
+    double value = std::nan("");
+    try {
+      value = std::stod(fields[d], &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != fields[d].size() || !std::isfinite(value)) {
+      throw InputError(
+          "", "pose", std::string(kDofNames[d]) + ": \"" + fields[d] + "\" is not a finite number");
+    }
+    q[d] = value;
+  }
+  const int outside = FirstDofOutsideLimits(model, q, 1e-9);
+  if (outside >= 0) {
+    throw InputError("", "pose",
+                     std::string(kDofNames[outside]) + " is outside its limits [" +
+                         std::to_string(model.limits[outside].lower) + ", " +
+                         std::to_string(model.limits[outside].upper) + "]");
+  }
+  return q;
+}
+
+std::string SaveFit(const FitRequest& request, const DofVector& start, const DofVector& pose) {
+  OutputPolicy policy{"fit", {request.clip, request.camera_path, request.init_path}, request.force};
+  StagedDirectory out(request.out_dir, policy);
+  Trajectory init;
+  init.t_s = {0.0};
+  init.values = pose.transpose();
+  WriteTrajectoryCsv((out.path() / "init.csv").string(), init);
+  nlohmann::ordered_json fit;
+  fit["clip"] = request.clip;
+  fit["frame"] = request.frame;
+  nlohmann::ordered_json start_json, pose_json, moved;
+  for (int d = 0; d < kNumDofs; ++d) {
+    start_json[std::string(kDofNames[d])] = start[d];
+    pose_json[std::string(kDofNames[d])] = pose[d];
+    moved[std::string(kDofNames[d])] = pose[d] - start[d];
+  }
+  fit["start"] = start_json;
+  fit["pose"] = pose_json;
+  fit["moved_from_start"] = moved;
+  WriteFileAtomically(out.path() / "fit.json", fit.dump(2) + "\n");
+  out.Commit();
+  return (fs::path(request.out_dir) / "init.csv").string();
+}
+
+namespace {
+
+DofVector StartPose(const FitRequest& request, const BodyModel& model) {
+  if (!request.init_path.empty() && request.rough) {
+    throw InputError("", "--init", "give --init or --rough, not both");
+  }
+  if (request.rough) {
+    const Eigen::Vector3d& r = *request.rough;
+    if (!r.allFinite()) throw InputError("", "--rough", "expected X,Y,HEADING as finite numbers");
+    return RoughPose(model, r.x(), r.y(), r.z() * kPi / 180);
+  }
+  if (!request.init_path.empty()) {
+    const Trajectory pose = ReadTrajectoryCsv(request.init_path, 1);
+    DofVector q = pose.values.row(0).transpose();
+    const int outside = FirstDofOutsideLimits(model, q, 1e-6);
+    if (outside >= 0) {
+      throw InputError(request.init_path, "column " + std::string(kDofNames[outside]),
+                       "the pose is outside the joint limits");
+    }
+    return ClampToLimits(model, q);
+  }
+  throw InputError("", "--rough", "a start is needed: --rough X,Y,HEADING or --init POSE.csv");
+}
+
+void Reply(httplib::Response& response, int status, const nlohmann::json& body) {
+  response.status = status;
+  response.set_content(body.dump(), "application/json");
+}
+
+// The JSON body of a POST, or an InputError saying why not.
+nlohmann::json RequestJson(const httplib::Request& request) {
+  try {
+    nlohmann::json json = nlohmann::json::parse(request.body);
+    if (!json.is_object()) throw InputError("", "request", "expected a JSON object");
+    return json;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError("", "request", std::string("not valid JSON: ") + e.what());
+  }
+}
+
+double Number(const nlohmann::json& json, const char* key) {
+  if (!json.contains(key) || !json.at(key).is_number())
+    throw InputError("", key, "expected a number");
+  const double value = json.at(key).get<double>();
+  if (!std::isfinite(value)) throw InputError("", key, "expected a finite number");
+  return value;
+}
+
+std::string PoseField(const nlohmann::json& json) {
+  if (!json.contains("pose") || !json.at("pose").is_string())
+    throw InputError("", "pose", "expected \"pose\": 22 comma-separated numbers");
+  return json.at("pose").get<std::string>();
+}
+
+}  // namespace
+
+int RunFit(const FitRequest& request, std::ostream& log) {
+  if (request.out_dir.empty()) throw InputError("", "--out", "an output folder is required");
+  const BodyModel model = LoadBodyModel(request.body_model_path);
+  FitSession session(model, OpenFrames(request.clip, request.camera_path), request.backend);
+  const DofVector start = StartPose(request, model);
+  session.Frame(request.frame);  // the fitted frame exists
+  CheckOutputPath(request.out_dir, {request.clip, request.camera_path, request.init_path});
+  if (!request.serve) {
+    log << "wrote " << SaveFit(request, start, start) << "\n";
+    return 0;
+  }
+
+  httplib::Server server;
+  // Keep-alive connections hold a worker, and Quit waits for them: short.
+  server.set_keep_alive_timeout(1);
+  // Every request's work runs on one thread, in order: the renderer's GL context lives there.
+  SerialExecutor executor;
+  auto guarded = [&](const std::function<void(const httplib::Request&, httplib::Response&)>& f) {
+    return [&, f](const httplib::Request& req, httplib::Response& res) {
+      try {
+        executor.Run([&] { f(req, res); });
+      } catch (const InputError& e) {
+        Reply(res, 400, {{"error", e.what()}});
+      } catch (const std::exception& e) {
+        Reply(res, 500, {{"error", e.what()}});
+      }
+    };
+  };
+  server.Get("/", [](const httplib::Request&, httplib::Response& res) {
+    res.set_content(kFitPageHtml, "text/html; charset=utf-8");
+  });
+  server.Get("/api/session", guarded([&](const httplib::Request&, httplib::Response& res) {
+               nlohmann::ordered_json dofs = nlohmann::json::array();
+               for (int d = 0; d < kNumDofs; ++d) {
+                 dofs.push_back({{"name", kDofNames[d]},
+                                 {"lower", model.limits[d].lower},
+                                 {"upper", model.limits[d].upper},
+                                 {"translation", IsTranslationDof(d)}});
+               }
+               Reply(res, 200,
+                     {{"clip", request.clip},
+                      {"frame", request.frame},
+                      {"frames", session.frame_count()},
+                      {"width", session.camera().width},
+                      {"height", session.camera().height},
+                      {"pose", PoseCsv(start)},
+                      {"dofs", dofs}});
+             }));
+  server.Get("/api/overlay.png", guarded([&](const httplib::Request& req, httplib::Response& res) {
+               if (!req.has_param("frame") || !req.has_param("pose"))
+                 throw InputError("", "request", "expected ?frame=N&pose=22 numbers");
+               const std::string frame_text = req.get_param_value("frame");
+               size_t used = 0;
+               int frame = -1;
+               try {
+                 frame = std::stoi(frame_text, &used);
+               } catch (const std::exception&) {
+                 used = 0;
+               }
+               if (used == 0 || used != frame_text.size())
+                 throw InputError("", "frame", "expected a frame index");
+               const DofVector pose = ParsePose(req.get_param_value("pose"), model);
+               const std::vector<unsigned char> png = session.OverlayPng(frame, pose);
+               res.set_content(reinterpret_cast<const char*>(png.data()), png.size(), "image/png");
+             }));
+  server.Post("/api/move", guarded([&](const httplib::Request& req, httplib::Response& res) {
+                const nlohmann::json body = RequestJson(req);
+                const DofVector pose = ParsePose(PoseField(body), model);
+                const DofVector moved = session.MovePelvis(
+                    pose, Number(body, "dx_px"), Number(body, "dy_px"), Number(body, "depth_m"));
+                Reply(res, 200, {{"pose", PoseCsv(moved)}});
+              }));
+  server.Post("/api/save", guarded([&](const httplib::Request& req, httplib::Response& res) {
+                const nlohmann::json body = RequestJson(req);
+                const DofVector pose = ParsePose(PoseField(body), model);
+                Reply(res, 200, {{"path", SaveFit(request, start, pose)}});
+              }));
+  // Quit: the main thread, not a handler, stops the server (a handler's stop() leaves accept()
+  // waiting), once the reply is on its way.
+  std::mutex quit_mutex;
+  std::condition_variable quit_signal;
+  bool quit = false;
+  server.Post("/api/quit", [&](const httplib::Request&, httplib::Response& res) {
+    Reply(res, 200, {{"quit", true}});
+    std::lock_guard<std::mutex> lock(quit_mutex);
+    quit = true;
+    quit_signal.notify_all();
+  });
+  const int port = request.port == 0
+                       ? server.bind_to_any_port("127.0.0.1")
+                       : (server.bind_to_port("127.0.0.1", request.port) ? request.port : -1);
+  if (port < 0) {
+    throw RunError("cannot listen on 127.0.0.1:" + std::to_string(request.port) +
+                   " (in use? --port 0 picks a free one)");
+  }
+  log << "skiskill fit: serving http://127.0.0.1:" << port
+      << "/ (the page's Quit, or Ctrl-C, stops it)" << std::endl;
+  bool listened = true, listener_done = false;
+  std::thread listener([&] {
+    const bool ok = server.listen_after_bind();
+    std::lock_guard<std::mutex> lock(quit_mutex);
+    listened = ok;
+    listener_done = true;
+    quit_signal.notify_all();
+  });
+  {
+    std::unique_lock<std::mutex> lock(quit_mutex);
+    quit_signal.wait(lock, [&] { return quit || listener_done; });
+  }
+  server.stop();
+  listener.join();
+  executor.Run([&] { session.ReleaseRenderer(); });  // on the thread its GL context is current on
+  if (!quit && !listened) throw RunError("the page's server stopped unexpectedly");
+  log << "skiskill fit: stopped" << std::endl;
+  return 0;
+}
+
+std::function<int()> DefineFitCommand(CLI::App* app) {
+  auto request = std::make_shared<FitRequest>();
+  auto rough = std::make_shared<std::vector<double>>();
+  auto backend = std::make_shared<std::string>(std::string(GlBackendName(DefaultGlBackend())));
+  app->add_option("clip", request->clip, "a frames folder or a video file")->required();
+  app->add_option("--camera", request->camera_path, "camera.json for a video file");
+  app->add_option("--out", request->out_dir, "output folder: init.csv and fit.json")->required();
+  app->add_option("--init", request->init_path, "a starting pose (trajectory CSV, first row)");
+  app->add_option("--rough", *rough,
+                  "a rough start X,Y,HEADING: pelvis on the snow at (X, Y) in W, metres, facing "
+                  "HEADING degrees from +x toward +y")
+      ->delimiter(',')
+      ->expected(3);
+  app->add_option("--frame", request->frame, "the frame to fit on")->capture_default_str();
+  app->add_flag("--serve", request->serve, "serve the fitting page on 127.0.0.1");
+  app->add_option("--port", request->port, "the page's port (0: any free one)")
+      ->check(CLI::Range(0, 65535));
+  app->add_option("--body", request->body_model_path, "body model file");
+  app->add_option("--backend", *backend, "GL backend: egl or osmesa")->capture_default_str();
+  app->add_flag("--force", request->force,
+                "write into an --out folder holding files skiskill did not write (kept)");
+  return [=] {
+    request->backend = ParseGlBackend(*backend);
+    if (!rough->empty()) request->rough = Eigen::Vector3d((*rough)[0], (*rough)[1], (*rough)[2]);
+    return RunFit(*request, std::cout);
+  };
+}
+
+}  // namespace skiskill
