@@ -1,5 +1,4 @@
 skiskill_add_library(NAME skiskill_body
   SRCS body_model.cc camera.cc mesh.cc
   DEPS skiskill_common Eigen3::Eigen assimp::assimp yaml-cpp nlohmann_json::nlohmann_json)
-target_compile_definitions(skiskill_body PRIVATE SKISKILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 skiskill_add_test(NAME body SRCS body_model_test.cc camera_test.cc DEPS skiskill_body)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "common/data_dir.h"
 #include "common/error.h"
 #include "common/yaml_reader.h"
 
@@ -29,7 +30,7 @@ int BodyModel::total_triangles() const {
 }
 
 std::string DefaultBodyModelPath() {
-  return std::string(SKISKILL_SOURCE_DIR) + "/body/model/skier.yaml";
+  return (DataDir() / "body" / "model" / "skier.yaml").string();
 }
 
 int PartIndex(std::string_view name) {
@@ -146,13 +147,6 @@ BodyModel LoadBodyModel(const std::string& path) {
   }
   for (int i = 0; i < kNumParts; ++i) model.meshes[i] = LoadMesh(model.parts[i].mesh_path);
   return model;
-}
-
-Eigen::Matrix3d RotationZyx(double rz, double ry, double rx) {
-  return (Eigen::AngleAxisd(rz, Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(ry, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(rx, Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
 }
 
 void ForwardKinematics(const BodyModel& model, const DofVector& q, BodyData* data) {

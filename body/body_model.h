@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "body/mesh.h"
+#include "common/body_geometry.h"  // RotationZyx
 #include "common/dof.h"
 
 namespace skiskill {
@@ -57,7 +58,8 @@ struct BodyModel {
 // not docs/contracts.md's 22, a limit with lower > upper, an unreadable mesh.
 BodyModel LoadBodyModel(const std::string& path);
 
-// body/model/skier.yaml in the source tree (compiled in).
+// body/model/skier.yaml of the data folder (common/data_dir.h: installed, build tree or
+// $SKISKILL_DATA_DIR).
 std::string DefaultBodyModelPath();
 
 // Scratch state for one pose. Reuse one per thread.
@@ -76,9 +78,6 @@ void ForwardKinematics(const BodyModel& model, const DofVector& q, BodyData* dat
 // (eq. 5 of the paper). Columns of DOFs that do not move the part are zero.
 void PointJacobian(const BodyModel& model, const BodyData& data, int part,
                    const Eigen::Vector3d& point_in_world, PointJacobianMatrix* jacobian);
-
-// Rz(rz)·Ry(ry)·Rx(rx).
-Eigen::Matrix3d RotationZyx(double rz, double ry, double rx);
 
 // Index of a part name in kPartNames, or -1.
 int PartIndex(std::string_view name);

@@ -189,3 +189,25 @@ TEST_CASE("a malformed body model file is refused with file and field", "[body]"
   expect_error(text, "cannot read the mesh", "meshes/trunk.obj");  // no meshes/ beside the copy
   expect_error("parts: [", "not valid YAML");
 }
+
+TEST_CASE("the default skier's legs are common/body_geometry.h's kDefaultLegs", "[body]") {
+  const BodyModel& model = DefaultModelForTests();
+  for (const char* side : {"r", "l"}) {
+    const Part& hip = model.parts[PartIndex(std::string(side) + "_upper_leg")];
+    const Part& knee = model.parts[PartIndex(std::string(side) + "_lower_leg")];
+    CHECK(std::abs(hip.joint_in_parent.y()) == kDefaultLegs.hip_half_width_m);
+    CHECK(hip.joint_in_parent.z() == 0);
+    CHECK(-knee.joint_in_parent.z() == kDefaultLegs.thigh_m);
+    // The lower leg's mesh (foot included) reaches shank_m below the knee (float vertices).
+    float lowest = 0;
+    for (const Eigen::Vector3f& p : model.meshes[PartIndex(knee.name)].positions_in_part)
+      lowest = std::min(lowest, p.z());
+    CHECK(-lowest == Approx(kDefaultLegs.shank_m).margin(1e-6));
+  }
+  // RotationZyx is Rz·Ry·Rx (the evaluator's and the body's single definition).
+  const Eigen::Matrix3d r = RotationZyx(0.3, -0.2, 0.1);
+  CHECK(r.isApprox(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                       Eigen::AngleAxisd(-0.2, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+                       Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()).toRotationMatrix(),
+                   1e-15));
+}

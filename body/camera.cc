@@ -71,7 +71,8 @@ Eigen::Isometry3d CamFromWorldLookAt(const Eigen::Vector3d& centre_in_world,
 
 Camera DefaultCamera() {
   Camera camera;
-  camera.cam_from_world = CamFromWorldLookAt({15, 0, 0.9}, {0, 0, 0.9});
+  camera.cam_from_world = CamFromWorldLookAt(Eigen::Vector3d(kDefaultCameraCentreInWorld.data()),
+                                             Eigen::Vector3d(kDefaultCameraTargetInWorld.data()));
   return camera;
 }
 

@@ -5,16 +5,32 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <string>
 
 namespace skiskill {
 
+// docs/contracts.md's default camera, the one home of its numbers (Camera's defaults,
+// DefaultCamera(), a scenario's render: defaults): 640x480 pixels, f = 1600 px, at W (15, 0, 0.9)
+// looking at (0, 0, 0.9), along -x.
+inline constexpr int kDefaultImageWidth = 640;   // pixels
+inline constexpr int kDefaultImageHeight = 480;  // pixels
+inline constexpr double kDefaultFocalPx = 1600;  // pixels, at kDefaultImageWidth
+inline constexpr std::array<double, 3> kDefaultCameraCentreInWorld = {15, 0, 0.9};  // metres
+inline constexpr std::array<double, 3> kDefaultCameraTargetInWorld = {0, 0, 0.9};   // metres
+
+// The default field of view's focal length for an image `width` pixels wide, pixels.
+inline double DefaultFocalPx(int width) {
+  return kDefaultFocalPx * (width / static_cast<double>(kDefaultImageWidth));
+}
+
 struct Camera {
-  int width = 640;                // pixels
-  int height = 480;               // pixels
-  double fx = 1600, fy = 1600;    // focal lengths, pixels
-  double cx = 319.5, cy = 239.5;  // principal point, pixels (pixel centres at integers)
-  double fps = 30;                // frames per second: frame i is at t = i / fps
+  int width = kDefaultImageWidth;                     // pixels
+  int height = kDefaultImageHeight;                   // pixels
+  double fx = kDefaultFocalPx, fy = kDefaultFocalPx;  // focal lengths, pixels
+  double cx = (kDefaultImageWidth - 1) / 2.0;         // principal point, pixels (pixel centres at
+  double cy = (kDefaultImageHeight - 1) / 2.0;        // integers)
+  double fps = 30;  // frames per second: frame i is at t = i / fps
   Eigen::Isometry3d cam_from_world = Eigen::Isometry3d::Identity();
 
   // Pixel of a point given in the camera frame (z > 0).
@@ -36,7 +52,7 @@ struct Camera {
   Camera HalvedForPyramid() const;
 };
 
-// docs/contracts.md's default: at W (15, 0, 0.9), looking along -x; 640x480, f = 1600 px.
+// docs/contracts.md's default (the constants above).
 Camera DefaultCamera();
 
 // A camera at `centre_in_world` looking at `target_in_world` with no roll (image down = -z_W as

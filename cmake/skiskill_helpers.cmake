@@ -1,6 +1,7 @@
 # Helpers that keep each folder's CMakeLists.txt to a few lines.
 #
 #   skiskill_add_library(NAME <target> SRCS <files> [DEPS <targets>])
+#     skiskill_<module> is also skiskill::<module>, the name it has in the installed package.
 #   skiskill_add_test(NAME <module/what> SRCS <files> [DEPS <targets>])
 #
 # Every test is a Catch2 executable registered with CTest one case at a time (catch_discover_tests),
@@ -9,7 +10,11 @@
 function(skiskill_add_library)
   cmake_parse_arguments(ARG "" "NAME" "SRCS;DEPS" ${ARGN})
   add_library(${ARG_NAME} STATIC ${ARG_SRCS})
-  target_include_directories(${ARG_NAME} PUBLIC ${PROJECT_SOURCE_DIR})
+  string(REGEX REPLACE "^skiskill_" "" export_name ${ARG_NAME})
+  add_library(skiskill::${export_name} ALIAS ${ARG_NAME})
+  set_target_properties(${ARG_NAME} PROPERTIES EXPORT_NAME ${export_name})
+  target_include_directories(${ARG_NAME} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                $<INSTALL_INTERFACE:include/skiskill>)
   target_link_libraries(${ARG_NAME} PUBLIC ${ARG_DEPS})
   target_compile_options(${ARG_NAME} PRIVATE ${SKISKILL_WARNINGS})
 endfunction()

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "common/body_geometry.h"
 #include "common/error.h"
 #include "common/trajectory.h"
 #include "common/yaml_reader.h"
@@ -13,9 +14,6 @@
 namespace skiskill {
 namespace {
 
-// docs/contracts.md's default leg, for the stance and centring criteria: hips at (0, +-0.09, 0) of
-// the pelvis, thigh 0.42 m, shank with foot 0.45 m.
-constexpr double kHipHalfWidth_m = 0.09, kThigh_m = 0.42, kShank_m = 0.45;
 // Scales of the criteria that are ratios to a reference (see evaluator/README.md).
 constexpr double kCentringScale_m = 0.10;
 
@@ -38,21 +36,18 @@ void CheckUniform(const std::vector<double>& t, const std::string& path) {
   }
 }
 
-Eigen::Matrix3d Rzyx(double rz, double ry, double rx) {
-  return (Eigen::AngleAxisd(rz, Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(ry, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(rx, Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
-
-// A sole in the pelvis frame, by the default leg's forward kinematics.
+// A sole in the pelvis frame, by the forward kinematics of the default skier's leg (kDefaultLegs),
+// for the stance and centring criteria.
 Eigen::Vector3d SoleInPelvis(const Eigen::RowVectorXd& q, bool right) {
   const std::string side = right ? "r" : "l";
-  const Eigen::Matrix3d hip = Rzyx(q[Dof(side + "_upper_leg.rz")], q[Dof(side + "_upper_leg.ry")],
-                                   q[Dof(side + "_upper_leg.rx")]);
-  const Eigen::Matrix3d knee = Rzyx(0, q[Dof(side + "_lower_leg.ry")], 0);
-  return Eigen::Vector3d(0, right ? -kHipHalfWidth_m : kHipHalfWidth_m, 0) +
-         hip * Eigen::Vector3d(0, 0, -kThigh_m) + hip * knee * Eigen::Vector3d(0, 0, -kShank_m);
+  const LegDimensions& legs = kDefaultLegs;
+  const Eigen::Matrix3d hip =
+      RotationZyx(q[Dof(side + "_upper_leg.rz")], q[Dof(side + "_upper_leg.ry")],
+                  q[Dof(side + "_upper_leg.rx")]);
+  const Eigen::Matrix3d knee = RotationZyx(0, q[Dof(side + "_lower_leg.ry")], 0);
+  return Eigen::Vector3d(0, right ? -legs.hip_half_width_m : legs.hip_half_width_m, 0) +
+         hip * Eigen::Vector3d(0, 0, -legs.thigh_m) +
+         hip * knee * Eigen::Vector3d(0, 0, -legs.shank_m);
 }
 
 // The first value of a DOF the evaluator reads that is not finite or beyond kMaxAbsMotionValue:
@@ -128,12 +123,17 @@ double SkierMotion::fps() const {
 
 SkierMotion MotionFromVelocityCsv(const std::string& path, const std::string& name) {
   const Trajectory velocity = ReadTrajectoryCsv(path);
-  CheckUniform(velocity.t_s, path);
+  return MotionFromVelocity(velocity.t_s, velocity.values, name, path);
+}
+
+SkierMotion MotionFromVelocity(const std::vector<double>& t_s, const Eigen::MatrixXd& velocity,
+                               const std::string& name, const std::string& source) {
+  CheckUniform(t_s, source);
   SkierMotion motion;
   motion.name = name;
-  motion.source = path;
-  motion.t_s = velocity.t_s;
-  motion.velocity = velocity.values;
+  motion.source = source;
+  motion.t_s = t_s;
+  motion.velocity = velocity;
   CheckMotionValues(motion);
   return motion;
 }
@@ -434,7 +434,7 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
       const Eigen::Vector3d right = SoleInPelvis(q, true), left = SoleInPelvis(q, false);
       distance[i] = (right - left).norm();
       const Eigen::Matrix3d world_r_pelvis =
-          Rzyx(q[Dof("trunk.rz")], q[Dof("trunk.ry")], q[Dof("trunk.rx")]);
+          RotationZyx(q[Dof("trunk.rz")], q[Dof("trunk.ry")], q[Dof("trunk.rx")]);
       offset[i] =
           -(world_r_pelvis * (0.5 * (right + left))).y();  // pelvis minus feet midpoint, lateral
     }

@@ -39,6 +39,10 @@ void CheckMotionValues(const SkierMotion& motion);
 // non-uniform t, which is refused (resample first), not silently resampled, and values that
 // CheckMotionValues refuses.
 SkierMotion MotionFromVelocityCsv(const std::string& path, const std::string& name);
+// Velocities given in memory (frames x kNumDofs, kDofNames order), checked as the CSV's are;
+// `source` names them in messages.
+SkierMotion MotionFromVelocity(const std::vector<double>& t_s, const Eigen::MatrixXd& velocity,
+                               const std::string& name, const std::string& source);
 // A trajectory CSV: velocities by central differences (second-order one-sided at the ends). The
 // positions, and the velocities they give, are checked by CheckMotionValues.
 SkierMotion MotionFromTrajectoryCsv(const std::string& path, const std::string& name);

@@ -4,13 +4,15 @@
 #include <random>
 #include <sstream>
 
+#include "common/body_geometry.h"
 #include "common/error.h"
 
 namespace skiskill {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kLegLength_m = 0.87;  // hip to sole, for turning foot distance into hip abduction
+// Hip to sole, for turning foot distance into hip abduction.
+constexpr double kLegLength_m = kDefaultLegs.hip_to_sole_m();
 
 bool IsLeftLeg(int dof) {
   return kDofNames[dof].starts_with("l_upper_leg") || kDofNames[dof].starts_with("l_lower_leg");

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "body/camera.h"
 #include "common/dof.h"
 
 namespace skiskill {
@@ -70,10 +71,12 @@ struct StanceOptions {
 };
 
 struct RenderSettings {
-  int width = 640, height = 480;  // pixels
-  double focal_px = 0;            // 0: 1600 x width / 640
-  std::vector<double> camera_position_m = {15, 0, 0.9};
-  std::vector<double> camera_look_at_m = {0, 0, 0.9};
+  int width = kDefaultImageWidth, height = kDefaultImageHeight;  // pixels (body/camera.h)
+  double focal_px = 0;  // 0: DefaultFocalPx(width), 1600 x width / 640
+  std::vector<double> camera_position_m = {kDefaultCameraCentreInWorld.begin(),
+                                           kDefaultCameraCentreInWorld.end()};
+  std::vector<double> camera_look_at_m = {kDefaultCameraTargetInWorld.begin(),
+                                          kDefaultCameraTargetInWorld.end()};
   double texture_mean_grey = 128;
   double texture_contrast_grey = 40;
   double texture_feature_size_m = 0.03;

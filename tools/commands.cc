@@ -20,6 +20,10 @@ constexpr const char* kForceHelp =
     "work budget (scenarios/README.md), or write into an --out folder holding files skiskill did "
     "not write (they are kept; only skiskill's own files are replaced)";
 
+constexpr const char* kRunBodyHelp =
+    "body model file for every skier without its own body: in the ladder (default: the installed "
+    "body/model/skier.yaml; docs/contracts.md)";
+
 }  // namespace
 
 std::function<int()> DefineRunCommand(CLI::App* app) {
@@ -29,6 +33,7 @@ std::function<int()> DefineRunCommand(CLI::App* app) {
   auto no_figures = std::make_shared<bool>(false);
   app->add_option("ladder", request->ladder_path,
                   "ladder file (default: the built-in paper ladder)");
+  app->add_option("--body", request->body_path, kRunBodyHelp);
   app->add_option("--out", request->out_dir, "output folder")->capture_default_str();
   app->add_option("--jobs", request->jobs, "skiers in parallel (default: the number of cores)")
       ->check(CLI::Range(0, 256));
@@ -80,6 +85,7 @@ std::function<int()> DefineSweepCommand(CLI::App* app) {
   auto merge_sweep = std::make_shared<std::string>();
   auto merge_out = std::make_shared<std::string>();
   app->add_option("sweep", request->sweep_path, "sweep file (YAML)");
+  app->add_option("--body", request->body_path, kRunBodyHelp);
   app->add_option("--out", request->out_dir,
                   "output folder (a finished cell there is not run again)");
   app->add_option("--jobs", request->jobs, "cells in parallel (default: the number of cores)")
@@ -93,10 +99,12 @@ std::function<int()> DefineSweepCommand(CLI::App* app) {
   merge->add_option("sweep", *merge_sweep, "sweep file (YAML)")->required();
   merge->add_option("shards", *merge_dirs, "the shards' output folders")->required();
   merge->add_option("--out", *merge_out, "merged output folder")->required();
+  merge->add_option("--body", request->body_path, "the --body the shards ran with");
   return [=] {
     ProgressReporter progress(*quiet);
     if (merge->parsed()) {
-      MergeSweep(*merge_sweep, *merge_dirs, *merge_out, !*no_figures, request->force, &progress);
+      MergeSweep(*merge_sweep, *merge_dirs, *merge_out, !*no_figures, request->force, &progress,
+                 request->body_path);
       progress.Message("merged " + std::to_string(merge_dirs->size()) + " shards into " +
                        *merge_out);
       return 0;

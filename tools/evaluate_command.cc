@@ -15,8 +15,8 @@ EvaluationReport RunEvaluate(const EvaluateRequest& request) {
   std::vector<std::string> expected = request.expected_order;
   if (!request.ladder_path.empty()) {
     const Ladder ladder = LoadLadder(request.ladder_path);
-    const BodyModel model = LoadBodyModel(DefaultBodyModelPath());
-    for (const LadderSkier& skier : ladder.skiers) motions.push_back(TrueMotion(skier, model));
+    for (const LadderSkier& skier : ladder.skiers)  // each with its own body, when it has one
+      motions.push_back(TrueMotion(skier, LoadBodyModel(SkierBodyPath(skier, ""))));
     if (expected.empty()) expected = ladder.expected_order;
   }
   for (const EvaluateInput& input : request.inputs) {

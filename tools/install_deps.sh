@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(build-essential cmake pkg-config libosmesa6-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libeigen3-dev
           libopencv-dev libassimp-dev libglm-dev catch2 libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
           libbenchmark-dev python3-matplotlib time
+          pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module and its tests
           clang libclang-rt-14-dev)  # clang + libFuzzer runtime: .ci/fuzz.sh (GCC's sanitizer runtimes come with gcc)
 missing=()
 for package in "${packages[@]}"; do

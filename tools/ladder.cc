@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "common/data_dir.h"
 #include "common/error.h"
 #include "common/files.h"
 #include "common/trajectory.h"
@@ -14,7 +15,12 @@ namespace fs = std::filesystem;
 namespace skiskill {
 
 std::string DefaultLadderPath() {
-  return std::string(SKISKILL_SOURCE_DIR) + "/scenarios/paper/ladder.yaml";
+  return (DataDir() / "scenarios" / "paper" / "ladder.yaml").string();
+}
+
+std::string SkierBodyPath(const LadderSkier& skier, const std::string& run_body) {
+  if (!skier.body_path.empty()) return skier.body_path;
+  return run_body.empty() ? DefaultBodyModelPath() : run_body;
 }
 
 Ladder LoadLadder(const std::string& path) {
@@ -24,7 +30,7 @@ Ladder LoadLadder(const std::string& path) {
   ladder.path = path;
   ladder.name = root.String("name", fs::path(path).stem().string());
   for (const YamlMap& item : root.MapList("skiers")) {
-    item.AllowOnly({"name", "scenario", "trajectory"});
+    item.AllowOnly({"name", "scenario", "trajectory", "body"});
     LadderSkier skier;
     skier.name = item.String("name", "");
     if (skier.name.empty()) throw InputError(path, item.Where("name"), "every skier needs a name");
@@ -56,6 +62,15 @@ Ladder LoadLadder(const std::string& path) {
                        "skier '" + skier.name + "': no such file " + resolved);
     }
     (scenario.empty() ? skier.trajectory_path : skier.scenario_path) = resolved;
+    const std::string body = item.String("body", "");
+    if (item.Has("body")) {
+      skier.body_path = ResolveRelativeTo(path, body);
+      if (body.empty() || !fs::is_regular_file(skier.body_path)) {
+        throw InputError(
+            path, item.Where("body"),
+            "skier '" + skier.name + "': no such body model file '" + skier.body_path + "'");
+      }
+    }
     ladder.skiers.push_back(skier);
   }
   if (ladder.skiers.empty()) throw InputError(path, "field skiers", "the ladder lists no skiers");

@@ -14,6 +14,9 @@ struct LadderSkier {
   std::string name;
   std::string scenario_path;  // absolute or relative to the working folder; or
   std::string trajectory_path;
+  // The skier's own body model file (key `body`, relative to the ladder file), or empty: the run's
+  // (--body, else DefaultBodyModelPath()). A ladder may hold skiers of different sizes.
+  std::string body_path;
 };
 
 struct Ladder {
@@ -31,8 +34,12 @@ struct Ladder {
 // file. Throws InputError naming the file, the line and what was wrong.
 Ladder LoadLadder(const std::string& path);
 
-// The built-in default ladder: scenarios/paper/ladder.yaml in the source tree.
+// The built-in default ladder: scenarios/paper/ladder.yaml of the data folder (common/data_dir.h).
 std::string DefaultLadderPath();
+
+// The body model file a skier is rendered, tracked and generated with: its own `body:`, else
+// `run_body` (--body) when not empty, else DefaultBodyModelPath().
+std::string SkierBodyPath(const LadderSkier& skier, const std::string& run_body);
 
 // A skier's true motion: the scenario's generated velocities (and positions), or the trajectory
 // file's positions differentiated.

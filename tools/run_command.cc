@@ -6,10 +6,12 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <thread>
 
+#include "common/data_dir.h"
 #include "common/error.h"
 #include "common/files.h"
 #include "common/output_folder.h"
@@ -33,6 +35,7 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
 // its trajectory file's positions.
 struct SkierInput {
   LadderSkier skier;
+  const BodyModel* model = nullptr;  // its body (the ladder's `body:`, --body or the default)
   std::optional<Scenario> scenario;
   GeneratedMotion motion;     // scenario skiers
   Trajectory truth_position;  // trajectory skiers
@@ -161,15 +164,23 @@ RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
   const std::string ladder_path =
       request.ladder_path.empty() ? DefaultLadderPath() : request.ladder_path;
   const Ladder ladder = LoadLadder(ladder_path);
-  const std::string body_path = DefaultBodyModelPath();
-  const BodyModel model = LoadBodyModel(body_path);
-  // Bad input is found before any work: every scenario loads and stays within the joint limits,
-  // and the output folder may be written.
+  // Each body model file once (a map keeps references stable), shared by its skiers.
+  std::map<std::string, BodyModel> models;
+  // Bad input is found before any work: every body model and scenario loads, every scenario stays
+  // within its body's joint limits, and the output folder may be written.
   std::vector<SkierInput> inputs;
-  std::vector<fs::path> input_paths = {ladder_path, body_path};
+  std::vector<fs::path> input_paths = {ladder_path};
   for (const LadderSkier& skier : ladder.skiers) {
     SkierInput input;
     input.skier = skier;
+    const std::string body_path = SkierBodyPath(skier, request.body_path);
+    auto found = models.find(body_path);
+    if (found == models.end()) {
+      found = models.emplace(body_path, LoadBodyModel(body_path)).first;
+      input_paths.push_back(body_path);
+    }
+    input.model = &found->second;
+    const BodyModel& model = *input.model;
     if (!skier.scenario_path.empty()) {
       input.scenario = LoadScenario(skier.scenario_path, request.force);
       if (request.adjust_scenario) {
@@ -194,7 +205,7 @@ RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
   auto worker = [&] {
     for (int i; (i = next++) < n;) {
       try {
-        outcomes[i] = RunSkier(inputs[i], model, request,
+        outcomes[i] = RunSkier(inputs[i], *inputs[i].model, request,
                                out.path() / "skiers" / ladder.skiers[i].name, progress);
       } catch (...) {
         errors[i] = std::current_exception();
@@ -259,8 +270,9 @@ RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
   if (request.figures && !tracked.empty()) {
     const auto figures_start = std::chrono::steady_clock::now();
     if (progress) progress->Message("drawing figures and report.html");
-    const std::string command = "/usr/bin/python3 '" + std::string(SKISKILL_SOURCE_DIR) +
-                                "/tools/plot_report.py' '" + out.path().string() + "'";
+    const std::string command = "/usr/bin/python3 '" +
+                                (DataDir() / "tools" / "plot_report.py").string() + "' '" +
+                                out.path().string() + "'";
     const int status = std::system(command.c_str());
     if (status != 0) {
       if (progress) {

@@ -18,6 +18,9 @@ namespace skiskill {
 
 struct RunRequest {
   std::string ladder_path;  // empty: the built-in paper ladder
+  // --body: the body model of every skier without its own `body:` in the ladder; empty: the
+  // default skier.yaml.
+  std::string body_path;
   std::string out_dir = "out";
   int jobs = 0;  // skiers in parallel; 0: the number of cores
   GlBackend backend = DefaultGlBackend();

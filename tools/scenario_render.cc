@@ -15,10 +15,10 @@ namespace skiskill {
 
 Camera ScenarioCamera(const Scenario& s) {
   Camera camera = DefaultCamera();
-  const double scale = s.render.width / 640.0;
   camera.width = s.render.width;
   camera.height = s.render.height;
-  camera.fx = camera.fy = s.render.focal_px > 0 ? s.render.focal_px : 1600 * scale;
+  camera.fx = camera.fy =
+      s.render.focal_px > 0 ? s.render.focal_px : DefaultFocalPx(s.render.width);
   camera.cx = (s.render.width - 1) / 2.0;
   camera.cy = (s.render.height - 1) / 2.0;
   const auto& p = s.render.camera_position_m;

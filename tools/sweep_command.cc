@@ -1,5 +1,6 @@
 #include "tools/sweep_command.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -12,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "common/data_dir.h"
 #include "common/error.h"
 #include "common/files.h"
 #include "common/output_folder.h"
@@ -61,7 +63,7 @@ const std::vector<SweepFactor>& FactorTable() {
       {"image_scale", 0.05, 4, false, false,
        [](double v, Scenario* s, TrackerOptions*) {
          const double focal =
-             s->render.focal_px > 0 ? s->render.focal_px : 1600.0 * s->render.width / 640.0;
+             s->render.focal_px > 0 ? s->render.focal_px : DefaultFocalPx(s->render.width);
          s->render.width = static_cast<int>(std::lround(s->render.width * v));
          s->render.height = static_cast<int>(std::lround(s->render.height * v));
          s->render.focal_px = focal * v;
@@ -138,6 +140,7 @@ Json RunCell(const Sweep& sweep, const SweepCell& cell, const fs::path& cell_dir
   const auto start = std::chrono::steady_clock::now();
   RunRequest request;
   request.ladder_path = sweep.ladder_path;
+  request.body_path = sweep.body_path;
   request.out_dir = (cell_dir / "run").string();
   request.jobs = 1;
   request.figures = false;
@@ -431,8 +434,9 @@ void WriteResults(const Sweep& sweep, const std::vector<Json>& cells, const fs::
   summary["cells_with_lost_tracks"] = lost;
   WriteFileAtomically(out / "summary.json", summary.dump(2) + "\n");
   if (figures) {
-    const std::string command = "/usr/bin/python3 '" + std::string(SKISKILL_SOURCE_DIR) +
-                                "/tools/plot_sweep.py' '" + out.string() + "'";
+    const std::string command = "/usr/bin/python3 '" +
+                                (DataDir() / "tools" / "plot_sweep.py").string() + "' '" +
+                                out.string() + "'";
     if (std::system(command.c_str()) != 0 && progress) {
       progress->Message(
           "warning: the sweep figures could not be drawn (needs /usr/bin/python3 with matplotlib)");
@@ -451,11 +455,12 @@ const std::vector<std::string>& SweepFactorNames() {
   return names;
 }
 
-Sweep LoadSweep(const std::string& path) {
+Sweep LoadSweep(const std::string& path, const std::string& body_path) {
   const YamlMap root(LoadYamlFile(path), path, "");
   root.AllowOnly({"name", "ladder", "grid", "cells", "description"});
   Sweep sweep;
   sweep.path = path;
+  sweep.body_path = body_path;
   sweep.name = root.String("name", fs::path(path).stem().string());
   const std::string ladder = root.String("ladder", "");
   if (ladder.empty())
@@ -556,15 +561,18 @@ Sweep LoadSweep(const std::string& path) {
   }
   // What a cell's result depends on besides its factor values: the program's version and every
   // file the pipeline reads. A change to any of them recomputes the cell; nothing else does.
-  sweep.inputs = {path, sweep.ladder_path, DefaultBodyModelPath()};
+  sweep.inputs = {path, sweep.ladder_path};
   std::string digest_text = std::string("skiskill ") + SkiskillVersion() + "\n";
   digest_text += "ladder\n" + ReadFileOrThrow(sweep.ladder_path) + "\n";
-  digest_text += "body\n" + ReadFileOrThrow(DefaultBodyModelPath()) + "\n";
   for (const LadderSkier& skier : loaded.skiers) {
     const std::string& file =
         skier.scenario_path.empty() ? skier.trajectory_path : skier.scenario_path;
+    const std::string body = SkierBodyPath(skier, body_path);
     sweep.inputs.push_back(file);
+    if (std::find(sweep.inputs.begin(), sweep.inputs.end(), body) == sweep.inputs.end())
+      sweep.inputs.push_back(body);
     digest_text += skier.name + "\n" + ReadFileOrThrow(file) + "\n";
+    digest_text += "body\n" + ReadFileOrThrow(body) + "\n";
   }
   const uint64_t inputs_digest = Fnv1a(digest_text);
   for (SweepCell& cell : sweep.cells) {
@@ -581,7 +589,7 @@ SweepSummary RunSweep(const SweepRequest& request, ProgressReporter* progress) {
       request.shard_index >= request.shard_count) {
     throw InputError("", "--shard", "expected i/N with 0 <= i < N");
   }
-  const Sweep sweep = LoadSweep(request.sweep_path);
+  const Sweep sweep = LoadSweep(request.sweep_path, request.body_path);
   if (request.out_dir.empty()) throw InputError("", "--out", "an output folder is required");
   std::vector<fs::path> inputs(sweep.inputs.begin(), sweep.inputs.end());
   OutputStore store(request.out_dir, {"sweep", inputs, request.force});
@@ -660,8 +668,9 @@ SweepSummary RunSweep(const SweepRequest& request, ProgressReporter* progress) {
 }
 
 void MergeSweep(const std::string& sweep_path, const std::vector<std::string>& shard_dirs,
-                const std::string& out_dir, bool figures, bool force, ProgressReporter* progress) {
-  const Sweep sweep = LoadSweep(sweep_path);
+                const std::string& out_dir, bool figures, bool force, ProgressReporter* progress,
+                const std::string& body_path) {
+  const Sweep sweep = LoadSweep(sweep_path, body_path);
   // Every cell must come from exactly one shard, with the key this sweep file gives it now.
   std::vector<Json> cells(sweep.cells.size());
   std::vector<std::string> from(sweep.cells.size());

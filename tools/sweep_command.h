@@ -36,6 +36,7 @@ struct Sweep {
   std::string name;
   std::string path;
   std::string ladder_path;                  // absolute, or relative to the working folder
+  std::string body_path;                    // --body for skiers without body: ("" the default)
   std::vector<std::string> factors;         // in the file's order
   std::vector<std::vector<double>> levels;  // per factor, in the file's order (grid)
   std::vector<SweepCell> cells;
@@ -47,13 +48,15 @@ const std::vector<std::string>& SweepFactorNames();
 
 // Reads a sweep file: `ladder:`, and `grid:` (factor: [values], every combination) or `cells:` (a
 // list of {factor: value}). Throws InputError naming the file, line and what is allowed.
-Sweep LoadSweep(const std::string& path);
+// body_path: --body (see Sweep::body_path); it and every skier's own body enter the cells' keys.
+Sweep LoadSweep(const std::string& path, const std::string& body_path = "");
 
 struct SweepRequest {
   std::string sweep_path;
   std::string out_dir;
-  int jobs = 0;         // cells in parallel; 0: the number of cores
-  int shard_index = 0;  // run cells with index % shard_count == shard_index
+  std::string body_path;  // --body (see Sweep::body_path)
+  int jobs = 0;           // cells in parallel; 0: the number of cores
+  int shard_index = 0;    // run cells with index % shard_count == shard_index
   int shard_count = 1;
   bool figures = true;
   bool force = false;  // --force: write into a folder holding other files (keeping them)
@@ -85,7 +88,9 @@ SweepSummary RunSweep(const SweepRequest& request, ProgressReporter* progress);
 // Joins shards: every cells/*/cell.json under the given folders into out_dir (whole or nothing, as
 // RunSweep does after its cells). Throws InputError when a shard is not of this sweep file and
 // version, when a cell is in two shards or in none, and RunError when a cell failed.
+// body_path: the --body the shards ran with (it is part of each cell's key).
 void MergeSweep(const std::string& sweep_path, const std::vector<std::string>& shard_dirs,
-                const std::string& out_dir, bool figures, bool force, ProgressReporter* progress);
+                const std::string& out_dir, bool figures, bool force, ProgressReporter* progress,
+                const std::string& body_path = "");
 
 }  // namespace skiskill
