@@ -34,7 +34,8 @@ trap 'rm -rf "$work"' EXIT
 (cd "$build" && cpack -G DEB -B "$work" > "$work/cpack.log") || { cat "$work/cpack.log"; exit 1; }
 deb=$(ls "$work"/skiskill_*.deb)
 echo "package: $(basename "$deb"), $(du -h "$deb" | cut -f1)"
-dpkg-deb -I "$deb" | sed -n '/Package:/,$p'
+dpkg-deb -I "$deb" > /dev/null  # a well-formed package
+dpkg-deb -f "$deb" Package Version Architecture Installed-Size Depends Recommends Suggests
 dpkg -c "$deb" > "$work/contents"
 for path in ./usr/bin/skiskill ./usr/share/skiskill/body/model/skier.yaml \
             ./usr/share/skiskill/body/model/meshes/trunk.obj \
@@ -49,9 +50,10 @@ for library in libosmesa6 libegl1 libassimp5 libyaml-cpp0.7 libopencv-core406 li
 done
 # Every shared library the program loads comes from a declared package (or libc's own).
 for needed in $(readelf -d "$build/skiskill" | sed -n 's/.*NEEDED.*\[\(.*\)\]/\1/p'); do
-  file=$(ldconfig -p | awk -v lib="$needed" '$1 == lib {print $NF; exit}')
-  package=$(dpkg -S "$(realpath "$file")" 2> /dev/null | head -1 | cut -d: -f1) || true
-  [ -n "$package" ] || package=$(dpkg -S "$file" | head -1 | cut -d: -f1)
+  # (awk reads every line: an early exit would end ldconfig with SIGPIPE, failing the pipeline)
+  file=$(ldconfig -p | awk -v lib="$needed" '$1 == lib && !found {print $NF; found = 1}')
+  package=$(dpkg -S "$(realpath "$file")" 2> /dev/null | awk -F: 'NR == 1 {print $1}') || true
+  [ -n "$package" ] || package=$(dpkg -S "$file" | awk -F: 'NR == 1 {print $1}')
   grep -qw "$package" <<< "$depends" || { echo "install: $needed is in $package, not in Depends"; exit 1; }
 done
 echo "install: the .deb holds bin/skiskill, share/skiskill, headers, libraries, the CMake package and the Python module, and declares every library skiskill loads"
