@@ -111,3 +111,33 @@ TEST_CASE("a sweep's cell keys follow the body's content, not its path", "[body_
   CHECK(std::find(with_body.inputs.begin(), with_body.inputs.end(), longer.string()) !=
         with_body.inputs.end());
 }
+
+TEST_CASE("a ladder runs skiers of two sizes, each rendered and tracked with its own body",
+          "[body_option]") {
+  const fs::path dir = FreshTestDir("body_option_two_sizes");
+  const fs::path longer = VariantBody(dir, "long_legs", "joint_in_parent: [0, 0, -0.42]",
+                                      "joint_in_parent: [0, 0, -0.46]");
+  // The same scenario twice: the bodies are the only difference between the two skiers.
+  WriteTestFile(dir / "ladder.yaml",
+                "name: two-sizes\nskiers:\n  - {name: average, scenario: " +
+                    (kScenarios / "jerk0.yaml").string() + "}\n  - {name: long, scenario: " +
+                    (kScenarios / "jerk0.yaml").string() + ", body: " + longer.string() + "}\n");
+  RunRequest request;
+  request.ladder_path = (dir / "ladder.yaml").string();
+  request.out_dir = (dir / "out").string();
+  request.figures = false;
+  request.keep_frames = true;
+  request.jobs = 2;
+  const RunReport report = RunPipeline(request, nullptr);
+  REQUIRE(report.skiers.size() == 2);
+  for (const SkierRun& run : report.skiers) {
+    CHECK(run.status == "ok");
+    CHECK(run.accuracy.min_evaluated_correlation > 0.9);
+  }
+  const fs::path skiers = dir / "out/skiers";
+  // One motion, two bodies: the same truth, different pixels.
+  CHECK(ReadFileOrThrow(skiers / "average/truth.csv") ==
+        ReadFileOrThrow(skiers / "long/truth.csv"));
+  CHECK(ReadFileOrThrow(skiers / "average/frames_folder/frames/000000.png") !=
+        ReadFileOrThrow(skiers / "long/frames_folder/frames/000000.png"));
+}
