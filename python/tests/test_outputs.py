@@ -74,3 +74,26 @@ def test_the_example_redraws_a_sensitivity_figure(source, tmp_path):
     assert "kendall tau, combined:" in run.stdout
     image = matplotlib.image.imread(str(out))
     assert image.shape[:2] == (288, 800)  # 10 x 3.6 inches at 80 dpi
+
+
+def test_read_track_reads_what_track_writes(exe, rendered, tmp_path):
+    import subprocess
+    out = tmp_path / "track"
+    subprocess.run([exe, "track", str(rendered), "--out", str(out), "--backend", "osmesa",
+                    "--quiet"], check=True)
+    track = skiskill.read_track(out)
+    truth = skiskill.read_truth(rendered)
+    assert track["position"]["values"].shape == truth["position"]["values"].shape
+    # (track.csv's t is i / fps, truth.csv's the generator's: they may differ in the last bit)
+    np.testing.assert_allclose(track["position"]["t"], truth["position"]["t"], rtol=0, atol=1e-12)
+    # Tracked from noise-free frames with the true first pose: close to the truth.
+    error = np.abs(track["position"]["trunk.ty"] - truth["position"]["trunk.ty"])
+    assert error.max() < 0.05  # metres
+    diagnostics = track["diagnostics"]
+    assert len(diagnostics["frame"]) == len(track["position"]["t"])
+    # The scores from the track's velocities equal `skiskill evaluate --velocity` on the file.
+    from_file = skiskill.evaluate([out / "velocity.csv"])
+    velocity = track["velocity"]
+    from_arrays = skiskill.evaluate([{"name": "velocity", "velocity": velocity["values"],
+                                      "t": velocity["t"]}])
+    assert from_arrays["skiers"] == from_file["skiers"]
