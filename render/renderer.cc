@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "common/world.h"
 
 namespace skiskill {
 namespace {
@@ -78,7 +79,7 @@ void ToGl(const Eigen::Isometry3d& transform, float out[16]) {
 // metres / tile.
 Mesh SnowPlane(double x_max, double tile_m) {
   Mesh mesh;
-  const double x0 = -80, x1 = x_max, y0 = -20, y1 = 20;
+  const double x0 = kSlopeFarX_m, x1 = x_max, y0 = -kSlopeHalfWidth_m, y1 = kSlopeHalfWidth_m;
   const int nx = 24, ny = 8;  // tessellated so perspective clipping stays well conditioned
   for (int i = 0; i <= nx; ++i) {
     for (int j = 0; j <= ny; ++j) {
@@ -103,7 +104,8 @@ Mesh Gates(double spacing_m, double height_m, double x_max) {
   if (height_m <= 0 || spacing_m <= 0) return mesh;
   const int segments = 12;
   const double radius = 0.12;
-  for (double x = std::floor(-80 / spacing_m) * spacing_m; x < x_max - 1.0; x += spacing_m) {
+  for (double x = std::floor(kSlopeFarX_m / spacing_m) * spacing_m; x < x_max - 1.0;
+       x += spacing_m) {
     const auto apex = static_cast<std::uint32_t>(mesh.positions_in_part.size());
     mesh.positions_in_part.emplace_back(float(x), 0.f, float(height_m));
     mesh.normals_in_part.emplace_back(0.f, 0.f, 1.f);
@@ -188,7 +190,7 @@ Renderer::Renderer(const BodyModel& model, const RenderOptions& options)
                &part_meshes_[i]);
   }
   if (options_.background == Background::kSnow) {
-    const double x_max = 14.0;  // the slope ends just before the default camera
+    const double x_max = kSlopeNearX_m;  // the slope ends just before the default camera
     const double tile_m = 8.0;
     scene_meshes_.resize(2);
     UploadMesh(SnowPlane(x_max, tile_m),

@@ -13,6 +13,7 @@
 #include "body/camera.h"
 #include "common/error.h"
 #include "common/files.h"
+#include "common/world.h"
 #include "common/yaml_reader.h"
 
 namespace fs = std::filesystem;
@@ -169,7 +170,7 @@ Scenario LoadScenario(const std::string& path, bool force_budget) {
   s.slalom.period_s = slalom.Number("period_s", s.slalom.period_s, 0.2, 20);
   s.slalom.speed_mps = slalom.Number("speed_mps", s.slalom.speed_mps, -20, 20);
   s.slalom.amplitude_m = slalom.Number("amplitude_m", s.slalom.amplitude_m, 0, 5);
-  s.slalom.start_x_m = slalom.Number("start_x_m", s.slalom.start_x_m, -200, 14);
+  s.slalom.start_x_m = slalom.Number("start_x_m", s.slalom.start_x_m, kSlopeFarX_m, kSlopeNearX_m);
 
   const YamlMap dofs = root.Map("dofs");
   for (const std::string& name : dofs.Keys()) {

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "common/error.h"
+#include "common/world.h"
 #include "tests/temp_folder.h"
 
 namespace fs = std::filesystem;
@@ -214,4 +215,17 @@ init_error: {sigma_rad: 0.01, offsets: {trunk.rz: 0.05}}
     CHECK(ScenarioToYaml(LoadScenario(WriteScenario(dir, resolved, "library.yaml"))) == resolved);
   }
   CHECK(scenarios >= 20);
+}
+
+TEST_CASE("a skier starts on the snow plane: start_x_m within common/world.h's slope",
+          "[scenarios]") {
+  const fs::path dir = FreshDir("scenario_start_on_slope");
+  for (double x : {kSlopeFarX_m, kSlopeNearX_m}) {
+    const std::string text = "slalom: {start_x_m: " + std::to_string(x) + "}\n";
+    CHECK(LoadScenario(WriteScenario(dir, text)).slalom.start_x_m == x);
+  }
+  for (double x : {kSlopeFarX_m - 1, kSlopeNearX_m + 0.5}) {
+    const std::string text = "slalom: {start_x_m: " + std::to_string(x) + "}\n";
+    CHECK_THROWS_WITH(LoadScenario(WriteScenario(dir, text)), Catch::Contains("start_x_m"));
+  }
 }
