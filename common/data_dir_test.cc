@@ -33,7 +33,7 @@ TEST_CASE("SKISKILL_DATA_DIR wins when it holds the data, and is named when it d
   }
 }
 
-TEST_CASE("an installed binary finds share/skiskill above it; a build tree, its marker file",
+TEST_CASE("an installed binary finds share/skiskill above it, a build tree its marker file",
           "[common]") {
   const fs::path dir = FreshTestDir("data_dir_search");
   // Installed: bin/skiskill, and the Python module three folders below the prefix.
