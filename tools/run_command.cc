@@ -2,19 +2,18 @@
 
 #include <unistd.h>
 
-#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
-#include <thread>
 
 #include "common/data_dir.h"
 #include "common/error.h"
 #include "common/files.h"
 #include "common/output_folder.h"
+#include "common/parallel.h"
 #include "render/sequence.h"
 #include "scenarios/generator.h"
 #include "tools/ladder.h"
@@ -200,27 +199,10 @@ RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
   StagedDirectory out(request.out_dir, {"run", input_paths, request.force});
   const int n = static_cast<int>(ladder.skiers.size());
   std::vector<SkierOutcome> outcomes(n);
-  std::vector<std::exception_ptr> errors(n);
-  std::atomic<int> next{0};
-  auto worker = [&] {
-    for (int i; (i = next++) < n;) {
-      try {
-        outcomes[i] = RunSkier(inputs[i], *inputs[i].model, request,
-                               out.path() / "skiers" / ladder.skiers[i].name, progress);
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-    }
-  };
-  const int jobs = std::clamp(
-      request.jobs > 0 ? request.jobs : static_cast<int>(std::thread::hardware_concurrency()), 1,
-      n);
-  std::vector<std::thread> threads;
-  for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
-  for (std::thread& thread : threads) thread.join();
-  for (const std::exception_ptr& error : errors) {
-    if (error) std::rethrow_exception(error);
-  }
+  ParallelFor(n, request.jobs, [&](int i) {
+    outcomes[i] = RunSkier(inputs[i], *inputs[i].model, request,
+                           out.path() / "skiers" / ladder.skiers[i].name, progress);
+  });
 
   RunReport report;
   report.check_presets = ladder.check_presets;

@@ -11,12 +11,12 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <thread>
 
 #include "common/data_dir.h"
 #include "common/error.h"
 #include "common/files.h"
 #include "common/output_folder.h"
+#include "common/parallel.h"
 #include "common/yaml_reader.h"
 #include "tools/ladder.h"
 #include "tools/run_command.h"
@@ -608,52 +608,43 @@ SweepSummary RunSweep(const SweepRequest& request, ProgressReporter* progress) {
       todo.push_back(&cell);
     }
   }
-  std::atomic<int> next{0}, done{0};
+  std::atomic<int> done{0};
   std::mutex mutex;
   std::exception_ptr error;
-  auto worker = [&] {
-    for (int i; (i = next++) < static_cast<int>(todo.size());) {
-      try {
-        const SweepCell& cell = *todo[i];
-        const fs::path cell_dir = out / "cells" / cell.id;
-        std::error_code made;
-        fs::create_directories(cell_dir, made);
-        if (made) throw RunError("cannot create " + cell_dir.string() + ": " + made.message());
-        const Json json = RunCell(sweep, cell, cell_dir);
-        WriteFileAtomically(cell_dir / "cell.json", json.dump(2) + "\n");
-        const int finished = ++done;
-        std::lock_guard<std::mutex> lock(mutex);
-        if (json["failed"].get<bool>()) {
-          summary.failed.push_back({cell.id, json["message"].get<std::string>()});
-        } else if (!json["tracks_lost"].empty()) {
-          ++summary.cells_with_lost_tracks;
-        }
-        if (progress) {
-          std::string line = "sweep " + sweep.name + ": cell " + cell.id + " (" +
-                             std::to_string(finished) + "/" + std::to_string(todo.size()) + ")";
-          for (const FactorValue& v : cell.values) line += " " + v.factor + "=" + Number(v.value);
-          if (json["failed"].get<bool>()) {
-            line += "  FAILED: " + json["message"].get<std::string>();
-          } else {
-            line += "  combined agrees: " +
-                    std::string(json["agreement"]["combined"]["agrees"].get<bool>() ? "yes" : "no");
-            if (!json["tracks_lost"].empty()) line += " (a track was lost)";
-          }
-          progress->Message(line + " (" +
-                            Number(std::round(json["wall_s"].get<double>() * 10) / 10) + " s)");
-        }
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!error) error = std::current_exception();
+  try {
+    ParallelFor(static_cast<int>(todo.size()), request.jobs, [&](int i) {
+      const SweepCell& cell = *todo[i];
+      const fs::path cell_dir = out / "cells" / cell.id;
+      std::error_code made;
+      fs::create_directories(cell_dir, made);
+      if (made) throw RunError("cannot create " + cell_dir.string() + ": " + made.message());
+      const Json json = RunCell(sweep, cell, cell_dir);
+      WriteFileAtomically(cell_dir / "cell.json", json.dump(2) + "\n");
+      const int finished = ++done;
+      std::lock_guard<std::mutex> lock(mutex);
+      if (json["failed"].get<bool>()) {
+        summary.failed.push_back({cell.id, json["message"].get<std::string>()});
+      } else if (!json["tracks_lost"].empty()) {
+        ++summary.cells_with_lost_tracks;
       }
-    }
-  };
-  const int jobs = std::max(
-      1, request.jobs > 0 ? request.jobs : static_cast<int>(std::thread::hardware_concurrency()));
-  std::vector<std::thread> threads;
-  for (int j = 0; j < std::min<int>(jobs, std::max<size_t>(1, todo.size())); ++j)
-    threads.emplace_back(worker);
-  for (std::thread& thread : threads) thread.join();
+      if (progress) {
+        std::string line = "sweep " + sweep.name + ": cell " + cell.id + " (" +
+                           std::to_string(finished) + "/" + std::to_string(todo.size()) + ")";
+        for (const FactorValue& v : cell.values) line += " " + v.factor + "=" + Number(v.value);
+        if (json["failed"].get<bool>()) {
+          line += "  FAILED: " + json["message"].get<std::string>();
+        } else {
+          line += "  combined agrees: " +
+                  std::string(json["agreement"]["combined"]["agrees"].get<bool>() ? "yes" : "no");
+          if (!json["tracks_lost"].empty()) line += " (a track was lost)";
+        }
+        progress->Message(line + " (" + Number(std::round(json["wall_s"].get<double>() * 10) / 10) +
+                          " s)");
+      }
+    });
+  } catch (...) {
+    error = std::current_exception();  // the marker is updated first: finished cells are kept
+  }
   store.UpdateMarker();
   if (error) std::rethrow_exception(error);
   std::sort(summary.failed.begin(), summary.failed.end(),
