@@ -18,6 +18,7 @@
 #include "scenarios/generator.h"
 #include "tools/ladder.h"
 #include "tools/scenario_render.h"
+#include "tools/track_command.h"
 #include "tracker/frame_source.h"
 #include "tracker/track_sequence.h"
 
@@ -96,35 +97,24 @@ SkierOutcome RunSkier(const SkierInput& input, const BodyModel& model, const Run
   auto source = OpenFramesFolder(frames_dir.string());
   const int n = source->size();
   const std::vector<int> overlay_frames = {0, n / 3, 2 * n / 3, n - 1};
-  const TrackResult result = TrackFrames(
-      model, source.get(), initial_pose, options,
-      [&](int done, int total) {
-        if (progress) progress->Update(skier.name, "track", done, total);
+  // The same stage as `skiskill track`; a lost skier keeps what was tracked (diagnostics.csv marks
+  // where it was lost) and the ladder goes on without it.
+  const TrackResult result = TrackIntoFolder(
+      model, source.get(), initial_pose, options, skier_dir,
+      [&](int frame) {
+        return std::find(overlay_frames.begin(), overlay_frames.end(), frame) !=
+               overlay_frames.end();
       },
-      [&](int frame, const cv::Mat& grey, Tracker* tracker) {
-        if (std::find(overlay_frames.begin(), overlay_frames.end(), frame) !=
-            overlay_frames.end()) {
-          WriteImageAtomically(skier_dir / "overlay" / FrameFileName(frame, ".png"),
-                               tracker->Overlay(grey));
-        }
-      });
+      skier.name, progress);
   outcome.run.times.track_s = SecondsSince(start);
   outcome.run.frames = result.position.num_frames();
   outcome.run.frames_total = n;
-  WriteFileAtomically(skier_dir / "diagnostics.csv", DiagnosticsCsv(result.frames));
   for (const FrameSummary& frame : result.frames) {
     outcome.run.frames_weak += frame.status == TrackStatus::kWeak;
   }
   outcome.run.status = result.lost ? "lost" : outcome.run.frames_weak > 0 ? "weak" : "ok";
   outcome.run.lost = result.lost;
   outcome.run.message = result.message;
-  // A lost skier keeps what was tracked (diagnostics.csv marks where it was lost); the ladder goes
-  // on without it.
-  if (result.position.num_frames() > 0) {
-    WriteTrajectoryCsv(skier_dir / "track.csv", result.position);
-    WriteTrajectoryCsv(skier_dir / "velocity.csv", result.velocity);
-    WriteTrajectoryCsv(skier_dir / "track_raw.csv", result.raw);
-  }
   WriteTrajectoryCsv(skier_dir / "truth.csv", truth_position);
   WriteTrajectoryCsv(skier_dir / "truth_velocity.csv", truth_velocity);
   if (!result.lost) {

@@ -45,23 +45,36 @@ TrackResult RunTrack(const TrackRequest& request, ProgressReporter* progress) {
   if (request.overlay_every > 0) fs::create_directories(out.path() / "overlay");
   const std::string label =
       request.label.empty() ? fs::path(request.input).filename().string() : request.label;
+  TrackResult result = TrackIntoFolder(
+      model, source.get(), initial, request.options, out.path(),
+      [&](int frame) { return request.overlay_every > 0 && frame % request.overlay_every == 0; },
+      label, progress);
+  WriteFileAtomically(out.path() / "camera.json", CameraToJson(source->camera()));
+  out.Commit();  // a lost track keeps what was tracked, marked in diagnostics.csv
+  return result;
+}
+
+TrackResult TrackIntoFolder(const BodyModel& model, FrameSource* source, const DofVector& initial,
+                            const TrackerOptions& options, const fs::path& dir,
+                            const std::function<bool(int frame)>& overlay_at,
+                            const std::string& label, ProgressReporter* progress) {
   TrackResult result = TrackFrames(
-      model, source.get(), initial, request.options,
+      model, source, initial, options,
       [&](int done, int total) {
         if (progress) progress->Update(label, "track", done, total);
       },
       [&](int frame, const cv::Mat& grey, Tracker* tracker) {
-        if (request.overlay_every > 0 && frame % request.overlay_every == 0) {
-          WriteImageAtomically(out.path() / "overlay" / FrameFileName(frame, ".png"),
+        if (overlay_at(frame)) {
+          WriteImageAtomically(dir / "overlay" / FrameFileName(frame, ".png"),
                                tracker->Overlay(grey));
         }
       });
-  WriteTrajectoryCsv(out.path() / "track.csv", result.position);
-  WriteTrajectoryCsv(out.path() / "velocity.csv", result.velocity);
-  WriteTrajectoryCsv(out.path() / "track_raw.csv", result.raw);
-  WriteFileAtomically(out.path() / "diagnostics.csv", DiagnosticsCsv(result.frames));
-  WriteFileAtomically(out.path() / "camera.json", CameraToJson(source->camera()));
-  out.Commit();  // a lost track keeps what was tracked, marked in diagnostics.csv
+  if (result.position.num_frames() > 0) {
+    WriteTrajectoryCsv(dir / "track.csv", result.position);
+    WriteTrajectoryCsv(dir / "velocity.csv", result.velocity);
+    WriteTrajectoryCsv(dir / "track_raw.csv", result.raw);
+  }
+  WriteFileAtomically(dir / "diagnostics.csv", DiagnosticsCsv(result.frames));
   return result;
 }
 

@@ -2,6 +2,8 @@
 // folder or a video file.
 #pragma once
 
+#include <filesystem>
+#include <functional>
 #include <string>
 
 #include "tools/progress.h"
@@ -30,5 +32,14 @@ DofVector InitialPose(const TrackRequest& request, const BodyModel& model);
 // Tracks into request.out_dir (whole or nothing for bad input; a lost track keeps and marks what
 // was tracked and returns with result.lost).
 TrackResult RunTrack(const TrackRequest& request, ProgressReporter* progress);
+
+// The tracking stage of `track` and of `run`'s skiers: tracks `source` from `initial` into `dir`:
+// track.csv, velocity.csv and track_raw.csv (when a frame was tracked), diagnostics.csv, and
+// overlay/NNNNNN.png for each frame `overlay_at` picks (the caller makes overlay/). A lost track
+// keeps what was tracked, marked in diagnostics.csv. `label` names the progress lines.
+TrackResult TrackIntoFolder(const BodyModel& model, FrameSource* source, const DofVector& initial,
+                            const TrackerOptions& options, const std::filesystem::path& dir,
+                            const std::function<bool(int frame)>& overlay_at,
+                            const std::string& label, ProgressReporter* progress);
 
 }  // namespace skiskill
