@@ -94,7 +94,8 @@ Eigen::Vector2d UndistortNormalized(const Eigen::Vector2d& distorted,
 
 Camera DefaultCamera() {
   Camera camera;
-  camera.cam_from_world = CamFromWorldLookAt({15, 0, 0.9}, {0, 0, 0.9});
+  camera.cam_from_world = CamFromWorldLookAt(Eigen::Vector3d(kDefaultCameraCentreInWorld.data()),
+                                             Eigen::Vector3d(kDefaultCameraTargetInWorld.data()));
   return camera;
 }
 

@@ -2,21 +2,23 @@
 
 #include <unistd.h>
 
-#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
-#include <thread>
 
+#include "common/data_dir.h"
 #include "common/error.h"
 #include "common/files.h"
 #include "common/output_folder.h"
+#include "common/parallel.h"
 #include "render/sequence.h"
 #include "scenarios/generator.h"
 #include "tools/ladder.h"
 #include "tools/scenario_render.h"
+#include "tools/track_command.h"
 #include "tracker/frame_source.h"
 #include "tracker/track_sequence.h"
 
@@ -33,6 +35,7 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
 // its trajectory file's positions.
 struct SkierInput {
   LadderSkier skier;
+  const BodyModel* model = nullptr;  // its body (the ladder's `body:`, --body or the default)
   std::optional<Scenario> scenario;
   GeneratedMotion motion;     // scenario skiers
   Trajectory truth_position;  // trajectory skiers
@@ -94,35 +97,24 @@ SkierOutcome RunSkier(const SkierInput& input, const BodyModel& model, const Run
   auto source = OpenFramesFolder(frames_dir.string());
   const int n = source->size();
   const std::vector<int> overlay_frames = {0, n / 3, 2 * n / 3, n - 1};
-  const TrackResult result = TrackFrames(
-      model, source.get(), initial_pose, options,
-      [&](int done, int total) {
-        if (progress) progress->Update(skier.name, "track", done, total);
+  // The same stage as `skiskill track`; a lost skier keeps what was tracked (diagnostics.csv marks
+  // where it was lost) and the ladder goes on without it.
+  const TrackResult result = TrackIntoFolder(
+      model, source.get(), initial_pose, options, skier_dir,
+      [&](int frame) {
+        return std::find(overlay_frames.begin(), overlay_frames.end(), frame) !=
+               overlay_frames.end();
       },
-      [&](int frame, const cv::Mat& grey, Tracker* tracker) {
-        if (std::find(overlay_frames.begin(), overlay_frames.end(), frame) !=
-            overlay_frames.end()) {
-          WriteImageAtomically(skier_dir / "overlay" / FrameFileName(frame, ".png"),
-                               tracker->Overlay(grey));
-        }
-      });
+      skier.name, progress);
   outcome.run.times.track_s = SecondsSince(start);
   outcome.run.frames = result.position.num_frames();
   outcome.run.frames_total = n;
-  WriteFileAtomically(skier_dir / "diagnostics.csv", DiagnosticsCsv(result.frames));
   for (const FrameSummary& frame : result.frames) {
     outcome.run.frames_weak += frame.status == TrackStatus::kWeak;
   }
   outcome.run.status = result.lost ? "lost" : outcome.run.frames_weak > 0 ? "weak" : "ok";
   outcome.run.lost = result.lost;
   outcome.run.message = result.message;
-  // A lost skier keeps what was tracked (diagnostics.csv marks where it was lost); the ladder goes
-  // on without it.
-  if (result.position.num_frames() > 0) {
-    WriteTrajectoryCsv(skier_dir / "track.csv", result.position);
-    WriteTrajectoryCsv(skier_dir / "velocity.csv", result.velocity);
-    WriteTrajectoryCsv(skier_dir / "track_raw.csv", result.raw);
-  }
   WriteTrajectoryCsv(skier_dir / "truth.csv", truth_position);
   WriteTrajectoryCsv(skier_dir / "truth_velocity.csv", truth_velocity);
   if (!result.lost) {
@@ -161,15 +153,23 @@ RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
   const std::string ladder_path =
       request.ladder_path.empty() ? DefaultLadderPath() : request.ladder_path;
   const Ladder ladder = LoadLadder(ladder_path);
-  const std::string body_path = DefaultBodyModelPath();
-  const BodyModel model = LoadBodyModel(body_path);
-  // Bad input is found before any work: every scenario loads and stays within the joint limits,
-  // and the output folder may be written.
+  // Each body model file once (a map keeps references stable), shared by its skiers.
+  std::map<std::string, BodyModel> models;
+  // Bad input is found before any work: every body model and scenario loads, every scenario stays
+  // within its body's joint limits, and the output folder may be written.
   std::vector<SkierInput> inputs;
-  std::vector<fs::path> input_paths = {ladder_path, body_path};
+  std::vector<fs::path> input_paths = {ladder_path};
   for (const LadderSkier& skier : ladder.skiers) {
     SkierInput input;
     input.skier = skier;
+    const std::string body_path = SkierBodyPath(skier, request.body_path);
+    auto found = models.find(body_path);
+    if (found == models.end()) {
+      found = models.emplace(body_path, LoadBodyModel(body_path)).first;
+      input_paths.push_back(body_path);
+    }
+    input.model = &found->second;
+    const BodyModel& model = *input.model;
     if (!skier.scenario_path.empty()) {
       input.scenario = LoadScenario(skier.scenario_path, request.force);
       if (request.adjust_scenario) {
@@ -189,27 +189,10 @@ RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
   StagedDirectory out(request.out_dir, {"run", input_paths, request.force});
   const int n = static_cast<int>(ladder.skiers.size());
   std::vector<SkierOutcome> outcomes(n);
-  std::vector<std::exception_ptr> errors(n);
-  std::atomic<int> next{0};
-  auto worker = [&] {
-    for (int i; (i = next++) < n;) {
-      try {
-        outcomes[i] = RunSkier(inputs[i], model, request,
-                               out.path() / "skiers" / ladder.skiers[i].name, progress);
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-    }
-  };
-  const int jobs = std::clamp(
-      request.jobs > 0 ? request.jobs : static_cast<int>(std::thread::hardware_concurrency()), 1,
-      n);
-  std::vector<std::thread> threads;
-  for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
-  for (std::thread& thread : threads) thread.join();
-  for (const std::exception_ptr& error : errors) {
-    if (error) std::rethrow_exception(error);
-  }
+  ParallelFor(n, request.jobs, [&](int i) {
+    outcomes[i] = RunSkier(inputs[i], *inputs[i].model, request,
+                           out.path() / "skiers" / ladder.skiers[i].name, progress);
+  });
 
   RunReport report;
   report.check_presets = ladder.check_presets;
@@ -259,8 +242,9 @@ RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
   if (request.figures && !tracked.empty()) {
     const auto figures_start = std::chrono::steady_clock::now();
     if (progress) progress->Message("drawing figures and report.html");
-    const std::string command = "/usr/bin/python3 '" + std::string(SKISKILL_SOURCE_DIR) +
-                                "/tools/plot_report.py' '" + out.path().string() + "'";
+    const std::string command = "/usr/bin/python3 '" +
+                                (DataDir() / "tools" / "plot_report.py").string() + "' '" +
+                                out.path().string() + "'";
     const int status = std::system(command.c_str());
     if (status != 0) {
       if (progress) {
