@@ -16,7 +16,7 @@ set(CPACK_GENERATOR DEB)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
-    "libc6, libstdc++6, libgcc-s1, libosmesa6, libegl1, libegl-mesa0, libgl1-mesa-dri, libassimp5, libyaml-cpp0.7, libopencv-core406, libopencv-imgproc406, libopencv-imgcodecs406, libopencv-video406, libopencv-videoio406")
+    "libc6, libstdc++6, libgcc-s1, libosmesa6, libegl1, libegl-mesa0, libgl1-mesa-dri, libassimp5, libyaml-cpp0.7, libopencv-core406, libopencv-imgproc406, libopencv-imgcodecs406, libopencv-video406, libopencv-videoio406, libcpp-httplib0.11")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3, python3-matplotlib, python3-numpy")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS
     "libeigen3-dev, libyaml-cpp-dev, nlohmann-json3-dev, libopencv-dev, libassimp-dev, libosmesa6-dev, libegl-dev")
