@@ -69,7 +69,8 @@ TrackResult TrackFrames(const BodyModel& model, FrameSource* source, const DofVe
 std::string DiagnosticsCsv(const std::vector<FrameSummary>& frames) {
   std::ostringstream out;
   out.precision(8);
-  out << "frame,t,status,points,anchor_points,residual_rms,condition_number,render_ms,solve_ms,"
+  out << "frame,t,status,points,anchor_points,residual_rms,condition_number,rejected_steps,render_"
+         "ms,solve_ms,"
          "message";
   for (std::string_view name : kDofNames) out << ",se." << name;
   out << "\n";
@@ -80,7 +81,7 @@ std::string DiagnosticsCsv(const std::vector<FrameSummary>& frames) {
     }
     out << f.frame << "," << f.t_s << "," << TrackStatusName(f.status) << "," << f.points_used
         << "," << f.anchor_points << "," << f.residual_rms << "," << f.condition_number << ","
-        << f.render_ms << "," << f.solve_ms << "," << message;
+        << f.rejected_steps << "," << f.render_ms << "," << f.solve_ms << "," << message;
     for (double se : f.standard_error) out << "," << se;
     out << "\n";
   }

@@ -8,6 +8,7 @@
 
 #include "common/error.h"
 #include "render/overlay.h"
+#include "tracker/solve_steps.h"
 
 namespace skiskill {
 namespace {
@@ -17,6 +18,11 @@ constexpr double kDepthToleranceM = 0.02;  // an anchor is visible where the ren
 constexpr size_t kNoiseFloorFrames = 5;    // first frames whose residual sets the noise floor
 constexpr double kFirstStepPriorScale =
     0.01;  // on the pelvis translation, first step (no velocity yet)
+// Levenberg-Marquardt damping after an accepted step (÷) and a rejected one (×, at least the
+// floor).
+constexpr double kDampingDecrease = 3;
+constexpr double kDampingIncrease = 10;
+constexpr double kMinRejectedDamping = 1e-2;
 
 double MsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
@@ -30,13 +36,6 @@ inline float Bilinear(const cv::Mat& image, double x, double y) {
   const float* row0 = image.ptr<float>(y0) + x0;
   const float* row1 = image.ptr<float>(y0 + 1) + x0;
   return (1 - ay) * ((1 - ax) * row0[0] + ax * row0[1]) + ay * ((1 - ax) * row1[0] + ax * row1[1]);
-}
-
-double Median(std::vector<double>* values) {
-  if (values->empty()) return 0;
-  auto middle = values->begin() + values->size() / 2;
-  std::nth_element(values->begin(), middle, values->end());
-  return *middle;
 }
 
 }  // namespace
@@ -70,6 +69,8 @@ bool TrackerOptions::Check(std::string* why) const {
   if (!(prior_accel_rad > 0 && prior_accel_m > 0))
     return *why = "prior accelerations must be positive", false;
   if (!(damping >= 0)) return *why = "damping must be >= 0", false;
+  if (!(cost_tolerance >= 0 && cost_tolerance <= 1))
+    return *why = "cost_tolerance must be in [0, 1]", false;
   if (!(anchor_weight >= 0)) return *why = "anchor_weight must be >= 0", false;
   if (!(lost_residual_grey > 0)) return *why = "lost_residual_grey must be positive", false;
   if (!(lost_residual_factor > 1)) return *why = "lost_residual_factor must exceed 1", false;
@@ -295,15 +296,41 @@ FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_p
   return summary;
 }
 
-void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* q,
+void Tracker::BuildRows(const std::vector<const SurfacePoint*>& points,
+                        const std::vector<float>& set_weight, const Pyramid& next, int level,
+                        int stride, const std::array<bool, kNumParts>& resolved, const DofVector& q,
+                        std::vector<Row>* rows) const {
+  const Camera& camera = next.camera[level];
+  const cv::Mat& image = next.image_and_gradient[level];
+  BodyData data;
+  ForwardKinematics(model_, q, &data);
+  const std::array<Eigen::Vector3d, kNumDofs> moments = DofMoments(data);
+  rows->clear();
+  for (size_t i = 0; i < points.size(); i += stride) {
+    const SurfacePoint& point = *points[i];
+    if (!resolved[point.part]) continue;
+    const Eigen::Vector3d point_in_world = data.world_from_part[point.part] * point.point_in_part;
+    const Eigen::Vector3d point_in_cam = camera.cam_from_world * point_in_world;
+    if (point_in_cam.z() <= 0.1) continue;
+    const Eigen::Vector2d pixel = camera.ProjectFromCam(point_in_cam);
+    if (!(pixel.x() >= 0 && pixel.y() >= 0 && pixel.x() < image.cols - 1 &&
+          pixel.y() < image.rows - 1))
+      continue;
+    Row row;
+    row.part = point.part;
+    float sample[3];
+    Bilinear3(image, pixel.x(), pixel.y(), sample);
+    row.residual = sample[0] - point.template_grey[level];
+    row.weight_set = set_weight[i];
+    IntensityJacobian(camera, data, moments, part_dofs_[point.part], point_in_world, sample[1],
+                      sample[2], row.jacobian.data());
+    rows->push_back(row);
+  }
+}
+
+bool Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* q,
                     FrameSummary* summary) {
-  constexpr int kMaxPartDofs = 10;  // trunk 6 + hip 3 + knee 1
-  struct Row {
-    int part;
-    float residual;
-    float weight_set;                           // 1 for frame points, anchor_weight for anchors
-    std::array<double, kMaxPartDofs> jacobian;  // over part_dofs_[part], in that order
-  };
+  // The residual set: frame-to-frame points and the visible first-frame anchors.
   std::vector<const SurfacePoint*> points;
   std::vector<float> set_weight;
   for (const SurfacePoint& p : frame_points_) {
@@ -314,6 +341,7 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
     points.push_back(&anchors_[i]);
     set_weight.push_back(static_cast<float>(options_.anchor_weight));
   }
+  // The constant-velocity prior, 0.5 (q - predicted)^T P (q - predicted).
   DofVector prior_precision;
   for (int d = 0; d < kNumDofs; ++d) {
     const double dt = 1 / camera_.fps;
@@ -324,15 +352,18 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
   // The first step has no velocity to predict with: the prior would hold the gliding skier still.
   // (Joints move a prior sigma a frame at most; the pelvis ten times that.)
   if (frame_ == 1) prior_precision.head<3>() *= kFirstStepPriorScale;
-  std::vector<Row> rows;
+  auto prior_cost = [&](const DofVector& x) {
+    return 0.5 * (x - predicted).cwiseProduct(prior_precision).dot(x - predicted);
+  };
+
+  std::vector<Row> rows, trial_rows;
   rows.reserve(points.size());
-  std::array<std::vector<double>, kNumParts> magnitudes;  // |residual| per part, reused
-  BodyData data;
-  Eigen::Matrix<double, kNumDofs, kNumDofs> H;
-  Eigen::Matrix<double, kNumDofs, 1> b;
+  trial_rows.reserve(points.size());
+  std::array<std::vector<double>, kNumParts> scratch;
+  NormalEquations equations;
+  summary->rejected_steps = 0;
   for (int level = options_.pyramid_levels - 1; level >= 0; --level) {
     const Camera& camera = next.camera[level];
-    const cv::Mat& image = next.image_and_gradient[level];
     // Coarse levels see the same surface through fewer pixels: use every stride-th point.
     const int stride =
         std::max(1, (1 << (2 * level)) / (2 * options_.sample_step_px * options_.sample_step_px));
@@ -340,6 +371,7 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
     // a neighbour's (the other leg's) as well as its own. Its joint stays where finer levels
     // will take it up; its parent carries it.
     std::array<bool, kNumParts> resolved;
+    BodyData data;
     ForwardKinematics(model_, *q, &data);
     for (int part = 0; part < kNumParts; ++part) {
       const double z = (camera.cam_from_world * data.world_from_part[part].translation()).z();
@@ -350,110 +382,57 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
     for (int part = 0; part < kNumParts; ++part) {
       for (int d : own_dofs_[part]) frozen[d] = !resolved[part];
     }
+
+    // 1. Rows at the current pose, 2. robust scales, 3. normal equations and cost.
+    BuildRows(points, set_weight, next, level, stride, resolved, *q, &rows);
+    std::array<double, kNumParts> scales = RobustScales(rows, options_.min_scale_grey, &scratch);
+    BuildNormalEquations(rows, scales, part_dofs_, options_.huber_k, &equations);
+    double cost = equations.cost + prior_cost(*q);
+    double lambda = options_.damping;
     const int iterations = level <= 1 ? options_.fine_iterations : options_.iterations_per_level;
     for (int iteration = 0; iteration < iterations; ++iteration) {
-      ForwardKinematics(model_, *q, &data);
-      std::array<Eigen::Vector3d, kNumDofs> moment;  // o x a per rotational DOF
-      for (int d = 0; d < kNumDofs; ++d)
-        moment[d] = data.origin_in_world[d].cross(data.axis_in_world[d]);
-      rows.clear();
-      for (size_t i = 0; i < points.size(); i += stride) {
-        const SurfacePoint& point = *points[i];
-        if (!resolved[point.part]) continue;
-        const Eigen::Vector3d p = data.world_from_part[point.part] * point.point_in_part;
-        const Eigen::Vector3d pc = camera.cam_from_world * p;
-        if (pc.z() <= 0.1) continue;
-        const double inv_z = 1 / pc.z();
-        const double x = camera.fx * pc.x() * inv_z + camera.cx,
-                     y = camera.fy * pc.y() * inv_z + camera.cy;
-        if (x < 0 || y < 0 || x >= image.cols - 1 || y >= image.rows - 1) continue;
-        Row row;
-        row.part = point.part;
-        float sample[3];
-        Bilinear3(image, x, y, sample);
-        row.residual = sample[0] - point.template_grey[level];
-        row.weight_set = set_weight[i];
-        const double ix = sample[1], iy = sample[2];
-        // Eq. 3: the image gradient times d(pixel)/d(point) gives the row in W ...
-        const Eigen::Vector3d g_cam(
-            ix * camera.fx * inv_z, iy * camera.fy * inv_z,
-            -(ix * camera.fx * pc.x() + iy * camera.fy * pc.y()) * inv_z * inv_z);
-        const Eigen::Vector3d g = camera.cam_from_world.linear().transpose() * g_cam;
-        // ... and eq. 5's Jacobian takes it to the DOFs that move the part: for a rotation about
-        // axis a through o, g·(a x (p - o)) = a·(p x g) + (o x a)·g.
-        const Eigen::Vector3d p_cross_g = p.cross(g);
-        const std::vector<int>& dofs = part_dofs_[point.part];
-        for (size_t k = 0; k < dofs.size(); ++k) {
-          const int d = dofs[k];
-          row.jacobian[k] = IsTranslationDof(d)
-                                ? g.dot(data.axis_in_world[d])
-                                : data.axis_in_world[d].dot(p_cross_g) + moment[d].dot(g);
-        }
-        rows.push_back(row);
-      }
-      // Robust scale per part (a small part's points must not be judged by the trunk's).
-      std::array<double, kNumParts> scale;
-      for (std::vector<double>& m : magnitudes) m.clear();
-      for (const Row& row : rows) magnitudes[row.part].push_back(std::abs(row.residual));
-      for (int part = 0; part < kNumParts; ++part) {
-        scale[part] = std::max(options_.min_scale_grey, 1.4826 * Median(&magnitudes[part]));
-      }
-      H.setZero();
-      b.setZero();
-      double inlier_square_sum = 0;
-      int inliers = 0;
-      for (const Row& row : rows) {
-        const double s = scale[row.part];
-        const double u = std::abs(row.residual) / s;
-        const double huber = u <= options_.huber_k ? 1.0 : options_.huber_k / u;
-        const double w = row.weight_set * huber / (s * s);
-        const std::vector<int>& dofs = part_dofs_[row.part];
-        for (size_t a = 0; a < dofs.size(); ++a) {
-          const double wa = w * row.jacobian[a];
-          b[dofs[a]] += wa * row.residual;
-          for (size_t c = a; c < dofs.size(); ++c) H(dofs[a], dofs[c]) += wa * row.jacobian[c];
-        }
-        if (u <= 3) {
-          inlier_square_sum += row.residual * row.residual;
-          ++inliers;
-        }
-      }
-      H.triangularView<Eigen::StrictlyLower>() =
-          H.transpose().triangularView<Eigen::StrictlyLower>();
-      Eigen::Matrix<double, kNumDofs, kNumDofs> A = H;
+      DofMatrix A = equations.hessian;
       A.diagonal() += prior_precision;
-      const Eigen::Matrix<double, kNumDofs, 1> gradient =
-          b + prior_precision.cwiseProduct(*q - predicted);
-      Eigen::Matrix<double, kNumDofs, kNumDofs> damped = A;
-      damped.diagonal() += options_.damping * A.diagonal();
-      Eigen::Matrix<double, kNumDofs, 1> rhs = gradient;
-      for (int d = 0; d < kNumDofs; ++d) {
-        if (!frozen[d]) continue;
-        damped.row(d).setZero();
-        damped.col(d).setZero();
-        damped(d, d) = 1;
-        rhs[d] = 0;
+      const DofVector gradient = equations.gradient + prior_precision.cwiseProduct(*q - predicted);
+      // 4. The damped step, accepted unless it raises the cost (at the same scales) by more than
+      // the noise of the cost itself.
+      DofVector step;
+      if (!DampedStep(A, gradient, lambda, frozen, &step)) {
+        summary->message = "the solve failed: a non-finite step at pyramid level " +
+                           std::to_string(level) + " (" + std::to_string(equations.rows) + " rows)";
+        return false;
       }
-      const Eigen::Matrix<double, kNumDofs, 1> step = -damped.ldlt().solve(rhs);
-      if (!step.allFinite()) break;
-      *q = ClampToLimits(model_, *q + step);
+      const DofVector trial = ClampToLimits(model_, *q + step);
+      BuildRows(points, set_weight, next, level, stride, resolved, trial, &trial_rows);
+      const double trial_cost =
+          RobustCost(trial_rows, scales, options_.huber_k) + prior_cost(trial);
       const double largest = step.cwiseAbs().maxCoeff();
-      const bool last = iteration + 1 == iterations || (largest < 1e-4 && iteration > 0);
-      if (level == 0 && last) {
-        summary->residual_rms = inliers ? std::sqrt(inlier_square_sum / inliers) : 0.0;
-        const Eigen::Matrix<double, kNumDofs, kNumDofs> covariance = A.inverse();
-        for (int d = 0; d < kNumDofs; ++d)
-          summary->standard_error[d] = std::sqrt(std::max(0.0, covariance(d, d)));
-        const Eigen::Matrix<double, kNumDofs, 1> inv_sqrt_diag =
-            A.diagonal().cwiseSqrt().cwiseInverse();
-        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, kNumDofs, kNumDofs>> eigen(
-            inv_sqrt_diag.asDiagonal() * A * inv_sqrt_diag.asDiagonal(), Eigen::EigenvaluesOnly);
-        summary->condition_number =
-            eigen.eigenvalues().maxCoeff() / std::max(1e-300, eigen.eigenvalues().minCoeff());
+      if (trial_cost <= cost * (1 + options_.cost_tolerance)) {
+        *q = trial;
+        std::swap(rows, trial_rows);
+        scales = RobustScales(rows, options_.min_scale_grey, &scratch);
+        BuildNormalEquations(rows, scales, part_dofs_, options_.huber_k, &equations);
+        cost = equations.cost + prior_cost(*q);
+        lambda = std::max(options_.damping, lambda / kDampingDecrease);
+      } else {
+        ++summary->rejected_steps;
+        lambda = std::max(lambda * kDampingIncrease, kMinRejectedDamping);
       }
-      if (last) break;
+      if (largest < 1e-4 && iteration > 0) break;
     }
   }
+  // 5. The summary, of the accepted pose's normal equations at level 0.
+  summary->residual_rms =
+      equations.inliers ? std::sqrt(equations.inlier_square_sum / equations.inliers) : 0.0;
+  DofMatrix A = equations.hessian;
+  A.diagonal() += prior_precision;
+  if (!Uncertainty(A, &summary->standard_error, &summary->condition_number)) {
+    summary->message =
+        "the solve failed: the normal matrix at the final pose is not positive "
+        "definite";
+    return false;
+  }
+  return true;
 }
 
 double Tracker::LostResidual(double residual) {
@@ -473,7 +452,7 @@ FrameSummary Tracker::Track(const cv::Mat& grey) {
   const DofVector predicted = ClampToLimits(model_, pose_ + (pose_ - previous_pose_));
   DofVector q = predicted;
   const auto solve_start = std::chrono::steady_clock::now();
-  Solve(next, predicted, &q, &summary);
+  const bool solved = Solve(next, predicted, &q, &summary);
   summary.solve_ms = MsSince(solve_start);
   summary.anchor_points = static_cast<int>(visible_anchors_.size());
   summary.points_used = static_cast<int>(frame_points_.size());
@@ -487,7 +466,9 @@ FrameSummary Tracker::Track(const cv::Mat& grey) {
   SelectVisibleAnchors(*visibility_);
   summary.render_ms = MsSince(render_start);
 
-  if (!pose_.allFinite()) {
+  if (!solved) {
+    summary.status = TrackStatus::kLost;  // summary.message says why
+  } else if (!pose_.allFinite()) {
     summary.status = TrackStatus::kLost;
     summary.message = "the solve diverged (non-finite pose)";
   } else if (visibility_->empty) {

@@ -20,6 +20,8 @@
 
 namespace skiskill {
 
+struct Row;  // tracker/solve_steps.h
+
 struct TrackerOptions {
   int pyramid_levels = 5;        // coarsest level sees motions of ~2^levels px/frame
   int iterations_per_level = 4;  // Gauss-Newton steps at each coarse level
@@ -34,7 +36,11 @@ struct TrackerOptions {
   double prior_accel_rad = 27;  // rad/s²
   double prior_accel_m = 9;     // m/s²
   double damping = 1e-3;        // Levenberg-Marquardt damping, relative to the diagonal
-  double anchor_weight = 3.0;   // weight of the first-frame appearance against the previous frame
+  // A step is rejected (and the damping raised) when it raises the robust cost by more than this
+  // fraction: near the minimum the cost moves by ~0.1% from sampling alone, and rejecting those
+  // steps stops the solve short of it.
+  double cost_tolerance = 1e-2;
+  double anchor_weight = 3.0;  // weight of the first-frame appearance against the previous frame
   double lost_residual_grey = 35;  // a frame is lost when its inlier residual RMS exceeds this ...
   double lost_residual_factor =
       3;                 // ... and this many times the median of the first frames' (noise)
@@ -52,10 +58,11 @@ const char* TrackStatusName(TrackStatus status);
 struct FrameSummary {
   int frame = 0;
   double t_s = 0;
-  int points_used = 0;                            // frame-to-frame points at level 0
-  int anchor_points = 0;                          // first-frame points at level 0
-  double residual_rms = 0;                        // grey levels, inliers at level 0
-  double condition_number = 0;                    // of the scaled normal matrix at level 0
+  int points_used = 0;          // frame-to-frame points at level 0
+  int anchor_points = 0;        // first-frame points at level 0
+  double residual_rms = 0;      // grey levels, inliers at level 0
+  double condition_number = 0;  // of the scaled normal matrix at level 0
+  int rejected_steps = 0;       // damped steps that did not lower the cost, all levels
   std::array<double, kNumDofs> standard_error{};  // rad or m, from the solve's covariance
   TrackStatus status = TrackStatus::kOk;
   std::string message;  // why, when not kOk
@@ -85,7 +92,16 @@ class Tracker {
   void CollectPoints(const Visibility& visibility, const Pyramid& pyramid,
                      std::vector<SurfacePoint>* points) const;
   void SelectVisibleAnchors(const Visibility& visibility);
-  void Solve(const Pyramid& next, const DofVector& predicted, DofVector* q, FrameSummary* summary);
+  // The residual rows of `points` at pose q on one pyramid level (every stride-th point, resolved
+  // parts only).
+  void BuildRows(const std::vector<const SurfacePoint*>& points,
+                 const std::vector<float>& set_weight, const Pyramid& next, int level, int stride,
+                 const std::array<bool, kNumParts>& resolved, const DofVector& q,
+                 std::vector<Row>* rows) const;
+  // Coarse to fine damped Gauss-Newton from *q (the prediction) to the next frame's pose. False,
+  // with summary->message saying why, when the solve failed (a non-finite step, or a normal
+  // matrix that is not positive definite at the end): *q is then the last accepted pose.
+  bool Solve(const Pyramid& next, const DofVector& predicted, DofVector* q, FrameSummary* summary);
   // The residual RMS above which the frame with this residual is lost.
   double LostResidual(double residual);
 

@@ -140,3 +140,35 @@ TEST_CASE("bad tracker options are refused by name", "[tracker]") {
   CHECK_FALSE(options.Check(&why));
   CHECK(why.find("pyramid_levels") != std::string::npos);
 }
+
+TEST_CASE("tracker/a_frame_whose_solve_is_not_finite_is_lost_never_ok", "[tracker][solve]") {
+  const Short s = RenderShort("non_finite", 3);
+  auto source = OpenFramesFolder(s.dir.string());
+  cv::Mat grey;
+  REQUIRE(source->Next(&grey));
+  Tracker tracker(DefaultModelForTests(), source->camera(), TrackerOptions());
+  tracker.Initialize(grey, s.motion.initial_pose);
+  REQUIRE(source->Next(&grey));
+  const FrameSummary good = tracker.Track(grey);
+  REQUIRE(good.status == TrackStatus::kOk);
+  const DofVector before = tracker.pose();
+  // A frame of NaNs where the skier is: every row of the solve is non-finite.
+  REQUIRE(source->Next(&grey));
+  cv::Mat poisoned;
+  grey.convertTo(poisoned, CV_32F);
+  poisoned(cv::Rect(200, 0, 240, 480)).setTo(std::numeric_limits<float>::quiet_NaN());
+  const FrameSummary bad = tracker.Track(poisoned);
+  CHECK(bad.status == TrackStatus::kLost);
+  CHECK(bad.message.find("non-finite") != std::string::npos);
+  // The pose stays the last accepted (finite) one.
+  CHECK(tracker.pose().allFinite());
+  CHECK((tracker.pose() - before).cwiseAbs().maxCoeff() < 0.5);
+}
+
+TEST_CASE("tracker/cost_tolerance_out_of_range_is_refused", "[tracker][solve]") {
+  TrackerOptions options;
+  options.cost_tolerance = -0.1;
+  std::string why;
+  CHECK_FALSE(options.Check(&why));
+  CHECK(why.find("cost_tolerance") != std::string::npos);
+}

@@ -1,0 +1,79 @@
+// The steps of the tracker's damped Gauss-Newton solve (Tracker::Solve), each a function that a
+// unit test can hold to its definition, in the order Ceres's TrustRegionMinimizer reads:
+// residual rows and their Jacobians, robust scales, normal equations, a damped step that is
+// accepted only when it lowers the robust cost, and the summary of the accepted state.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
+#include "body/body_model.h"
+#include "body/camera.h"
+
+namespace skiskill {
+
+constexpr int kMaxPartDofs = 10;  // trunk 6 + hip 3 + knee 1: the most DOFs that move one part
+
+using DofMatrix = Eigen::Matrix<double, kNumDofs, kNumDofs>;
+
+// One linearised brightness-constancy equation (eq. 3) of one surface point.
+struct Row {
+  int part = 0;
+  float residual = 0;    // grey levels: the image at the point's pixel minus its template
+  float weight_set = 1;  // 1 for frame-to-frame points, anchor_weight for first-frame anchors
+  std::array<double, kMaxPartDofs> jacobian{};  // d residual / d q over part_dofs[part], in order
+};
+
+// The median of *values (reordered); 0 when empty.
+double Median(std::vector<double>* values);
+
+// o x a for each rotational DOF (a its axis, o a point on it), from `data`: what
+// IntensityJacobian needs once per pose rather than once per point.
+std::array<Eigen::Vector3d, kNumDofs> DofMoments(const BodyData& data);
+
+// d(intensity)/dq at the DOFs `dofs` of a point at point_in_world whose image gradient is
+// (ix, iy) grey levels/px: the gradient times d(pixel)/d(point) (eq. 3) times the point's
+// Jacobian (eq. 5), g·(a x (p - o)) = a·(p x g) + (o x a)·g for a rotation. Equals
+// (ix, iy) · camera.ProjectWithJacobian · PointJacobian (checked by the unit tests).
+void IntensityJacobian(const Camera& camera, const BodyData& data,
+                       const std::array<Eigen::Vector3d, kNumDofs>& moments,
+                       const std::vector<int>& dofs, const Eigen::Vector3d& point_in_world,
+                       double ix, double iy, double* jacobian);
+
+// Robust residual scale per part: 1.4826 x the median |residual| of the part's rows, floored at
+// min_scale (grey levels); parts without rows get min_scale. `scratch` is reused storage.
+std::array<double, kNumParts> RobustScales(const std::vector<Row>& rows, double min_scale,
+                                           std::array<std::vector<double>, kNumParts>* scratch);
+
+// The Huber cost of the rows, sum of weight_set · rho(|r| / scale), rho(u) = u²/2 for u <= k,
+// k u - k²/2 beyond: the cost whose IRLS weights NormalEquations uses.
+double RobustCost(const std::vector<Row>& rows, const std::array<double, kNumParts>& scales,
+                  double huber_k);
+
+struct NormalEquations {
+  DofMatrix hessian = DofMatrix::Zero();   // J^T W J, symmetric, grey-level units
+  DofVector gradient = DofVector::Zero();  // J^T W r
+  double cost = 0;                         // RobustCost of the rows
+  double inlier_square_sum = 0;            // sum of r² over rows within 3 scales (grey²)
+  int inliers = 0;
+  int rows = 0;
+};
+
+// J^T W J and J^T W r with IRLS Huber weights w = weight_set · huber(|r|/s) / s².
+void BuildNormalEquations(const std::vector<Row>& rows, const std::array<double, kNumParts>& scales,
+                          const std::array<std::vector<int>, kNumParts>& part_dofs, double huber_k,
+                          NormalEquations* equations);
+
+// The Levenberg-Marquardt step of (A + lambda diag(A)) step = -gradient, with the frozen DOFs
+// held at zero. False when the step is not finite (a singular or non-finite system): *step is
+// then unusable and the caller must not move.
+bool DampedStep(const DofMatrix& A, const DofVector& gradient, double lambda,
+                const std::array<bool, kNumDofs>& frozen, DofVector* step);
+
+// The standard errors (sqrt of diag A⁻¹) and the condition number of A scaled to unit diagonal.
+// False when A is not positive definite or either is not finite.
+bool Uncertainty(const DofMatrix& A, std::array<double, kNumDofs>* standard_error,
+                 double* condition_number);
+
+}  // namespace skiskill

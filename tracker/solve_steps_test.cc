@@ -1,0 +1,213 @@
+#include "tracker/solve_steps.h"
+
+#include <Eigen/Dense>
+#include <catch2/catch.hpp>
+#include <random>
+
+#include "body/camera.h"
+#include "tests/test_support.h"
+
+using namespace skiskill;
+
+namespace {
+
+std::vector<int> DofsOfPart(const BodyModel& model, int part) {
+  std::vector<int> dofs;
+  for (int d = 0; d < kNumDofs; ++d) {
+    if (model.parts[part].moved_by & (1u << d)) dofs.push_back(d);
+  }
+  return dofs;
+}
+
+// A pose a little away from zero, within the limits, from a fixed seed.
+DofVector SomePose(const BodyModel& model, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  DofVector q;
+  for (int d = 0; d < kNumDofs; ++d) q[d] = u(rng);
+  q[0] += -2;   // the skier 17 m from the camera
+  q[2] += 0.8;  // pelvis at hip height
+  return ClampToLimits(model, q);
+}
+
+}  // namespace
+
+TEST_CASE("tracker/intensity_jacobian_equals_point_jacobian_and_finite_differences",
+          "[tracker][solve]") {
+  const BodyModel& model = DefaultModelForTests();
+  const Camera camera = DefaultCamera();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (unsigned trial = 0; trial < 6; ++trial) {
+    const DofVector q = SomePose(model, 100 + trial);
+    BodyData data;
+    ForwardKinematics(model, q, &data);
+    const auto moments = DofMoments(data);
+    for (int part = 0; part < kNumParts; ++part) {
+      const std::vector<int> dofs = DofsOfPart(model, part);
+      const Eigen::Vector3d point_in_part(0.05 * u(rng), 0.05 * u(rng), -0.1 + 0.05 * u(rng));
+      const Eigen::Vector3d point_in_world = data.world_from_part[part] * point_in_part;
+      const double ix = 20 * u(rng), iy = 20 * u(rng);  // grey levels / px
+      std::array<double, kMaxPartDofs> row{};
+      IntensityJacobian(camera, data, moments, dofs, point_in_world, ix, iy, row.data());
+
+      // Against the body module's point Jacobian (eq. 5) through the camera's pixel Jacobian.
+      PointJacobianMatrix point_jacobian;
+      PointJacobian(model, data, part, point_in_world, &point_jacobian);
+      Eigen::Matrix<double, 2, 3> d_pixel;
+      camera.ProjectWithJacobian(point_in_world, &d_pixel);
+      const Eigen::Matrix<double, 1, kNumDofs> expected =
+          Eigen::RowVector2d(ix, iy) * d_pixel * point_jacobian;
+      // Against central finite differences of the projected pixel through forward kinematics.
+      for (size_t k = 0; k < dofs.size(); ++k) {
+        const int d = dofs[k];
+        const double h = 1e-6;
+        DofVector plus = q, minus = q;
+        plus[d] += h;
+        minus[d] -= h;
+        BodyData data_plus, data_minus;
+        ForwardKinematics(model, plus, &data_plus);
+        ForwardKinematics(model, minus, &data_minus);
+        const Eigen::Vector2d pixel_plus =
+            camera.Project(data_plus.world_from_part[part] * point_in_part);
+        const Eigen::Vector2d pixel_minus =
+            camera.Project(data_minus.world_from_part[part] * point_in_part);
+        const double numeric = Eigen::RowVector2d(ix, iy).dot((pixel_plus - pixel_minus) / (2 * h));
+        INFO("part " << part << ", DOF " << kDofNames[d]);
+        CHECK(row[k] == Approx(expected[d]).margin(1e-9).epsilon(1e-9));
+        CHECK(row[k] == Approx(numeric).margin(1e-4).epsilon(1e-5));
+      }
+      // DOFs that do not move the part have no column: the point Jacobian is zero there.
+      for (int d = 0; d < kNumDofs; ++d) {
+        if (std::find(dofs.begin(), dofs.end(), d) == dofs.end()) CHECK(expected[d] == 0);
+      }
+    }
+  }
+}
+
+TEST_CASE("tracker/robust_scales_are_per_part_mad_with_a_floor", "[tracker][solve]") {
+  std::vector<Row> rows;
+  for (int i = 1; i <= 5; ++i) {
+    Row row;
+    row.part = 0;
+    row.residual = static_cast<float>(i % 2 ? i : -i);  // |r| = 1..5, median 3
+    rows.push_back(row);
+  }
+  Row small;
+  small.part = 2;
+  small.residual = 0.1f;  // below the floor
+  rows.push_back(small);
+  std::array<std::vector<double>, kNumParts> scratch;
+  const auto scales = RobustScales(rows, 0.5, &scratch);
+  CHECK(scales[0] == Approx(1.4826 * 3).epsilon(1e-12));
+  CHECK(scales[2] == Approx(0.5).epsilon(1e-12));
+  CHECK(scales[1] == Approx(0.5).epsilon(1e-12));  // no rows: the floor
+}
+
+TEST_CASE("tracker/normal_equations_equal_dense_weighted_least_squares", "[tracker][solve]") {
+  const BodyModel& model = DefaultModelForTests();
+  std::array<std::vector<int>, kNumParts> part_dofs;
+  for (int part = 0; part < kNumParts; ++part) part_dofs[part] = DofsOfPart(model, part);
+  std::mt19937 rng(9);
+  std::normal_distribution<double> n(0, 1);
+  std::vector<Row> rows;
+  for (int i = 0; i < 200; ++i) {
+    Row row;
+    row.part = i % kNumParts;
+    row.residual = static_cast<float>(3 * n(rng) + (i % 17 == 0 ? 40 : 0));  // a few outliers
+    row.weight_set = i % 3 ? 1.f : 3.f;
+    for (size_t k = 0; k < part_dofs[row.part].size(); ++k) row.jacobian[k] = n(rng);
+    rows.push_back(row);
+  }
+  std::array<double, kNumParts> scales;
+  for (int part = 0; part < kNumParts; ++part) scales[part] = 2 + 0.1 * part;
+  const double k = 0.7;
+  NormalEquations equations;
+  BuildNormalEquations(rows, scales, part_dofs, k, &equations);
+  // Dense: J (rows x 22), W diagonal, r.
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(rows.size(), kNumDofs);
+  Eigen::VectorXd w(rows.size()), r(rows.size());
+  double cost = 0;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const Row& row = rows[i];
+    for (size_t c = 0; c < part_dofs[row.part].size(); ++c)
+      J(i, part_dofs[row.part][c]) = row.jacobian[c];
+    const double s = scales[row.part], u = std::abs(row.residual) / s;
+    w[i] = row.weight_set * (u <= k ? 1 : k / u) / (s * s);
+    r[i] = row.residual;
+    cost += row.weight_set * (u <= k ? 0.5 * u * u : k * u - 0.5 * k * k);
+  }
+  const Eigen::MatrixXd H = J.transpose() * w.asDiagonal() * J;
+  const Eigen::VectorXd b = J.transpose() * w.asDiagonal() * r;
+  CHECK((equations.hessian - H).cwiseAbs().maxCoeff() <= 1e-9 * H.cwiseAbs().maxCoeff());
+  CHECK((equations.gradient - b).cwiseAbs().maxCoeff() <= 1e-9 * b.cwiseAbs().maxCoeff());
+  CHECK(equations.cost == Approx(cost).epsilon(1e-9));
+  CHECK(RobustCost(rows, scales, k) == Approx(cost).epsilon(1e-9));
+  CHECK(equations.rows == 200);
+  CHECK(equations.inliers < 200);  // the outliers are not inliers
+  // The IRLS gradient is the derivative of the robust cost in the residuals: a small change of
+  // the residuals along J dq changes the cost by b·dq.
+  const DofVector dq = DofVector::Constant(1e-4);
+  std::vector<Row> moved = rows;
+  for (size_t i = 0; i < rows.size(); ++i)
+    moved[i].residual += static_cast<float>((J.row(i) * dq)(0));
+  CHECK(RobustCost(moved, scales, k) - cost == Approx(b.dot(dq)).epsilon(2e-2));
+}
+
+TEST_CASE("tracker/damped_step_solves_the_system_and_refuses_a_non_finite_one",
+          "[tracker][solve]") {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0, 1);
+  Eigen::Matrix<double, 40, kNumDofs> M;
+  for (int i = 0; i < M.rows(); ++i)
+    for (int j = 0; j < M.cols(); ++j) M(i, j) = n(rng);
+  const DofMatrix A = M.transpose() * M + DofMatrix::Identity();
+  DofVector gradient;
+  for (int d = 0; d < kNumDofs; ++d) gradient[d] = n(rng);
+  std::array<bool, kNumDofs> frozen{};
+  DofVector step;
+  REQUIRE(DampedStep(A, gradient, 0, frozen, &step));
+  CHECK((A * step + gradient).cwiseAbs().maxCoeff() <= 1e-9);
+  // Damping shortens the step; frozen DOFs do not move and the rest solve the reduced system.
+  DofVector damped;
+  REQUIRE(DampedStep(A, gradient, 1.0, frozen, &damped));
+  CHECK(damped.norm() < step.norm());
+  frozen[7] = frozen[12] = true;
+  REQUIRE(DampedStep(A, gradient, 0, frozen, &step));
+  CHECK(step[7] == 0);
+  CHECK(step[12] == 0);
+  const DofVector residual = A * step + gradient;
+  for (int d = 0; d < kNumDofs; ++d) {
+    if (!frozen[d]) CHECK(std::abs(residual[d]) <= 1e-9);
+  }
+  // A NaN in the system or the gradient, or an indefinite system: no step.
+  frozen = {};
+  DofMatrix bad = A;
+  bad(3, 3) = std::numeric_limits<double>::quiet_NaN();
+  CHECK_FALSE(DampedStep(bad, gradient, 1e-3, frozen, &step));
+  DofVector bad_gradient = gradient;
+  bad_gradient[0] = std::numeric_limits<double>::infinity();
+  CHECK_FALSE(DampedStep(A, bad_gradient, 1e-3, frozen, &step));
+  DofMatrix indefinite = A;
+  indefinite(5, 5) = -1e6;
+  CHECK_FALSE(DampedStep(indefinite, gradient, 0, frozen, &step));
+}
+
+TEST_CASE("tracker/uncertainty_is_the_covariance_and_refuses_a_singular_matrix",
+          "[tracker][solve]") {
+  DofMatrix A = DofMatrix::Zero();
+  for (int d = 0; d < kNumDofs; ++d) A(d, d) = (d + 1) * (d + 1);
+  std::array<double, kNumDofs> se{};
+  double condition = 0;
+  REQUIRE(Uncertainty(A, &se, &condition));
+  for (int d = 0; d < kNumDofs; ++d) CHECK(se[d] == Approx(1.0 / (d + 1)).epsilon(1e-12));
+  CHECK(condition == Approx(1).epsilon(1e-9));  // unit diagonal after scaling
+  A(0, 1) = A(1, 0) = 2 * 0.999;  // correlated DOFs 0 and 1: ill-conditioned, still definite
+  REQUIRE(Uncertainty(A, &se, &condition));
+  CHECK(condition == Approx(1.999 / 0.001).epsilon(1e-6));
+  A(0, 1) = A(1, 0) = 2.5;  // now indefinite
+  CHECK_FALSE(Uncertainty(A, &se, &condition));
+  A = DofMatrix::Identity();
+  A(4, 4) = std::numeric_limits<double>::quiet_NaN();
+  CHECK_FALSE(Uncertainty(A, &se, &condition));
+}
