@@ -44,6 +44,11 @@ class FolderSource final : public FrameSource {
     return true;
   }
   int size() const override { return static_cast<int>(files_.size()); }
+  std::unique_ptr<FrameSource> Reopen() const override {
+    auto copy = std::make_unique<FolderSource>(*this);
+    copy->next_ = 0;
+    return copy;
+  }
 
  private:
   std::vector<fs::path> files_;
@@ -86,6 +91,10 @@ class VideoSource final : public FrameSource {
     return true;
   }
   int size() const override { return -1; }
+  // The camera's frame rate is settled by now: the reopened source says nothing new.
+  std::unique_ptr<FrameSource> Reopen() const override {
+    return std::make_unique<VideoSource>(origin_, camera_);
+  }
 
  private:
   cv::VideoCapture capture_;

@@ -20,6 +20,9 @@ class FrameSource {
   virtual bool Next(cv::Mat* grey) = 0;
   // Frames in all when known (a folder), else -1.
   virtual int size() const = 0;
+  // A new source over the same frames, from the first (for a first pass, such as the background
+  // estimate, before tracking).
+  virtual std::unique_ptr<FrameSource> Reopen() const = 0;
   const Camera& camera() const { return camera_; }
   // Where the frames come from, for messages.
   const std::string& origin() const { return origin_; }

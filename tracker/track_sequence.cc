@@ -14,6 +14,11 @@ TrackResult TrackFrames(const BodyModel& model, FrameSource* source, const DofVe
   cv::Mat grey;
   if (!source->Next(&grey)) throw InputError(source->origin(), "", "no frames to track");
   Tracker tracker(model, source->camera(), options);
+  if (options.use_foreground) {
+    // A first pass over the clip for the background (docs/tracker.md).
+    const std::unique_ptr<FrameSource> first_pass = source->Reopen();
+    tracker.SetBackground(EstimateBackground(first_pass.get(), options.foreground));
+  }
   std::vector<DofVector> poses;
   std::vector<std::array<double, kNumDofs>> errors;
   result.frames.push_back(tracker.Initialize(grey, initial_pose));
@@ -69,9 +74,8 @@ TrackResult TrackFrames(const BodyModel& model, FrameSource* source, const DofVe
 std::string DiagnosticsCsv(const std::vector<FrameSummary>& frames) {
   std::ostringstream out;
   out.precision(8);
-  out << "frame,t,status,points,anchor_points,residual_rms,condition_number,rejected_steps,render_"
-         "ms,solve_ms,"
-         "message";
+  out << "frame,t,status,points,anchor_points,residual_rms,condition_number,rejected_steps,"
+         "silhouette_iou,worst_part_foreground,worst_part,render_ms,solve_ms,message";
   for (std::string_view name : kDofNames) out << ",se." << name;
   out << "\n";
   for (const FrameSummary& f : frames) {
@@ -81,7 +85,14 @@ std::string DiagnosticsCsv(const std::vector<FrameSummary>& frames) {
     }
     out << f.frame << "," << f.t_s << "," << TrackStatusName(f.status) << "," << f.points_used
         << "," << f.anchor_points << "," << f.residual_rms << "," << f.condition_number << ","
-        << f.rejected_steps << "," << f.render_ms << "," << f.solve_ms << "," << message;
+        << f.rejected_steps << ",";
+    if (f.silhouette_measured) {
+      out << f.silhouette_iou << "," << f.worst_part_foreground << ","
+          << (f.worst_part >= 0 ? kPartNames[f.worst_part] : std::string_view("-"));
+    } else {
+      out << ",,";
+    }
+    out << "," << f.render_ms << "," << f.solve_ms << "," << message;
     for (double se : f.standard_error) out << "," << se;
     out << "\n";
   }

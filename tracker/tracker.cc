@@ -75,6 +75,14 @@ bool TrackerOptions::Check(std::string* why) const {
   if (!(lost_residual_grey > 0)) return *why = "lost_residual_grey must be positive", false;
   if (!(lost_residual_factor > 1)) return *why = "lost_residual_factor must exceed 1", false;
   if (min_points < 10) return *why = "min_points must be >= 10", false;
+  if (!(weak_iou >= 0 && weak_iou <= 1)) return *why = "weak_iou must be in [0, 1]", false;
+  if (!(weak_part_foreground >= 0 && weak_part_foreground <= 1))
+    return *why = "weak_part_foreground must be in [0, 1]", false;
+  if (min_part_pixels < 1) return *why = "min_part_pixels must be >= 1", false;
+  if (lost_after_weak_frames < 0) return *why = "lost_after_weak_frames must be >= 0", false;
+  if (!(refuse_initial_iou >= 0 && refuse_initial_iou <= 1))
+    return *why = "refuse_initial_iou must be in [0, 1]", false;
+  if (!foreground.Check(why)) return false;
   return smoother.Check(why);
 }
 
@@ -268,6 +276,83 @@ void Tracker::SelectVisibleAnchors(const Visibility& v) {
   }
 }
 
+void Tracker::SetBackground(BackgroundModel background) {
+  background_ = std::make_unique<BackgroundModel>(std::move(background));
+}
+
+void Tracker::MeasureSilhouette(const cv::Mat& grey, FrameSummary* summary) const {
+  summary->silhouette_measured = false;
+  if (!background_ || visibility_->empty) return;
+  const Visibility& v = *visibility_;
+  // The window: the render's region grown by a quarter of its size (a model too small or off
+  // to one side must still meet the foreground it misses), inside the image.
+  const int w = std::min(v.part_id.cols, camera_.width - v.x0);
+  const int h = std::min(v.part_id.rows, camera_.height - v.y0);
+  const int grow_x = std::max(16, w / 4), grow_y = std::max(16, h / 4);
+  const cv::Rect window = cv::Rect(v.x0 - grow_x, v.y0 - grow_y, w + 2 * grow_x, h + 2 * grow_y) &
+                          cv::Rect(0, 0, camera_.width, camera_.height);
+  cv::Mat mask;
+  BackgroundModel local;
+  local.grey = background_->grey(window);
+  local.spread = background_->spread(window);
+  local.trusted = background_->trusted(window);
+  Foreground(grey(window), local, options_.foreground, &mask, nullptr);
+  cv::Mat ids = cv::Mat::zeros(window.size(), CV_8U);
+  v.part_id(cv::Rect(0, 0, w, h)).copyTo(ids(cv::Rect(v.x0 - window.x, v.y0 - window.y, w, h)));
+  std::array<int, kNumParts> part_pixels{}, part_on_foreground{};
+  int intersection = 0, union_count = 0;
+  for (int r = 0; r < window.height; ++r) {
+    const std::uint8_t* id = ids.ptr<std::uint8_t>(r);
+    const std::uint8_t* fg = mask.ptr<std::uint8_t>(r);
+    const std::uint8_t* trusted = local.trusted.ptr<std::uint8_t>(r);
+    for (int c = 0; c < window.width; ++c) {
+      if (!trusted[c]) continue;
+      const bool model = id[c] > 0, foreground = fg[c] > 0;
+      intersection += model && foreground;
+      union_count += model || foreground;
+      if (model) {
+        ++part_pixels[id[c] - 1];
+        part_on_foreground[id[c] - 1] += foreground;
+      }
+    }
+  }
+  summary->silhouette_measured = union_count > 0;
+  summary->silhouette_iou = union_count ? static_cast<double>(intersection) / union_count : 0.0;
+  summary->worst_part = -1;
+  summary->worst_part_foreground = 1;
+  for (int part = 0; part < kNumParts; ++part) {
+    if (part_pixels[part] < options_.min_part_pixels) continue;
+    const double share = static_cast<double>(part_on_foreground[part]) / part_pixels[part];
+    if (share < summary->worst_part_foreground) {
+      summary->worst_part_foreground = share;
+      summary->worst_part = part;
+    }
+  }
+}
+
+void Tracker::JudgeSilhouette(const cv::Mat& grey, FrameSummary* summary) {
+  MeasureSilhouette(grey, summary);
+  const bool disagrees = summary->silhouette_measured &&
+                         (summary->silhouette_iou < options_.weak_iou ||
+                          (summary->worst_part >= 0 &&
+                           summary->worst_part_foreground < options_.weak_part_foreground));
+  weak_run_ = disagrees ? weak_run_ + 1 : 0;
+  if (!disagrees) return;
+  const std::string agreement =
+      "silhouette IoU " + std::to_string(summary->silhouette_iou) + ", " +
+      (summary->worst_part >= 0 ? model_.parts[summary->worst_part].name : std::string("-")) + " " +
+      std::to_string(summary->worst_part_foreground) + " on foreground";
+  if (options_.lost_after_weak_frames > 0 && weak_run_ >= options_.lost_after_weak_frames) {
+    summary->status = TrackStatus::kLost;
+    summary->message = "the model has disagreed with the silhouette for " +
+                       std::to_string(weak_run_) + " frames (" + agreement + ")";
+  } else {
+    summary->status = TrackStatus::kWeak;
+    summary->message += (summary->message.empty() ? "" : "; ") +
+                        std::string("the model disagrees with the silhouette (") + agreement + ")";
+  }
+}
+
 FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_pose) {
   pose_ = previous_pose_ = ClampToLimits(model_, initial_pose);
   frame_ = 0;
@@ -284,15 +369,25 @@ FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_p
                      "the model at the first pose covers too few pixels to track (" +
                          std::to_string(frame_points_.size()) + " points)");
   }
+  FrameSummary summary;
+  summary.message = "hand-fitted pose";
+  weak_run_ = 0;
+  JudgeSilhouette(grey, &summary);
+  if (summary.silhouette_measured && summary.silhouette_iou < options_.refuse_initial_iou) {
+    throw InputError("", "initial pose",
+                     "the hand-fitted pose does not agree with the first frame's foreground "
+                     "(silhouette IoU " +
+                         std::to_string(summary.silhouette_iou) + ", at least " +
+                         std::to_string(options_.refuse_initial_iou) +
+                         " needed): fit the model to the skier again");
+  }
   anchors_ = frame_points_;
   SelectVisibleAnchors(*visibility_);
-  FrameSummary summary;
   summary.frame = 0;
   summary.t_s = 0;
   summary.points_used = static_cast<int>(frame_points_.size());
   summary.anchor_points = static_cast<int>(visible_anchors_.size());
   summary.render_ms = MsSince(start);
-  summary.message = "hand-fitted pose";
   return summary;
 }
 
@@ -487,6 +582,7 @@ FrameSummary Tracker::Track(const cv::Mat& grey) {
     summary.message = "poorly constrained (condition " + std::to_string(summary.condition_number) +
                       ", " + std::to_string(frame_points_.size()) + " points)";
   }
+  if (summary.status != TrackStatus::kLost) JudgeSilhouette(grey, &summary);
   return summary;
 }
 

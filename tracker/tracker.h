@@ -16,6 +16,7 @@
 #include "body/body_model.h"
 #include "body/camera.h"
 #include "render/renderer.h"
+#include "tracker/foreground.h"
 #include "tracker/smoother.h"
 
 namespace skiskill {
@@ -45,6 +46,17 @@ struct TrackerOptions {
   double lost_residual_factor =
       3;                 // ... and this many times the median of the first frames' (noise)
   int min_points = 150;  // fewer usable points than this: lost
+  // Silhouette agreement (needs a background: TrackFrames estimates one unless use_foreground is
+  // false). A frame is weak when the rendered model's IoU with the foreground falls below
+  // weak_iou, or when the part that agrees least has less than weak_part_foreground of its
+  // rendered pixels on foreground; this many weak frames in a row are lost (0: never).
+  bool use_foreground = true;
+  ForegroundOptions foreground;
+  double weak_iou = 0.6;              // silhouette IoU, 0-1
+  double weak_part_foreground = 0.6;  // share of a part's rendered pixels on foreground, 0-1
+  int min_part_pixels = 40;           // parts with fewer rendered pixels are not judged, px
+  int lost_after_weak_frames = 15;    // frames
+  double refuse_initial_iou = 0.5;    // a hand fit below this IoU at frame 0 is refused, 0-1
   GlBackend backend = DefaultGlBackend();
   SmootherOptions smoother;  // Kalman / RTS on (q, dq/dt)
   bool smooth = true;        // false: velocities by central differences of the raw track
@@ -63,6 +75,11 @@ struct FrameSummary {
   double residual_rms = 0;      // grey levels, inliers at level 0
   double condition_number = 0;  // of the scaled normal matrix at level 0
   int rejected_steps = 0;       // damped steps that did not lower the cost, all levels
+  // Silhouette agreement at the solved pose, when a background is known (else not measured).
+  bool silhouette_measured = false;
+  double silhouette_iou = 0;         // rendered model against thresholded foreground, 0-1
+  double worst_part_foreground = 0;  // least share of a judged part's pixels on foreground, 0-1
+  int worst_part = -1;               // that part (docs/contracts.md order), -1 when none judged
   std::array<double, kNumDofs> standard_error{};  // rad or m, from the solve's covariance
   TrackStatus status = TrackStatus::kOk;
   std::string message;  // why, when not kOk
@@ -79,6 +96,9 @@ class Tracker {
   FrameSummary Initialize(const cv::Mat& grey, const DofVector& initial_pose);
   // The next frame: its pose, and how the solve went.
   FrameSummary Track(const cv::Mat& grey);
+  // The clip's background: from now on each frame's silhouette agreement is measured, and
+  // Initialize refuses a hand fit that does not agree. Call before Initialize.
+  void SetBackground(BackgroundModel background);
 
   const DofVector& pose() const { return pose_; }
   // The model's outline at the current pose over `grey` (BGR), as in the paper's Figs. 5-8.
@@ -102,6 +122,11 @@ class Tracker {
   // with summary->message saying why, when the solve failed (a non-finite step, or a normal
   // matrix that is not positive definite at the end): *q is then the last accepted pose.
   bool Solve(const Pyramid& next, const DofVector& predicted, DofVector* q, FrameSummary* summary);
+  // Fills summary's silhouette agreement at the current visibility against grey's foreground.
+  void MeasureSilhouette(const cv::Mat& grey, FrameSummary* summary) const;
+  // Measures the silhouette agreement; a disagreeing frame is weak, the lost_after_weak_frames-th
+  // in a row lost.
+  void JudgeSilhouette(const cv::Mat& grey, FrameSummary* summary);
   // The residual RMS above which the frame with this residual is lost.
   double LostResidual(double residual);
 
@@ -119,7 +144,9 @@ class Tracker {
   std::vector<int> visible_anchors_;
   DofVector pose_ = DofVector::Zero(), previous_pose_ = DofVector::Zero();
   int frame_ = 0;
-  std::vector<double> early_residuals_;  // of the first frames: the noise floor
+  std::vector<double> early_residuals_;          // of the first frames: the noise floor
+  std::unique_ptr<BackgroundModel> background_;  // null: silhouettes not measured
+  int weak_run_ = 0;                             // consecutive frames weak by their silhouette
 };
 
 }  // namespace skiskill

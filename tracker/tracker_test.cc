@@ -66,8 +66,13 @@ TEST_CASE("a track that loses the skier stops cleanly and keeps what was tracked
                 cv::Mat(480, 640, CV_8U, cv::Scalar(200)));
   }
   auto source = OpenFramesFolder(s.dir.string());
+  // Without the silhouette check: four identical blank frames of ten would be the background's
+  // mode over the snow (tracker/foreground.h), and the hand fit would be refused at frame 0.
+  // This test is about the residual's loss.
+  TrackerOptions options;
+  options.use_foreground = false;
   const TrackResult result =
-      TrackFrames(DefaultModelForTests(), source.get(), s.motion.initial_pose, TrackerOptions());
+      TrackFrames(DefaultModelForTests(), source.get(), s.motion.initial_pose, options);
   CHECK(result.lost);
   CHECK(result.message.find("frame 6") != std::string::npos);
   CHECK(result.position.num_frames() == 6);
@@ -171,4 +176,71 @@ TEST_CASE("tracker/cost_tolerance_out_of_range_is_refused", "[tracker][solve]") 
   std::string why;
   CHECK_FALSE(options.Check(&why));
   CHECK(why.find("cost_tolerance") != std::string::npos);
+}
+
+TEST_CASE("tracker/the_true_first_pose_agrees_with_the_silhouette_in_every_frame",
+          "[tracker][foreground]") {
+  // 30 frames: the skier must leave most pixels free in the frames the background comes from.
+  const Short s = RenderShort("silhouette_true", 30);
+  auto source = OpenFramesFolder(s.dir.string());
+  const TrackResult result =
+      TrackFrames(DefaultModelForTests(), source.get(), s.motion.initial_pose, TrackerOptions());
+  REQUIRE_FALSE(result.lost);
+  for (const FrameSummary& frame : result.frames) {
+    INFO("frame " << frame.frame << ": " << frame.message);
+    CHECK(frame.status == TrackStatus::kOk);
+    REQUIRE(frame.silhouette_measured);
+    CHECK(frame.silhouette_iou > 0.75);
+    CHECK(frame.worst_part_foreground > 0.7);
+  }
+  const std::string csv = DiagnosticsCsv(result.frames);
+  CHECK(csv.find(",silhouette_iou,worst_part_foreground,worst_part,") != std::string::npos);
+}
+
+TEST_CASE("tracker/a_hand_fit_15_cm_off_sideways_with_a_knee_off_is_refused",
+          "[tracker][foreground]") {
+  const Short s = RenderShort("silhouette_off", 4);
+  DofVector off = s.motion.initial_pose;
+  off[DofIndexOrDie("trunk.ty")] += 0.15;
+  off[DofIndexOrDie("r_lower_leg.ry")] += 0.3;
+  auto source = OpenFramesFolder(s.dir.string());
+  CHECK_THROWS_WITH(TrackFrames(DefaultModelForTests(), source.get(), off, TrackerOptions()),
+                    Catch::Contains("does not agree with the first frame's foreground"));
+  // Without the foreground nothing can tell: the track runs (the old behaviour, on request).
+  TrackerOptions blind;
+  blind.use_foreground = false;
+  auto again = OpenFramesFolder(s.dir.string());
+  const TrackResult result = TrackFrames(DefaultModelForTests(), again.get(), off, blind);
+  CHECK_FALSE(result.frames.front().silhouette_measured);
+}
+
+TEST_CASE("tracker/frames_that_disagree_with_the_silhouette_are_weak_then_lost",
+          "[tracker][foreground]") {
+  const Short s = RenderShort("silhouette_run", 8);
+  // A wrong background, the sky's grey everywhere: the snow is then foreground too, and the model
+  // (tracked right) never agrees with it.
+  const fs::path sky = s.dir / "sky.png";
+  cv::imwrite(sky.string(), cv::Mat(480, 640, CV_8U, cv::Scalar(90)));
+  TrackerOptions options;
+  options.foreground.background_image = sky.string();
+  options.refuse_initial_iou = 0;
+  options.lost_after_weak_frames = 3;
+  auto source = OpenFramesFolder(s.dir.string());
+  const TrackResult result =
+      TrackFrames(DefaultModelForTests(), source.get(), s.motion.initial_pose, options);
+  REQUIRE(result.frames.size() == 3);
+  CHECK(result.frames[0].status == TrackStatus::kWeak);
+  CHECK(result.frames[1].status == TrackStatus::kWeak);
+  CHECK(result.frames[1].message.find("disagrees with the silhouette") != std::string::npos);
+  CHECK(result.frames[2].status == TrackStatus::kLost);
+  CHECK(result.lost);
+  CHECK(result.message.find("disagreed with the silhouette for 3 frames") != std::string::npos);
+  // A supplied background of the wrong size is refused by name.
+  const fs::path small = s.dir / "small.png";
+  cv::imwrite(small.string(), cv::Mat(10, 10, CV_8U, cv::Scalar(0)));
+  options.foreground.background_image = small.string();
+  auto again = OpenFramesFolder(s.dir.string());
+  CHECK_THROWS_WITH(
+      TrackFrames(DefaultModelForTests(), again.get(), s.motion.initial_pose, options),
+      Catch::Contains("small.png") && Catch::Contains("10x10"));
 }

@@ -1,0 +1,60 @@
+// Foreground from a fixed camera: a background image estimated robustly from frames sampled across
+// the clip (or supplied), and per frame a foreground mask and a per-pixel foreground probability.
+// The tracker compares the model's rendered silhouette with the mask (silhouette agreement in
+// diagnostics.csv); docs/tracker.md says what this assumes and what a moving camera does to it.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "tracker/frame_source.h"
+
+namespace skiskill {
+
+struct ForegroundOptions {
+  int background_frames = 31;  // frames sampled evenly across the clip for the background, count
+  // The background value of a pixel is the mode of its samples: the mean of the tightest cluster
+  // holding this share of them. The skier must leave each pixel free in at least this share of
+  // the sampled frames; a textured body rarely forms so tight a cluster even where it stays.
+  double mode_share = 0.3;
+  double blur_sigma_px = 1.0;     // Gaussian pre-filter of frame and background (noise, JPEG), px
+  double noise_floor_grey = 1.5;  // least noise scale of the frame-background difference, grey
+  double threshold_sigmas = 4;    // difference above this many noise scales: foreground
+  double min_threshold_grey = 6;  // ... and above this many grey levels (quantisation, JPEG)
+  // A pixel whose samples spread more than this many noise scales around the mode has no reliable
+  // background (the skier stood there in most sampled frames): it is neither fore- nor background.
+  double max_background_spread_sigmas = 6;
+  int close_px = 5;  // morphological closing of the mask: fills texture that matches the background
+  std::string background_image;  // a supplied background (8-bit grey, the frames' size) instead
+
+  bool Check(std::string* why) const;
+};
+
+// What the first pass over the clip leaves: the background and where it can be trusted.
+struct BackgroundModel {
+  cv::Mat grey;     // CV_32F, grey levels
+  cv::Mat spread;   // CV_32F, half-width of the mode's cluster, grey levels
+  cv::Mat trusted;  // CV_8U, 255 where the background is known
+  int frames_used = 0;
+  double seconds = 0;  // time of the first pass
+};
+
+// The background from `frames` (8-bit grey, one size): per pixel, the mean of the tightest
+// `mode_share` of the samples.
+BackgroundModel BackgroundFromFrames(const std::vector<cv::Mat>& frames,
+                                     const ForegroundOptions& options);
+
+// Reads the whole of `source` once, keeping at most 2 x background_frames frames spread evenly
+// (when the buffer is full every other frame is dropped and the stride doubles: memory stays
+// 2 x background_frames x width x height bytes for any length), then BackgroundFromFrames. With
+// options.background_image set, reads that instead (InputError when unreadable or of another
+// size).
+BackgroundModel EstimateBackground(FrameSource* source, const ForegroundOptions& options);
+
+// Per frame: mask (CV_8U, 255 foreground) and probability (CV_32F in [0, 1], 0.5 where the
+// background is not trusted).
+void Foreground(const cv::Mat& grey, const BackgroundModel& background,
+                const ForegroundOptions& options, cv::Mat* mask, cv::Mat* probability);
+
+}  // namespace skiskill
