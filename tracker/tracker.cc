@@ -23,10 +23,24 @@ constexpr double kFirstStepPriorScale =
 constexpr double kDampingDecrease = 3;
 constexpr double kDampingIncrease = 10;
 constexpr double kMinRejectedDamping = 1e-2;
+constexpr double kMinRegionScale = 8;
+constexpr double kRegionBlurPx = 2;
+constexpr double kRefinePriorScale = 1;   // the refinement's prior against a frame's
+constexpr int kRefinePasses = 4;          // render, outline, solve; repeated
+constexpr float kContourTarget = 127.5f;  // the outline sits where the probability is one half
+constexpr float kInteriorTarget = 255.f;  // the inside is foreground
+constexpr int kInteriorStep =
+    4;  // grid step of the interior region points, px  // Gaussian blur of the foreground
+        // probability, px  // floor of the region term's robust scale, probability x 255
 
 double MsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
+}
+
+// The camera-frame point at pixel (u, w) and depth z (m).
+inline Eigen::Vector3d PointInCam(const Camera& camera, int u, int w, double z) {
+  return {(u - camera.cx) / camera.fx * z, (w - camera.cy) / camera.fy * z, z};
 }
 
 // Bilinear sample of a CV_32F image at (x, y); the caller keeps 0 <= x < cols-1, 0 <= y < rows-1.
@@ -82,6 +96,7 @@ bool TrackerOptions::Check(std::string* why) const {
   if (lost_after_weak_frames < 0) return *why = "lost_after_weak_frames must be >= 0", false;
   if (!(refuse_initial_iou >= 0 && refuse_initial_iou <= 1))
     return *why = "refuse_initial_iou must be in [0, 1]", false;
+  if (!(region_weight >= 0)) return *why = "region_weight must be >= 0", false;
   if (!foreground.Check(why)) return false;
   return smoother.Check(why);
 }
@@ -236,8 +251,7 @@ void Tracker::CollectPoints(const Visibility& v, const Pyramid& pyramid,
       const int u = c + v.x0, w = r + v.y0;  // image pixel
       if (u < 1 || w < 1 || u >= camera_.width - 1 || w >= camera_.height - 1) continue;
       const double z = v.depth_m.at<float>(r, c);
-      const Eigen::Vector3d point_in_cam((u - camera_.cx) / camera_.fx * z,
-                                         (w - camera_.cy) / camera_.fy * z, z);
+      const Eigen::Vector3d point_in_cam = PointInCam(camera_, u, w, z);
       SurfacePoint point;
       point.part = v.part_id.at<std::uint8_t>(r, c) - 1;
       point.point_in_part = part_from_world[point.part] * (world_from_cam * point_in_cam);
@@ -253,6 +267,36 @@ void Tracker::CollectPoints(const Visibility& v, const Pyramid& pyramid,
         point.template_grey[l] = Bilinear(pyramid.image[l], pixel.x(), pixel.y());
       }
       if (inside) points->push_back(point);
+    }
+  }
+}
+
+void Tracker::CollectContour(const Visibility& v, bool interior,
+                             std::vector<SurfacePoint>* points) const {
+  points->clear();
+  if (v.empty || options_.region_weight <= 0) return;
+  const Eigen::Isometry3d world_from_cam = camera_.cam_from_world.inverse();
+  std::array<Eigen::Isometry3d, kNumParts> part_from_world;
+  for (int p = 0; p < kNumParts; ++p) part_from_world[p] = v.pose.world_from_part[p].inverse();
+  for (int r = 1; r + 1 < v.part_id.rows; ++r) {
+    const std::uint8_t* up = v.part_id.ptr<std::uint8_t>(r - 1);
+    const std::uint8_t* row = v.part_id.ptr<std::uint8_t>(r);
+    const std::uint8_t* down = v.part_id.ptr<std::uint8_t>(r + 1);
+    for (int c = 1; c + 1 < v.part_id.cols; ++c) {
+      // A model pixel with background beside it is on the silhouette's outline (target one
+      // half); every kInteriorStep-th pixel inside is on the foreground (target one).
+      if (!row[c]) continue;
+      const bool outline = !(row[c - 1] && row[c + 1] && up[c] && down[c]);
+      if (!outline && (!interior || r % kInteriorStep || c % kInteriorStep)) continue;
+      const int u = c + v.x0, w = r + v.y0;
+      if (u < 1 || w < 1 || u >= camera_.width - 1 || w >= camera_.height - 1) continue;
+      const double z = v.depth_m.at<float>(r, c);
+      const Eigen::Vector3d point_in_cam = PointInCam(camera_, u, w, z);
+      SurfacePoint point;
+      point.part = row[c] - 1;
+      point.point_in_part = part_from_world[point.part] * (world_from_cam * point_in_cam);
+      point.template_grey.fill(outline ? kContourTarget : kInteriorTarget);
+      points->push_back(point);
     }
   }
 }
@@ -353,6 +397,44 @@ void Tracker::JudgeSilhouette(const cv::Mat& grey, FrameSummary* summary) {
   }
 }
 
+std::unique_ptr<Tracker::Pyramid> Tracker::RegionPyramid(const cv::Mat& grey) const {
+  if (!background_ || options_.region_weight <= 0) return nullptr;
+  cv::Mat mask, probability;
+  Foreground(grey, *background_, options_.foreground, &mask, &probability);
+  // A smooth probability, in grey-level units, whose pyramid pulls from afar.
+  cv::GaussianBlur(probability, probability, cv::Size(), kRegionBlurPx, kRegionBlurPx,
+                   cv::BORDER_REPLICATE);
+  probability *= 255.0;
+  auto region = std::make_unique<Pyramid>();
+  BuildPyramid(probability, camera_, options_.pyramid_levels, &region->image,
+               &region->image_and_gradient, &region->camera);
+  return region;
+}
+
+void Tracker::RefineInitialPose(const cv::Mat& grey) {
+  const DofVector hand_fit = pose_;
+  const std::unique_ptr<Pyramid> region = RegionPyramid(grey);
+  if (!region) return;
+  // The silhouette alone: no brightness rows (no template yet), a prior ten times looser than a
+  // frame's, centred on the hand fit (it holds what the silhouette cannot see).
+  frame_points_.clear();
+  visible_anchors_.clear();
+  prior_scale_ = kRefinePriorScale;
+  for (int pass = 0; pass < kRefinePasses; ++pass) {
+    RenderVisibility(pose_, visibility_.get());
+    if (visibility_->empty) break;
+    CollectContour(*visibility_, true, &contour_points_);
+    DofVector q = pose_;
+    FrameSummary scratch;
+    if (!Solve(*current_, region.get(), hand_fit, &q, &scratch)) break;
+    pose_ = q;
+  }
+  prior_scale_ = 1;
+  previous_pose_ = pose_;
+  refinement_ = pose_ - hand_fit;
+  RenderVisibility(pose_, visibility_.get());
+}
+
 FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_pose) {
   pose_ = previous_pose_ = ClampToLimits(model_, initial_pose);
   frame_ = 0;
@@ -363,7 +445,10 @@ FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_p
   RenderVisibility(pose_, visibility_.get());
   if (visibility_->empty)
     throw InputError("", "initial pose", "the camera does not see the model at the first pose");
+  refinement_.setZero();
+  if (options_.refine_initial_pose) RefineInitialPose(grey);
   CollectPoints(*visibility_, *current_, &frame_points_);
+  CollectContour(*visibility_, false, &contour_points_);
   if (static_cast<int>(frame_points_.size()) < options_.min_points) {
     throw InputError("", "initial pose",
                      "the model at the first pose covers too few pixels to track (" +
@@ -371,6 +456,18 @@ FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_p
   }
   FrameSummary summary;
   summary.message = "hand-fitted pose";
+  if (refinement_.any()) {
+    // How far the refinement moved the hand fit: every DOF that moved more than 0.5 deg / 5 mm.
+    summary.message += ", refined against the silhouette:";
+    for (int d = 0; d < kNumDofs; ++d) {
+      const bool translation = IsTranslationDof(d);
+      if (std::abs(refinement_[d]) < (translation ? 0.005 : 0.5 * M_PI / 180)) continue;
+      summary.message +=
+          " " + std::string(kDofNames[d]) + " " +
+          std::to_string(translation ? refinement_[d] * 100 : refinement_[d] * 180 / M_PI) +
+          (translation ? " cm" : " deg");
+    }
+  }
   weak_run_ = 0;
   JudgeSilhouette(grey, &summary);
   if (summary.silhouette_measured && summary.silhouette_iou < options_.refuse_initial_iou) {
@@ -423,8 +520,8 @@ void Tracker::BuildRows(const std::vector<const SurfacePoint*>& points,
   }
 }
 
-bool Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* q,
-                    FrameSummary* summary) {
+bool Tracker::Solve(const Pyramid& next, const Pyramid* region, const DofVector& predicted,
+                    DofVector* q, FrameSummary* summary) {
   // The residual set: frame-to-frame points and the visible first-frame anchors.
   std::vector<const SurfacePoint*> points;
   std::vector<float> set_weight;
@@ -447,11 +544,22 @@ bool Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
   // The first step has no velocity to predict with: the prior would hold the gliding skier still.
   // (Joints move a prior sigma a frame at most; the pelvis ten times that.)
   if (frame_ == 1) prior_precision.head<3>() *= kFirstStepPriorScale;
+  prior_precision *= prior_scale_;
   auto prior_cost = [&](const DofVector& x) {
     return 0.5 * (x - predicted).cwiseProduct(prior_precision).dot(x - predicted);
   };
 
-  std::vector<Row> rows, trial_rows;
+  // The region term: the rendered silhouette's contour points against the next frame's
+  // foreground probability (target 0.5), interior points against it (target 1).
+  std::vector<const SurfacePoint*> region_points;
+  std::vector<float> region_weight;
+  if (region) {
+    for (const SurfacePoint& p : contour_points_) {
+      region_points.push_back(&p);
+      region_weight.push_back(static_cast<float>(options_.region_weight));
+    }
+  }
+  std::vector<Row> rows, trial_rows, region_rows, trial_region_rows;
   rows.reserve(points.size());
   trial_rows.reserve(points.size());
   std::array<std::vector<double>, kNumParts> scratch;
@@ -478,10 +586,29 @@ bool Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
       for (int d : own_dofs_[part]) frozen[d] = !resolved[part];
     }
 
-    // 1. Rows at the current pose, 2. robust scales, 3. normal equations and cost.
+    // 1. Rows at the current pose, 2. robust scales, 3. normal equations and cost; for the
+    // brightness term and, when there is one, the region term (each with its own scales).
+    const int region_stride = std::max(1, 1 << level);
+    auto build_region = [&](const DofVector& x, std::vector<Row>* out) {
+      if (region)
+        BuildRows(region_points, region_weight, *region, level, region_stride, resolved, x, out);
+    };
+    std::array<double, kNumParts> scales{}, region_scales{};
+    auto equations_at = [&](NormalEquations* total) {
+      scales = RobustScales(rows, options_.min_scale_grey, &scratch);
+      BuildNormalEquations(rows, scales, part_dofs_, options_.huber_k, total);
+      if (!region) return;
+      region_scales = RobustScales(region_rows, kMinRegionScale, &scratch);
+      NormalEquations region_equations;
+      BuildNormalEquations(region_rows, region_scales, part_dofs_, options_.huber_k,
+                           &region_equations);
+      total->hessian += region_equations.hessian;
+      total->gradient += region_equations.gradient;
+      total->cost += region_equations.cost;
+    };
     BuildRows(points, set_weight, next, level, stride, resolved, *q, &rows);
-    std::array<double, kNumParts> scales = RobustScales(rows, options_.min_scale_grey, &scratch);
-    BuildNormalEquations(rows, scales, part_dofs_, options_.huber_k, &equations);
+    build_region(*q, &region_rows);
+    equations_at(&equations);
     double cost = equations.cost + prior_cost(*q);
     double lambda = options_.damping;
     const int iterations = level <= 1 ? options_.fine_iterations : options_.iterations_per_level;
@@ -499,14 +626,15 @@ bool Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
       }
       const DofVector trial = ClampToLimits(model_, *q + step);
       BuildRows(points, set_weight, next, level, stride, resolved, trial, &trial_rows);
-      const double trial_cost =
-          RobustCost(trial_rows, scales, options_.huber_k) + prior_cost(trial);
+      build_region(trial, &trial_region_rows);
+      double trial_cost = RobustCost(trial_rows, scales, options_.huber_k) + prior_cost(trial);
+      if (region) trial_cost += RobustCost(trial_region_rows, region_scales, options_.huber_k);
       const double largest = step.cwiseAbs().maxCoeff();
       if (trial_cost <= cost * (1 + options_.cost_tolerance)) {
         *q = trial;
         std::swap(rows, trial_rows);
-        scales = RobustScales(rows, options_.min_scale_grey, &scratch);
-        BuildNormalEquations(rows, scales, part_dofs_, options_.huber_k, &equations);
+        std::swap(region_rows, trial_region_rows);
+        equations_at(&equations);
         cost = equations.cost + prior_cost(*q);
         lambda = std::max(options_.damping, lambda / kDampingDecrease);
       } else {
@@ -547,7 +675,8 @@ FrameSummary Tracker::Track(const cv::Mat& grey) {
   const DofVector predicted = ClampToLimits(model_, pose_ + (pose_ - previous_pose_));
   DofVector q = predicted;
   const auto solve_start = std::chrono::steady_clock::now();
-  const bool solved = Solve(next, predicted, &q, &summary);
+  const std::unique_ptr<Pyramid> region = RegionPyramid(grey);
+  const bool solved = Solve(next, region.get(), predicted, &q, &summary);
   summary.solve_ms = MsSince(solve_start);
   summary.anchor_points = static_cast<int>(visible_anchors_.size());
   summary.points_used = static_cast<int>(frame_points_.size());
@@ -558,6 +687,7 @@ FrameSummary Tracker::Track(const cv::Mat& grey) {
   const auto render_start = std::chrono::steady_clock::now();
   RenderVisibility(pose_, visibility_.get());
   CollectPoints(*visibility_, *current_, &frame_points_);
+  CollectContour(*visibility_, false, &contour_points_);
   SelectVisibleAnchors(*visibility_);
   summary.render_ms = MsSince(render_start);
 

@@ -56,7 +56,17 @@ struct TrackerOptions {
   double weak_part_foreground = 0.6;  // share of a part's rendered pixels on foreground, 0-1
   int min_part_pixels = 40;           // parts with fewer rendered pixels are not judged, px
   int lost_after_weak_frames = 15;    // frames
-  double refuse_initial_iou = 0.5;    // a hand fit below this IoU at frame 0 is refused, 0-1
+  double refuse_initial_iou = 0.5;
+  // Region term: weight of each outline point's foreground-probability residual (target one half,
+  // in probability x 255, robustly scaled like the brightness rows) beside a brightness row's
+  // weight of 1. 0: the silhouette only judges, it does not pull.
+  double region_weight = 1.0;
+  // Refine the hand fit against frame 0's silhouette (region term alone, outline and interior)
+  // before the appearance anchor is taken; frame 0's message in diagnostics.csv says how far each
+  // DOF moved. Off by default: from a perfect hand fit it moves the pose off the truth (the
+  // foreground's holes and closing bias the silhouette's optimum), and the paper ladder's joint
+  // RMSE goes from 0.2 to 1.6 deg (docs/tracker.md).
+  bool refine_initial_pose = false;  // a hand fit below this IoU at frame 0 is refused, 0-1
   GlBackend backend = DefaultGlBackend();
   SmootherOptions smoother;  // Kalman / RTS on (q, dq/dt)
   bool smooth = true;        // false: velocities by central differences of the raw track
@@ -101,6 +111,8 @@ class Tracker {
   void SetBackground(BackgroundModel background);
 
   const DofVector& pose() const { return pose_; }
+  // How far Initialize's refinement moved the hand fit (rad, m; zero when not refined).
+  const DofVector& refinement() const { return refinement_; }
   // The model's outline at the current pose over `grey` (BGR), as in the paper's Figs. 5-8.
   cv::Mat Overlay(const cv::Mat& grey);
 
@@ -121,7 +133,16 @@ class Tracker {
   // Coarse to fine damped Gauss-Newton from *q (the prediction) to the next frame's pose. False,
   // with summary->message saying why, when the solve failed (a non-finite step, or a normal
   // matrix that is not positive definite at the end): *q is then the last accepted pose.
-  bool Solve(const Pyramid& next, const DofVector& predicted, DofVector* q, FrameSummary* summary);
+  bool Solve(const Pyramid& next, const Pyramid* region, const DofVector& predicted, DofVector* q,
+             FrameSummary* summary);
+  // Frame 0's foreground probability pyramid (x 255) for the region term; null without one.
+  std::unique_ptr<Pyramid> RegionPyramid(const cv::Mat& grey) const;
+  // Moves pose_ to agree with grey's silhouette (the region term alone).
+  void RefineInitialPose(const cv::Mat& grey);
+  // The rendered silhouette's outline pixels (and, with `interior`, a grid of pixels inside it),
+  // as surface points for the region term.
+  void CollectContour(const Visibility& visibility, bool interior,
+                      std::vector<SurfacePoint>* points) const;
   // Fills summary's silhouette agreement at the current visibility against grey's foreground.
   void MeasureSilhouette(const cv::Mat& grey, FrameSummary* summary) const;
   // Measures the silhouette agreement; a disagreeing frame is weak, the lost_after_weak_frames-th
@@ -139,13 +160,16 @@ class Tracker {
   std::array<double, kNumParts> part_width_m_{};       // thickness of each part's mesh
   std::unique_ptr<Pyramid> current_;
   std::unique_ptr<Visibility> visibility_;
-  std::vector<SurfacePoint> frame_points_;  // visible at the current frame, its intensities
-  std::vector<SurfacePoint> anchors_;       // visible at the first frame, its intensities
+  std::vector<SurfacePoint> frame_points_;    // visible at the current frame, its intensities
+  std::vector<SurfacePoint> contour_points_;  // on the outline at the current frame
+  std::vector<SurfacePoint> anchors_;         // visible at the first frame, its intensities
   std::vector<int> visible_anchors_;
   DofVector pose_ = DofVector::Zero(), previous_pose_ = DofVector::Zero();
   int frame_ = 0;
   std::vector<double> early_residuals_;          // of the first frames: the noise floor
   std::unique_ptr<BackgroundModel> background_;  // null: silhouettes not measured
+  double prior_scale_ = 1;                       // on the prior's precision (looser while refining)
+  DofVector refinement_ = DofVector::Zero();     // refined minus hand-fitted first pose
   int weak_run_ = 0;                             // consecutive frames weak by their silhouette
 };
 

@@ -244,3 +244,26 @@ TEST_CASE("tracker/frames_that_disagree_with_the_silhouette_are_weak_then_lost",
       TrackFrames(DefaultModelForTests(), again.get(), s.motion.initial_pose, options),
       Catch::Contains("small.png") && Catch::Contains("10x10"));
 }
+
+TEST_CASE("tracker/refining_a_hand_fit_off_sideways_against_the_silhouette_pulls_it_back",
+          "[tracker][foreground]") {
+  const Short s = RenderShort("region_pull", 30);
+  DofVector off = s.motion.initial_pose;
+  const int ty = DofIndexOrDie("trunk.ty");
+  off[ty] += 0.05;  // 5 cm: 4 px at 20 m, the frame-0 IoU still above the refusal
+  auto last_error = [&](bool refine) {
+    TrackerOptions options;
+    options.refine_initial_pose = refine;
+    options.lost_after_weak_frames = 0;  // run to the end either way
+    auto source = OpenFramesFolder(s.dir.string());
+    const TrackResult result = TrackFrames(DefaultModelForTests(), source.get(), off, options);
+    const int n = result.raw.num_frames();
+    REQUIRE(n == 30);
+    return std::abs(result.raw.values(n - 1, ty) - s.motion.position.values(n - 1, ty));
+  };
+  const double without = last_error(false), with = last_error(true);
+  INFO("pelvis lateral error at the last frame: " << without << " m unrefined, " << with
+                                                  << " m refined");
+  CHECK(without > 0.03);  // brightness alone keeps the error the hand fit baked into the anchor
+  CHECK(with < 0.5 * without);
+}
