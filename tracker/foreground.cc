@@ -39,6 +39,8 @@ double MaskedMedian(const cv::Mat& values, const cv::Mat& mask, int step) {
 bool ForegroundOptions::Check(std::string* why) const {
   if (background_frames < 3 || background_frames > 1000)
     return *why = "background_frames must be in [3, 1000]", false;
+  if (min_background_frames < 3 || min_background_frames > background_frames)
+    return *why = "min_background_frames must be in [3, background_frames]", false;
   if (!(mode_share > 0.05 && mode_share <= 1))
     return *why = "mode_share must be in (0.05, 1]", false;
   if (!(blur_sigma_px >= 0 && blur_sigma_px <= 10))

@@ -14,6 +14,9 @@ namespace skiskill {
 
 struct ForegroundOptions {
   int background_frames = 31;  // frames sampled evenly across the clip for the background, count
+  // A clip of fewer frames has no background estimate (the skier cannot have left the pixels):
+  // the silhouette is not checked, and frame 0's message says so.
+  int min_background_frames = 10;
   // The background value of a pixel is the mode of its samples: the mean of the tightest cluster
   // holding this share of them. The skier must leave each pixel free in at least this share of
   // the sampled frames; a textured body rarely forms so tight a cluster even where it stays.

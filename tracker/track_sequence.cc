@@ -14,14 +14,26 @@ TrackResult TrackFrames(const BodyModel& model, FrameSource* source, const DofVe
   cv::Mat grey;
   if (!source->Next(&grey)) throw InputError(source->origin(), "", "no frames to track");
   Tracker tracker(model, source->camera(), options);
+  std::string unchecked;  // why the silhouette is not checked, when it is not
   if (options.use_foreground) {
     // A first pass over the clip for the background (docs/tracker.md).
     const std::unique_ptr<FrameSource> first_pass = source->Reopen();
-    tracker.SetBackground(EstimateBackground(first_pass.get(), options.foreground));
+    BackgroundModel background = EstimateBackground(first_pass.get(), options.foreground);
+    if (options.foreground.background_image.empty() &&
+        background.frames_used < options.foreground.min_background_frames) {
+      // The skier has not left the pixels in so few frames: the mode would be the skier.
+      unchecked = "silhouette not checked: " + std::to_string(background.frames_used) +
+                  " frames are too few for a background (at least " +
+                  std::to_string(options.foreground.min_background_frames) +
+                  "; supply a background image)";
+    } else {
+      tracker.SetBackground(std::move(background));
+    }
   }
   std::vector<DofVector> poses;
   std::vector<std::array<double, kNumDofs>> errors;
   result.frames.push_back(tracker.Initialize(grey, initial_pose));
+  if (!unchecked.empty()) result.frames.back().message += "; " + unchecked;
   poses.push_back(tracker.pose());
   errors.push_back(result.frames.back().standard_error);
   if (on_frame) on_frame(0, grey, &tracker);

@@ -199,13 +199,21 @@ TEST_CASE("tracker/the_true_first_pose_agrees_with_the_silhouette_in_every_frame
 
 TEST_CASE("tracker/a_hand_fit_15_cm_off_sideways_with_a_knee_off_is_refused",
           "[tracker][foreground]") {
-  const Short s = RenderShort("silhouette_off", 4);
+  const Short s = RenderShort("silhouette_off", 12);
   DofVector off = s.motion.initial_pose;
   off[DofIndexOrDie("trunk.ty")] += 0.15;
   off[DofIndexOrDie("r_lower_leg.ry")] += 0.3;
   auto source = OpenFramesFolder(s.dir.string());
   CHECK_THROWS_WITH(TrackFrames(DefaultModelForTests(), source.get(), off, TrackerOptions()),
                     Catch::Contains("does not agree with the first frame's foreground"));
+  // A clip too short for a background: not refused, and frame 0 says the silhouette is unchecked.
+  const Short four = RenderShort("silhouette_four", 4);
+  auto short_clip = OpenFramesFolder(four.dir.string());
+  const TrackResult unchecked =
+      TrackFrames(DefaultModelForTests(), short_clip.get(), off, TrackerOptions());
+  CHECK_FALSE(unchecked.frames.front().silhouette_measured);
+  CHECK(unchecked.frames.front().message.find("silhouette not checked: 4 frames are too few") !=
+        std::string::npos);
   // Without the foreground nothing can tell: the track runs (the old behaviour, on request).
   TrackerOptions blind;
   blind.use_foreground = false;
