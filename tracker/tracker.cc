@@ -25,6 +25,7 @@ constexpr double kDampingIncrease = 10;
 constexpr double kMinRejectedDamping = 1e-2;
 constexpr double kMinRegionScale = 8;
 constexpr double kRegionBlurPx = 2;
+constexpr int kRegionMarginPx = 64;  // the region term's window around the rendered model, px
 constexpr double kRefinePriorScale = 1;   // the refinement's prior against a frame's
 constexpr int kRefinePasses = 4;          // render, outline, solve; repeated
 constexpr float kContourTarget = 127.5f;  // the outline sits where the probability is one half
@@ -398,15 +399,35 @@ void Tracker::JudgeSilhouette(const cv::Mat& grey, FrameSummary* summary) {
 }
 
 std::unique_ptr<Tracker::Pyramid> Tracker::RegionPyramid(const cv::Mat& grey) const {
-  if (!background_ || options_.region_weight <= 0) return nullptr;
+  if (!background_ || options_.region_weight <= 0 || visibility_->empty) return nullptr;
+  // Only around the model (the render's region, grown by kRegionMarginPx): the outline points
+  // reach no further within a frame. The corner is a multiple of 2^levels so that the window's
+  // pyramid samples the same points as the image's.
+  const Visibility& v = *visibility_;
+  const int align = 1 << options_.pyramid_levels;
+  const int x0 = std::max(0, (v.x0 - kRegionMarginPx) / align * align);
+  const int y0 = std::max(0, (v.y0 - kRegionMarginPx) / align * align);
+  const int x1 = std::min(camera_.width, v.x0 + v.part_id.cols + kRegionMarginPx);
+  const int y1 = std::min(camera_.height, v.y0 + v.part_id.rows + kRegionMarginPx);
+  if (x1 - x0 < align || y1 - y0 < align) return nullptr;
+  const cv::Rect window(x0, y0, x1 - x0, y1 - y0);
+  BackgroundModel local;
+  local.grey = background_->grey(window);
+  local.spread = background_->spread(window);
+  local.trusted = background_->trusted(window);
   cv::Mat mask, probability;
-  Foreground(grey, *background_, options_.foreground, &mask, &probability);
+  Foreground(grey(window), local, options_.foreground, &mask, &probability);
   // A smooth probability, in grey-level units, whose pyramid pulls from afar.
   cv::GaussianBlur(probability, probability, cv::Size(), kRegionBlurPx, kRegionBlurPx,
                    cv::BORDER_REPLICATE);
   probability *= 255.0;
+  Camera window_camera = camera_;
+  window_camera.width = window.width;
+  window_camera.height = window.height;
+  window_camera.cx -= x0;
+  window_camera.cy -= y0;
   auto region = std::make_unique<Pyramid>();
-  BuildPyramid(probability, camera_, options_.pyramid_levels, &region->image,
+  BuildPyramid(probability, window_camera, options_.pyramid_levels, &region->image,
                &region->image_and_gradient, &region->camera);
   return region;
 }
