@@ -8,6 +8,7 @@
 
 #include "common/error.h"
 #include "render/overlay.h"
+#include "tracker/solve_steps.h"
 
 namespace skiskill {
 namespace {
@@ -17,10 +18,30 @@ constexpr double kDepthToleranceM = 0.02;  // an anchor is visible where the ren
 constexpr size_t kNoiseFloorFrames = 5;    // first frames whose residual sets the noise floor
 constexpr double kFirstStepPriorScale =
     0.01;  // on the pelvis translation, first step (no velocity yet)
+// Levenberg-Marquardt damping after an accepted step (÷) and a rejected one (×, at least the
+// floor).
+constexpr double kDampingDecrease = 3;
+constexpr double kDampingIncrease = 10;
+constexpr double kMinRejectedDamping = 1e-2;
+constexpr double kMinRegionScale = 8;
+constexpr double kRegionBlurPx = 2;
+constexpr int kRegionMarginPx = 64;  // the region term's window around the rendered model, px
+constexpr double kRefinePriorScale = 1;   // the refinement's prior against a frame's
+constexpr int kRefinePasses = 4;          // render, outline, solve; repeated
+constexpr float kContourTarget = 127.5f;  // the outline sits where the probability is one half
+constexpr float kInteriorTarget = 255.f;  // the inside is foreground
+constexpr int kInteriorStep =
+    4;  // grid step of the interior region points, px  // Gaussian blur of the foreground
+        // probability, px  // floor of the region term's robust scale, probability x 255
 
 double MsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
+}
+
+// The camera-frame point at pixel (u, w) and depth z (m).
+inline Eigen::Vector3d PointInCam(const Camera& camera, int u, int w, double z) {
+  return {(u - camera.cx) / camera.fx * z, (w - camera.cy) / camera.fy * z, z};
 }
 
 // Bilinear sample of a CV_32F image at (x, y); the caller keeps 0 <= x < cols-1, 0 <= y < rows-1.
@@ -30,13 +51,6 @@ inline float Bilinear(const cv::Mat& image, double x, double y) {
   const float* row0 = image.ptr<float>(y0) + x0;
   const float* row1 = image.ptr<float>(y0 + 1) + x0;
   return (1 - ay) * ((1 - ax) * row0[0] + ax * row0[1]) + ay * ((1 - ax) * row1[0] + ax * row1[1]);
-}
-
-double Median(std::vector<double>* values) {
-  if (values->empty()) return 0;
-  auto middle = values->begin() + values->size() / 2;
-  std::nth_element(values->begin(), middle, values->end());
-  return *middle;
 }
 
 }  // namespace
@@ -70,10 +84,21 @@ bool TrackerOptions::Check(std::string* why) const {
   if (!(prior_accel_rad > 0 && prior_accel_m > 0))
     return *why = "prior accelerations must be positive", false;
   if (!(damping >= 0)) return *why = "damping must be >= 0", false;
+  if (!(cost_tolerance >= 0 && cost_tolerance <= 1))
+    return *why = "cost_tolerance must be in [0, 1]", false;
   if (!(anchor_weight >= 0)) return *why = "anchor_weight must be >= 0", false;
   if (!(lost_residual_grey > 0)) return *why = "lost_residual_grey must be positive", false;
   if (!(lost_residual_factor > 1)) return *why = "lost_residual_factor must exceed 1", false;
   if (min_points < 10) return *why = "min_points must be >= 10", false;
+  if (!(weak_iou >= 0 && weak_iou <= 1)) return *why = "weak_iou must be in [0, 1]", false;
+  if (!(weak_part_foreground >= 0 && weak_part_foreground <= 1))
+    return *why = "weak_part_foreground must be in [0, 1]", false;
+  if (min_part_pixels < 1) return *why = "min_part_pixels must be >= 1", false;
+  if (lost_after_weak_frames < 0) return *why = "lost_after_weak_frames must be >= 0", false;
+  if (!(refuse_initial_iou >= 0 && refuse_initial_iou <= 1))
+    return *why = "refuse_initial_iou must be in [0, 1]", false;
+  if (!(region_weight >= 0)) return *why = "region_weight must be >= 0", false;
+  if (!foreground.Check(why)) return false;
   return smoother.Check(why);
 }
 
@@ -227,8 +252,7 @@ void Tracker::CollectPoints(const Visibility& v, const Pyramid& pyramid,
       const int u = c + v.x0, w = r + v.y0;  // image pixel
       if (u < 1 || w < 1 || u >= camera_.width - 1 || w >= camera_.height - 1) continue;
       const double z = v.depth_m.at<float>(r, c);
-      const Eigen::Vector3d point_in_cam((u - camera_.cx) / camera_.fx * z,
-                                         (w - camera_.cy) / camera_.fy * z, z);
+      const Eigen::Vector3d point_in_cam = PointInCam(camera_, u, w, z);
       SurfacePoint point;
       point.part = v.part_id.at<std::uint8_t>(r, c) - 1;
       point.point_in_part = part_from_world[point.part] * (world_from_cam * point_in_cam);
@@ -244,6 +268,36 @@ void Tracker::CollectPoints(const Visibility& v, const Pyramid& pyramid,
         point.template_grey[l] = Bilinear(pyramid.image[l], pixel.x(), pixel.y());
       }
       if (inside) points->push_back(point);
+    }
+  }
+}
+
+void Tracker::CollectContour(const Visibility& v, bool interior,
+                             std::vector<SurfacePoint>* points) const {
+  points->clear();
+  if (v.empty || options_.region_weight <= 0) return;
+  const Eigen::Isometry3d world_from_cam = camera_.cam_from_world.inverse();
+  std::array<Eigen::Isometry3d, kNumParts> part_from_world;
+  for (int p = 0; p < kNumParts; ++p) part_from_world[p] = v.pose.world_from_part[p].inverse();
+  for (int r = 1; r + 1 < v.part_id.rows; ++r) {
+    const std::uint8_t* up = v.part_id.ptr<std::uint8_t>(r - 1);
+    const std::uint8_t* row = v.part_id.ptr<std::uint8_t>(r);
+    const std::uint8_t* down = v.part_id.ptr<std::uint8_t>(r + 1);
+    for (int c = 1; c + 1 < v.part_id.cols; ++c) {
+      // A model pixel with background beside it is on the silhouette's outline (target one
+      // half); every kInteriorStep-th pixel inside is on the foreground (target one).
+      if (!row[c]) continue;
+      const bool outline = !(row[c - 1] && row[c + 1] && up[c] && down[c]);
+      if (!outline && (!interior || r % kInteriorStep || c % kInteriorStep)) continue;
+      const int u = c + v.x0, w = r + v.y0;
+      if (u < 1 || w < 1 || u >= camera_.width - 1 || w >= camera_.height - 1) continue;
+      const double z = v.depth_m.at<float>(r, c);
+      const Eigen::Vector3d point_in_cam = PointInCam(camera_, u, w, z);
+      SurfacePoint point;
+      point.part = row[c] - 1;
+      point.point_in_part = part_from_world[point.part] * (world_from_cam * point_in_cam);
+      point.template_grey.fill(outline ? kContourTarget : kInteriorTarget);
+      points->push_back(point);
     }
   }
 }
@@ -267,6 +321,141 @@ void Tracker::SelectVisibleAnchors(const Visibility& v) {
   }
 }
 
+void Tracker::SetBackground(BackgroundModel background) {
+  background_ = std::make_unique<BackgroundModel>(std::move(background));
+}
+
+void Tracker::MeasureSilhouette(const cv::Mat& grey, FrameSummary* summary) const {
+  summary->silhouette_measured = false;
+  if (!background_ || visibility_->empty) return;
+  const Visibility& v = *visibility_;
+  // The window: the render's region grown by a quarter of its size (a model too small or off
+  // to one side must still meet the foreground it misses), inside the image.
+  const int w = std::min(v.part_id.cols, camera_.width - v.x0);
+  const int h = std::min(v.part_id.rows, camera_.height - v.y0);
+  const int grow_x = std::max(16, w / 4), grow_y = std::max(16, h / 4);
+  const cv::Rect window = cv::Rect(v.x0 - grow_x, v.y0 - grow_y, w + 2 * grow_x, h + 2 * grow_y) &
+                          cv::Rect(0, 0, camera_.width, camera_.height);
+  cv::Mat mask;
+  BackgroundModel local;
+  local.grey = background_->grey(window);
+  local.spread = background_->spread(window);
+  local.trusted = background_->trusted(window);
+  Foreground(grey(window), local, options_.foreground, &mask, nullptr);
+  cv::Mat ids = cv::Mat::zeros(window.size(), CV_8U);
+  v.part_id(cv::Rect(0, 0, w, h)).copyTo(ids(cv::Rect(v.x0 - window.x, v.y0 - window.y, w, h)));
+  std::array<int, kNumParts> part_pixels{}, part_on_foreground{};
+  int intersection = 0, union_count = 0;
+  for (int r = 0; r < window.height; ++r) {
+    const std::uint8_t* id = ids.ptr<std::uint8_t>(r);
+    const std::uint8_t* fg = mask.ptr<std::uint8_t>(r);
+    const std::uint8_t* trusted = local.trusted.ptr<std::uint8_t>(r);
+    for (int c = 0; c < window.width; ++c) {
+      if (!trusted[c]) continue;
+      const bool model = id[c] > 0, foreground = fg[c] > 0;
+      intersection += model && foreground;
+      union_count += model || foreground;
+      if (model) {
+        ++part_pixels[id[c] - 1];
+        part_on_foreground[id[c] - 1] += foreground;
+      }
+    }
+  }
+  summary->silhouette_measured = union_count > 0;
+  summary->silhouette_iou = union_count ? static_cast<double>(intersection) / union_count : 0.0;
+  summary->worst_part = -1;
+  summary->worst_part_foreground = 1;
+  for (int part = 0; part < kNumParts; ++part) {
+    if (part_pixels[part] < options_.min_part_pixels) continue;
+    const double share = static_cast<double>(part_on_foreground[part]) / part_pixels[part];
+    if (share < summary->worst_part_foreground) {
+      summary->worst_part_foreground = share;
+      summary->worst_part = part;
+    }
+  }
+}
+
+void Tracker::JudgeSilhouette(const cv::Mat& grey, FrameSummary* summary) {
+  MeasureSilhouette(grey, summary);
+  const bool disagrees = summary->silhouette_measured &&
+                         (summary->silhouette_iou < options_.weak_iou ||
+                          (summary->worst_part >= 0 &&
+                           summary->worst_part_foreground < options_.weak_part_foreground));
+  weak_run_ = disagrees ? weak_run_ + 1 : 0;
+  if (!disagrees) return;
+  const std::string agreement =
+      "silhouette IoU " + std::to_string(summary->silhouette_iou) + ", " +
+      (summary->worst_part >= 0 ? model_.parts[summary->worst_part].name : std::string("-")) + " " +
+      std::to_string(summary->worst_part_foreground) + " on foreground";
+  if (options_.lost_after_weak_frames > 0 && weak_run_ >= options_.lost_after_weak_frames) {
+    summary->status = TrackStatus::kLost;
+    summary->message = "the model has disagreed with the silhouette for " +
+                       std::to_string(weak_run_) + " frames (" + agreement + ")";
+  } else {
+    summary->status = TrackStatus::kWeak;
+    summary->message += (summary->message.empty() ? "" : "; ") +
+                        std::string("the model disagrees with the silhouette (") + agreement + ")";
+  }
+}
+
+std::unique_ptr<Tracker::Pyramid> Tracker::RegionPyramid(const cv::Mat& grey) const {
+  if (!background_ || options_.region_weight <= 0 || visibility_->empty) return nullptr;
+  // Only around the model (the render's region, grown by kRegionMarginPx): the outline points
+  // reach no further within a frame. The corner is a multiple of 2^levels so that the window's
+  // pyramid samples the same points as the image's.
+  const Visibility& v = *visibility_;
+  const int align = 1 << options_.pyramid_levels;
+  const int x0 = std::max(0, (v.x0 - kRegionMarginPx) / align * align);
+  const int y0 = std::max(0, (v.y0 - kRegionMarginPx) / align * align);
+  const int x1 = std::min(camera_.width, v.x0 + v.part_id.cols + kRegionMarginPx);
+  const int y1 = std::min(camera_.height, v.y0 + v.part_id.rows + kRegionMarginPx);
+  if (x1 - x0 < align || y1 - y0 < align) return nullptr;
+  const cv::Rect window(x0, y0, x1 - x0, y1 - y0);
+  BackgroundModel local;
+  local.grey = background_->grey(window);
+  local.spread = background_->spread(window);
+  local.trusted = background_->trusted(window);
+  cv::Mat mask, probability;
+  Foreground(grey(window), local, options_.foreground, &mask, &probability);
+  // A smooth probability, in grey-level units, whose pyramid pulls from afar.
+  cv::GaussianBlur(probability, probability, cv::Size(), kRegionBlurPx, kRegionBlurPx,
+                   cv::BORDER_REPLICATE);
+  probability *= 255.0;
+  Camera window_camera = camera_;
+  window_camera.width = window.width;
+  window_camera.height = window.height;
+  window_camera.cx -= x0;
+  window_camera.cy -= y0;
+  auto region = std::make_unique<Pyramid>();
+  BuildPyramid(probability, window_camera, options_.pyramid_levels, &region->image,
+               &region->image_and_gradient, &region->camera);
+  return region;
+}
+
+void Tracker::RefineInitialPose(const cv::Mat& grey) {
+  const DofVector hand_fit = pose_;
+  const std::unique_ptr<Pyramid> region = RegionPyramid(grey);
+  if (!region) return;
+  // The silhouette alone: no brightness rows (no template yet), a prior ten times looser than a
+  // frame's, centred on the hand fit (it holds what the silhouette cannot see).
+  frame_points_.clear();
+  visible_anchors_.clear();
+  prior_scale_ = kRefinePriorScale;
+  for (int pass = 0; pass < kRefinePasses; ++pass) {
+    RenderVisibility(pose_, visibility_.get());
+    if (visibility_->empty) break;
+    CollectContour(*visibility_, true, &contour_points_);
+    DofVector q = pose_;
+    FrameSummary scratch;
+    if (!Solve(*current_, region.get(), hand_fit, &q, &scratch)) break;
+    pose_ = q;
+  }
+  prior_scale_ = 1;
+  previous_pose_ = pose_;
+  refinement_ = pose_ - hand_fit;
+  RenderVisibility(pose_, visibility_.get());
+}
+
 FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_pose) {
   pose_ = previous_pose_ = ClampToLimits(model_, initial_pose);
   frame_ = 0;
@@ -277,33 +466,84 @@ FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_p
   RenderVisibility(pose_, visibility_.get());
   if (visibility_->empty)
     throw InputError("", "initial pose", "the camera does not see the model at the first pose");
+  refinement_.setZero();
+  if (options_.refine_initial_pose) RefineInitialPose(grey);
   CollectPoints(*visibility_, *current_, &frame_points_);
+  CollectContour(*visibility_, false, &contour_points_);
   if (static_cast<int>(frame_points_.size()) < options_.min_points) {
     throw InputError("", "initial pose",
                      "the model at the first pose covers too few pixels to track (" +
                          std::to_string(frame_points_.size()) + " points)");
   }
+  FrameSummary summary;
+  summary.message = "hand-fitted pose";
+  if (refinement_.any()) {
+    // How far the refinement moved the hand fit: every DOF that moved more than 0.5 deg / 5 mm.
+    summary.message += ", refined against the silhouette:";
+    for (int d = 0; d < kNumDofs; ++d) {
+      const bool translation = IsTranslationDof(d);
+      if (std::abs(refinement_[d]) < (translation ? 0.005 : 0.5 * M_PI / 180)) continue;
+      summary.message +=
+          " " + std::string(kDofNames[d]) + " " +
+          std::to_string(translation ? refinement_[d] * 100 : refinement_[d] * 180 / M_PI) +
+          (translation ? " cm" : " deg");
+    }
+  }
+  weak_run_ = 0;
+  JudgeSilhouette(grey, &summary);
+  if (summary.silhouette_measured && summary.silhouette_iou < options_.refuse_initial_iou) {
+    throw InputError("", "initial pose",
+                     "the hand-fitted pose does not agree with the first frame's foreground "
+                     "(silhouette IoU " +
+                         std::to_string(summary.silhouette_iou) + ", at least " +
+                         std::to_string(options_.refuse_initial_iou) +
+                         " needed): fit the model to the skier again");
+  }
   anchors_ = frame_points_;
   SelectVisibleAnchors(*visibility_);
-  FrameSummary summary;
   summary.frame = 0;
   summary.t_s = 0;
   summary.points_used = static_cast<int>(frame_points_.size());
   summary.anchor_points = static_cast<int>(visible_anchors_.size());
   summary.render_ms = MsSince(start);
-  summary.message = "hand-fitted pose";
   return summary;
 }
 
-void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* q,
-                    FrameSummary* summary) {
-  constexpr int kMaxPartDofs = 10;  // trunk 6 + hip 3 + knee 1
-  struct Row {
-    int part;
-    float residual;
-    float weight_set;                           // 1 for frame points, anchor_weight for anchors
-    std::array<double, kMaxPartDofs> jacobian;  // over part_dofs_[part], in that order
-  };
+void Tracker::BuildRows(const std::vector<const SurfacePoint*>& points,
+                        const std::vector<float>& set_weight, const Pyramid& next, int level,
+                        int stride, const std::array<bool, kNumParts>& resolved, const DofVector& q,
+                        std::vector<Row>* rows) const {
+  const Camera& camera = next.camera[level];
+  const cv::Mat& image = next.image_and_gradient[level];
+  BodyData data;
+  ForwardKinematics(model_, q, &data);
+  const std::array<Eigen::Vector3d, kNumDofs> moments = DofMoments(data);
+  rows->clear();
+  for (size_t i = 0; i < points.size(); i += stride) {
+    const SurfacePoint& point = *points[i];
+    if (!resolved[point.part]) continue;
+    const Eigen::Vector3d point_in_world = data.world_from_part[point.part] * point.point_in_part;
+    const Eigen::Vector3d point_in_cam = camera.cam_from_world * point_in_world;
+    if (point_in_cam.z() <= 0.1) continue;
+    const Eigen::Vector2d pixel = camera.ProjectFromCam(point_in_cam);
+    if (!(pixel.x() >= 0 && pixel.y() >= 0 && pixel.x() < image.cols - 1 &&
+          pixel.y() < image.rows - 1))
+      continue;
+    Row row;
+    row.part = point.part;
+    float sample[3];
+    Bilinear3(image, pixel.x(), pixel.y(), sample);
+    row.residual = sample[0] - point.template_grey[level];
+    row.weight_set = set_weight[i];
+    IntensityJacobian(camera, data, moments, part_dofs_[point.part], point_in_world, sample[1],
+                      sample[2], row.jacobian.data());
+    rows->push_back(row);
+  }
+}
+
+bool Tracker::Solve(const Pyramid& next, const Pyramid* region, const DofVector& predicted,
+                    DofVector* q, FrameSummary* summary) {
+  // The residual set: frame-to-frame points and the visible first-frame anchors.
   std::vector<const SurfacePoint*> points;
   std::vector<float> set_weight;
   for (const SurfacePoint& p : frame_points_) {
@@ -314,6 +554,7 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
     points.push_back(&anchors_[i]);
     set_weight.push_back(static_cast<float>(options_.anchor_weight));
   }
+  // The constant-velocity prior, 0.5 (q - predicted)^T P (q - predicted).
   DofVector prior_precision;
   for (int d = 0; d < kNumDofs; ++d) {
     const double dt = 1 / camera_.fps;
@@ -324,15 +565,29 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
   // The first step has no velocity to predict with: the prior would hold the gliding skier still.
   // (Joints move a prior sigma a frame at most; the pelvis ten times that.)
   if (frame_ == 1) prior_precision.head<3>() *= kFirstStepPriorScale;
-  std::vector<Row> rows;
+  prior_precision *= prior_scale_;
+  auto prior_cost = [&](const DofVector& x) {
+    return 0.5 * (x - predicted).cwiseProduct(prior_precision).dot(x - predicted);
+  };
+
+  // The region term: the rendered silhouette's contour points against the next frame's
+  // foreground probability (target 0.5), interior points against it (target 1).
+  std::vector<const SurfacePoint*> region_points;
+  std::vector<float> region_weight;
+  if (region) {
+    for (const SurfacePoint& p : contour_points_) {
+      region_points.push_back(&p);
+      region_weight.push_back(static_cast<float>(options_.region_weight));
+    }
+  }
+  std::vector<Row> rows, trial_rows, region_rows, trial_region_rows;
   rows.reserve(points.size());
-  std::array<std::vector<double>, kNumParts> magnitudes;  // |residual| per part, reused
-  BodyData data;
-  Eigen::Matrix<double, kNumDofs, kNumDofs> H;
-  Eigen::Matrix<double, kNumDofs, 1> b;
+  trial_rows.reserve(points.size());
+  std::array<std::vector<double>, kNumParts> scratch;
+  NormalEquations equations;
+  summary->rejected_steps = 0;
   for (int level = options_.pyramid_levels - 1; level >= 0; --level) {
     const Camera& camera = next.camera[level];
-    const cv::Mat& image = next.image_and_gradient[level];
     // Coarse levels see the same surface through fewer pixels: use every stride-th point.
     const int stride =
         std::max(1, (1 << (2 * level)) / (2 * options_.sample_step_px * options_.sample_step_px));
@@ -340,6 +595,7 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
     // a neighbour's (the other leg's) as well as its own. Its joint stays where finer levels
     // will take it up; its parent carries it.
     std::array<bool, kNumParts> resolved;
+    BodyData data;
     ForwardKinematics(model_, *q, &data);
     for (int part = 0; part < kNumParts; ++part) {
       const double z = (camera.cam_from_world * data.world_from_part[part].translation()).z();
@@ -350,110 +606,77 @@ void Tracker::Solve(const Pyramid& next, const DofVector& predicted, DofVector* 
     for (int part = 0; part < kNumParts; ++part) {
       for (int d : own_dofs_[part]) frozen[d] = !resolved[part];
     }
+
+    // 1. Rows at the current pose, 2. robust scales, 3. normal equations and cost; for the
+    // brightness term and, when there is one, the region term (each with its own scales).
+    const int region_stride = std::max(1, 1 << level);
+    auto build_region = [&](const DofVector& x, std::vector<Row>* out) {
+      if (region)
+        BuildRows(region_points, region_weight, *region, level, region_stride, resolved, x, out);
+    };
+    std::array<double, kNumParts> scales{}, region_scales{};
+    auto equations_at = [&](NormalEquations* total) {
+      scales = RobustScales(rows, options_.min_scale_grey, &scratch);
+      BuildNormalEquations(rows, scales, part_dofs_, options_.huber_k, total);
+      if (!region) return;
+      region_scales = RobustScales(region_rows, kMinRegionScale, &scratch);
+      NormalEquations region_equations;
+      BuildNormalEquations(region_rows, region_scales, part_dofs_, options_.huber_k,
+                           &region_equations);
+      total->hessian += region_equations.hessian;
+      total->gradient += region_equations.gradient;
+      total->cost += region_equations.cost;
+    };
+    BuildRows(points, set_weight, next, level, stride, resolved, *q, &rows);
+    build_region(*q, &region_rows);
+    equations_at(&equations);
+    double cost = equations.cost + prior_cost(*q);
+    double lambda = options_.damping;
     const int iterations = level <= 1 ? options_.fine_iterations : options_.iterations_per_level;
     for (int iteration = 0; iteration < iterations; ++iteration) {
-      ForwardKinematics(model_, *q, &data);
-      std::array<Eigen::Vector3d, kNumDofs> moment;  // o x a per rotational DOF
-      for (int d = 0; d < kNumDofs; ++d)
-        moment[d] = data.origin_in_world[d].cross(data.axis_in_world[d]);
-      rows.clear();
-      for (size_t i = 0; i < points.size(); i += stride) {
-        const SurfacePoint& point = *points[i];
-        if (!resolved[point.part]) continue;
-        const Eigen::Vector3d p = data.world_from_part[point.part] * point.point_in_part;
-        const Eigen::Vector3d pc = camera.cam_from_world * p;
-        if (pc.z() <= 0.1) continue;
-        const double inv_z = 1 / pc.z();
-        const double x = camera.fx * pc.x() * inv_z + camera.cx,
-                     y = camera.fy * pc.y() * inv_z + camera.cy;
-        if (x < 0 || y < 0 || x >= image.cols - 1 || y >= image.rows - 1) continue;
-        Row row;
-        row.part = point.part;
-        float sample[3];
-        Bilinear3(image, x, y, sample);
-        row.residual = sample[0] - point.template_grey[level];
-        row.weight_set = set_weight[i];
-        const double ix = sample[1], iy = sample[2];
-        // Eq. 3: the image gradient times d(pixel)/d(point) gives the row in W ...
-        const Eigen::Vector3d g_cam(
-            ix * camera.fx * inv_z, iy * camera.fy * inv_z,
-            -(ix * camera.fx * pc.x() + iy * camera.fy * pc.y()) * inv_z * inv_z);
-        const Eigen::Vector3d g = camera.cam_from_world.linear().transpose() * g_cam;
-        // ... and eq. 5's Jacobian takes it to the DOFs that move the part: for a rotation about
-        // axis a through o, g·(a x (p - o)) = a·(p x g) + (o x a)·g.
-        const Eigen::Vector3d p_cross_g = p.cross(g);
-        const std::vector<int>& dofs = part_dofs_[point.part];
-        for (size_t k = 0; k < dofs.size(); ++k) {
-          const int d = dofs[k];
-          row.jacobian[k] = IsTranslationDof(d)
-                                ? g.dot(data.axis_in_world[d])
-                                : data.axis_in_world[d].dot(p_cross_g) + moment[d].dot(g);
-        }
-        rows.push_back(row);
-      }
-      // Robust scale per part (a small part's points must not be judged by the trunk's).
-      std::array<double, kNumParts> scale;
-      for (std::vector<double>& m : magnitudes) m.clear();
-      for (const Row& row : rows) magnitudes[row.part].push_back(std::abs(row.residual));
-      for (int part = 0; part < kNumParts; ++part) {
-        scale[part] = std::max(options_.min_scale_grey, 1.4826 * Median(&magnitudes[part]));
-      }
-      H.setZero();
-      b.setZero();
-      double inlier_square_sum = 0;
-      int inliers = 0;
-      for (const Row& row : rows) {
-        const double s = scale[row.part];
-        const double u = std::abs(row.residual) / s;
-        const double huber = u <= options_.huber_k ? 1.0 : options_.huber_k / u;
-        const double w = row.weight_set * huber / (s * s);
-        const std::vector<int>& dofs = part_dofs_[row.part];
-        for (size_t a = 0; a < dofs.size(); ++a) {
-          const double wa = w * row.jacobian[a];
-          b[dofs[a]] += wa * row.residual;
-          for (size_t c = a; c < dofs.size(); ++c) H(dofs[a], dofs[c]) += wa * row.jacobian[c];
-        }
-        if (u <= 3) {
-          inlier_square_sum += row.residual * row.residual;
-          ++inliers;
-        }
-      }
-      H.triangularView<Eigen::StrictlyLower>() =
-          H.transpose().triangularView<Eigen::StrictlyLower>();
-      Eigen::Matrix<double, kNumDofs, kNumDofs> A = H;
+      DofMatrix A = equations.hessian;
       A.diagonal() += prior_precision;
-      const Eigen::Matrix<double, kNumDofs, 1> gradient =
-          b + prior_precision.cwiseProduct(*q - predicted);
-      Eigen::Matrix<double, kNumDofs, kNumDofs> damped = A;
-      damped.diagonal() += options_.damping * A.diagonal();
-      Eigen::Matrix<double, kNumDofs, 1> rhs = gradient;
-      for (int d = 0; d < kNumDofs; ++d) {
-        if (!frozen[d]) continue;
-        damped.row(d).setZero();
-        damped.col(d).setZero();
-        damped(d, d) = 1;
-        rhs[d] = 0;
+      const DofVector gradient = equations.gradient + prior_precision.cwiseProduct(*q - predicted);
+      // 4. The damped step, accepted unless it raises the cost (at the same scales) by more than
+      // the noise of the cost itself.
+      DofVector step;
+      if (!DampedStep(A, gradient, lambda, frozen, &step)) {
+        summary->message = "the solve failed: a non-finite step at pyramid level " +
+                           std::to_string(level) + " (" + std::to_string(equations.rows) + " rows)";
+        return false;
       }
-      const Eigen::Matrix<double, kNumDofs, 1> step = -damped.ldlt().solve(rhs);
-      if (!step.allFinite()) break;
-      *q = ClampToLimits(model_, *q + step);
+      const DofVector trial = ClampToLimits(model_, *q + step);
+      BuildRows(points, set_weight, next, level, stride, resolved, trial, &trial_rows);
+      build_region(trial, &trial_region_rows);
+      double trial_cost = RobustCost(trial_rows, scales, options_.huber_k) + prior_cost(trial);
+      if (region) trial_cost += RobustCost(trial_region_rows, region_scales, options_.huber_k);
       const double largest = step.cwiseAbs().maxCoeff();
-      const bool last = iteration + 1 == iterations || (largest < 1e-4 && iteration > 0);
-      if (level == 0 && last) {
-        summary->residual_rms = inliers ? std::sqrt(inlier_square_sum / inliers) : 0.0;
-        const Eigen::Matrix<double, kNumDofs, kNumDofs> covariance = A.inverse();
-        for (int d = 0; d < kNumDofs; ++d)
-          summary->standard_error[d] = std::sqrt(std::max(0.0, covariance(d, d)));
-        const Eigen::Matrix<double, kNumDofs, 1> inv_sqrt_diag =
-            A.diagonal().cwiseSqrt().cwiseInverse();
-        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, kNumDofs, kNumDofs>> eigen(
-            inv_sqrt_diag.asDiagonal() * A * inv_sqrt_diag.asDiagonal(), Eigen::EigenvaluesOnly);
-        summary->condition_number =
-            eigen.eigenvalues().maxCoeff() / std::max(1e-300, eigen.eigenvalues().minCoeff());
+      if (trial_cost <= cost * (1 + options_.cost_tolerance)) {
+        *q = trial;
+        std::swap(rows, trial_rows);
+        std::swap(region_rows, trial_region_rows);
+        equations_at(&equations);
+        cost = equations.cost + prior_cost(*q);
+        lambda = std::max(options_.damping, lambda / kDampingDecrease);
+      } else {
+        ++summary->rejected_steps;
+        lambda = std::max(lambda * kDampingIncrease, kMinRejectedDamping);
       }
-      if (last) break;
+      if (largest < 1e-4 && iteration > 0) break;
     }
   }
+  // 5. The summary, of the accepted pose's normal equations at level 0.
+  summary->residual_rms =
+      equations.inliers ? std::sqrt(equations.inlier_square_sum / equations.inliers) : 0.0;
+  DofMatrix A = equations.hessian;
+  A.diagonal() += prior_precision;
+  if (!Uncertainty(A, &summary->standard_error, &summary->condition_number)) {
+    summary->message =
+        "the solve failed: the normal matrix at the final pose is not positive "
+        "definite";
+    return false;
+  }
+  return true;
 }
 
 double Tracker::LostResidual(double residual) {
@@ -473,7 +696,8 @@ FrameSummary Tracker::Track(const cv::Mat& grey) {
   const DofVector predicted = ClampToLimits(model_, pose_ + (pose_ - previous_pose_));
   DofVector q = predicted;
   const auto solve_start = std::chrono::steady_clock::now();
-  Solve(next, predicted, &q, &summary);
+  const std::unique_ptr<Pyramid> region = RegionPyramid(grey);
+  const bool solved = Solve(next, region.get(), predicted, &q, &summary);
   summary.solve_ms = MsSince(solve_start);
   summary.anchor_points = static_cast<int>(visible_anchors_.size());
   summary.points_used = static_cast<int>(frame_points_.size());
@@ -484,10 +708,13 @@ FrameSummary Tracker::Track(const cv::Mat& grey) {
   const auto render_start = std::chrono::steady_clock::now();
   RenderVisibility(pose_, visibility_.get());
   CollectPoints(*visibility_, *current_, &frame_points_);
+  CollectContour(*visibility_, false, &contour_points_);
   SelectVisibleAnchors(*visibility_);
   summary.render_ms = MsSince(render_start);
 
-  if (!pose_.allFinite()) {
+  if (!solved) {
+    summary.status = TrackStatus::kLost;  // summary.message says why
+  } else if (!pose_.allFinite()) {
     summary.status = TrackStatus::kLost;
     summary.message = "the solve diverged (non-finite pose)";
   } else if (visibility_->empty) {
@@ -506,6 +733,7 @@ FrameSummary Tracker::Track(const cv::Mat& grey) {
     summary.message = "poorly constrained (condition " + std::to_string(summary.condition_number) +
                       ", " + std::to_string(frame_points_.size()) + " points)";
   }
+  if (summary.status != TrackStatus::kLost) JudgeSilhouette(grey, &summary);
   return summary;
 }
 

@@ -16,9 +16,12 @@
 #include "body/body_model.h"
 #include "body/camera.h"
 #include "render/renderer.h"
+#include "tracker/foreground.h"
 #include "tracker/smoother.h"
 
 namespace skiskill {
+
+struct Row;  // tracker/solve_steps.h
 
 struct TrackerOptions {
   int pyramid_levels = 5;        // coarsest level sees motions of ~2^levels px/frame
@@ -34,11 +37,36 @@ struct TrackerOptions {
   double prior_accel_rad = 27;  // rad/s²
   double prior_accel_m = 9;     // m/s²
   double damping = 1e-3;        // Levenberg-Marquardt damping, relative to the diagonal
-  double anchor_weight = 3.0;   // weight of the first-frame appearance against the previous frame
+  // A step is rejected (and the damping raised) when it raises the robust cost by more than this
+  // fraction: near the minimum the cost moves by ~0.1% from sampling alone, and rejecting those
+  // steps stops the solve short of it.
+  double cost_tolerance = 1e-2;
+  double anchor_weight = 3.0;  // weight of the first-frame appearance against the previous frame
   double lost_residual_grey = 35;  // a frame is lost when its inlier residual RMS exceeds this ...
   double lost_residual_factor =
       3;                 // ... and this many times the median of the first frames' (noise)
   int min_points = 150;  // fewer usable points than this: lost
+  // Silhouette agreement (needs a background: TrackFrames estimates one unless use_foreground is
+  // false). A frame is weak when the rendered model's IoU with the foreground falls below
+  // weak_iou, or when the part that agrees least has less than weak_part_foreground of its
+  // rendered pixels on foreground; this many weak frames in a row are lost (0: never).
+  bool use_foreground = true;
+  ForegroundOptions foreground;
+  double weak_iou = 0.6;              // silhouette IoU, 0-1
+  double weak_part_foreground = 0.6;  // share of a part's rendered pixels on foreground, 0-1
+  int min_part_pixels = 40;           // parts with fewer rendered pixels are not judged, px
+  int lost_after_weak_frames = 15;    // frames
+  double refuse_initial_iou = 0.5;
+  // Region term: weight of each outline point's foreground-probability residual (target one half,
+  // in probability x 255, robustly scaled like the brightness rows) beside a brightness row's
+  // weight of 1. 0: the silhouette only judges, it does not pull.
+  double region_weight = 1.0;
+  // Refine the hand fit against frame 0's silhouette (region term alone, outline and interior)
+  // before the appearance anchor is taken; frame 0's message in diagnostics.csv says how far each
+  // DOF moved. Off by default: from a perfect hand fit it moves the pose off the truth (the
+  // foreground's holes and closing bias the silhouette's optimum), and the paper ladder's joint
+  // RMSE goes from 0.2 to 1.6 deg (docs/tracker.md).
+  bool refine_initial_pose = false;  // a hand fit below this IoU at frame 0 is refused, 0-1
   GlBackend backend = DefaultGlBackend();
   SmootherOptions smoother;  // Kalman / RTS on (q, dq/dt)
   bool smooth = true;        // false: velocities by central differences of the raw track
@@ -52,10 +80,16 @@ const char* TrackStatusName(TrackStatus status);
 struct FrameSummary {
   int frame = 0;
   double t_s = 0;
-  int points_used = 0;                            // frame-to-frame points at level 0
-  int anchor_points = 0;                          // first-frame points at level 0
-  double residual_rms = 0;                        // grey levels, inliers at level 0
-  double condition_number = 0;                    // of the scaled normal matrix at level 0
+  int points_used = 0;          // frame-to-frame points at level 0
+  int anchor_points = 0;        // first-frame points at level 0
+  double residual_rms = 0;      // grey levels, inliers at level 0
+  double condition_number = 0;  // of the scaled normal matrix at level 0
+  int rejected_steps = 0;       // damped steps that did not lower the cost, all levels
+  // Silhouette agreement at the solved pose, when a background is known (else not measured).
+  bool silhouette_measured = false;
+  double silhouette_iou = 0;         // rendered model against thresholded foreground, 0-1
+  double worst_part_foreground = 0;  // least share of a judged part's pixels on foreground, 0-1
+  int worst_part = -1;               // that part (docs/contracts.md order), -1 when none judged
   std::array<double, kNumDofs> standard_error{};  // rad or m, from the solve's covariance
   TrackStatus status = TrackStatus::kOk;
   std::string message;  // why, when not kOk
@@ -72,8 +106,13 @@ class Tracker {
   FrameSummary Initialize(const cv::Mat& grey, const DofVector& initial_pose);
   // The next frame: its pose, and how the solve went.
   FrameSummary Track(const cv::Mat& grey);
+  // The clip's background: from now on each frame's silhouette agreement is measured, and
+  // Initialize refuses a hand fit that does not agree. Call before Initialize.
+  void SetBackground(BackgroundModel background);
 
   const DofVector& pose() const { return pose_; }
+  // How far Initialize's refinement moved the hand fit (rad, m; zero when not refined).
+  const DofVector& refinement() const { return refinement_; }
   // The model's outline at the current pose over `grey` (BGR), as in the paper's Figs. 5-8.
   cv::Mat Overlay(const cv::Mat& grey);
 
@@ -85,7 +124,30 @@ class Tracker {
   void CollectPoints(const Visibility& visibility, const Pyramid& pyramid,
                      std::vector<SurfacePoint>* points) const;
   void SelectVisibleAnchors(const Visibility& visibility);
-  void Solve(const Pyramid& next, const DofVector& predicted, DofVector* q, FrameSummary* summary);
+  // The residual rows of `points` at pose q on one pyramid level (every stride-th point, resolved
+  // parts only).
+  void BuildRows(const std::vector<const SurfacePoint*>& points,
+                 const std::vector<float>& set_weight, const Pyramid& next, int level, int stride,
+                 const std::array<bool, kNumParts>& resolved, const DofVector& q,
+                 std::vector<Row>* rows) const;
+  // Coarse to fine damped Gauss-Newton from *q (the prediction) to the next frame's pose. False,
+  // with summary->message saying why, when the solve failed (a non-finite step, or a normal
+  // matrix that is not positive definite at the end): *q is then the last accepted pose.
+  bool Solve(const Pyramid& next, const Pyramid* region, const DofVector& predicted, DofVector* q,
+             FrameSummary* summary);
+  // Frame 0's foreground probability pyramid (x 255) for the region term; null without one.
+  std::unique_ptr<Pyramid> RegionPyramid(const cv::Mat& grey) const;
+  // Moves pose_ to agree with grey's silhouette (the region term alone).
+  void RefineInitialPose(const cv::Mat& grey);
+  // The rendered silhouette's outline pixels (and, with `interior`, a grid of pixels inside it),
+  // as surface points for the region term.
+  void CollectContour(const Visibility& visibility, bool interior,
+                      std::vector<SurfacePoint>* points) const;
+  // Fills summary's silhouette agreement at the current visibility against grey's foreground.
+  void MeasureSilhouette(const cv::Mat& grey, FrameSummary* summary) const;
+  // Measures the silhouette agreement; a disagreeing frame is weak, the lost_after_weak_frames-th
+  // in a row lost.
+  void JudgeSilhouette(const cv::Mat& grey, FrameSummary* summary);
   // The residual RMS above which the frame with this residual is lost.
   double LostResidual(double residual);
 
@@ -98,12 +160,17 @@ class Tracker {
   std::array<double, kNumParts> part_width_m_{};       // thickness of each part's mesh
   std::unique_ptr<Pyramid> current_;
   std::unique_ptr<Visibility> visibility_;
-  std::vector<SurfacePoint> frame_points_;  // visible at the current frame, its intensities
-  std::vector<SurfacePoint> anchors_;       // visible at the first frame, its intensities
+  std::vector<SurfacePoint> frame_points_;    // visible at the current frame, its intensities
+  std::vector<SurfacePoint> contour_points_;  // on the outline at the current frame
+  std::vector<SurfacePoint> anchors_;         // visible at the first frame, its intensities
   std::vector<int> visible_anchors_;
   DofVector pose_ = DofVector::Zero(), previous_pose_ = DofVector::Zero();
   int frame_ = 0;
-  std::vector<double> early_residuals_;  // of the first frames: the noise floor
+  std::vector<double> early_residuals_;          // of the first frames: the noise floor
+  std::unique_ptr<BackgroundModel> background_;  // null: silhouettes not measured
+  double prior_scale_ = 1;                       // on the prior's precision (looser while refining)
+  DofVector refinement_ = DofVector::Zero();     // refined minus hand-fitted first pose
+  int weak_run_ = 0;                             // consecutive frames weak by their silhouette
 };
 
 }  // namespace skiskill

@@ -32,6 +32,9 @@ class UndistortingSource : public FrameSource {
     return true;
   }
   int size() const override { return source_->size(); }
+  std::unique_ptr<FrameSource> Reopen() const override {
+    return std::make_unique<UndistortingSource>(source_->Reopen());
+  }
 
  private:
   std::unique_ptr<FrameSource> source_;

@@ -21,6 +21,9 @@ class MemorySource : public FrameSource {
     return true;
   }
   int size() const override { return static_cast<int>(frames_.size()); }
+  std::unique_ptr<FrameSource> Reopen() const override {
+    return std::make_unique<MemorySource>(camera_, frames_);
+  }
 
  private:
   std::vector<cv::Mat> frames_;
@@ -73,6 +76,7 @@ TEST_CASE("frames of a distorting lens are undistorted back to the pinhole's", "
   CHECK(source->size() == 1);
   cv::Mat undistorted;
   REQUIRE(source->Next(&undistorted));
+  const cv::Mat undistorted_first = undistorted.clone();
   cv::Mat difference;
   cv::absdiff(undistorted(inner), pinhole(inner), difference);
   const double error = cv::mean(difference)[0];
@@ -80,6 +84,12 @@ TEST_CASE("frames of a distorting lens are undistorted back to the pinhole's", "
   CHECK(distorted_error > 20);  // the lens moved the pattern a lot ...
   CHECK(error < 0.5);           // ... and undistortion brings it back (0.09 measured)
   CHECK_FALSE(source->Next(&undistorted));
+  // Reopened, it undistorts again from the first frame.
+  auto again = source->Reopen();
+  CHECK_FALSE(again->camera().HasDistortion());
+  cv::Mat first;
+  REQUIRE(again->Next(&first));
+  CHECK(cv::norm(first, undistorted_first, cv::NORM_INF) == 0);
 }
 
 TEST_CASE("a source without distortion is passed through as it is", "[tracker]") {
