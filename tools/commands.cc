@@ -225,11 +225,22 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
       ->capture_default_str();
   app->add_flag("--no-smooth", *no_smooth,
                 "no Kalman / RTS smoothing: central differences of the raw track");
+  app->add_option("--region-weight", o.region_weight,
+                  "weight of the silhouette (region) term beside the brightness rows (0: the "
+                  "silhouette only judges; docs/tracker.md)")
+      ->capture_default_str();
+  auto no_foreground = std::make_shared<bool>(false);
+  app->add_flag("--no-foreground", *no_foreground,
+                "no background model: no silhouette check and no region term");
+  app->add_flag("--refine-hand-fit", o.refine_initial_pose,
+                "refine the first pose against frame 0's silhouette before tracking (off: it "
+                "moves a perfect fit; docs/tracker.md)");
   app->add_flag("--force", request->force, kForceHelp);
   app->add_flag("--quiet", *quiet, "no progress lines");
   return [=] {
     request->options.backend = ParseGlBackend(*backend);
     request->options.smooth = !*no_smooth;
+    request->options.use_foreground = !*no_foreground;
     ProgressReporter progress(*quiet);
     const TrackResult result = RunTrack(*request, &progress);
     if (result.lost) {
