@@ -8,6 +8,21 @@
 
 using namespace skiskill;
 
+namespace {
+
+// camera.json text that must be refused with a message holding `fragment`.
+void ExpectRefused(const std::string& text, const std::string& fragment) {
+  try {
+    CameraFromJsonText(text, "cam.json");
+    FAIL("expected an error");
+  } catch (const InputError& e) {
+    INFO(e.what());
+    CHECK(std::string(e.what()).find(fragment) != std::string::npos);
+  }
+}
+
+}  // namespace
+
 TEST_CASE("the default camera sees +y_W to the image right and +z_W up", "[body]") {
   const Camera camera = DefaultCamera();
   const Eigen::Vector2d centre = camera.Project({0, 0, 0.9});
@@ -45,15 +60,7 @@ TEST_CASE("camera.json round-trips and bad fields are named", "[body]") {
   CHECK(read.fps == 15);
   CHECK(read.cam_from_world.isApprox(camera.cam_from_world, 1e-12));
   CHECK(read.width == 640);
-  auto expect = [](const std::string& text, const std::string& fragment) {
-    try {
-      CameraFromJsonText(text, "cam.json");
-      FAIL("expected an error");
-    } catch (const InputError& e) {
-      INFO(e.what());
-      CHECK(std::string(e.what()).find(fragment) != std::string::npos);
-    }
-  };
+  const auto& expect = ExpectRefused;
   std::string text = CameraToJson(camera);
   expect("{", "not valid JSON");
   expect(text.replace(text.find("\"fx\""), 4, "\"fq\""), "field fx");
@@ -180,13 +187,7 @@ TEST_CASE("camera.json carries lens distortion, and refuses it on a pinhole", "[
   auto expect = [](std::string text, const std::string& from, const std::string& to,
                    const std::string& fragment) {
     text.replace(text.find(from), from.size(), to);
-    try {
-      CameraFromJsonText(text, "cam.json");
-      FAIL("expected an error");
-    } catch (const InputError& e) {
-      INFO(e.what());
-      CHECK(std::string(e.what()).find(fragment) != std::string::npos);
-    }
+    ExpectRefused(text, fragment);
   };
   expect(text, "\"opencv\"", "\"pinhole\"", "field distortion: a \"pinhole\" camera has no");
   expect(text, "\"opencv\"", "\"fisheye\"", "field model: expected \"pinhole\" or \"opencv\"");
