@@ -12,6 +12,7 @@
 #include "common/error.h"
 #include "common/files.h"
 #include "tools/commands.h"
+#include "tools/parse_number.h"
 
 namespace fs = std::filesystem;
 
@@ -49,14 +50,10 @@ std::vector<Eigen::Vector2d> ReadMarkers(const std::string& path) {
     Eigen::Vector2d pixel;
     const std::string fields[2] = {Trim(line.substr(0, comma)), Trim(line.substr(comma + 1))};
     for (int i = 0; i < 2; ++i) {
-      size_t used = 0;
-      try {
-        pixel[i] = std::stod(fields[i], &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != fields[i].size() || !std::isfinite(pixel[i]))
+      const std::optional<double> value = ParseFiniteNumber(fields[i]);
+      if (!value)
         throw InputError(path, where, "\"" + fields[i] + "\" is not a finite number of pixels");
+      pixel[i] = *value;
     }
     markers.push_back(pixel);
   }

@@ -21,6 +21,8 @@
 #include "render/overlay.h"
 #include "tools/commands.h"
 #include "tools/fit_page.h"
+#include "tools/parse_number.h"
+#include "tools/track_command.h"
 
 namespace fs = std::filesystem;
 
@@ -178,18 +180,12 @@ DofVector ParsePose(const std::string& text, const BodyModel& model) {
   }
   DofVector q;
   for (int d = 0; d < kNumDofs; ++d) {
-    size_t used = 0;
-    double value = std::nan("");
-    try {
-      value = std::stod(fields[d], &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != fields[d].size() || !std::isfinite(value)) {
+    const std::optional<double> value = ParseFiniteNumber(fields[d]);
+    if (!value) {
       throw InputError(
           "", "pose", std::string(kDofNames[d]) + ": \"" + fields[d] + "\" is not a finite number");
     }
-    q[d] = value;
+    q[d] = *value;
   }
   const int outside = FirstDofOutsideLimits(model, q, 1e-9);
   if (outside >= 0) {
@@ -237,14 +233,10 @@ DofVector StartPose(const FitRequest& request, const BodyModel& model) {
     return RoughPose(model, r.x(), r.y(), r.z() * kPi / 180);
   }
   if (!request.init_path.empty()) {
-    const Trajectory pose = ReadTrajectoryCsv(request.init_path, 1);
-    DofVector q = pose.values.row(0).transpose();
-    const int outside = FirstDofOutsideLimits(model, q, 1e-6);
-    if (outside >= 0) {
-      throw InputError(request.init_path, "column " + std::string(kDofNames[outside]),
-                       "the pose is outside the joint limits");
-    }
-    return ClampToLimits(model, q);
+    TrackRequest track;  // the same reading of a first pose as `track --init`
+    track.input = request.clip;
+    track.init_path = request.init_path;
+    return InitialPose(track, model);
   }
   throw InputError("", "--rough", "a start is needed: --rough X,Y,HEADING or --init POSE.csv");
 }

@@ -25,6 +25,12 @@ class UndistortingSource : public FrameSource {
     camera_.distortion = {};
     origin_ = source_->origin();
   }
+  // Over `source` with maps already made (cv::Mat shares them: a reopened source builds none).
+  UndistortingSource(std::unique_ptr<FrameSource> source, const UndistortingSource& maps_from)
+      : source_(std::move(source)), map_x_(maps_from.map_x_), map_y_(maps_from.map_y_) {
+    camera_ = maps_from.camera_;
+    origin_ = maps_from.origin_;
+  }
 
   bool Next(cv::Mat* grey) override {
     if (!source_->Next(&distorted_)) return false;
@@ -33,7 +39,7 @@ class UndistortingSource : public FrameSource {
   }
   int size() const override { return source_->size(); }
   std::unique_ptr<FrameSource> Reopen() const override {
-    return std::make_unique<UndistortingSource>(source_->Reopen());
+    return std::make_unique<UndistortingSource>(source_->Reopen(), *this);
   }
 
  private:
