@@ -76,7 +76,7 @@ skiskill_add_test(NAME fit SRCS fit_test.cc DEPS skiskill_app)
 add_dependencies(test_fit skiskill)
 target_compile_definitions(test_fit PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>")
 find_program(NODE_EXECUTABLE node REQUIRED)
-add_test(NAME "fit_page: drag, slider, save and quit in headless Chromium"
+add_test(NAME "fit_page: drag, slider, refine, save and quit in headless Chromium"
          COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/browser/fit_page_test.mjs
                  $<TARGET_FILE:skiskill> ${PROJECT_BINARY_DIR}/fit_page_test)
-set_tests_properties("fit_page: drag, slider, save and quit in headless Chromium" PROPERTIES TIMEOUT 120)
+set_tests_properties("fit_page: drag, slider, refine, save and quit in headless Chromium" PROPERTIES TIMEOUT 120)

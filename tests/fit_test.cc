@@ -31,11 +31,92 @@ const fs::path& Clip() {
   return dir;
 }
 
+// A clip long enough for a background (30 frames), with its truth.
+const fs::path& LongClip() {
+  static const fs::path dir = [] {
+    const fs::path root = FreshTestDir("fit_long_clip");
+    WriteTestFile(root / "clip.yaml", "name: fit_long_clip\nduration_s: 1.0\nfps: 30\nseed: 6\n");
+    const ProcessResult r = RunSkiskill("render clip.yaml --out clip --quiet", root);
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    return root / "clip";
+  }();
+  return dir;
+}
+
 }  // namespace
+
+TEST_CASE("fit: the ski stance is the basic slalom stance, on the snow", "[fit]") {
+  const BodyModel& model = DefaultModelForTests();
+  const DofVector q = RoughPose(model, -5, 0.3, 0);
+  CHECK(q[DofIndexOrDie("r_lower_leg.ry")] == 0.75);  // scenarios' default knee flexion
+  CHECK(q[DofIndexOrDie("l_upper_leg.ry")] == -0.55);
+  CHECK(q[DofIndexOrDie("trunk.ry")] == 0.25);
+  CHECK(q[DofIndexOrDie("trunk.rx")] == 0);
+  BodyData data;
+  ForwardKinematics(model, q, &data);
+  double lowest = 1e9;
+  for (int part = 0; part < kNumParts; ++part) {
+    for (const Eigen::Vector3f& v : model.meshes[part].positions_in_part)
+      lowest = std::min(lowest, (data.world_from_part[part] * v.cast<double>()).z());
+  }
+  CHECK(std::abs(lowest) < 1e-6);
+  CHECK_THROWS_WITH(RoughPose(model, 0, 0, 0, "crouch"), Catch::Contains("ski or upright"));
+}
+
+TEST_CASE("fit: headless refinement pulls a rough start onto the skier", "[fit]") {
+  const fs::path dir = FreshTestDir("fit_refine");
+  const std::string clip = LongClip().string();
+  const Trajectory truth = ReadTrajectoryCsv((LongClip() / "truth.csv").string(), kNumDofs);
+  const int ty = DofIndexOrDie("trunk.ty");
+  // 0.3 m sideways (about 20 px at this distance: beyond the region term's own reach) and 8 deg
+  // of heading off, joints in the ski stance.
+  const double start_y = truth.values(0, ty) + 0.3;
+  const ProcessResult r = RunSkiskill("fit '" + clip + "' --out fitted --rough " +
+                                          std::to_string(truth.values(0, 0)) + "," +
+                                          std::to_string(start_y) + "," +
+                                          std::to_string(truth.values(0, 5) * 180 / kPi + 8),
+                                      dir);
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  CHECK(r.out.find("refined against frame 0's silhouette") != std::string::npos);
+  std::ifstream in(dir / "fitted" / "fit.json");
+  const nlohmann::json fit = nlohmann::json::parse(in);
+  const double before = fit["refinement"]["silhouette_iou_before"];
+  const double after = fit["refinement"]["silhouette_iou_after"];
+  INFO("silhouette IoU " << before << " -> " << after);
+  CHECK(before < 0.3);
+  CHECK(after > 0.7);
+  const Trajectory init = ReadTrajectoryCsv((dir / "fitted" / "init.csv").string(), 1);
+  const double error_m = std::abs(init.values(0, ty) - truth.values(0, ty));
+  INFO("pelvis lateral error after refinement: " << error_m << " m");
+  CHECK(error_m < 0.05);
+  CHECK(fit["pose"]["trunk.ty"] == init.values(0, ty));
+  CHECK(fit["refinement"]["moved"]["trunk.ty"].get<double>() ==
+        Approx(init.values(0, ty) - start_y).margin(1e-12));
+
+  // No blob near the start (4 m off to the side): refused, nothing written.
+  const ProcessResult far = RunSkiskill(
+      "fit '" + clip + "' --out far --rough " + std::to_string(truth.values(0, 0)) + "," +
+          std::to_string(truth.values(0, ty) + 4) + ",0",
+      dir);
+  INFO(far.err);
+  CHECK(far.status == 1);
+  CHECK(far.err.find("does not agree") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "far"));
+  // A clip too short for a background: the refinement cannot see the skier, says so.
+  const ProcessResult short_clip =
+      RunSkiskill("fit '" + Clip().string() + "' --out short --rough -5,0,0", dir);
+  INFO(short_clip.err);
+  CHECK(short_clip.status == 2);
+  CHECK(short_clip.err.find("too few for a background") != std::string::npos);
+  CHECK(short_clip.err.find("--no-refine") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "short"));
+}
 
 TEST_CASE("fit: the rough pose stands on the snow, facing its heading", "[fit]") {
   const BodyModel& model = DefaultModelForTests();
-  const DofVector q = RoughPose(model, -5, 0.3, 30 * kPi / 180);
+  const DofVector q = RoughPose(model, -5, 0.3, 30 * kPi / 180, "upright");
   CHECK(q[0] == -5);
   CHECK(q[1] == 0.3);
   CHECK(q[5] == Approx(30 * kPi / 180).epsilon(1e-12));
@@ -98,7 +179,8 @@ TEST_CASE("fit: a pose from the page is 22 finite numbers within the limits", "[
 TEST_CASE("fit: headless writes init.csv and fit.json, and bad input writes nothing", "[fit]") {
   const fs::path dir = FreshTestDir("fit_headless");
   const std::string clip = Clip().string();
-  const ProcessResult r = RunSkiskill("fit '" + clip + "' --out fitted --rough -5,0.2,10", dir);
+  const ProcessResult r =
+      RunSkiskill("fit '" + clip + "' --out fitted --rough -5,0.2,10 --no-refine", dir);
   INFO(r.err);
   REQUIRE(r.status == 0);
   const Trajectory init = ReadTrajectoryCsv((dir / "fitted" / "init.csv").string(), 1);
@@ -109,6 +191,7 @@ TEST_CASE("fit: headless writes init.csv and fit.json, and bad input writes noth
   const nlohmann::json fit = nlohmann::json::parse(in);
   CHECK(fit["frame"] == 0);
   CHECK(fit["pose"]["trunk.ty"] == 0.2);
+  CHECK_FALSE(fit.contains("refinement"));
 
   const struct {
     std::string arguments, message;

@@ -19,10 +19,12 @@
 #include "common/output_folder.h"
 #include "common/trajectory.h"
 #include "render/overlay.h"
+#include "scenarios/scenario.h"
 #include "tools/commands.h"
 #include "tools/fit_page.h"
 #include "tools/parse_number.h"
 #include "tools/track_command.h"
+#include "tracker/foreground.h"
 
 namespace fs = std::filesystem;
 
@@ -137,6 +139,27 @@ std::vector<unsigned char> FitSession::OverlayPng(int index, const DofVector& po
   return png;
 }
 
+PoseRefinement FitSession::Refine(int index, const DofVector& pose) {
+  const cv::Mat& grey = Frame(index);
+  if (!tracker_) {
+    const TrackerOptions options;
+    const std::unique_ptr<FrameSource> pass = source_->Reopen();
+    BackgroundModel background = EstimateBackground(pass.get(), options.foreground);
+    if (background.frames_used < options.foreground.min_background_frames) {
+      throw InputError(source_->origin(), "refine",
+                       "the clip's " + std::to_string(background.frames_used) +
+                           " frames are too few for a background (at least " +
+                           std::to_string(options.foreground.min_background_frames) +
+                           "): the silhouette is unknown; fit by hand (--serve) or write the start "
+                           "as given (--no-refine)");
+    }
+    auto tracker = std::make_unique<Tracker>(model_, camera(), options);
+    tracker->SetBackground(std::move(background));
+    tracker_ = std::move(tracker);
+  }
+  return tracker_->RefinePose(grey, pose);
+}
+
 DofVector FitSession::MovePelvis(const DofVector& pose, double dx_px, double dy_px,
                                  double depth_m) const {
   const Camera& cam = camera();
@@ -155,8 +178,16 @@ DofVector FitSession::MovePelvis(const DofVector& pose, double dx_px, double dy_
   return ClampToLimits(model_, moved);
 }
 
-DofVector RoughPose(const BodyModel& model, double x_m, double y_m, double heading_rad) {
+DofVector RoughPose(const BodyModel& model, double x_m, double y_m, double heading_rad,
+                    std::string_view stance) {
   DofVector q = DofVector::Zero();
+  if (stance == "ski") {
+    const Scenario basic = DefaultScenario();
+    for (int d = 6; d < kNumDofs; ++d) q[d] = basic.dofs[d].mean;
+    q[4] = basic.dofs[4].mean;  // trunk.ry: leaning forward
+  } else if (stance != "upright") {
+    throw InputError("", "--stance", "expected ski or upright, not \"" + std::string(stance) + "\"");
+  }
   q[5] = heading_rad;
   BodyData data;
   ForwardKinematics(model, q, &data);
@@ -197,7 +228,29 @@ DofVector ParsePose(const std::string& text, const BodyModel& model) {
   return q;
 }
 
-std::string SaveFit(const FitRequest& request, const DofVector& start, const DofVector& pose) {
+namespace {
+
+nlohmann::ordered_json PerDof(const DofVector& q) {
+  nlohmann::ordered_json json;
+  for (int d = 0; d < kNumDofs; ++d) json[std::string(kDofNames[d])] = q[d];
+  return json;
+}
+
+// The silhouette IoU, or null when it was not measured.
+nlohmann::json Iou(const FrameSummary& summary) {
+  return summary.silhouette_measured ? nlohmann::json(summary.silhouette_iou) : nlohmann::json();
+}
+
+nlohmann::ordered_json RefinementJson(const PoseRefinement& refinement) {
+  return {{"silhouette_iou_before", Iou(refinement.before)},
+          {"silhouette_iou_after", Iou(refinement.after)},
+          {"moved", PerDof(refinement.moved)}};
+}
+
+}  // namespace
+
+std::string SaveFit(const FitRequest& request, const DofVector& start, const DofVector& pose,
+                    const PoseRefinement* refinement) {
   OutputPolicy policy{"fit", {request.clip, request.camera_path, request.init_path}, request.force};
   StagedDirectory out(request.out_dir, policy);
   Trajectory init;
@@ -207,15 +260,10 @@ std::string SaveFit(const FitRequest& request, const DofVector& start, const Dof
   nlohmann::ordered_json fit;
   fit["clip"] = request.clip;
   fit["frame"] = request.frame;
-  nlohmann::ordered_json start_json, pose_json, moved;
-  for (int d = 0; d < kNumDofs; ++d) {
-    start_json[std::string(kDofNames[d])] = start[d];
-    pose_json[std::string(kDofNames[d])] = pose[d];
-    moved[std::string(kDofNames[d])] = pose[d] - start[d];
-  }
-  fit["start"] = start_json;
-  fit["pose"] = pose_json;
-  fit["moved_from_start"] = moved;
+  fit["start"] = PerDof(start);
+  fit["pose"] = PerDof(pose);
+  fit["moved_from_start"] = PerDof(pose - start);
+  if (refinement) fit["refinement"] = RefinementJson(*refinement);
   WriteFileAtomically(out.path() / "fit.json", fit.dump(2) + "\n");
   out.Commit();
   return (fs::path(request.out_dir) / "init.csv").string();
@@ -230,7 +278,7 @@ DofVector StartPose(const FitRequest& request, const BodyModel& model) {
   if (request.rough) {
     const Eigen::Vector3d& r = *request.rough;
     if (!r.allFinite()) throw InputError("", "--rough", "expected X,Y,HEADING as finite numbers");
-    return RoughPose(model, r.x(), r.y(), r.z() * kPi / 180);
+    return RoughPose(model, r.x(), r.y(), r.z() * kPi / 180, request.stance);
   }
   if (!request.init_path.empty()) {
     TrackRequest track;  // the same reading of a first pose as `track --init`
@@ -281,7 +329,27 @@ int RunFit(const FitRequest& request, std::ostream& log) {
   session.Frame(request.frame);  // the fitted frame exists
   CheckOutputPath(request.out_dir, {request.clip, request.camera_path, request.init_path});
   if (!request.serve) {
-    log << "wrote " << SaveFit(request, start, start) << "\n";
+    if (!request.refine) {
+      log << "wrote " << SaveFit(request, start, start) << "\n";
+      return 0;
+    }
+    const PoseRefinement refined = session.Refine(request.frame, start);
+    session.ReleaseRenderer();
+    const double refuse = TrackerOptions().refuse_initial_iou;
+    if (!refined.after.silhouette_measured || refined.after.silhouette_iou < refuse) {
+      throw RunError("the refined pose does not agree with frame " +
+                     std::to_string(request.frame) + "'s foreground (silhouette IoU " +
+                     (refined.after.silhouette_measured
+                          ? std::to_string(refined.after.silhouette_iou)
+                          : std::string("not measured")) +
+                     ", at least " + std::to_string(refuse) +
+                     " needed): nothing written; start nearer the skier, or fit with --serve");
+    }
+    log << "refined against frame " << request.frame << "'s silhouette: IoU "
+        << (refined.before.silhouette_measured ? std::to_string(refined.before.silhouette_iou)
+                                               : std::string("-"))
+        << " -> " << refined.after.silhouette_iou << "\n";
+    log << "wrote " << SaveFit(request, start, refined.pose, &refined) << "\n";
     return 0;
   }
 
@@ -345,10 +413,26 @@ int RunFit(const FitRequest& request, std::ostream& log) {
                     pose, Number(body, "dx_px"), Number(body, "dy_px"), Number(body, "depth_m"));
                 Reply(res, 200, {{"pose", PoseCsv(moved)}});
               }));
+  // The last refinement, saved in fit.json while the pose is still the one it reached.
+  std::optional<PoseRefinement> last_refinement;
+  server.Post("/api/refine", guarded([&](const httplib::Request& req, httplib::Response& res) {
+                const nlohmann::json body = RequestJson(req);
+                const DofVector pose = ParsePose(PoseField(body), model);
+                const int frame = static_cast<int>(Number(body, "frame"));
+                if (frame != Number(body, "frame") || frame < 0)
+                  throw InputError("", "frame", "expected a frame index");
+                last_refinement = session.Refine(frame, pose);
+                nlohmann::ordered_json reply = RefinementJson(*last_refinement);
+                reply["pose"] = PoseCsv(last_refinement->pose);
+                Reply(res, 200, reply);
+              }));
   server.Post("/api/save", guarded([&](const httplib::Request& req, httplib::Response& res) {
                 const nlohmann::json body = RequestJson(req);
                 const DofVector pose = ParsePose(PoseField(body), model);
-                Reply(res, 200, {{"path", SaveFit(request, start, pose)}});
+                const bool refined = last_refinement && last_refinement->pose == pose;
+                Reply(res, 200,
+                      {{"path", SaveFit(request, start, pose,
+                                        refined ? &*last_refinement : nullptr)}});
               }));
   // Quit: the main thread, not a handler, stops the server (a handler's stop() leaves accept()
   // waiting), once the reply is on its way.
@@ -403,8 +487,15 @@ std::function<int()> DefineFitCommand(CLI::App* app) {
                   "HEADING degrees from +x toward +y")
       ->delimiter(',')
       ->expected(3);
+  app->add_option("--stance", request->stance,
+                  "the rough start's joints: ski (the basic slalom stance) or upright (every "
+                  "joint 0)")
+      ->capture_default_str();
   app->add_option("--frame", request->frame, "the frame to fit on")->capture_default_str();
   app->add_flag("--serve", request->serve, "serve the fitting page on 127.0.0.1");
+  app->add_flag("!--no-refine", request->refine,
+                "headless: write the start pose as given, without refining it against the "
+                "frame's silhouette");
   app->add_option("--port", request->port, "the page's port (0: any free one)")
       ->check(CLI::Range(0, 65535));
   app->add_option("--body", request->body_model_path, "body model file");

@@ -17,6 +17,7 @@
 #include "body/body_model.h"
 #include "render/renderer.h"
 #include "tracker/frame_source.h"
+#include "tracker/tracker.h"
 
 namespace skiskill {
 
@@ -27,10 +28,12 @@ struct FitRequest {
   std::string out_dir;    // OUT/init.csv and OUT/fit.json
   std::string init_path;  // a starting pose (a trajectory CSV; its first row)
   // Or a rough start: pelvis at (x, y) on the snow in W, metres, facing heading_deg from +x toward
-  // +y, standing with every joint at 0.
+  // +y, its joints in `stance`.
   std::optional<Eigen::Vector3d> rough;
+  std::string stance = "ski";  // the rough start's joints: "ski" or "upright" (RoughPose)
   int frame = 0;       // the frame the pose is fitted on
-  bool serve = false;  // the web page; else headless: the start pose is written
+  bool serve = false;  // the web page; else headless: the start pose, refined, is written
+  bool refine = true;  // headless: refine the start against the frame's silhouette first
   int port = 0;        // 0: any free port
   bool force = false;  // write into an --out folder holding other files (keeping them)
   GlBackend backend = DefaultGlBackend();
@@ -56,8 +59,15 @@ class FitSession {
   // `pose` with the pelvis moved dx_px, dy_px in the image at its own depth, and depth_m along
   // the camera's line of sight through it (positive: away from the camera).
   DofVector MovePelvis(const DofVector& pose, double dx_px, double dy_px, double depth_m) const;
-  // Drops the renderer (and its GL context): call on the thread that drew.
-  void ReleaseRenderer() { renderer_.reset(); }
+  // `pose` refined against frame `index`'s silhouette (the tracker's hand-fit refinement; the
+  // clip's background is estimated on the first call). InputError when the clip is too short for
+  // a background or the camera does not see the model.
+  PoseRefinement Refine(int index, const DofVector& pose);
+  // Drops the renderer and the tracker (and their GL contexts): call on the thread that drew.
+  void ReleaseRenderer() {
+    renderer_.reset();
+    tracker_.reset();
+  }
 
  private:
   const BodyModel& model_;
@@ -66,22 +76,31 @@ class FitSession {
   std::vector<cv::Mat> frames_;
   bool source_done_ = false;
   std::unique_ptr<Renderer> renderer_;
+  std::unique_ptr<Tracker> tracker_;  // made, with the background, by the first Refine
 };
 
-// The rough start: every joint 0, the pelvis standing on the snow at (x, y) (its height from the
-// model's lowest point), facing heading_rad.
-DofVector RoughPose(const BodyModel& model, double x_m, double y_m, double heading_rad);
+// The rough start: the pelvis at (x, y) with the model's lowest point on the snow, facing
+// heading_rad, its joints in a stance: "ski", the basic slalom stance every scenario starts from
+// (the default scenario's mean of each joint: knees 0.75 rad, hips -0.55 rad, trunk forward
+// 0.25 rad, arms out); "upright", every joint 0 (standing, walking). InputError for another name.
+DofVector RoughPose(const BodyModel& model, double x_m, double y_m, double heading_rad,
+                    std::string_view stance = "ski");
 
 // A pose as the page sends it: 22 comma-separated numbers in docs/contracts.md order, finite and
 // within the model's limits. Throws InputError("pose", ...) saying which is wrong.
 DofVector ParsePose(const std::string& text, const BodyModel& model);
 
-// Writes OUT/init.csv and OUT/fit.json (the frame, the start and the fitted pose) whole, under the
-// output contract (docs/output.md). Returns OUT/init.csv.
-std::string SaveFit(const FitRequest& request, const DofVector& start, const DofVector& pose);
+// Writes OUT/init.csv and OUT/fit.json (the frame, the start and the fitted pose, and the last
+// refinement when there was one) whole, under the output contract (docs/output.md). Returns
+// OUT/init.csv.
+std::string SaveFit(const FitRequest& request, const DofVector& start, const DofVector& pose,
+                    const PoseRefinement* refinement = nullptr);
 
-// Headless: writes the start pose as init.csv. Serve: serves the page until Quit (or a signal),
-// writing on each Save; prints the address to `log` first. Exit status.
+// Headless: refines the start pose against the frame's silhouette (unless request.refine is
+// false) and writes it as init.csv; a refined pose whose silhouette IoU stays below the tracker's
+// refusal (TrackerOptions::refuse_initial_iou) is refused (RunError: nothing written). Serve:
+// serves the page until Quit (or a signal), writing on each Save; prints the address to `log`
+// first. Exit status.
 int RunFit(const FitRequest& request, std::ostream& log);
 
 }  // namespace skiskill

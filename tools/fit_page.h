@@ -1,7 +1,8 @@
 // The page `skiskill fit --serve` serves: one self-contained HTML file (no network, no build step).
 // It asks the server for the session (/api/session), draws the frame with the model's outline
 // (/api/overlay.png, rendered by skiskill itself), moves the pelvis through /api/move (drag: in the
-// image; wheel: in depth), and saves through /api/save. window.fitState exposes the pose and a
+// image; wheel: in depth), refines it against the frame's silhouette through /api/refine (the
+// tracker's hand-fit refinement), and saves through /api/save. window.fitState exposes the pose and a
 // version number that grows with every image shown, for the browser test.
 #pragma once
 
@@ -31,6 +32,7 @@ inline constexpr const char* kFitPageHtml = R"html(<!doctype html>
   <img id="view" alt="the frame with the model's outline" draggable="false">
   <div>
     <label>frame <input id="frame" type="range" min="0" value="0"> <output id="frame_value"></output></label>
+    <button id="refine">Refine</button>
     <button id="save">Save init.csv</button>
     <button id="quit">Quit</button>
   </div>
@@ -157,6 +159,32 @@ document.getElementById("frame").addEventListener("input", (e) => {
   state.frame = Number(e.target.value);
   document.getElementById("frame_value").textContent = state.frame;
   redraw();
+});
+// What a refinement moved: the DOFs that moved more than 0.5 deg or 5 mm, largest first.
+function movedText(moved) {
+  const rows = [];
+  state.dofs.forEach((dof, d) => {
+    const value = moved[dof.name];
+    const size = dof.translation ? Math.abs(value) / 0.005 : Math.abs(value) * 180 / Math.PI / 0.5;
+    if (size < 1) return;
+    rows.push([size, dof.name + " " + (dof.translation ? (value * 100).toFixed(1) + " cm"
+                                                        : (value * 180 / Math.PI).toFixed(1) + "\u00b0")]);
+  });
+  rows.sort((a, b) => b[0] - a[0]);
+  return rows.length ? rows.map((r) => r[1]).join(", ") : "nothing moved";
+}
+
+function iouText(iou) { return iou === null ? "-" : iou.toFixed(2); }
+
+document.getElementById("refine").addEventListener("click", async () => {
+  say("refining against the frame's silhouette ...");
+  try {
+    const reply = await call("/api/refine", { pose: state.pose.join(","), frame: state.frame });
+    state.refined = reply;
+    setPose(reply.pose);
+    say("refined: silhouette IoU " + iouText(reply.silhouette_iou_before) + " \u2192 " +
+        iouText(reply.silhouette_iou_after) + "; moved " + movedText(reply.moved));
+  } catch (e) { say(e.message, true); }
 });
 document.getElementById("save").addEventListener("click", async () => {
   try {

@@ -28,11 +28,15 @@ constexpr double kRegionBlurPx = 2;
 constexpr int kRegionMarginPx = 64;  // the region term's window around the rendered model, px
 constexpr double kRefinePriorScale = 1;   // the refinement's prior against a frame's
 constexpr int kRefinePasses = 4;          // render, outline, solve; repeated
+// The refinement's first, coarse step (AlignToForegroundBlob): blobs smaller than this share of
+// the model's pixels are ignored; with no blob under the model, one within this many model heights
+// is taken.
+constexpr double kMinBlobShare = 0.2;
+constexpr double kBlobSearchHeights = 2;
+constexpr int kBlobAlignPasses = 2;
 constexpr float kContourTarget = 127.5f;  // the outline sits where the probability is one half
 constexpr float kInteriorTarget = 255.f;  // the inside is foreground
-constexpr int kInteriorStep =
-    4;  // grid step of the interior region points, px  // Gaussian blur of the foreground
-        // probability, px  // floor of the region term's robust scale, probability x 255
+constexpr int kInteriorStep = 4;  // grid step of the interior region points, px
 
 double MsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
@@ -432,12 +436,77 @@ std::unique_ptr<Tracker::Pyramid> Tracker::RegionPyramid(const cv::Mat& grey) co
   return region;
 }
 
+bool Tracker::AlignToForegroundBlob(const cv::Mat& grey) {
+  if (!background_ || visibility_->empty) return false;
+  cv::Mat mask;
+  Foreground(grey, *background_, options_.foreground, &mask, nullptr);
+  cv::Mat labels, stats, centroids;
+  const int count = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  // The model's silhouette in image coordinates: its pixel count, centroid and height.
+  const Visibility& v = *visibility_;
+  const int w = std::min(v.part_id.cols, camera_.width - v.x0);
+  const int h = std::min(v.part_id.rows, camera_.height - v.y0);
+  std::vector<int> overlap(count, 0);
+  double model_pixels = 0, model_x = 0, model_y = 0;
+  int model_top = camera_.height, model_bottom = -1;  // rows
+  for (int r = 0; r < h; ++r) {
+    const std::uint8_t* id = v.part_id.ptr<std::uint8_t>(r);
+    const int* label = labels.ptr<int>(v.y0 + r) + v.x0;
+    for (int c = 0; c < w; ++c) {
+      if (!id[c]) continue;
+      ++overlap[label[c]];
+      model_pixels += 1;
+      model_x += v.x0 + c;
+      model_y += v.y0 + r;
+      model_top = std::min(model_top, v.y0 + r);
+      model_bottom = std::max(model_bottom, v.y0 + r);
+    }
+  }
+  if (model_pixels < options_.min_part_pixels) return false;
+  model_x /= model_pixels;
+  model_y /= model_pixels;
+  const double model_height = model_bottom - model_top + 1;
+  // The blob: the one the model overlaps most; with no overlap, the nearest of a plausible size
+  // within kBlobSearchHeights model heights. Blobs under kMinBlobShare of the model's pixels are
+  // noise or another, farther person.
+  int best = -1;
+  double best_score = 0;
+  for (int label = 1; label < count; ++label) {
+    const double area = stats.at<int>(label, cv::CC_STAT_AREA);
+    if (area < kMinBlobShare * model_pixels) continue;
+    const double distance = std::hypot(centroids.at<double>(label, 0) - model_x,
+                                       centroids.at<double>(label, 1) - model_y);
+    const double score =
+        overlap[label] > 0 ? 1e9 + overlap[label]
+                           : (distance < kBlobSearchHeights * model_height ? 1e6 - distance : 0);
+    if (score > best_score) best_score = score, best = label;
+  }
+  if (best < 0) return false;
+  // Move the pelvis by the centroids' offset, at its depth. Not in depth: the blob's size also
+  // holds the stance, shadow and merges, and scaling the distance by it made the start worse on
+  // the paper ladder (IoU after refinement 0.69-0.75 against 0.77-0.80 without).
+  Eigen::Vector3d pelvis_in_cam = camera_.cam_from_world * pose_.head<3>();
+  if (pelvis_in_cam.z() <= 0.1) return false;
+  pelvis_in_cam.x() += (centroids.at<double>(best, 0) - model_x) * pelvis_in_cam.z() / camera_.fx;
+  pelvis_in_cam.y() += (centroids.at<double>(best, 1) - model_y) * pelvis_in_cam.z() / camera_.fy;
+  pose_.head<3>() = camera_.cam_from_world.inverse() * pelvis_in_cam;
+  pose_ = ClampToLimits(model_, pose_);
+  RenderVisibility(pose_, visibility_.get());
+  return !visibility_->empty;
+}
+
 void Tracker::RefineInitialPose(const cv::Mat& grey) {
   const DofVector hand_fit = pose_;
   const std::unique_ptr<Pyramid> region = RegionPyramid(grey);
   if (!region) return;
-  // The silhouette alone: no brightness rows (no template yet), a prior ten times looser than a
-  // frame's, centred on the hand fit (it holds what the silhouette cannot see).
+  // First the whole model onto the foreground blob it belongs to (the region term's pull reaches
+  // only a few pixels past the outline), then the silhouette alone: no brightness rows (no
+  // template yet), a prior centred on the aligned pose (it holds what the silhouette cannot see).
+  for (int pass = 0; pass < kBlobAlignPasses; ++pass) {
+    if (!AlignToForegroundBlob(grey)) break;
+  }
+  if (visibility_->empty) RenderVisibility(pose_, visibility_.get());
+  const DofVector aligned = pose_;
   frame_points_.clear();
   visible_anchors_.clear();
   prior_scale_ = kRefinePriorScale;
@@ -447,13 +516,37 @@ void Tracker::RefineInitialPose(const cv::Mat& grey) {
     CollectContour(*visibility_, true, &contour_points_);
     DofVector q = pose_;
     FrameSummary scratch;
-    if (!Solve(*current_, region.get(), hand_fit, &q, &scratch)) break;
+    if (!Solve(*current_, region.get(), aligned, &q, &scratch)) break;
     pose_ = q;
   }
   prior_scale_ = 1;
   previous_pose_ = pose_;
   refinement_ = pose_ - hand_fit;
   RenderVisibility(pose_, visibility_.get());
+}
+
+PoseRefinement Tracker::RefinePose(const cv::Mat& grey, const DofVector& pose) {
+  if (!background_) {
+    throw InputError("", "refine", "no background is known: the silhouette cannot be found");
+  }
+  pose_ = previous_pose_ = ClampToLimits(model_, pose);
+  frame_ = 0;
+  BuildPyramid(grey, camera_, options_.pyramid_levels, &current_->image,
+               &current_->image_and_gradient, &current_->camera);
+  RenderVisibility(pose_, visibility_.get());
+  if (visibility_->empty)
+    throw InputError("", "pose", "the camera does not see the model at this pose");
+  PoseRefinement result;
+  MeasureSilhouette(grey, &result.before);
+  RefineInitialPose(grey);
+  MeasureSilhouette(grey, &result.after);
+  result.pose = pose_;
+  result.moved = refinement_;
+  // Not initialised for tracking: Initialize starts again from its own pose.
+  frame_points_.clear();
+  visible_anchors_.clear();
+  anchors_.clear();
+  return result;
 }
 
 FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_pose) {

@@ -56,7 +56,7 @@ struct TrackerOptions {
   double weak_part_foreground = 0.6;  // share of a part's rendered pixels on foreground, 0-1
   int min_part_pixels = 40;           // parts with fewer rendered pixels are not judged, px
   int lost_after_weak_frames = 15;    // frames
-  double refuse_initial_iou = 0.5;
+  double refuse_initial_iou = 0.5;  // a hand fit below this IoU at frame 0 is refused, 0-1
   // Region term: weight of each outline point's foreground-probability residual (target one half,
   // in probability x 255, robustly scaled like the brightness rows) beside a brightness row's
   // weight of 1. 0: the silhouette only judges, it does not pull.
@@ -66,7 +66,7 @@ struct TrackerOptions {
   // DOF moved. Off by default: from a perfect hand fit it moves the pose off the truth (the
   // foreground's holes and closing bias the silhouette's optimum), and the paper ladder's joint
   // RMSE goes from 0.2 to 1.6 deg (docs/tracker.md).
-  bool refine_initial_pose = false;  // a hand fit below this IoU at frame 0 is refused, 0-1
+  bool refine_initial_pose = false;
   GlBackend backend = DefaultGlBackend();
   SmootherOptions smoother;  // Kalman / RTS on (q, dq/dt)
   bool smooth = true;        // false: velocities by central differences of the raw track
@@ -96,6 +96,14 @@ struct FrameSummary {
   double render_ms = 0, solve_ms = 0;
 };
 
+// What RefinePose did: the pose it reached, how far each DOF moved (rad, m) and the silhouette
+// agreement (FrameSummary's silhouette fields) before and after.
+struct PoseRefinement {
+  DofVector pose = DofVector::Zero();
+  DofVector moved = DofVector::Zero();
+  FrameSummary before, after;
+};
+
 class Tracker {
  public:
   // Throws RunError when no GL context can be made, InputError for bad options.
@@ -109,6 +117,10 @@ class Tracker {
   // The clip's background: from now on each frame's silhouette agreement is measured, and
   // Initialize refuses a hand fit that does not agree. Call before Initialize.
   void SetBackground(BackgroundModel background);
+  // The hand-fit refinement alone (what Initialize does with refine_initial_pose), for the fit
+  // page: `pose` moved to agree with grey's silhouette. Needs SetBackground (else InputError); a
+  // pose the camera does not see: InputError. Initialize must follow before Track.
+  PoseRefinement RefinePose(const cv::Mat& grey, const DofVector& pose);
 
   const DofVector& pose() const { return pose_; }
   // How far Initialize's refinement moved the hand fit (rad, m; zero when not refined).
@@ -137,8 +149,12 @@ class Tracker {
              FrameSummary* summary);
   // Frame 0's foreground probability pyramid (x 255) for the region term; null without one.
   std::unique_ptr<Pyramid> RegionPyramid(const cv::Mat& grey) const;
-  // Moves pose_ to agree with grey's silhouette (the region term alone).
+  // Moves pose_ to agree with grey's silhouette: AlignToForegroundBlob, then the region term alone.
   void RefineInitialPose(const cv::Mat& grey);
+  // Moves the pelvis so the rendered silhouette (visibility_ at pose_) lands on the foreground
+  // blob it overlaps most, or the nearest one: centroids together, at the pelvis's depth. False
+  // when there is no background, no silhouette or no blob.
+  bool AlignToForegroundBlob(const cv::Mat& grey);
   // The rendered silhouette's outline pixels (and, with `interior`, a grid of pixels inside it),
   // as surface points for the region term.
   void CollectContour(const Visibility& visibility, bool interior,

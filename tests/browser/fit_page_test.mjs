@@ -1,6 +1,7 @@
 // The fit page in headless Chromium, as a user would use it: load it, drag the pelvis, move a knee
-// slider, see the overlay change, save, and find the saved pose in OUT/init.csv; bad requests get
-// HTTP 400 with a message. Usage: node fit_page_test.mjs SKISKILL_EXE SCRATCH_DIR
+// slider, see the overlay change, save, and find the saved pose in OUT/init.csv; refine the pose
+// against the frame's silhouette, see it agree better, and save the refined pose with how far it
+// moved in OUT/fit.json; bad requests get HTTP 400 with a message. Usage: node fit_page_test.mjs SKISKILL_EXE SCRATCH_DIR
 // (CTest runs it: tests/CMakeLists.txt). Exit 0 when every check holds, 1 otherwise.
 import { spawn, spawnSync } from "node:child_process";
 import fs from "node:fs";
@@ -27,8 +28,8 @@ function check(condition, what) {
 
 fs.rmSync(scratch, { recursive: true, force: true });
 fs.mkdirSync(scratch, { recursive: true });
-// A short clip: six frames of a skier.
-fs.writeFileSync(path.join(scratch, "clip.yaml"), "name: fit_clip\nduration_s: 0.2\nfps: 30\nseed: 5\n");
+// A short clip: 16 frames of a skier (enough for the background the refinement needs).
+fs.writeFileSync(path.join(scratch, "clip.yaml"), "name: fit_clip\nduration_s: 0.5\nfps: 30\nseed: 5\n");
 const render = spawnSync(exe, ["render", "clip.yaml", "--out", "clip", "--quiet"], { cwd: scratch });
 if (render.status !== 0) {
   console.error("skiskill render failed:\n" + render.stderr);
@@ -124,6 +125,25 @@ try {
   check(header[1 + knee] === "r_lower_leg.ry", "init.csv has docs/contracts.md's header");
   check(Math.abs(row[1 + knee] - 0.9) < 1e-9, "init.csv holds the knee as set");
   check(Math.abs(row[2] - bent.pose[1]) < 1e-9, "init.csv holds the dragged pelvis");
+
+  // Refine: the dragged, bent pose is pulled back onto the skier.
+  await page.click("#refine");
+  await page.waitForFunction(() => window.fitState.refined && !window.fitState.busy, null, { timeout: 60000 });
+  await waitForNewImage(bent.version);
+  const refinement = await page.evaluate(() => window.fitState.refined);
+  const refined = await state();
+  check(refinement.silhouette_iou_after > refinement.silhouette_iou_before + 0.1,
+        `refining raised the silhouette IoU (${refinement.silhouette_iou_before} -> ${refinement.silhouette_iou_after})`);
+  check(refined.pose[1] < bent.pose[1] - 0.05, `refining pulled the pelvis back (trunk.ty ${bent.pose[1]} -> ${refined.pose[1]})`);
+  check(/^refined: silhouette IoU/.test(await page.locator("#status").textContent()), "the page says how the refinement went");
+  await page.evaluate(() => { window.fitState.saved = null; });
+  await page.click("#save");
+  await page.waitForFunction(() => window.fitState.saved, null, { timeout: 30000 });
+  const fit = JSON.parse(fs.readFileSync(path.join(scratch, "fitted", "fit.json"), "utf8"));
+  const saved = fs.readFileSync(path.join(scratch, "fitted", "init.csv"), "utf8").trim().split("\n")[1].split(",").map(Number);
+  check(Math.abs(saved[2] - refined.pose[1]) < 1e-9, "init.csv holds the refined pose");
+  check(fit.refinement && Math.abs(fit.refinement.moved["trunk.ty"] - (refined.pose[1] - bent.pose[1])) < 1e-9,
+        "fit.json says how far the refinement moved the pose");
   check(fs.readdirSync(scratch).sort().join(",") === "clip,clip.yaml,fitted", "nothing written outside the output folder");
 
   await page.click("#quit");
