@@ -75,6 +75,11 @@ target_compile_definitions(test_camera_cli PRIVATE SKISKILL_EXE="$<TARGET_FILE:s
 skiskill_add_test(NAME fit SRCS fit_test.cc DEPS skiskill_app)
 add_dependencies(test_fit skiskill)
 target_compile_definitions(test_fit PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>")
+# The README's "Your own clip" commands, run as written.
+skiskill_add_test(NAME own_clip SRCS own_clip_test.cc DEPS skiskill_tracker)
+add_dependencies(test_own_clip skiskill)
+target_compile_definitions(test_own_clip PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>"
+                                                 SKISKILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 find_program(NODE_EXECUTABLE node REQUIRED)
 add_test(NAME "fit_page: drag, slider, refine, save and quit in headless Chromium"
          COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/browser/fit_page_test.mjs

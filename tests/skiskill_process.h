@@ -18,20 +18,26 @@ struct ProcessResult {
   std::string out, err;
 };
 
-// `arguments` is a shell fragment; the command runs in `cwd` (default: the test's own folder).
-inline ProcessResult RunSkiskill(const std::string& arguments,
-                                 const std::filesystem::path& cwd = TestTemp()) {
+// `script` is a shell command line (run by /bin/sh in `cwd`), its output captured.
+inline ProcessResult RunShell(const std::string& script,
+                              const std::filesystem::path& cwd = TestTemp()) {
   static int counter = 0;
   const std::filesystem::path out = TestTemp() / ("stdout" + std::to_string(counter)),
                               err = TestTemp() / ("stderr" + std::to_string(counter++));
-  const std::string command = "cd '" + cwd.string() + "' && " + SKISKILL_EXE + " " + arguments +
-                              " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const std::string command = "cd '" + cwd.string() + "' && { " + script + "\n} >'" +
+                              out.string() + "' 2>'" + err.string() + "'";
   const int raw = std::system(command.c_str());
   ProcessResult result;
   result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   result.out = ReadFileOrThrow(out);
   result.err = ReadFileOrThrow(err);
   return result;
+}
+
+// `arguments` is a shell fragment; the command runs in `cwd` (default: the test's own folder).
+inline ProcessResult RunSkiskill(const std::string& arguments,
+                                 const std::filesystem::path& cwd = TestTemp()) {
+  return RunShell(std::string(SKISKILL_EXE) + " " + arguments, cwd);
 }
 
 }  // namespace skiskill

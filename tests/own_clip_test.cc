@@ -1,0 +1,105 @@
+// The README's "Your own clip" commands, run as written, on a clip made the way a coach's would
+// be: a rendered skier encoded to Motion-JPEG, the slalom markers' pixels projected with the true
+// camera. Checks that the calibration, the fit, the track and the scores agree with the truth.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+#include <sstream>
+
+#include "body/camera.h"
+#include "common/files.h"
+#include "common/trajectory.h"
+#include "tests/skiskill_process.h"
+#include "tests/temp_folder.h"
+
+namespace fs = std::filesystem;
+using namespace skiskill;
+
+namespace {
+
+// The shell block after the README's "<!-- own-clip" marker.
+std::string OwnClipCommands() {
+  const std::string readme = ReadFileOrThrow(fs::path(SKISKILL_SOURCE_DIR) / "README.md");
+  const size_t marker = readme.find("<!-- own-clip");
+  REQUIRE(marker != std::string::npos);
+  const size_t open = readme.find("```sh\n", marker);
+  REQUIRE(open != std::string::npos);
+  const size_t begin = open + 6, end = readme.find("```", begin);
+  REQUIRE(end != std::string::npos);
+  return readme.substr(begin, end - begin);
+}
+
+}  // namespace
+
+TEST_CASE("own_clip: the README's commands calibrate, fit, track and score a filmed skier",
+          "[own_clip]") {
+  const fs::path dir = FreshTestDir("own_clip");
+  // The skier, rendered; then what the coach has: a video and the markers' pixels.
+  const ProcessResult render = RunSkiskill(
+      "render '" SKISKILL_SOURCE_DIR "/scenarios/paper/expert_a.yaml' --out rendered --quiet", dir);
+  INFO(render.err);
+  REQUIRE(render.status == 0);
+  const Camera camera = ReadCameraJson((dir / "rendered" / "camera.json").string());
+  {
+    cv::VideoWriter video((dir / "clip.avi").string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
+                          camera.fps, cv::Size(camera.width, camera.height), false);
+    REQUIRE(video.isOpened());
+    for (int i = 0;; ++i) {
+      char name[32];
+      std::snprintf(name, sizeof name, "%06d.png", i);
+      const cv::Mat frame = cv::imread((dir / "rendered" / "frames" / name).string(),
+                                       cv::IMREAD_GRAYSCALE);
+      if (frame.empty()) break;
+      video.write(frame);
+    }
+  }
+  // Markers every 3 m on the line y = 0 from W's origin away from the camera (the README's
+  // first marker is the origin), as clicked: to the nearest tenth of a pixel.
+  std::ostringstream markers;
+  markers << "u,v\n";
+  for (int k = 0; k < 6; ++k) {
+    const Eigen::Vector2d pixel = camera.Project(Eigen::Vector3d(-3.0 * k, 0, 0));
+    markers << std::round(pixel.x() * 10) / 10 << "," << std::round(pixel.y() * 10) / 10 << "\n";
+  }
+  WriteTestFile(dir / "markers.csv", markers.str());
+
+  const ProcessResult run =
+      RunShell("set -e\nPATH='" + fs::path(SKISKILL_EXE).parent_path().string() + "':$PATH\n" +
+                   OwnClipCommands(),
+               dir);
+  INFO(run.out << run.err);
+  REQUIRE(run.status == 0);
+
+  // The calibration: the true camera.
+  const Camera solved = ReadCameraJson((dir / "camera.json").string());
+  CHECK(solved.fx == Approx(camera.fx).epsilon(0.01));
+  CHECK((solved.CentreInWorld() - camera.CentreInWorld()).norm() < 0.1);
+  // The fit: on the skier.
+  std::ifstream fit_in(dir / "fit" / "fit.json");
+  const nlohmann::json fit = nlohmann::json::parse(fit_in);
+  INFO("fit: silhouette IoU " << fit["refinement"]["silhouette_iou_before"] << " -> "
+                              << fit["refinement"]["silhouette_iou_after"]);
+  CHECK(fit["refinement"]["silhouette_iou_after"].get<double>() > 0.7);
+  // The track: whole, every frame ok, and near the truth.
+  const Trajectory truth = ReadTrajectoryCsv((dir / "rendered" / "truth.csv").string(), kNumDofs);
+  const Trajectory track = ReadTrajectoryCsv((dir / "track" / "track.csv").string(), kNumDofs);
+  REQUIRE(track.num_frames() == truth.num_frames());
+  const std::string diagnostics = ReadFileOrThrow(dir / "track" / "diagnostics.csv");
+  CHECK(diagnostics.find(",lost,") == std::string::npos);
+  double pelvis_error_m = 0;
+  for (int i = 0; i < track.num_frames(); ++i) {
+    pelvis_error_m = std::max(
+        pelvis_error_m, (track.values.row(i).head<2>() - truth.values.row(i).head<2>()).norm());
+  }
+  INFO("largest pelvis error on the snow: " << pelvis_error_m << " m");
+  CHECK(pelvis_error_m < 0.25);
+  // The scores: one skier, scored.
+  std::ifstream scores_in(dir / "scores.json");
+  const nlohmann::json scores = nlohmann::json::parse(scores_in);
+  INFO(scores.dump().substr(0, 2000));
+  REQUIRE(scores["skiers"].size() == 1);
+  CHECK(scores["skiers"][0]["name"] == "you");
+}
