@@ -84,8 +84,8 @@ TEST_CASE("own_clip: the README's commands calibrate, fit, track and score a fil
                               << fit["refinement"]["silhouette_iou_after"]);
   CHECK(fit["refinement"]["silhouette_iou_after"].get<double>() > 0.7);
   // The track: whole, every frame ok, and near the truth.
-  const Trajectory truth = ReadTrajectoryCsv((dir / "rendered" / "truth.csv").string(), kNumDofs);
-  const Trajectory track = ReadTrajectoryCsv((dir / "track" / "track.csv").string(), kNumDofs);
+  const Trajectory truth = ReadTrajectoryCsv((dir / "rendered" / "truth.csv").string(), 1);
+  const Trajectory track = ReadTrajectoryCsv((dir / "track" / "track.csv").string(), 1);
   REQUIRE(track.num_frames() == truth.num_frames());
   const std::string diagnostics = ReadFileOrThrow(dir / "track" / "diagnostics.csv");
   CHECK(diagnostics.find(",lost,") == std::string::npos);
@@ -102,4 +102,37 @@ TEST_CASE("own_clip: the README's commands calibrate, fit, track and score a fil
   INFO(scores.dump().substr(0, 2000));
   REQUIRE(scores["skiers"].size() == 1);
   CHECK(scores["skiers"][0]["name"] == "you");
+}
+
+TEST_CASE("own_clip: a span of a longer clip is tracked from its first frame", "[own_clip]") {
+  const fs::path dir = FreshTestDir("own_clip_span");
+  WriteTestFile(dir / "clip.yaml", "name: span\nduration_s: 1.2\nfps: 30\nseed: 8\n");
+  const ProcessResult render = RunSkiskill("render clip.yaml --out clip --quiet", dir);
+  INFO(render.err);
+  REQUIRE(render.status == 0);
+  const Trajectory truth = ReadTrajectoryCsv((dir / "clip" / "truth.csv").string(), 1);
+  // The pose at frame 12, as a one-row init.csv.
+  Trajectory init;
+  init.t_s = {0.0};
+  init.values = truth.values.row(12);
+  WriteTrajectoryCsv((dir / "init12.csv").string(), init);
+  const ProcessResult track = RunSkiskill(
+      "track clip --first-frame 12 --frame-count 15 --init init12.csv --out span --quiet", dir);
+  INFO(track.err);
+  REQUIRE(track.status == 0);
+  const Trajectory tracked = ReadTrajectoryCsv((dir / "span" / "track.csv").string(), 1);
+  REQUIRE(tracked.num_frames() == 15);
+  CHECK(tracked.t_s[0] == 0);
+  double pelvis_error_m = 0;
+  for (int i = 0; i < 15; ++i) {
+    pelvis_error_m = std::max(
+        pelvis_error_m, (tracked.values.row(i).head<3>() - truth.values.row(12 + i).head<3>()).norm());
+  }
+  INFO("largest pelvis error: " << pelvis_error_m << " m");
+  CHECK(pelvis_error_m < 0.05);  // frame i of the span is the clip's frame 12 + i
+  const ProcessResult past =
+      RunSkiskill("track clip --first-frame 99 --init init12.csv --out past --quiet", dir);
+  CHECK(past.status == 2);
+  CHECK(past.err.find("--first-frame") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "past"));
 }

@@ -191,6 +191,16 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
   app->add_option("--init-perturb", request->init_perturb_rad,
                   "without --init: every angle of truth's first row off by this, rad");
   app->add_option("--camera", request->camera_path, "camera.json for a video file");
+  app->add_option("--first-frame", request->first_frame,
+                  "track from this frame of the clip (--init is the pose there); outputs number "
+                  "frames from it")
+      ->check(CLI::NonNegativeNumber);
+  app->add_option("--frame-count", request->frame_count,
+                  "track this many frames (-1: to the end)")
+      ->capture_default_str();
+  app->add_option("--background", o.foreground.background_image,
+                  "the scene without the skier (8-bit grey, the frames' size) instead of one "
+                  "learnt from the clip");
   app->add_option("--body", request->body_model_path, "body model file")->capture_default_str();
   app->add_option("--backend", *backend, "GL backend: egl or osmesa")->capture_default_str();
   app->add_option("--overlay-every", request->overlay_every, "write overlay/ every N frames")

@@ -143,7 +143,7 @@ PoseRefinement FitSession::Refine(int index, const DofVector& pose) {
   const cv::Mat& grey = Frame(index);
   if (!tracker_) {
     const TrackerOptions options;
-    const std::unique_ptr<FrameSource> pass = source_->Reopen();
+    const std::unique_ptr<FrameSource> pass = source_->ReopenWholeClip();
     BackgroundModel background = EstimateBackground(pass.get(), options.foreground);
     if (background.frames_used < options.foreground.min_background_frames) {
       throw InputError(source_->origin(), "refine",

@@ -37,7 +37,8 @@ DofVector InitialPose(const TrackRequest& request, const BodyModel& model) {
 TrackResult RunTrack(const TrackRequest& request, ProgressReporter* progress) {
   if (request.out_dir.empty()) throw InputError("", "--out", "an output folder is required");
   const BodyModel model = LoadBodyModel(request.body_model_path);
-  std::unique_ptr<FrameSource> source = OpenFrames(request.input, request.camera_path);
+  std::unique_ptr<FrameSource> source = SliceFrames(
+      OpenFrames(request.input, request.camera_path), request.first_frame, request.frame_count);
   const DofVector initial = InitialPose(request, model);
   const std::vector<fs::path> inputs = {request.input, request.camera_path, request.init_path,
                                         request.body_model_path};

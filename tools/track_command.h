@@ -19,6 +19,11 @@ struct TrackRequest {
   std::string out_dir;
   std::string body_model_path = DefaultBodyModelPath();
   int overlay_every = 0;  // overlay/ every N frames; 0 none
+  // The span tracked: the clip's frames first_frame .. first_frame + frame_count - 1 (-1: to the
+  // end), numbered from 0 in the outputs; --init is the pose at first_frame. The background is
+  // learnt from the whole clip.
+  int first_frame = 0;
+  int frame_count = -1;
   TrackerOptions options;
   std::string label;   // for progress lines
   bool force = false;  // --force: write into a folder holding other files (keeping them)

@@ -202,4 +202,55 @@ std::unique_ptr<FrameSource> OpenFrames(const std::string& path, const std::stri
   return OpenVideo(path, ReadCameraJson(beside));
 }
 
+namespace {
+
+class SliceSource final : public FrameSource {
+ public:
+  SliceSource(std::unique_ptr<FrameSource> source, int first, int count)
+      : source_(std::move(source)), first_(first), count_(count) {
+    camera_ = source_->camera();
+    origin_ = source_->origin();
+  }
+  bool Next(cv::Mat* grey) override {
+    for (; skipped_ < first_; ++skipped_) {
+      if (!source_->Next(grey)) {
+        throw InputError(origin_, "--first-frame",
+                         "the clip has " + std::to_string(skipped_) + " frames, none from frame " +
+                             std::to_string(first_) + " on");
+      }
+    }
+    if (count_ >= 0 && read_ >= count_) return false;
+    if (!source_->Next(grey)) return false;
+    ++read_;
+    return true;
+  }
+  int size() const override {
+    if (source_->size() < 0) return -1;
+    const int rest = std::max(0, source_->size() - first_);
+    return count_ >= 0 ? std::min(count_, rest) : rest;
+  }
+  std::unique_ptr<FrameSource> Reopen() const override {
+    return std::make_unique<SliceSource>(source_->Reopen(), first_, count_);
+  }
+  std::unique_ptr<FrameSource> ReopenWholeClip() const override {
+    return source_->ReopenWholeClip();
+  }
+
+ private:
+  std::unique_ptr<FrameSource> source_;
+  int first_ = 0, count_ = -1;
+  int skipped_ = 0, read_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<FrameSource> SliceFrames(std::unique_ptr<FrameSource> source, int first,
+                                         int count) {
+  if (first < 0) throw InputError(source->origin(), "--first-frame", "a frame index is >= 0");
+  if (count < -1 || count == 0)
+    throw InputError(source->origin(), "--frame-count", "at least 1 frame (-1: to the end)");
+  if (first == 0 && count == -1) return source;
+  return std::make_unique<SliceSource>(std::move(source), first, count);
+}
+
 }  // namespace skiskill

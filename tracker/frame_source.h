@@ -25,6 +25,9 @@ class FrameSource {
   // A new source over the same frames, from the first (for a first pass, such as the background
   // estimate, before tracking).
   virtual std::unique_ptr<FrameSource> Reopen() const = 0;
+  // A new source over the whole clip, from its first frame: Reopen, except for a span of a clip
+  // (SliceFrames), whose background is best learnt from all of the clip.
+  virtual std::unique_ptr<FrameSource> ReopenWholeClip() const { return Reopen(); }
   const Camera& camera() const { return camera_; }
   // Where the frames come from, for messages.
   const std::string& origin() const { return origin_; }
@@ -53,5 +56,12 @@ std::unique_ptr<FrameSource> OpenVideo(const std::string& path, const Camera& ca
 // video) gives the camera; a camera_path that cannot be read is an InputError naming it. A folder
 // always uses its own camera.json.
 std::unique_ptr<FrameSource> OpenFrames(const std::string& path, const std::string& camera_path);
+
+// Frames first .. first + count - 1 of `source` (count -1: to its end), numbered from 0: frame 0
+// of the span, at t = 0, is the clip's frame `first`. Reopen gives the span again, ReopenWholeClip
+// the whole clip. Next throws InputError (naming the clip and "--first-frame") when the clip ends
+// before frame `first`; a span past the clip's end just ends with it.
+std::unique_ptr<FrameSource> SliceFrames(std::unique_ptr<FrameSource> source, int first,
+                                         int count);
 
 }  // namespace skiskill

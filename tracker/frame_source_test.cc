@@ -184,3 +184,36 @@ TEST_CASE("a camera file that cannot be read is named as such", "[tracker]") {
   fs::remove(dir / "camera.json");
   CHECK_THROWS_WITH(OpenFrames(video.string(), ""), Catch::Contains("a video needs a camera"));
 }
+
+TEST_CASE("a span of a clip reads its frames from the first asked, and reopens whole or as a span",
+          "[tracker]") {
+  const fs::path dir = WriteFolder("frames_span", {"000000.png", "000001.png", "000002.png",
+                                                   "000003.png", "000004.png", "000005.png"});
+  auto span = SliceFrames(OpenFramesFolder(dir.string()), 2, 3);
+  CHECK(span->size() == 3);
+  cv::Mat grey;
+  for (int k = 2; k < 5; ++k) {
+    REQUIRE(span->Next(&grey));
+    CHECK(grey.at<uint8_t>(5, 5) == 10 * k);
+  }
+  CHECK_FALSE(span->Next(&grey));
+  auto again = span->Reopen();
+  REQUIRE(again->Next(&grey));
+  CHECK(grey.at<uint8_t>(5, 5) == 20);
+  auto whole = span->ReopenWholeClip();  // for the background: all of the clip
+  CHECK(whole->size() == 6);
+  REQUIRE(whole->Next(&grey));
+  CHECK(grey.at<uint8_t>(5, 5) == 0);
+  // To the end, and past it.
+  CHECK(SliceFrames(OpenFramesFolder(dir.string()), 4, -1)->size() == 2);
+  CHECK(SliceFrames(OpenFramesFolder(dir.string()), 4, 10)->size() == 2);
+  // A span that starts past the clip's end, or asks for nothing, is refused by name.
+  auto past = SliceFrames(OpenFramesFolder(dir.string()), 9, -1);
+  CHECK(past->size() == 0);
+  CHECK_THROWS_WITH(past->Next(&grey), Catch::Contains("--first-frame") &&
+                                           Catch::Contains("the clip has 6 frames"));
+  CHECK_THROWS_WITH(SliceFrames(OpenFramesFolder(dir.string()), -1, 2),
+                    Catch::Contains("--first-frame"));
+  CHECK_THROWS_WITH(SliceFrames(OpenFramesFolder(dir.string()), 0, 0),
+                    Catch::Contains("--frame-count"));
+}

@@ -17,7 +17,7 @@ TrackResult TrackFrames(const BodyModel& model, FrameSource* source, const DofVe
   std::string unchecked;  // why the silhouette is not checked, when it is not
   if (options.use_foreground) {
     // A first pass over the clip for the background (docs/tracker.md).
-    const std::unique_ptr<FrameSource> first_pass = source->Reopen();
+    const std::unique_ptr<FrameSource> first_pass = source->ReopenWholeClip();
     BackgroundModel background = EstimateBackground(first_pass.get(), options.foreground);
     if (options.foreground.background_image.empty() &&
         background.frames_used < options.foreground.min_background_frames) {
