@@ -242,6 +242,9 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
   auto no_foreground = std::make_shared<bool>(false);
   app->add_flag("--no-foreground", *no_foreground,
                 "no background model: no silhouette check and no region term");
+  app->add_flag("--brightness", o.compensate_brightness,
+                "a gain and offset per part against the first frame's appearance, for shading "
+                "(off: brightness constancy exactly, as the paper; docs/tracker.md)");
   app->add_flag("--refine-hand-fit", o.refine_initial_pose,
                 "refine the first pose against frame 0's silhouette before tracking (off: it "
                 "moves a perfect fit; docs/tracker.md)");

@@ -7,6 +7,8 @@
 namespace skiskill {
 namespace {
 
+constexpr int kTrimRounds = 2;  // CompensateBrightness: trim-and-fit rounds
+
 // Huber's IRLS weight and cost at u = |r| / scale.
 double HuberWeight(double u, double k) { return u <= k ? 1.0 : k / u; }
 double HuberCost(double u, double k) { return u <= k ? 0.5 * u * u : k * u - 0.5 * k * k; }
@@ -44,6 +46,98 @@ void IntensityJacobian(const Camera& camera, const BodyData& data,
     const int d = dofs[k];
     jacobian[k] = IsTranslationDof(d) ? g.dot(data.axis_in_world[d])
                                       : data.axis_in_world[d].dot(p_cross_g) + moments[d].dot(g);
+  }
+}
+
+void CompensateBrightness(const BrightnessOptions& options, std::vector<Row>* rows) {
+  // Rows of each (part, set), by index.
+  std::array<std::array<std::vector<int>, 2>, kNumParts> groups;
+  for (int i = 0; i < static_cast<int>(rows->size()); ++i) {
+    const Row& row = (*rows)[i];
+    groups[row.part][row.set == 0 ? 0 : 1].push_back(i);
+  }
+  std::vector<int> fitted;
+  std::vector<double> deviations;
+  for (auto& part_groups : groups) {
+    for (int set = 0; set < 2; ++set) {
+      const std::vector<int>& group = part_groups[set];
+      if (set == 0 && !options.frame_to_frame) continue;
+      if (static_cast<int>(group.size()) < options.min_rows_for_offset) continue;
+      // The least-squares gain and offset over `members`; an offset alone when asked or when
+      // the gain would leave its range.
+      auto fit = [&](const std::vector<int>& members, bool gain_allowed, double* gain,
+                     double* offset) {
+        double n = 0, st = 0, ss = 0, stt = 0, sst = 0;
+        for (int i : members) {
+          const Row& row = (*rows)[i];
+          const double t = row.template_grey, sample = row.residual + row.template_grey;
+          n += 1, st += t, ss += sample, stt += t * t, sst += sample * t;
+        }
+        const double mean_t = st / n, mean_s = ss / n, var_t = stt / n - mean_t * mean_t;
+        *gain = 1;
+        const double std_t = std::sqrt(std::max(0.0, var_t));
+        if (gain_allowed && std_t >= options.min_template_std_grey) {
+          *gain = std::clamp((sst / n - mean_t * mean_s) / var_t, options.min_gain,
+                             options.max_gain);
+        }
+        *offset = mean_s - *gain * mean_t;
+        return gain_allowed && std_t >= options.min_template_std_grey &&
+               *gain > options.min_gain && *gain < options.max_gain;
+      };
+      const bool gain_wanted = static_cast<int>(group.size()) >= options.min_rows_for_gain;
+      // A robust start, the median offset at gain 1; then twice: keep the rows within
+      // trim_scales robust scales of the current fit (what an occluded patch or a wrong match
+      // puts far out is left out) and fit again.
+      double gain = 1, offset;
+      deviations.clear();
+      for (int i : group) deviations.push_back((*rows)[i].residual);
+      offset = Median(&deviations);
+      bool has_gain = false;
+      fitted = group;
+      for (int round = 0; round < kTrimRounds; ++round) {
+        deviations.clear();
+        for (int i : group) {
+          const Row& row = (*rows)[i];
+          deviations.push_back(
+              std::abs(row.residual + row.template_grey - gain * row.template_grey - offset));
+        }
+        const double limit = options.trim_scales * std::max(1e-6, 1.4826 * Median(&deviations));
+        std::vector<int> kept;
+        for (int i : group) {
+          const Row& row = (*rows)[i];
+          if (std::abs(row.residual + row.template_grey - gain * row.template_grey - offset) <=
+              limit)
+            kept.push_back(i);
+        }
+        if (static_cast<int>(kept.size()) < options.min_rows_for_offset) break;
+        fitted = std::move(kept);
+        has_gain = fit(fitted, gain_wanted, &gain, &offset);
+      }
+      // The projection onto span(T, 1) (or span(1)) over the fitted rows, applied to each
+      // Jacobian column: J -= B (B^T B)^-1 B^T J.
+      const int columns = kMaxPartDofs;
+      Eigen::Matrix2d btb = Eigen::Matrix2d::Zero();
+      Eigen::Matrix<double, 2, kMaxPartDofs> btj = Eigen::Matrix<double, 2, kMaxPartDofs>::Zero();
+      for (int i : fitted) {
+        const Row& row = (*rows)[i];
+        const Eigen::Vector2d b(has_gain ? row.template_grey : 0.0, 1.0);
+        btb += b * b.transpose();
+        for (int c = 0; c < columns; ++c) btj.col(c) += b * row.jacobian[c];
+      }
+      if (!has_gain) btb(0, 0) = 1;  // the gain's row is all zero: keep the system regular
+      const Eigen::Matrix<double, 2, kMaxPartDofs> coefficients = btb.ldlt().solve(btj);
+      for (int i : group) {
+        Row& row = (*rows)[i];
+        row.residual = static_cast<float>(row.residual + row.template_grey -
+                                          gain * row.template_grey - offset);
+      }
+      // Every row of the group moves with a and b, trimmed or not: each gets the correction.
+      for (int i : group) {
+        Row& row = (*rows)[i];
+        const Eigen::Vector2d b(has_gain ? row.template_grey : 0.0, 1.0);
+        for (int c = 0; c < columns; ++c) row.jacobian[c] -= b.dot(coefficients.col(c));
+      }
+    }
   }
 }
 

@@ -20,7 +20,9 @@ using DofMatrix = Eigen::Matrix<double, kNumDofs, kNumDofs>;
 // One linearised brightness-constancy equation (eq. 3) of one surface point.
 struct Row {
   int part = 0;
+  int set = 0;           // which template: 0 the previous frame's, 1 the first frame's (anchors)
   float residual = 0;    // grey levels: the image at the point's pixel minus its template
+  float template_grey = 0;  // the template (grey levels)
   float weight_set = 1;  // 1 for frame-to-frame points, anchor_weight for first-frame anchors
   std::array<double, kMaxPartDofs> jacobian{};  // d residual / d q over part_dofs[part], in order
 };
@@ -40,6 +42,27 @@ void IntensityJacobian(const Camera& camera, const BodyData& data,
                        const std::array<Eigen::Vector3d, kNumDofs>& moments,
                        const std::vector<int>& dofs, const Eigen::Vector3d& point_in_world,
                        double ix, double iy, double* jacobian);
+
+// Brightness change per part (shading as a part turns to or from the light, exposure): how far
+// CompensateBrightness lets a part's gain go, and when it fits one.
+struct BrightnessOptions {
+  double min_gain = 0.5, max_gain = 2.0;  // the gain's range (a clamped gain is held there)
+  double min_template_std_grey = 3;  // a flatter template gets an offset only: no gain to see
+  int min_rows_for_gain = 12;        // fewer rows: an offset only
+  int min_rows_for_offset = 4;       // fewer rows: left as they are
+  double trim_scales = 3;  // rows beyond this many robust scales of the first fit are left out
+  // Also the frame-to-frame rows (set 0), not only the first-frame anchors (set 1).
+  bool frame_to_frame = false;
+};
+
+// For each part and template set, the gain a and offset b that map the templates T onto the
+// samples (least squares on the rows within trim_scales of a first fit, so that an occluded
+// patch does not set them), taken out: residual r = S - T becomes S - (a T + b), and the Jacobian
+// J becomes (I - P) J, P the projection onto span(T, 1) over the fitted rows (variable
+// projection: with the templates fixed, P does not depend on the pose, so (I - P) J is the
+// compensated residual's exact Jacobian, trimmed rows included: they move with a and b too).
+// What the pose explains is then only what a change of the part's brightness cannot.
+void CompensateBrightness(const BrightnessOptions& options, std::vector<Row>* rows);
 
 // Robust residual scale per part: 1.4826 x the median |residual| of the part's rows, floored at
 // min_scale (grey levels); parts without rows get min_scale. `scratch` is reused storage.

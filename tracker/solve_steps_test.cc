@@ -211,3 +211,124 @@ TEST_CASE("tracker/uncertainty_is_the_covariance_and_refuses_a_singular_matrix",
   A(4, 4) = std::numeric_limits<double>::quiet_NaN();
   CHECK_FALSE(Uncertainty(A, &se, &condition));
 }
+
+namespace {
+
+// Rows of one part and set whose samples are S = gain T + offset + J q + noise: linear in q, so
+// the compensated residual's Jacobian can be checked exactly by differences.
+struct LinearRows {
+  std::vector<double> templates, base;        // T and S at q = 0
+  std::vector<std::array<double, kMaxPartDofs>> jacobians;
+  std::vector<Row> At(const Eigen::Matrix<double, kMaxPartDofs, 1>& q, int part, int set) const {
+    std::vector<Row> rows(templates.size());
+    for (size_t i = 0; i < rows.size(); ++i) {
+      double sample = base[i];
+      for (int c = 0; c < kMaxPartDofs; ++c) sample += jacobians[i][c] * q[c];
+      rows[i].part = part;
+      rows[i].set = set;
+      rows[i].template_grey = static_cast<float>(templates[i]);
+      rows[i].residual = static_cast<float>(sample - templates[i]);
+      rows[i].jacobian = jacobians[i];
+    }
+    return rows;
+  }
+};
+
+LinearRows MakeRows(int n, double gain, double offset, double noise, double template_std,
+                    unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal(0, 1);
+  LinearRows rows;
+  for (int i = 0; i < n; ++i) {
+    const double t = 120 + template_std * normal(rng);
+    rows.templates.push_back(t);
+    rows.base.push_back(gain * t + offset + noise * normal(rng));
+    std::array<double, kMaxPartDofs> j;
+    for (double& v : j) v = 5 * normal(rng);
+    rows.jacobians.push_back(j);
+  }
+  return rows;
+}
+
+}  // namespace
+
+TEST_CASE("tracker/brightness_compensation_takes_out_a_parts_gain_and_offset",
+          "[tracker][solve]") {
+  BrightnessOptions options;
+  options.min_template_std_grey = 3;
+  // Anchors of part 2 lit 30% brighter and 12 grey up; frame-to-frame rows of part 5 likewise.
+  const LinearRows lit = MakeRows(200, 1.3, 12, 1.0, 20, 1);
+  std::vector<Row> rows = lit.At(Eigen::Matrix<double, kMaxPartDofs, 1>::Zero(), 2, 1);
+  const std::vector<Row> frame_rows =
+      lit.At(Eigen::Matrix<double, kMaxPartDofs, 1>::Zero(), 5, 0);
+  rows.insert(rows.end(), frame_rows.begin(), frame_rows.end());
+  CompensateBrightness(options, &rows);
+  double square_sum = 0;
+  for (int i = 0; i < 200; ++i) square_sum += rows[i].residual * rows[i].residual;
+  INFO("anchor residual RMS after compensation: " << std::sqrt(square_sum / 200) << " grey");
+  CHECK(std::sqrt(square_sum / 200) < 1.1);  // the noise's 1.0, less the two fitted DOFs
+  // The frame-to-frame rows are left alone unless asked ...
+  for (int i = 200; i < 400; ++i) CHECK(rows[i].residual == frame_rows[i - 200].residual);
+  // ... and compensated when asked.
+  options.frame_to_frame = true;
+  std::vector<Row> both = frame_rows;
+  CompensateBrightness(options, &both);
+  square_sum = 0;
+  for (const Row& row : both) square_sum += row.residual * row.residual;
+  CHECK(std::sqrt(square_sum / 200) < 1.1);
+
+  // A flat template (a plain suit) has no gain to see: the offset alone is taken out.
+  const LinearRows flat = MakeRows(100, 1.0, -9, 0.5, 1, 2);
+  std::vector<Row> flat_rows = flat.At(Eigen::Matrix<double, kMaxPartDofs, 1>::Zero(), 3, 1);
+  CompensateBrightness(options, &flat_rows);
+  double mean = 0;
+  for (const Row& row : flat_rows) mean += row.residual / 100.0;
+  CHECK(std::abs(mean) < 1e-4);
+  // Too few rows: left as they are.
+  std::vector<Row> few = flat.At(Eigen::Matrix<double, kMaxPartDofs, 1>::Zero(), 3, 1);
+  few.resize(options.min_rows_for_offset - 1);
+  const float before = few[0].residual;
+  CompensateBrightness(options, &few);
+  CHECK(few[0].residual == before);
+}
+
+TEST_CASE("tracker/brightness_compensation_ignores_an_occluded_patch", "[tracker][solve]") {
+  BrightnessOptions options;
+  options.min_template_std_grey = 3;
+  LinearRows rows = MakeRows(200, 0.8, 5, 1.0, 20, 3);
+  for (int i = 0; i < 30; ++i) rows.base[i] = 250;  // 15% of the part behind something white
+  std::vector<Row> compensated = rows.At(Eigen::Matrix<double, kMaxPartDofs, 1>::Zero(), 1, 1);
+  CompensateBrightness(options, &compensated);
+  double square_sum = 0;
+  for (int i = 30; i < 200; ++i) square_sum += compensated[i].residual * compensated[i].residual;
+  INFO("unoccluded residual RMS: " << std::sqrt(square_sum / 170) << " grey");
+  CHECK(std::sqrt(square_sum / 170) < 1.2);
+  for (int i = 0; i < 30; ++i) CHECK(compensated[i].residual > 50);  // still outliers
+}
+
+TEST_CASE("tracker/brightness_compensated_jacobian_equals_finite_differences",
+          "[tracker][solve]") {
+  // With the templates fixed the compensation is a fixed projection of the residuals, so the
+  // compensated rows' Jacobian is exact: checked column by column.
+  BrightnessOptions options;
+  options.min_template_std_grey = 3;
+  for (const double template_std : {20.0, 1.0}) {  // gain and offset; offset alone
+    const LinearRows rows = MakeRows(60, 1.1, 3, 0.5, template_std, 4);
+    Eigen::Matrix<double, kMaxPartDofs, 1> q = Eigen::Matrix<double, kMaxPartDofs, 1>::Zero();
+    std::vector<Row> at = rows.At(q, 4, 1);
+    CompensateBrightness(options, &at);
+    const double h = 1e-3;
+    for (int c = 0; c < kMaxPartDofs; ++c) {
+      Eigen::Matrix<double, kMaxPartDofs, 1> plus = q, minus = q;
+      plus[c] += h;
+      minus[c] -= h;
+      std::vector<Row> a = rows.At(plus, 4, 1), b = rows.At(minus, 4, 1);
+      CompensateBrightness(options, &a);
+      CompensateBrightness(options, &b);
+      for (size_t i = 0; i < at.size(); ++i) {
+        const double difference = (a[i].residual - b[i].residual) / (2 * h);
+        CHECK(difference == Approx(at[i].jacobian[c]).margin(2e-2));
+      }
+    }
+  }
+}

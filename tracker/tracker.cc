@@ -102,6 +102,13 @@ bool TrackerOptions::Check(std::string* why) const {
   if (!(refuse_initial_iou >= 0 && refuse_initial_iou <= 1))
     return *why = "refuse_initial_iou must be in [0, 1]", false;
   if (!(region_weight >= 0)) return *why = "region_weight must be >= 0", false;
+  if (!(brightness.min_gain > 0 && brightness.min_gain <= 1 && brightness.max_gain >= 1))
+    return *why = "brightness gains must satisfy 0 < min_gain <= 1 <= max_gain", false;
+  if (!(brightness.min_template_std_grey >= 0 && brightness.trim_scales > 0))
+    return *why = "brightness: min_template_std_grey >= 0 and trim_scales > 0", false;
+  if (brightness.min_rows_for_offset < 2 ||
+      brightness.min_rows_for_gain < brightness.min_rows_for_offset)
+    return *why = "brightness: 2 <= min_rows_for_offset <= min_rows_for_gain", false;
   if (!foreground.Check(why)) return false;
   return smoother.Check(why);
 }
@@ -603,8 +610,9 @@ FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_p
 }
 
 void Tracker::BuildRows(const std::vector<const SurfacePoint*>& points,
-                        const std::vector<float>& set_weight, const Pyramid& next, int level,
-                        int stride, const std::array<bool, kNumParts>& resolved, const DofVector& q,
+                        const std::vector<float>& set_weight, size_t first_anchor,
+                        const Pyramid& next, int level, int stride,
+                        const std::array<bool, kNumParts>& resolved, const DofVector& q,
                         std::vector<Row>* rows) const {
   const Camera& camera = next.camera[level];
   const cv::Mat& image = next.image_and_gradient[level];
@@ -626,7 +634,9 @@ void Tracker::BuildRows(const std::vector<const SurfacePoint*>& points,
     row.part = point.part;
     float sample[3];
     Bilinear3(image, pixel.x(), pixel.y(), sample);
-    row.residual = sample[0] - point.template_grey[level];
+    row.set = i >= first_anchor ? 1 : 0;
+    row.template_grey = point.template_grey[level];
+    row.residual = sample[0] - row.template_grey;
     row.weight_set = set_weight[i];
     IntensityJacobian(camera, data, moments, part_dofs_[point.part], point_in_world, sample[1],
                       sample[2], row.jacobian.data());
@@ -643,6 +653,7 @@ bool Tracker::Solve(const Pyramid& next, const Pyramid* region, const DofVector&
     points.push_back(&p);
     set_weight.push_back(1.f);
   }
+  const size_t first_anchor = points.size();
   for (int i : visible_anchors_) {
     points.push_back(&anchors_[i]);
     set_weight.push_back(static_cast<float>(options_.anchor_weight));
@@ -704,8 +715,10 @@ bool Tracker::Solve(const Pyramid& next, const Pyramid* region, const DofVector&
     // brightness term and, when there is one, the region term (each with its own scales).
     const int region_stride = std::max(1, 1 << level);
     auto build_region = [&](const DofVector& x, std::vector<Row>* out) {
-      if (region)
-        BuildRows(region_points, region_weight, *region, level, region_stride, resolved, x, out);
+      if (region) {
+        BuildRows(region_points, region_weight, region_points.size(), *region, level,
+                  region_stride, resolved, x, out);
+      }
     };
     std::array<double, kNumParts> scales{}, region_scales{};
     auto equations_at = [&](NormalEquations* total) {
@@ -720,7 +733,11 @@ bool Tracker::Solve(const Pyramid& next, const Pyramid* region, const DofVector&
       total->gradient += region_equations.gradient;
       total->cost += region_equations.cost;
     };
-    BuildRows(points, set_weight, next, level, stride, resolved, *q, &rows);
+    auto build_brightness = [&](const DofVector& x, std::vector<Row>* out) {
+      BuildRows(points, set_weight, first_anchor, next, level, stride, resolved, x, out);
+      if (options_.compensate_brightness) CompensateBrightness(options_.brightness, out);
+    };
+    build_brightness(*q, &rows);
     build_region(*q, &region_rows);
     equations_at(&equations);
     double cost = equations.cost + prior_cost(*q);
@@ -739,7 +756,7 @@ bool Tracker::Solve(const Pyramid& next, const Pyramid* region, const DofVector&
         return false;
       }
       const DofVector trial = ClampToLimits(model_, *q + step);
-      BuildRows(points, set_weight, next, level, stride, resolved, trial, &trial_rows);
+      build_brightness(trial, &trial_rows);
       build_region(trial, &trial_region_rows);
       double trial_cost = RobustCost(trial_rows, scales, options_.huber_k) + prior_cost(trial);
       if (region) trial_cost += RobustCost(trial_region_rows, region_scales, options_.huber_k);

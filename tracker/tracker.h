@@ -18,10 +18,9 @@
 #include "render/renderer.h"
 #include "tracker/foreground.h"
 #include "tracker/smoother.h"
+#include "tracker/solve_steps.h"
 
 namespace skiskill {
-
-struct Row;  // tracker/solve_steps.h
 
 struct TrackerOptions {
   int pyramid_levels = 5;        // coarsest level sees motions of ~2^levels px/frame
@@ -67,6 +66,13 @@ struct TrackerOptions {
   // foreground's holes and closing bias the silhouette's optimum), and the paper ladder's joint
   // RMSE goes from 0.2 to 1.6 deg (docs/tracker.md).
   bool refine_initial_pose = false;
+  // Shading: each part's brightness may change against its first-frame templates by a gain and
+  // an offset, estimated with the pose and taken out of its residuals (CompensateBrightness).
+  // Without it a part turning to or from the light breaks brightness constancy
+  // (render.lighting). Off by default: on a plain suit it makes the track worse, since a part's
+  // mean brightness is then much of what places it (docs/tracker.md has the figures).
+  bool compensate_brightness = false;
+  BrightnessOptions brightness;
   GlBackend backend = DefaultGlBackend();
   SmootherOptions smoother;  // Kalman / RTS on (q, dq/dt)
   bool smooth = true;        // false: velocities by central differences of the raw track
@@ -138,8 +144,10 @@ class Tracker {
   void SelectVisibleAnchors(const Visibility& visibility);
   // The residual rows of `points` at pose q on one pyramid level (every stride-th point, resolved
   // parts only).
+  // Points from first_anchor on are first-frame anchors (Row::set 1).
   void BuildRows(const std::vector<const SurfacePoint*>& points,
-                 const std::vector<float>& set_weight, const Pyramid& next, int level, int stride,
+                 const std::vector<float>& set_weight, size_t first_anchor, const Pyramid& next,
+                 int level, int stride,
                  const std::array<bool, kNumParts>& resolved, const DofVector& q,
                  std::vector<Row>* rows) const;
   // Coarse to fine damped Gauss-Newton from *q (the prediction) to the next frame's pose. False,
