@@ -18,30 +18,39 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// A frames folder of a few frames (rendered once per test process).
+// A frames folder rendered from a scenario of `duration_s` (its truth beside it).
+fs::path RenderClip(const std::string& name, double duration_s, int seed) {
+  const fs::path root = FreshTestDir(name);
+  WriteTestFile(root / "clip.yaml", "name: " + name + "\nduration_s: " + std::to_string(duration_s) +
+                                        "\nfps: 30\nseed: " + std::to_string(seed) + "\n");
+  const ProcessResult r = RunSkiskill("render clip.yaml --out clip --quiet", root);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  return root / "clip";
+}
+
+// A few frames (rendered once per test process): too few for a background.
 const fs::path& Clip() {
-  static const fs::path dir = [] {
-    const fs::path root = FreshTestDir("fit_clip");
-    WriteTestFile(root / "clip.yaml", "name: fit_clip\nduration_s: 0.1\nfps: 30\nseed: 5\n");
-    const ProcessResult r = RunSkiskill("render clip.yaml --out clip --quiet", root);
-    INFO(r.err);
-    REQUIRE(r.status == 0);
-    return root / "clip";
-  }();
+  static const fs::path dir = RenderClip("fit_clip", 0.1, 5);
   return dir;
 }
 
-// A clip long enough for a background (30 frames), with its truth.
+// A clip long enough for a background (30 frames).
 const fs::path& LongClip() {
-  static const fs::path dir = [] {
-    const fs::path root = FreshTestDir("fit_long_clip");
-    WriteTestFile(root / "clip.yaml", "name: fit_long_clip\nduration_s: 1.0\nfps: 30\nseed: 6\n");
-    const ProcessResult r = RunSkiskill("render clip.yaml --out clip --quiet", root);
-    INFO(r.err);
-    REQUIRE(r.status == 0);
-    return root / "clip";
-  }();
+  static const fs::path dir = RenderClip("fit_long_clip", 1.0, 6);
   return dir;
+}
+
+// The height of the model's lowest vertex at pose q, m.
+double LowestPointZ(const BodyModel& model, const DofVector& q) {
+  BodyData data;
+  ForwardKinematics(model, q, &data);
+  double lowest = 1e9;
+  for (int part = 0; part < kNumParts; ++part) {
+    for (const Eigen::Vector3f& v : model.meshes[part].positions_in_part)
+      lowest = std::min(lowest, (data.world_from_part[part] * v.cast<double>()).z());
+  }
+  return lowest;
 }
 
 }  // namespace
@@ -53,14 +62,7 @@ TEST_CASE("fit: the ski stance is the basic slalom stance, on the snow", "[fit]"
   CHECK(q[DofIndexOrDie("l_upper_leg.ry")] == -0.55);
   CHECK(q[DofIndexOrDie("trunk.ry")] == 0.25);
   CHECK(q[DofIndexOrDie("trunk.rx")] == 0);
-  BodyData data;
-  ForwardKinematics(model, q, &data);
-  double lowest = 1e9;
-  for (int part = 0; part < kNumParts; ++part) {
-    for (const Eigen::Vector3f& v : model.meshes[part].positions_in_part)
-      lowest = std::min(lowest, (data.world_from_part[part] * v.cast<double>()).z());
-  }
-  CHECK(std::abs(lowest) < 1e-6);
+  CHECK(std::abs(LowestPointZ(model, q)) < 1e-6);
   CHECK_THROWS_WITH(RoughPose(model, 0, 0, 0, "crouch"), Catch::Contains("ski or upright"));
 }
 
@@ -121,14 +123,7 @@ TEST_CASE("fit: the rough pose stands on the snow, facing its heading", "[fit]")
   CHECK(q[1] == 0.3);
   CHECK(q[5] == Approx(30 * kPi / 180).epsilon(1e-12));
   for (int d = 6; d < kNumDofs; ++d) CHECK(q[d] == 0);
-  BodyData data;
-  ForwardKinematics(model, q, &data);
-  double lowest = 1e9;
-  for (int part = 0; part < kNumParts; ++part) {
-    for (const Eigen::Vector3f& v : model.meshes[part].positions_in_part)
-      lowest = std::min(lowest, (data.world_from_part[part] * v.cast<double>()).z());
-  }
-  CHECK(std::abs(lowest) < 1e-6);  // on the snow, not in it or above it
+  CHECK(std::abs(LowestPointZ(model, q)) < 1e-6);  // on the snow, not in it or above it
 }
 
 TEST_CASE("fit: moving the pelvis moves its image by the pixels asked, and depth keeps it",
