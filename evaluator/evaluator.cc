@@ -97,6 +97,35 @@ nlohmann::ordered_json Nullable(const std::optional<double>& value) {
                                         : nlohmann::ordered_json(nullptr);
 }
 
+// The de-biased scores and intervals of kIntervalPresets from the motion's noise draws (evaluator/
+// README.md); nullopt when it has too few.
+std::optional<ScoreUncertainty> UncertaintyOf(const SkierMotion& motion,
+                                              const std::vector<FramePeriod>& periods,
+                                              const EvaluationOptions& options) {
+  const std::optional<DebiasedComponents> components =
+      DebiasComponents(motion.velocity, motion.velocity_noise_draws, periods,
+                       options.harmonic_threshold, options.uncertainty);
+  if (!components) return std::nullopt;
+  auto total = [](const ComponentScores& c, std::string_view preset) {
+    SkierScores scores;
+    scores.similarity = c.similarity;
+    scores.smoothness = c.smoothness;
+    return TotalScore(scores, PresetWeights(preset));
+  };
+  ScoreUncertainty u;
+  u.draws = static_cast<int>(components->errors.size());
+  u.debiased = components->observed;
+  for (size_t p = 0; p < kIntervalPresets.size(); ++p) {
+    std::vector<double> errors;
+    for (const ComponentScores& error : components->errors)
+      errors.push_back(total(error, kIntervalPresets[p]));
+    u.debiased_score[p] = total(components->observed, kIntervalPresets[p]);
+    u.interval[p] = BasicInterval(u.debiased_score[p], errors, options.uncertainty.level);
+    u.reflected_draws[p] = ReflectedDraws(u.debiased_score[p], errors);
+  }
+  return u;
+}
+
 }  // namespace
 
 void CheckMotionValues(const SkierMotion& motion) {
@@ -178,6 +207,7 @@ bool EvaluationOptions::Check(std::string* why) const {
     return *why = "resampled_max_order must be >= harmonic_threshold", false;
   if (resampled_samples < 2 * resampled_max_order + 1)
     return *why = "resampled_samples must exceed 2 x resampled_max_order", false;
+  if (!uncertainty.Check(why)) return false;
   if (sparc_cutoff_hz <= 0 || sparc_amplitude_threshold <= 0 || sparc_amplitude_threshold >= 1 ||
       sparc_padding < 0) {
     return *why = "SPARC needs cutoff > 0, 0 < threshold < 1, padding >= 0", false;
@@ -517,6 +547,17 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
   }
   for (int c = 0; c < kNumCriteria; ++c)
     sanitize(s.criteria[c], "criterion." + std::string(kCriterionNames[c]));
+  if (!motion.velocity_noise_draws.empty()) {
+    std::vector<FramePeriod> periods;
+    for (size_t k = 0; k < starts.size(); ++k) periods.push_back({starts[k], lengths[k]});
+    s.uncertainty = UncertaintyOf(motion, periods, options);
+    if (!s.uncertainty) {
+      s.warnings.push_back("too few noise draws (" +
+                           std::to_string(motion.velocity_noise_draws.size()) + ", at least " +
+                           std::to_string(options.uncertainty.min_draws) +
+                           ") or none of the velocity's shape: no de-biased scores or intervals");
+    }
+  }
   return s;
 }
 
@@ -541,6 +582,7 @@ EvaluationReport Evaluate(const std::vector<SkierMotion>& motions, const Evaluat
     report.expected_order = expected_order;
   }
   report.custom_weights = custom_weights;
+  report.interval_level = options.uncertainty.level;
   std::vector<std::string> presets(kPresetNames.begin(), kPresetNames.end());
   if (custom_weights) presets.push_back("custom");
   for (const std::string& preset : presets) {
@@ -565,6 +607,22 @@ EvaluationReport Evaluate(const std::vector<SkierMotion>& motions, const Evaluat
         report.agreement.emplace_back(preset, *agreement);
       }
     }
+  }
+  const bool all_uncertain =
+      !report.skiers.empty() && std::all_of(report.skiers.begin(), report.skiers.end(),
+                                            [](const SkierScores& s) { return s.uncertainty; });
+  for (size_t p = 0; p < kIntervalPresets.size() && all_uncertain; ++p) {
+    const std::vector<std::string>& ranking = *FindRanking(report, kIntervalPresets[p]);
+    auto draws_of = [&](const std::string& name) -> const std::vector<double>& {
+      const auto it = std::find(names.begin(), names.end(), name);
+      return report.skiers[it - names.begin()].uncertainty->reflected_draws[p];
+    };
+    std::vector<EvaluationReport::NeighbourOrder> orders;
+    for (size_t i = 0; i + 1 < ranking.size(); ++i) {
+      if (const auto probability = OrderProbability(draws_of(ranking[i]), draws_of(ranking[i + 1])))
+        orders.push_back({ranking[i], ranking[i + 1], *probability});
+    }
+    report.order_probability.emplace_back(std::string(kIntervalPresets[p]), orders);
   }
   if (report.expected_order.size() >= 2) {
     Eigen::MatrixXd features(report.expected_order.size(), kNumCriteria);
@@ -643,6 +701,30 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
                        {"sparc", sparc},
                        {"ldlj", ldlj}};
     skier["criteria"] = criteria;
+    if (s.uncertainty) {
+      const ScoreUncertainty& u = *s.uncertainty;
+      Json debiased_similarity, debiased_smoothness, debiased_scores, intervals;
+      for (int i = 0; i < 4; ++i)
+        debiased_similarity[std::string(kLegPairs[i].motion)] = Nullable(u.debiased.similarity[i]);
+      for (int m = 0; m < 11; ++m) {
+        debiased_smoothness[std::string(kSmoothnessMotions[m])] =
+            Nullable(u.debiased.smoothness[m]);
+      }
+      for (size_t p = 0; p < kIntervalPresets.size(); ++p) {
+        const std::string preset(kIntervalPresets[p]);
+        debiased_scores[preset] = Nullable(u.debiased_score[p]);
+        intervals[preset] = {{"estimate", Nullable(u.interval[p].estimate)},
+                             {"lower", Nullable(u.interval[p].lower)},
+                             {"upper", Nullable(u.interval[p].upper)}};
+      }
+      skier["debiased"] = {{"similarity", debiased_similarity},
+                           {"smoothness", debiased_smoothness},
+                           {"scores", debiased_scores}};
+      skier["intervals"] = {{"level", report.interval_level},
+                            {"draws", u.draws},
+                            {"method", "basic bootstrap of the de-biased score over noise draws"},
+                            {"scores", intervals}};
+    }
     skier["warnings"] = s.warnings;
     skiers.push_back(skier);
   }
@@ -664,6 +746,18 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
   Json unranked = Json::object();
   for (const auto& [preset, names] : report.unranked) unranked[preset] = names;
   json["unranked"] = unranked;
+  if (!report.order_probability.empty()) {
+    Json orders = Json::object();
+    for (const auto& [preset, pairs] : report.order_probability) {
+      Json list = Json::array();
+      for (const auto& pair : pairs) {
+        list.push_back(
+            {{"better", pair.better}, {"worse", pair.worse}, {"probability", pair.probability}});
+      }
+      orders[preset] = list;
+    }
+    json["order_probability"] = orders;
+  }
   if (report.fitted) {
     Json weights;
     for (int c = 0; c < kNumCriteria; ++c)

@@ -12,6 +12,7 @@
 
 #include "common/dof.h"
 #include "evaluator/ranking.h"
+#include "evaluator/uncertainty.h"
 
 namespace skiskill {
 
@@ -22,6 +23,10 @@ struct SkierMotion {
   std::vector<double> t_s;   // uniformly sampled
   Eigen::MatrixXd velocity;  // frames x kNumDofs: m/s, rad/s
   Eigen::MatrixXd position;  // frames x kNumDofs, or empty when only velocities are known
+  // Optional: samples of the error of `velocity` (each frames x kNumDofs, m/s, rad/s, zero-mean),
+  // drawn by whoever knows the tracker's noise. When present, the scores gain de-biased values,
+  // intervals and order probabilities (SkierScores::uncertainty).
+  std::vector<Eigen::MatrixXd> velocity_noise_draws;
   double fps() const;
 };
 
@@ -56,7 +61,8 @@ struct EvaluationOptions {
   int resampled_max_order = 10;  // robust smoothness: harmonics counted
   double sparc_cutoff_hz = 10;   // SPARC fc, Hz
   double sparc_amplitude_threshold = 0.05;
-  int sparc_padding = 4;  // SPARC zero-padding level (nfft = 2^(ceil(log2 n) + this))
+  int sparc_padding = 4;           // SPARC zero-padding level (nfft = 2^(ceil(log2 n) + this))
+  UncertaintyOptions uncertainty;  // used only for motions with velocity_noise_draws
 
   bool Check(std::string* why) const;
 };
@@ -79,6 +85,21 @@ struct PeriodScores {
   double length_s = 0;  // this period's own length (the speed may drift)
   std::array<std::optional<double>, 11> smoothness;  // eq. 11 per kSmoothnessMotions
   std::optional<double> mean_smoothness;             // mean of the non-null ratios
+};
+
+// The presets that get de-biased values and intervals: those of eq. 12.
+inline constexpr std::array<std::string_view, 3> kIntervalPresets = {"similarity", "smoothness",
+                                                                     "combined"};
+
+// What the tracking noise does to one skier's scores (evaluator/README.md, "Noise, de-biased scores
+// and intervals"), beside the paper's values, never in place of them.
+struct ScoreUncertainty {
+  int draws = 0;             // noise draws used
+  ComponentScores debiased;  // eq. 7 and eq. 11 with the noise's expected share removed
+  // kIntervalPresets order: eq. 12 of the de-biased components, and its interval.
+  std::array<double, 3> debiased_score{};
+  std::array<ScoreInterval, 3> interval;
+  std::array<std::vector<double>, 3> reflected_draws;  // ReflectedDraws, for order probabilities
 };
 
 struct SkierScores {
@@ -109,6 +130,7 @@ struct SkierScores {
   std::array<std::optional<double>, 11> sparc;
   std::array<std::optional<double>, 11> ldlj;
   std::array<std::optional<double>, kNumCriteria> criteria;
+  std::optional<ScoreUncertainty> uncertainty;  // when the motion came with noise draws
   std::vector<std::string> warnings;
 };
 
@@ -157,6 +179,14 @@ struct EvaluationReport {
   // preset -> the skiers whose score is not finite, ranked last (by name); presets with none are
   // left out. Finite inputs (CheckMotionValues) give finite scores: this is a guard, never a rank.
   std::vector<std::pair<std::string, std::vector<std::string>>> unranked;
+  // kIntervalPresets -> for each pair of neighbours in that preset's ranking (best first), the
+  // share of noise draws that keep their order; only when every skier has ScoreUncertainty.
+  struct NeighbourOrder {
+    std::string better, worse;
+    double probability = 0;
+  };
+  std::vector<std::pair<std::string, std::vector<NeighbourOrder>>> order_probability;
+  double interval_level = 0.95;  // EvaluationOptions::uncertainty.level
 };
 
 // Scores every skier, ranks by each preset (and custom weights; RankByScore: a non-finite score

@@ -267,9 +267,9 @@ std::vector<PeriodSegment> SegmentPeriods(const Eigen::VectorXd& x, double perio
   return segments;
 }
 
-Eigen::VectorXd HalfAmplitudeSpectrum(const Eigen::VectorXd& x, int k_max) {
+Eigen::VectorXcd HalfComplexSpectrum(const Eigen::VectorXd& x, int k_max) {
   const int n = static_cast<int>(x.size());
-  Eigen::VectorXd s(k_max + 1);
+  Eigen::VectorXcd s(k_max + 1);
   for (int k = 0; k <= k_max; ++k) {
     // sum_j x_j exp(i 2 pi k j / n) by rotating a unit phasor: a_k its real part, b_k its
     // imaginary.
@@ -282,10 +282,13 @@ Eigen::VectorXd HalfAmplitudeSpectrum(const Eigen::VectorXd& x, int k_max) {
       phasor_im = phasor_re * step_im + phasor_im * step_re;
       phasor_re = next_re;
     }
-    const double a = sum_re * 2.0 / n, b = sum_im * 2.0 / n;
-    s[k] = std::sqrt(a * a + b * b) / 2;
+    s[k] = std::complex<double>(sum_re, sum_im) * (1.0 / n);
   }
   return s;
+}
+
+Eigen::VectorXd HalfAmplitudeSpectrum(const Eigen::VectorXd& x, int k_max) {
+  return HalfComplexSpectrum(x, k_max).cwiseAbs();
 }
 
 std::optional<double> MainComponentRatio(const Eigen::VectorXd& period, int threshold) {

@@ -80,6 +80,8 @@ std::vector<PeriodSegment> SegmentPeriods(const Eigen::VectorXd& x, double perio
 
 // S_k = sqrt(a_k² + b_k²) / 2 of eqs. 8-10 for k = 0 .. k_max over the n samples given.
 Eigen::VectorXd HalfAmplitudeSpectrum(const Eigen::VectorXd& period, int k_max);
+// (a_k + i b_k) / 2, whose magnitude is S_k: what a sum of series adds harmonic by harmonic.
+Eigen::VectorXcd HalfComplexSpectrum(const Eigen::VectorXd& period, int k_max);
 
 // The paper's main-component ratio (eq. 11) over one period of n samples:
 // (S_1 + ... + S_threshold) / (S_1 + ... + S_floor(n/2)). The DC term S_0 is excluded; the sum runs

@@ -267,6 +267,10 @@ std::function<int()> DefineEvaluateCommand(CLI::App* app) {
       app->add_option("--velocity", *velocities, "a skier's velocity CSV (repeatable)");
   CLI::Option* trajectory =
       app->add_option("--trajectory", *trajectories, "a skier's trajectory CSV (repeatable)");
+  auto tracks = std::make_shared<std::vector<std::string>>();
+  CLI::Option* track = app->add_option(
+      "--track", *tracks,
+      "a track folder: its velocity.csv, with intervals from its tracking noise (repeatable)");
   CLI::Option* name =
       app->add_option("--name", *names, "the name of the skier given just before (repeatable)");
   app->add_option("--ladder", request->ladder_path,
@@ -275,22 +279,30 @@ std::function<int()> DefineEvaluateCommand(CLI::App* app) {
   app->add_option("--weights", request->weights_path, "custom eq. 12 weights (YAML: alpha, beta)");
   app->add_option("--period", request->options.period_s,
                   "slalom period in seconds (default: found in the data)");
+  app->add_option("--noise-gate", request->options.uncertainty.noise_gate,
+                  "de-biased eq. 11 (--track): a harmonic above the 3rd counts only when its power "
+                  "exceeds this x the noise's (>= 1; evaluator/README.md)");
+  app->add_option("--noise-se-scale", request->noise.se_scale,
+                  "--track: the tracking noise's standard deviation / the solve's standard error "
+                  "(tracker/smoother.h)");
   app->add_option(
       "--preset", *preset,
       "print only this preset's ranking to stderr (similarity, smoothness, combined, ...)");
   app->add_flag("--csv", *csv, "a CSV table instead of JSON");
   return [=] {
     // Inputs in command-line order; each --name names the input just before it.
-    size_t next_velocity = 0, next_trajectory = 0, next_name = 0;
+    size_t next_velocity = 0, next_trajectory = 0, next_track = 0, next_name = 0;
     for (const CLI::Option* option : app->parse_order()) {
       if (option == velocity) {
         request->inputs.push_back({(*velocities)[next_velocity++], false, ""});
       } else if (option == trajectory) {
         request->inputs.push_back({(*trajectories)[next_trajectory++], true, ""});
+      } else if (option == track) {
+        request->inputs.push_back({(*tracks)[next_track++], false, "", true});
       } else if (option == name) {
         if (request->inputs.empty() || !request->inputs.back().name.empty()) {
           throw InputError("", "--name",
-                           "each --name must follow its own --velocity or --trajectory");
+                           "each --name must follow its own --velocity, --trajectory or --track");
         }
         request->inputs.back().name = (*names)[next_name++];
       }

@@ -5,6 +5,7 @@
 
 #include "common/error.h"
 #include "tools/ladder.h"
+#include "tracker/track_sequence.h"
 
 namespace fs = std::filesystem;
 
@@ -20,13 +21,27 @@ EvaluationReport RunEvaluate(const EvaluateRequest& request) {
     if (expected.empty()) expected = ladder.expected_order;
   }
   for (const EvaluateInput& input : request.inputs) {
-    const std::string name = input.name.empty() ? fs::path(input.path).stem().string() : input.name;
+    const std::string name = !input.name.empty()     ? input.name
+                             : input.is_track_folder ? fs::path(input.path).filename().string()
+                                                     : fs::path(input.path).stem().string();
+    if (input.is_track_folder) {
+      const fs::path folder(input.path);
+      SkierMotion motion = MotionFromVelocityCsv((folder / "velocity.csv").string(), name);
+      const Trajectory raw = ReadTrajectoryCsv((folder / "track_raw.csv").string());
+      NoiseDrawOptions draws = request.noise;
+      draws.seed = NoiseSeed(name);
+      motion.velocity_noise_draws = DrawNoiseOfTrack(
+          raw, ReadStandardErrors((folder / "diagnostics.csv").string(), raw.num_frames()),
+          SmootherOptions(), draws);
+      motions.push_back(std::move(motion));
+      continue;
+    }
     motions.push_back(input.is_trajectory ? MotionFromTrajectoryCsv(input.path, name)
                                           : MotionFromVelocityCsv(input.path, name));
   }
   if (motions.empty())
     throw InputError("", "arguments",
-                     "nothing to evaluate: give --velocity, --trajectory or --ladder");
+                     "nothing to evaluate: give --velocity, --trajectory, --track or --ladder");
   std::optional<Weights> weights;
   if (!request.weights_path.empty()) weights = ReadWeightsFile(request.weights_path);
   EvaluationReport report = Evaluate(motions, request.options, expected, weights);

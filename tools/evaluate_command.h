@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "evaluator/evaluator.h"
+#include "tracker/smoother.h"
 
 namespace skiskill {
 
@@ -14,6 +15,10 @@ struct EvaluateInput {
   std::string path;
   bool is_trajectory = false;  // positions, differentiated; else velocities
   std::string name;            // default: the file's stem
+  // A track folder (velocity.csv, track_raw.csv, diagnostics.csv): its velocity.csv, with draws of
+  // its tracking noise (DrawNoiseOfTrack, default smoother options) for intervals; name: the
+  // folder's.
+  bool is_track_folder = false;
 };
 
 struct EvaluateRequest {
@@ -22,6 +27,7 @@ struct EvaluateRequest {
   std::vector<std::string> expected_order;  // optional (a ladder brings its own)
   std::string weights_path;                 // custom eq. 12 weights
   EvaluationOptions options;
+  NoiseDrawOptions noise;  // --track inputs' noise draws (the seed: NoiseSeed of the name)
 };
 
 // The ladder's skiers (true motion) first, then the inputs in order. When the inputs mix

@@ -1,6 +1,8 @@
 #include "tracker/smoother.h"
 
 #include <Eigen/Dense>
+#include <cmath>
+#include <random>
 #include <string>
 
 namespace skiskill {
@@ -60,6 +62,45 @@ void SmoothTrajectory(double dt, const Eigen::MatrixXd& q, const Eigen::MatrixXd
       (*q_dot_smooth)(i, d) = x_smooth[1];
     }
   }
+}
+
+bool NoiseDrawOptions::Check(std::string* why) const {
+  if (draws < 2) return *why = "at least 2 noise draws are needed", false;
+  if (!(se_scale > 0)) return *why = "se_scale must be positive", false;
+  return true;
+}
+
+std::uint64_t NoiseSeed(const std::string& name) {
+  std::uint64_t hash = 14695981039346656037ULL;
+  for (const char c : name) {
+    hash ^= static_cast<unsigned char>(c);
+    hash *= 1099511628211ULL;
+  }
+  return hash;
+}
+
+std::vector<Eigen::MatrixXd> DrawVelocityNoise(double dt_s, const Eigen::MatrixXd& sigma,
+                                               const std::vector<bool>& translation,
+                                               const SmootherOptions& options,
+                                               const NoiseDrawOptions& draw_options) {
+  const int n = static_cast<int>(sigma.rows()), dofs = static_cast<int>(sigma.cols());
+  std::vector<Eigen::MatrixXd> draws;
+  if (n < 2) return draws;
+  // Box-Muller on a 64-bit Mersenne twister: the same draws on every platform.
+  std::mt19937_64 random(draw_options.seed);
+  auto uniform = [&] { return (static_cast<double>(random() >> 11) + 0.5) * 0x1.0p-53; };
+  auto normal = [&] {
+    return std::sqrt(-2 * std::log(uniform())) * std::cos(2 * M_PI * uniform());
+  };
+  for (int b = 0; b < draw_options.draws; ++b) {
+    Eigen::MatrixXd e = Eigen::MatrixXd::Zero(n, dofs), e_smooth, e_dot;
+    for (int i = 1; i < n; ++i) {
+      for (int d = 0; d < dofs; ++d) e(i, d) = normal() * draw_options.se_scale * sigma(i, d);
+    }
+    SmoothTrajectory(dt_s, e, sigma, translation, options, &e_smooth, &e_dot);
+    draws.push_back(std::move(e_dot));
+  }
+  return draws;
 }
 
 }  // namespace skiskill

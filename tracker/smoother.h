@@ -4,6 +4,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
+#include <string>
 #include <vector>
 
 namespace skiskill {
@@ -23,5 +25,33 @@ struct SmootherOptions {
 void SmoothTrajectory(double dt_s, const Eigen::MatrixXd& q, const Eigen::MatrixXd& sigma,
                       const std::vector<bool>& translation, const SmootherOptions& options,
                       Eigen::MatrixXd* q_smooth, Eigen::MatrixXd* q_dot_smooth);
+
+// The tracking noise of one track, as the evaluator's intervals need it (issue #14): white noise
+// of se_scale x the solve's standard error per frame and DOF. The solve's standard errors are too
+// small (results/error_budget); se_scale was measured on the smoothness knob ladder (seed as
+// committed, 30 fps) against the truth: the median over its 5 skiers and 11 evaluated DOFs of the
+// raw track's frame-to-frame error, std(diff(q_raw - q_true)) / sqrt(2), over the RMS standard
+// error (per DOF 1.0-2.7; results/score_intervals). The raw track's residual around its smoothing
+// cannot give the level: the smoother passes nearly all of the noise (knee: residual 0.0005 rad
+// against a frame-to-frame error of 0.0028), and what it does remove is as much true tremor.
+struct NoiseDrawOptions {
+  int draws = 200;         // noise draws per track
+  std::uint64_t seed = 1;  // of the draws (NoiseSeed of the skier's name, for a reproducible run)
+  double se_scale = 1.3;   // noise standard deviation / the solve's standard error, unitless
+
+  bool Check(std::string* why) const;
+};
+
+// Each frames x DOFs: the smoothed velocity of one draw of the noise (none at frame 0, the given
+// pose), a sample of the error the noise leaves in the smoothed velocity (m/s, rad/s). sigma,
+// translation and options as for SmoothTrajectory, which is linear in q: the draws are the
+// smoothed noise alone. Deterministic for a given seed.
+std::vector<Eigen::MatrixXd> DrawVelocityNoise(double dt_s, const Eigen::MatrixXd& sigma,
+                                               const std::vector<bool>& translation,
+                                               const SmootherOptions& options,
+                                               const NoiseDrawOptions& draw_options);
+
+// A seed from a name (FNV-1a): each skier's draws differ, and repeat from run to run.
+std::uint64_t NoiseSeed(const std::string& name);
 
 }  // namespace skiskill

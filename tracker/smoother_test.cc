@@ -48,3 +48,37 @@ TEST_CASE("with exact measurements the smoother returns them", "[tracker]") {
   CHECK((smooth - q).cwiseAbs().maxCoeff() < 1e-6);
   CHECK(velocity(n / 2, 0) == Approx(0.5).margin(1e-3));
 }
+
+TEST_CASE("tracker/noise_draws_carry_the_noise_through_the_smoother", "[tracker]") {
+  // White noise of 0.006 rad measured with a claimed standard error of 0.002 (3x too small, as
+  // issue #14 found) and se_scale 3: the draws' velocity error has the variance of the smoothed
+  // velocity's real error within 10%, and repeats for a seed.
+  const int n = 180;
+  const double dt = 1 / 30.0;
+  const Eigen::MatrixXd sigma = Eigen::MatrixXd::Constant(n, 1, 0.002);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0, 0.006);
+  SmootherOptions options;
+  NoiseDrawOptions draws;
+  draws.se_scale = 3;
+  const std::vector<Eigen::MatrixXd> found = DrawVelocityNoise(dt, sigma, {false}, options, draws);
+  REQUIRE(found.size() == 200);
+  double real_variance = 0, drawn_variance = 0;
+  for (int r = 0; r < 200; ++r) {
+    Eigen::MatrixXd e(n, 1), smooth, velocity;
+    for (int i = 0; i < n; ++i) e(i, 0) = i > 0 ? noise(rng) : 0;
+    SmoothTrajectory(dt, e, sigma, {false}, options, &smooth, &velocity);
+    real_variance += velocity.squaredNorm() / n / 200;
+  }
+  for (const Eigen::MatrixXd& draw : found) drawn_variance += draw.squaredNorm() / n / found.size();
+  CHECK(drawn_variance == Approx(real_variance).epsilon(0.1));
+  // The smoother, trusting 0.002, follows the noise: its velocity error (0.18 rad/s) lies between
+  // that of central differences, 0.006 / dt / sqrt(2) = 0.127, and of frame-to-frame
+  // differences, 0.006 sqrt(2) / dt = 0.255.
+  CHECK(std::sqrt(drawn_variance) > 0.127);
+  CHECK(std::sqrt(drawn_variance) < 0.255);
+  CHECK(DrawVelocityNoise(dt, sigma, {false}, options, draws)[17] == found[17]);
+  draws.seed = NoiseSeed("expert_a");
+  CHECK(DrawVelocityNoise(dt, sigma, {false}, options, draws)[17] != found[17]);
+  CHECK(NoiseSeed("expert_a") != NoiseSeed("expert_b"));
+}

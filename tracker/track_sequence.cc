@@ -1,9 +1,11 @@
 #include "tracker/track_sequence.h"
 
 #include <chrono>
+#include <cmath>
 #include <sstream>
 
 #include "common/error.h"
+#include "common/files.h"
 
 namespace skiskill {
 
@@ -109,6 +111,65 @@ std::string DiagnosticsCsv(const std::vector<FrameSummary>& frames) {
     out << "\n";
   }
   return out.str();
+}
+
+Eigen::MatrixXd ReadStandardErrors(const std::string& path, int frames) {
+  std::istringstream in(ReadFileOrThrow(path));
+  auto split = [](const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream stream(line);
+    std::string cell;
+    while (std::getline(stream, cell, ',')) cells.push_back(cell);
+    return cells;
+  };
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> header = split(line);
+  std::vector<size_t> columns;
+  for (std::string_view name : kDofNames) {
+    const auto it = std::find(header.begin(), header.end(), "se." + std::string(name));
+    if (it == header.end()) throw InputError(path, "line 1", "no column se." + std::string(name));
+    columns.push_back(it - header.begin());
+  }
+  Eigen::MatrixXd errors(frames, kNumDofs);
+  for (int i = 0; i < frames; ++i) {
+    const std::string where = "line " + std::to_string(i + 2);
+    if (!std::getline(in, line))
+      throw InputError(path, where, "fewer rows than the " + std::to_string(frames) + " frames");
+    const std::vector<std::string> cells = split(line);
+    for (int d = 0; d < kNumDofs; ++d) {
+      const size_t column = columns[d];
+      char* end = nullptr;
+      const double value = column < cells.size() ? std::strtod(cells[column].c_str(), &end) : -1;
+      if (column >= cells.size() || end == cells[column].c_str() || *end != '\0' ||
+          !std::isfinite(value) || value < 0) {
+        throw InputError(path, where,
+                         "se." + std::string(kDofNames[d]) + " is not a finite number >= 0");
+      }
+      errors(i, d) = value;
+    }
+  }
+  return errors;
+}
+
+Eigen::MatrixXd StandardErrors(const std::vector<FrameSummary>& summaries, int frames) {
+  Eigen::MatrixXd errors(frames, kNumDofs);
+  for (int i = 0; i < frames; ++i) {
+    for (int d = 0; d < kNumDofs; ++d) errors(i, d) = summaries[i].standard_error[d];
+  }
+  return errors;
+}
+
+std::vector<Eigen::MatrixXd> DrawNoiseOfTrack(const Trajectory& raw,
+                                              const Eigen::MatrixXd& standard_errors,
+                                              const SmootherOptions& smoother,
+                                              const NoiseDrawOptions& options) {
+  const int n = raw.num_frames();
+  if (n < 2) return {};
+  std::vector<bool> translation(kNumDofs);
+  for (int d = 0; d < kNumDofs; ++d) translation[d] = IsTranslationDof(d);
+  const double dt = (raw.t_s.back() - raw.t_s.front()) / (n - 1);
+  return DrawVelocityNoise(dt, standard_errors, translation, smoother, options);
 }
 
 }  // namespace skiskill

@@ -32,5 +32,18 @@ TrackResult TrackFrames(const BodyModel& model, FrameSource* source, const DofVe
 
 // diagnostics.csv: frame, t, status, points, anchors, residual, condition, ms, then se.<DOF>.
 std::string DiagnosticsCsv(const std::vector<FrameSummary>& frames);
+// The se.<DOF> columns of a diagnostics.csv (frames x kNumDofs, kDofNames order), its first
+// `frames` rows (the frames tracked: a lost frame's row is last). Throws InputError naming the file
+// and line for a missing column, a short file or a value that is not a finite number >= 0.
+Eigen::MatrixXd ReadStandardErrors(const std::string& path, int frames);
+// The same from the frames' summaries (the first `frames`).
+Eigen::MatrixXd StandardErrors(const std::vector<FrameSummary>& summaries, int frames);
+
+// DrawVelocityNoise of a track: its raw solves' times (uniform), the solve's standard errors
+// (frames x kNumDofs) and the smoother options it was smoothed with. None under 2 frames.
+std::vector<Eigen::MatrixXd> DrawNoiseOfTrack(const Trajectory& raw,
+                                              const Eigen::MatrixXd& standard_errors,
+                                              const SmootherOptions& smoother,
+                                              const NoiseDrawOptions& options);
 
 }  // namespace skiskill

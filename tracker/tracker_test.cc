@@ -275,3 +275,22 @@ TEST_CASE("tracker/refining_a_hand_fit_off_sideways_against_the_silhouette_pulls
   CHECK(without > 0.03);  // brightness alone keeps the error the hand fit baked into the anchor
   CHECK(with < 0.5 * without);
 }
+
+TEST_CASE("tracker/standard_errors_read_back_from_diagnostics_csv", "[tracker]") {
+  std::vector<FrameSummary> frames(3);
+  for (int i = 0; i < 3; ++i) {
+    frames[i].frame = i;
+    frames[i].message = i == 1 ? "a message, with a comma" : "";
+    for (int d = 0; d < kNumDofs; ++d) frames[i].standard_error[d] = 0.001 * (i + 1) + 1e-5 * d;
+  }
+  const fs::path file =
+      fs::temp_directory_path() / ("skiskill_se_" + std::to_string(getpid()) + ".csv");
+  WriteFileAtomically(file, DiagnosticsCsv(frames));
+  const Eigen::MatrixXd read = ReadStandardErrors(file.string(), 3);
+  CHECK((read - StandardErrors(frames, 3)).cwiseAbs().maxCoeff() < 1e-10);
+  CHECK(read(2, 21) == Approx(0.003 + 21e-5).margin(1e-10));
+  CHECK_THROWS_WITH(ReadStandardErrors(file.string(), 4), Catch::Contains("line 5"));
+  WriteFileAtomically(file, "frame,se.trunk.tx\n0,0\n");
+  CHECK_THROWS_WITH(ReadStandardErrors(file.string(), 1), Catch::Contains("no column se.trunk.ty"));
+  fs::remove(file);
+}

@@ -1,0 +1,232 @@
+#include "evaluator/uncertainty.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/dof.h"
+#include "evaluator/signal.h"
+
+namespace skiskill {
+namespace {
+
+// Linear interpolation between order statistics (type 7) of sorted values, p in [0, 1].
+double Quantile(const std::vector<double>& sorted, double p) {
+  const double position = p * (static_cast<double>(sorted.size()) - 1);
+  const size_t below = static_cast<size_t>(std::floor(position));
+  const size_t above = std::min(below + 1, sorted.size() - 1);
+  return sorted[below] + (position - below) * (sorted[above] - sorted[below]);
+}
+
+// Sample covariance (population normalisation) of two series of equal length.
+double Covariance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return ((a.array() - a.mean()) * (b.array() - b.mean())).mean();
+}
+
+// What the noise adds to the scores' inputs.
+struct NoisePower {
+  // [motion][period]: E[S_k²] per harmonic k = 0 .. floor(n/2), the mean over the draws, and each
+  // draw's spectrum (a_k + i b_k) / 2.
+  std::array<std::vector<Eigen::VectorXd>, 11> power;
+  std::array<std::vector<std::vector<Eigen::VectorXcd>>, 11> spectra;
+  // Per leg pair: the noise's variance of right, of left, and their covariance.
+  std::array<std::array<double, 3>, 4> legs{};
+};
+
+NoisePower MeasureNoise(const std::vector<Eigen::MatrixXd>& draws,
+                        const std::vector<FramePeriod>& periods) {
+  NoisePower noise;
+  const double share = 1.0 / static_cast<double>(draws.size());
+  for (int m = 0; m < 11; ++m) {
+    const int column = DofIndexOrDie(kSmoothnessMotions[m]);
+    for (const FramePeriod& period : periods) {
+      Eigen::VectorXd power = Eigen::VectorXd::Zero(period.length / 2 + 1);
+      std::vector<Eigen::VectorXcd> spectra;
+      for (const Eigen::MatrixXd& draw : draws) {
+        spectra.push_back(HalfComplexSpectrum(draw.col(column).segment(period.start, period.length),
+                                              period.length / 2));
+        power += share * spectra.back().cwiseAbs2();
+      }
+      noise.power[m].push_back(power);
+      noise.spectra[m].push_back(std::move(spectra));
+    }
+  }
+  for (int i = 0; i < 4; ++i) {
+    const int right = DofIndexOrDie(kLegPairs[i].right), left = DofIndexOrDie(kLegPairs[i].left);
+    for (const Eigen::MatrixXd& draw : draws) {
+      const Eigen::VectorXd r = draw.col(right), l = draw.col(left);
+      noise.legs[i][0] += share * Covariance(r, r);
+      noise.legs[i][1] += share * Covariance(l, l);
+      noise.legs[i][2] += share * Covariance(r, l);
+    }
+  }
+  return noise;
+}
+
+std::optional<double> DebiasedLegs(const Eigen::MatrixXd& velocity, const NoisePower& noise,
+                                   int pair, double times) {
+  const std::array<double, 3>& n = noise.legs[pair];
+  return DebiasedCorrelation(velocity.col(DofIndexOrDie(kLegPairs[pair].right)),
+                             velocity.col(DofIndexOrDie(kLegPairs[pair].left)), times * n[0],
+                             times * n[1], times * n[2]);
+}
+
+// The de-biased amplitudes of a spectrum above the threshold (DebiasedMainComponentRatio's S'_k),
+// as a spectrum: each harmonic above it shrunk to that amplitude, its phase kept.
+Eigen::VectorXcd Shrunk(const Eigen::VectorXcd& spectrum, const Eigen::VectorXd& noise_power,
+                        int threshold, double gate) {
+  Eigen::VectorXcd shrunk = spectrum;
+  for (Eigen::Index k = threshold + 1; k < spectrum.size(); ++k) {
+    const double power = std::norm(spectrum[k]);
+    shrunk[k] *= power > gate * noise_power[k] && power > 0
+                     ? std::sqrt((power - noise_power[k]) / power)
+                     : 0.0;
+  }
+  return shrunk;
+}
+
+// *value less the median of the errors `of` picks (those not null), clamped to [lowest, 1].
+template <typename Pick>
+void TakeOffMedianError(std::optional<double>* value, const std::vector<ComponentScores>& errors,
+                        const Pick& of, double lowest) {
+  std::vector<double> picked;
+  for (const ComponentScores& e : errors) {
+    if (const std::optional<double> error = of(e)) picked.push_back(*error);
+  }
+  if (*value && !picked.empty()) *value = std::clamp(**value - MedianOf(picked), lowest, 1.0);
+}
+
+}  // namespace
+
+bool UncertaintyOptions::Check(std::string* why) const {
+  if (!(level > 0 && level < 1)) return *why = "interval level must lie in (0, 1)", false;
+  if (min_draws < 2) return *why = "at least 2 draws are needed", false;
+  if (!(noise_gate >= 1)) return *why = "noise_gate must be >= 1", false;
+  return true;
+}
+
+std::optional<double> DebiasedMainComponentRatio(const Eigen::VectorXd& spectrum,
+                                                 const Eigen::VectorXd& noise_power, int threshold,
+                                                 double gate) {
+  double main = 0, rest = 0;
+  for (Eigen::Index k = 1; k < spectrum.size(); ++k) {
+    if (k <= threshold) {
+      main += spectrum[k];
+    } else if (const double power = spectrum[k] * spectrum[k]; power > gate * noise_power[k]) {
+      rest += std::sqrt(std::max(0.0, power - noise_power[k]));
+    }
+  }
+  if (!(main > 0) || !std::isfinite(main + rest)) return std::nullopt;
+  return main / (main + rest);
+}
+
+std::optional<double> DebiasedCorrelation(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+                                          double noise_var_a, double noise_var_b,
+                                          double noise_cov_ab) {
+  if (a.size() != b.size() || a.size() < 2) return std::nullopt;
+  const double var_a = Covariance(a, a) - noise_var_a, var_b = Covariance(b, b) - noise_var_b;
+  if (!(var_a > 0 && var_b > 0)) return std::nullopt;
+  const double r = (Covariance(a, b) - noise_cov_ab) / std::sqrt(var_a * var_b);
+  if (!std::isfinite(r)) return std::nullopt;
+  return std::clamp(r, -1.0, 1.0);
+}
+
+std::optional<DebiasedComponents> DebiasComponents(const Eigen::MatrixXd& velocity,
+                                                   const std::vector<Eigen::MatrixXd>& noise_draws,
+                                                   const std::vector<FramePeriod>& periods,
+                                                   int harmonic_threshold,
+                                                   const UncertaintyOptions& options) {
+  if (static_cast<int>(noise_draws.size()) < options.min_draws || periods.empty())
+    return std::nullopt;
+  for (const Eigen::MatrixXd& draw : noise_draws) {
+    if (draw.rows() != velocity.rows() || draw.cols() != velocity.cols()) return std::nullopt;
+  }
+  const int draws = static_cast<int>(noise_draws.size());
+  const NoisePower noise = MeasureNoise(noise_draws, periods);
+  DebiasedComponents result;
+  result.errors.resize(draws);
+  for (int i = 0; i < 4; ++i) {
+    const std::optional<double> observed = DebiasedLegs(velocity, noise, i, 1);
+    result.observed.similarity[i] = observed;
+    if (!observed) continue;
+    for (int b = 0; b < draws; ++b) {
+      // Each draw holds the observed noise and a draw's more: twice the power to remove.
+      if (const auto drawn = DebiasedLegs(velocity + noise_draws[b], noise, i, 2))
+        result.errors[b].similarity[i] = *drawn - *observed;
+    }
+  }
+  for (int m = 0; m < 11; ++m) {
+    const int column = DofIndexOrDie(kSmoothnessMotions[m]);
+    double observed = 0;
+    Eigen::VectorXd drawn = Eigen::VectorXd::Zero(draws);
+    int counted = 0;
+    for (size_t p = 0; p < periods.size(); ++p) {
+      const Eigen::VectorXcd spectrum = HalfComplexSpectrum(
+          velocity.col(column).segment(periods[p].start, periods[p].length), periods[p].length / 2);
+      const Eigen::VectorXd& power = noise.power[m][p];
+      const std::optional<double> ratio = DebiasedMainComponentRatio(
+          spectrum.cwiseAbs(), power, harmonic_threshold, options.noise_gate);
+      if (!ratio) continue;
+      // The bootstrap's truth: the de-biased spectrum, whose eq. 11 is `ratio`.
+      const Eigen::VectorXcd truth =
+          Shrunk(spectrum, power, harmonic_threshold, options.noise_gate);
+      for (int b = 0; b < draws; ++b) {
+        drawn[b] += DebiasedMainComponentRatio((truth + noise.spectra[m][p][b]).cwiseAbs(), power,
+                                               harmonic_threshold, options.noise_gate)
+                        .value_or(*ratio);
+      }
+      observed += *ratio;
+      ++counted;
+    }
+    if (counted == 0) continue;
+    result.observed.smoothness[m] = observed / counted;
+    for (int b = 0; b < draws; ++b)
+      result.errors[b].smoothness[m] = (drawn[b] - observed) / counted;
+  }
+  // The median error is what de-biasing left of the bias: taken off too.
+  for (int i = 0; i < 4; ++i) {
+    TakeOffMedianError(
+        &result.observed.similarity[i], result.errors,
+        [i](const ComponentScores& e) { return e.similarity[i]; }, -1.0);
+  }
+  for (int m = 0; m < 11; ++m) {
+    TakeOffMedianError(
+        &result.observed.smoothness[m], result.errors,
+        [m](const ComponentScores& e) { return e.smoothness[m]; }, 0.0);
+  }
+  return result;
+}
+
+ScoreInterval BasicInterval(double estimate, std::vector<double> errors, double level) {
+  ScoreInterval interval{estimate, estimate, estimate};
+  if (errors.empty()) return interval;
+  std::sort(errors.begin(), errors.end());
+  const double median = Quantile(errors, 0.5);
+  interval.lower = estimate - (Quantile(errors, (1 + level) / 2) - median);
+  interval.upper = estimate - (Quantile(errors, (1 - level) / 2) - median);
+  return interval;
+}
+
+std::vector<double> ReflectedDraws(double estimate, const std::vector<double>& errors) {
+  if (errors.empty()) return {};
+  const double median = MedianOf(errors);
+  std::vector<double> values;
+  for (double error : errors) values.push_back(estimate - (error - median));
+  return values;
+}
+
+double MedianOf(std::vector<double> values) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end());
+  return Quantile(values, 0.5);
+}
+
+std::optional<double> OrderProbability(const std::vector<double>& better,
+                                       const std::vector<double>& worse) {
+  if (better.empty() || better.size() != worse.size()) return std::nullopt;
+  double kept = 0;
+  for (size_t i = 0; i < better.size(); ++i)
+    kept += better[i] > worse[i] ? 1 : better[i] == worse[i] ? 0.5 : 0;
+  return kept / static_cast<double>(better.size());
+}
+
+}  // namespace skiskill

@@ -1,0 +1,104 @@
+// The tracking noise in the scores (issue #14): eq. 7 and eq. 11 with the expected noise removed
+// (de-biased), and intervals and order probabilities from draws of the noise. The draws are data
+// (samples of the error of the velocity scored), made by whoever knows the tracker's noise; nothing
+// here knows the tracker. Definitions: evaluator/README.md, "Noise, de-biased scores and
+// intervals".
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace skiskill {
+
+struct UncertaintyOptions {
+  double level = 0.95;  // the intervals' nominal coverage, in (0, 1)
+  int min_draws = 20;   // fewer noise draws than this: no de-biased scores, no intervals
+  // A harmonic above the threshold keeps sqrt(S_k² − N_k) only when S_k² > gate x N_k (>= 1,
+  // unitless), else 0: with 1 it is plain power subtraction, which leaves a noise-only harmonic
+  // 37% of its amplitude on average; with 3, 9% (a noise-only harmonic passes 5% of the time),
+  // and it drops true harmonics weaker than about the noise (evaluator/README.md).
+  double noise_gate = 3;
+
+  bool Check(std::string* why) const;
+};
+
+// One period [start, start + length) of whole frames, as eq. 11 scores it.
+struct FramePeriod {
+  int start = 0;
+  int length = 0;
+};
+
+// Eq. 11 over one period with the noise's expected power taken from each harmonic above the
+// threshold: S'_k = sqrt(S_k² − N_k) for k > threshold where S_k² > gate x N_k, else 0 (S_k itself
+// at and below the threshold), ratio =
+// Σ_{k≤threshold} S_k / (Σ_{k≤threshold} S_k + Σ_{k>threshold} S'_k). `spectrum` is
+// HalfAmplitudeSpectrum (k = 0 .. floor(n/2)), `noise_power` N_k = E[S_k²] of the noise alone (the
+// same length). nullopt when the main components are all zero.
+std::optional<double> DebiasedMainComponentRatio(const Eigen::VectorXd& spectrum,
+                                                 const Eigen::VectorXd& noise_power,
+                                                 int threshold = 3, double gate = 1);
+
+// Eq. 7 with the noise's expected (co)variances removed: (c_ab − n_ab) / sqrt((v_a − n_a)(v_b −
+// n_b)), clamped to [−1, 1], where c, v are the sample (co)variances of a and b and n those of the
+// noise. nullopt when a variance less its noise is not positive (the noise explains all of it).
+std::optional<double> DebiasedCorrelation(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+                                          double noise_var_a, double noise_var_b,
+                                          double noise_cov_ab);
+
+// The components of the paper's scores: eq. 7 per kLegPairs, eq. 11 per kSmoothnessMotions
+// (mean over the periods).
+struct ComponentScores {
+  std::array<std::optional<double>, 4> similarity;
+  std::array<std::optional<double>, 11> smoothness;
+};
+
+struct DebiasedComponents {
+  // The velocity scored, the noise's expected share removed (DebiasedCorrelation,
+  // DebiasedMainComponentRatio with the draws' mean power) and then the median of `errors` (what
+  // the removal leaves of the bias, by the bootstrap).
+  ComponentScores observed;
+  // Per noise draw, the de-biased score's error in a world whose truth is known. Eq. 11: the truth
+  // is the observed spectrum with each harmonic above the threshold shrunk to its de-biased
+  // amplitude; a draw adds the noise draw's spectrum to it, is de-biased as the observation was,
+  // and the error is its ratio less the truth's. Eq. 7: the velocity plus the noise draw, de-biased
+  // for twice the power, less the observed de-biased correlation (basic bootstrap).
+  std::vector<ComponentScores> errors;
+};
+
+// `velocity` (frames x kNumDofs) and `noise_draws` (each the same shape: a sample of the error of
+// `velocity`, zero-mean). The noise's power per harmonic, motion and period (and its variances for
+// eq. 7) is the mean over the draws. Fewer than options.min_draws draws: nullopt.
+std::optional<DebiasedComponents> DebiasComponents(const Eigen::MatrixXd& velocity,
+                                                   const std::vector<Eigen::MatrixXd>& noise_draws,
+                                                   const std::vector<FramePeriod>& periods,
+                                                   int harmonic_threshold,
+                                                   const UncertaintyOptions& options);
+
+// An interval for the noise-free value of a score from draws of its estimate's error (the
+// bootstrap's errors, DebiasedComponents::errors combined by the score's weights): `estimate` less
+// the errors' quantiles at (1 ± level) / 2, each taken from their median (the estimate has been
+// corrected by the median already): [estimate − (q_hi − m), estimate − (q_lo − m)].
+struct ScoreInterval {
+  double estimate = 0;
+  double lower = 0;
+  double upper = 0;
+};
+ScoreInterval BasicInterval(double estimate, std::vector<double> errors, double level);
+
+// The values of a score the interval spans, one per error draw: estimate − (error − median). Empty
+// in, empty out.
+std::vector<double> ReflectedDraws(double estimate, const std::vector<double>& errors);
+
+// The share of draws i in which better[i] > worse[i] (ties count half): how likely an order is
+// right. The two vectors are paired by index (independent noise per skier); nullopt when empty or
+// of different lengths.
+std::optional<double> OrderProbability(const std::vector<double>& better,
+                                       const std::vector<double>& worse);
+
+// The median (type 7 quantile 0.5) of values; 0 when empty.
+double MedianOf(std::vector<double> values);
+
+}  // namespace skiskill

@@ -1,0 +1,182 @@
+#include "evaluator/uncertainty.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+
+#include "common/dof.h"
+#include "evaluator/evaluator.h"
+#include "evaluator/signal.h"
+
+using namespace skiskill;
+
+namespace {
+
+// One period of n samples: sin t + 0.5 cos 2t + 0.2 sin 5t (S = 0.5, 0.25, 0.1: eq. 11 = 0.75 /
+// 0.85).
+Eigen::VectorXd CleanPeriod(int n) {
+  Eigen::VectorXd x(n);
+  for (int j = 0; j < n; ++j) {
+    const double t = 2 * M_PI * j / n;
+    x[j] = std::sin(t) + 0.5 * std::cos(2 * t) + 0.2 * std::sin(5 * t);
+  }
+  return x;
+}
+
+Eigen::VectorXd WhiteNoise(int n, double sigma, std::mt19937_64* random) {
+  std::normal_distribution<double> normal(0, sigma);
+  Eigen::VectorXd e(n);
+  for (int j = 0; j < n; ++j) e[j] = normal(*random);
+  return e;
+}
+
+// A periodic skier: every DOF a few harmonics of a 48-sample period (trunk.ty the lateral sway
+// the period is found in), 4 periods at 30 fps; `jerk` the share of 5th and 7th harmonics.
+Eigen::MatrixXd SkierVelocity(double jerk) {
+  const int n = 192;
+  Eigen::MatrixXd v(n, kNumDofs);
+  for (int d = 0; d < kNumDofs; ++d) {
+    for (int j = 0; j < n; ++j) {
+      const double t = 2 * M_PI * j / 48;
+      v(j, d) = std::sin(t + 0.3 * d) + 0.3 * std::cos(2 * t + d) +
+                jerk * (std::sin(5 * t + 0.7 * d) + 0.5 * std::cos(7 * t));
+    }
+  }
+  return v;
+}
+
+SkierMotion MotionOf(const Eigen::MatrixXd& velocity) {
+  std::vector<double> t;
+  for (int i = 0; i < velocity.rows(); ++i) t.push_back(i / 30.0);
+  return MotionFromVelocity(t, velocity, "skier", "test");
+}
+
+}  // namespace
+
+TEST_CASE("evaluator/debiased_ratio_without_noise_is_the_papers", "[evaluator]") {
+  const Eigen::VectorXd x = CleanPeriod(48);
+  const Eigen::VectorXd spectrum = HalfAmplitudeSpectrum(x, 24);
+  const Eigen::VectorXd none = Eigen::VectorXd::Zero(25);
+  CHECK(*DebiasedMainComponentRatio(spectrum, none) == Approx(0.75 / 0.85).margin(1e-12));
+  CHECK(*DebiasedMainComponentRatio(spectrum, none) ==
+        Approx(*MainComponentRatio(x)).margin(1e-12));
+  // Power N_5 = 0.0064 taken from S_5 = 0.1: sqrt(0.01 - 0.0064) = 0.06, ratio 0.75 / 0.81.
+  Eigen::VectorXd noise = none;
+  noise[5] = 0.0064;
+  CHECK(*DebiasedMainComponentRatio(spectrum, noise) == Approx(0.75 / 0.81).margin(1e-12));
+  // The gate: S_5² = 0.01 is under 2 x 0.0064, so harmonic 5 counts 0.
+  CHECK(*DebiasedMainComponentRatio(spectrum, noise, 3, 2) == Approx(1.0).margin(1e-12));
+  // The main components are never touched: noise there changes nothing.
+  noise[2] = 1;
+  CHECK(*DebiasedMainComponentRatio(spectrum, noise) == Approx(0.75 / 0.81).margin(1e-12));
+  CHECK_FALSE(DebiasedMainComponentRatio(Eigen::VectorXd::Zero(25), none).has_value());
+}
+
+TEST_CASE("evaluator/debiased_ratio_recovers_the_clean_ratio_in_known_white_noise", "[evaluator]") {
+  // White noise of sigma over n samples: a_k and b_k have variance 2 sigma² / n, so
+  // N_k = E[S_k²] = sigma² / n for 0 < k < n / 2 (k = n / 2: twice that, a_k's variance 4
+  // sigma²/n).
+  const int n = 48, seeds = 400;
+  const double sigma = 0.02, clean = 0.75 / 0.85;
+  Eigen::VectorXd noise_power = Eigen::VectorXd::Constant(n / 2 + 1, sigma * sigma / n);
+  noise_power[n / 2] *= 2;
+  std::mt19937_64 random(3);
+  double paper = 0, debiased = 0, gated = 0;
+  for (int s = 0; s < seeds; ++s) {
+    const Eigen::VectorXd x = CleanPeriod(n) + WhiteNoise(n, sigma, &random);
+    const Eigen::VectorXd spectrum = HalfAmplitudeSpectrum(x, n / 2);
+    paper += *MainComponentRatio(x) / seeds;
+    debiased += *DebiasedMainComponentRatio(spectrum, noise_power) / seeds;
+    gated += *DebiasedMainComponentRatio(spectrum, noise_power, 3, 3) / seeds;
+  }
+  INFO("clean " << clean << ", paper " << paper << ", de-biased " << debiased << ", gated "
+                << gated);
+  // The noise (20 harmonics above the 3rd, each S about 0.886 sigma / sqrt(n) = 0.0026, a sum of
+  // 0.051 against 0.85) lowers the paper's ratio to about 0.75 / 0.90 = 0.833; power subtraction
+  // leaves 37% of each noise-only harmonic's amplitude (0.019: 0.864), the gate of 3 about 9%
+  // (0.005: 0.877).
+  CHECK(paper == Approx(0.833).margin(0.005));
+  CHECK(debiased == Approx(0.864).margin(0.006));
+  CHECK(gated == Approx(clean).margin(0.008));
+  CHECK(std::abs(gated - clean) < 0.25 * std::abs(paper - clean));
+}
+
+TEST_CASE("evaluator/debiased_correlation_removes_known_noise_variance", "[evaluator]") {
+  // a = s + e1, b = s + e2, var(s) = 0.5, var(e) = 0.25: Pearson 0.5 / 0.75; with the noise's
+  // (co)variances removed, 1.
+  const int n = 20000;
+  std::mt19937_64 random(5);
+  Eigen::VectorXd s(n);
+  for (int j = 0; j < n; ++j) s[j] = std::sin(2 * M_PI * j / 50.0);
+  const Eigen::VectorXd a = s + WhiteNoise(n, 0.5, &random), b = s + WhiteNoise(n, 0.5, &random);
+  CHECK(*PearsonCorrelation(a, b) == Approx(2.0 / 3).margin(0.02));
+  CHECK(*DebiasedCorrelation(a, b, 0.25, 0.25, 0) == Approx(1.0).margin(0.02));
+  // Noise that explains all the variance: undefined.
+  CHECK_FALSE(DebiasedCorrelation(a, b, 1.0, 0.25, 0).has_value());
+}
+
+TEST_CASE("evaluator/basic_interval_reflects_the_draws_quantiles", "[evaluator]") {
+  // Errors 0, 0.01, .., 1 (median 0.5; 2.5% and 97.5% quantiles 0.025 and 0.975) around a
+  // corrected estimate of 2: [2 - 0.475, 2 + 0.475]. Skewed errors reflect: at level 0.5 the
+  // quantiles of 0, 0.1, 0.2, 0.3, 10 are 0.1 and 0.3 about a median of 0.2: [-0.1, 0.1].
+  std::vector<double> errors;
+  for (int i = 0; i <= 100; ++i) errors.push_back(i / 100.0);
+  const ScoreInterval interval = BasicInterval(2, errors, 0.95);
+  CHECK(interval.estimate == 2);
+  CHECK(interval.lower == Approx(1.525).margin(1e-12));
+  CHECK(interval.upper == Approx(2.475).margin(1e-12));
+  const ScoreInterval reflected = BasicInterval(0, {0, 0.1, 0.2, 0.3, 10}, 0.5);
+  CHECK(reflected.lower == Approx(-0.1).margin(1e-12));
+  CHECK(reflected.upper == Approx(0.1).margin(1e-12));
+  const std::vector<double> values = ReflectedDraws(1, {0, 0.1, 0.5});  // median 0.1
+  REQUIRE(values.size() == 3);
+  CHECK(values[0] == Approx(1.1).margin(1e-12));
+  CHECK(values[2] == Approx(0.6).margin(1e-12));
+  CHECK(MedianOf({3, 1, 2, 10}) == Approx(2.5).margin(1e-12));
+}
+
+TEST_CASE("evaluator/order_probability_is_the_share_of_kept_orders", "[evaluator]") {
+  CHECK(*OrderProbability({1, 2, 3, 4}, {0, 3, 1, 4}) == Approx(0.625).margin(1e-12));
+  CHECK_FALSE(OrderProbability({}, {}).has_value());
+  CHECK_FALSE(OrderProbability({1}, {1, 2}).has_value());
+}
+
+TEST_CASE("evaluator/noise_draws_cover_similarity_and_shrink_the_smoothness_error", "[evaluator]") {
+  // White velocity noise of known sigma on a periodic skier, draws of the same noise, 120 seeds.
+  // Eq. 7: the 95% interval covers the noise-free similarity 88-99% of the time. Eq. 11: the
+  // de-biased smoothness errs by less than 15% of the paper's ratio's error on average; its
+  // interval covers the noise-free value far less often than 95% (14-48% here: what de-biasing
+  // leaves of the bias is larger than the scatter, evaluator/README.md), so no coverage is claimed.
+  for (const double jerk : {0.0, 0.15}) {
+    const Eigen::MatrixXd clean = SkierVelocity(jerk);
+    const SkierScores truth = ScoreSkier(MotionOf(clean), EvaluationOptions());
+    const int seeds = 120, draws = 100, n = static_cast<int>(clean.rows());
+    const double sigma = 0.05;
+    std::mt19937_64 random(11);
+    auto noise = [&] {
+      Eigen::MatrixXd e(n, kNumDofs);
+      for (int d = 0; d < kNumDofs; ++d) e.col(d) = WhiteNoise(n, sigma, &random);
+      return e;
+    };
+    int covered = 0;
+    double paper_error = 0, debiased_error = 0;
+    for (int s = 0; s < seeds; ++s) {
+      SkierMotion motion = MotionOf(clean + noise());
+      for (int b = 0; b < draws; ++b) motion.velocity_noise_draws.push_back(noise());
+      const SkierScores scores = ScoreSkier(motion, EvaluationOptions());
+      REQUIRE(scores.uncertainty);
+      const double true_similarity = PresetScore(truth, "similarity");
+      const ScoreInterval& interval = scores.uncertainty->interval[0];
+      covered += interval.lower <= true_similarity && true_similarity <= interval.upper;
+      const double true_smoothness = PresetScore(truth, "smoothness");
+      paper_error += std::abs(PresetScore(scores, "smoothness") - true_smoothness) / seeds;
+      debiased_error += std::abs(scores.uncertainty->debiased_score[1] - true_smoothness) / seeds;
+    }
+    INFO("jerk " << jerk << ": similarity covered " << covered << " of " << seeds
+                 << "; mean |error| of smoothness: paper " << paper_error << ", de-biased "
+                 << debiased_error);
+    CHECK(covered >= 0.88 * seeds);
+    CHECK(covered <= 0.99 * seeds);
+    CHECK(debiased_error < 0.15 * paper_error);
+  }
+}

@@ -1,0 +1,76 @@
+#!/usr/bin/python3
+"""Tracks the ladders that measure the calibration of the score intervals (issue #14, item 4).
+
+Each (ladder, seed offset, fps) is a copy of a committed ladder whose scenarios have `seed` raised
+by the offset and `fps` set, tracked from pixels by `skiskill run --no-figures` (noise-free frames,
+perfect first pose, as the committed scenarios are). The runs are left in OUT/<ladder>_s<offset>_f<fps>
+for tools/score_intervals.py. Deterministic: the scenarios' seeds are fixed.
+
+usage: score_interval_runs.py SKISKILL OUT [--sets ladder:offset:fps ...]
+"""
+import argparse
+import os
+import re
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+LADDERS = {
+    "paper": "scenarios/paper",
+    "smoothness": "scenarios/knobs/smoothness",
+    "stance": "scenarios/knobs/stance",
+    "symmetry": "scenarios/knobs/symmetry",
+    "trunk": "scenarios/knobs/trunk",
+}
+DEFAULT_SETS = [
+    "smoothness:0:30",  # the tuning set (the only one the method was looked at on)
+    "paper:0:30", "paper:1000:30", "paper:2000:15", "paper:3000:60",
+    "stance:0:30", "symmetry:0:30", "trunk:0:30",
+    "smoothness:1000:30", "symmetry:1000:15", "trunk:1000:60",
+]
+
+
+def make_ladder(ladder, offset, fps, folder):
+    src = os.path.join(ROOT, LADDERS[ladder])
+    os.makedirs(folder, exist_ok=True)
+    for name in sorted(os.listdir(src)):
+        if not name.endswith(".yaml"):
+            continue
+        text = open(os.path.join(src, name)).read()
+        if name != "ladder.yaml":
+            seed = re.search(r"^seed: *(\d+)", text, re.M)
+            text = re.sub(r"^seed: *\d+", "seed: %d" % (int(seed.group(1)) + offset), text,
+                          flags=re.M)
+            text = re.sub(r"^fps: *[0-9.]+", "fps: %s" % fps, text, flags=re.M)
+            # Band-limited noise must stay below the frames' Nyquist frequency (scenarios/README).
+            top = 0.45 * float(fps)
+            text = re.sub(r"high_hz: *([0-9.]+)",
+                          lambda m: "high_hz: %g" % min(float(m.group(1)), top), text)
+            text = re.sub(r"low_hz: *([0-9.]+)",
+                          lambda m: "low_hz: %g" % min(float(m.group(1)), 0.5 * top), text)
+        with open(os.path.join(folder, name), "w") as f:
+            f.write(text)
+    return os.path.join(folder, "ladder.yaml")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("skiskill")
+    parser.add_argument("out")
+    parser.add_argument("--sets", nargs="*", default=DEFAULT_SETS)
+    args = parser.parse_args()
+    for spec in args.sets:
+        ladder, offset, fps = spec.split(":")
+        tag = "%s_s%s_f%s" % (ladder, offset, fps)
+        run_dir = os.path.join(args.out, tag)
+        if os.path.exists(os.path.join(run_dir, "report.json")):
+            continue
+        ladder_path = make_ladder(ladder, int(offset), fps, os.path.join(args.out, "ladders", tag))
+        print("tracking", tag, flush=True)
+        subprocess.run([args.skiskill, "run", ladder_path, "--out", run_dir, "--no-figures",
+                        "--force"], check=False, stdout=subprocess.DEVNULL)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

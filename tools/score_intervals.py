@@ -1,0 +1,158 @@
+#!/usr/bin/python3
+"""Calibration of the score intervals and de-biased scores (issue #14, items 3 and 4).
+
+For every run folder made by tools/score_interval_runs.py (each a `skiskill run` of one ladder at
+one seed offset and frame rate), re-scores the tracked skiers with
+`skiskill evaluate --track skiers/NAME ...` (the tracked velocity, noise draws from the solve's
+standard errors: evaluator/README.md) and compares with the truth's scores in the run's
+report.json. Writes OUT/skier_runs.csv (one row per skier-run and preset: truth, paper's tracked
+score, de-biased, interval, covered), OUT/coverage.csv (per preset and set: n, coverage),
+OUT/summary.txt and OUT/score_intervals.png. The tuning set (smoothness_s0_f30, the only one the
+noise scale was measured on) is reported apart from the held-out sets.
+
+usage: score_intervals.py SKISKILL RUNS OUT [--gate G] [--se-scale S]
+"""
+import argparse
+import csv
+import json
+import os
+import subprocess
+import sys
+
+PRESETS = ["similarity", "smoothness", "combined"]
+TUNING = {"smoothness_s0_f30"}
+
+
+def evaluate(skiskill, run_dir, names, extra):
+    command = [skiskill, "evaluate"]
+    for name in names:
+        command += ["--track", os.path.join(run_dir, "skiers", name)]
+    out = subprocess.run(command + extra, check=True, capture_output=True, text=True).stdout
+    return json.loads(out)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("skiskill")
+    parser.add_argument("runs")
+    parser.add_argument("out")
+    parser.add_argument("--gate", type=float)
+    parser.add_argument("--se-scale", type=float)
+    parser.add_argument("--no-figure", action="store_true")
+    args = parser.parse_args()
+    extra = []
+    if args.gate is not None:
+        extra += ["--noise-gate", str(args.gate)]
+    if args.se_scale is not None:
+        extra += ["--noise-se-scale", str(args.se_scale)]
+    rows, orders = [], []
+    for tag in sorted(os.listdir(args.runs)):
+        report_path = os.path.join(args.runs, tag, "report.json")
+        if not os.path.exists(report_path):
+            continue
+        report = json.load(open(report_path))
+        truth = {s["name"]: s for s in report["truth"]["skiers"]}
+        names = [s["name"] for s in report["skiers"]]
+        scored = evaluate(args.skiskill, os.path.join(args.runs, tag), names, extra)
+        for s in scored["skiers"]:
+            for preset in PRESETS:
+                interval = s["intervals"]["scores"][preset]
+                true = truth[s["name"]]["scores"][preset]
+                rows.append({
+                    "set": "tuning" if tag in TUNING else "held_out", "run": tag,
+                    "skier": s["name"], "preset": preset, "truth": true,
+                    "tracked": s["scores"][preset], "debiased": interval["estimate"],
+                    "lower": interval["lower"], "upper": interval["upper"],
+                    "covered": int(interval["lower"] <= true <= interval["upper"]),
+                })
+        truth_rank = report["truth"]["ranking"]
+        for preset, pairs in scored.get("order_probability", {}).items():
+            order = truth_rank[preset]
+            for pair in pairs:
+                right = order.index(pair["better"]) < order.index(pair["worse"])
+                orders.append({"run": tag, "preset": preset, "better": pair["better"],
+                               "worse": pair["worse"], "probability": pair["probability"],
+                               "right_in_truth": int(right)})
+    os.makedirs(args.out, exist_ok=True)
+    with open(os.path.join(args.out, "skier_runs.csv"), "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        writer.writeheader()
+        writer.writerows(rows)
+    with open(os.path.join(args.out, "order_probability.csv"), "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(orders[0].keys()))
+        writer.writeheader()
+        writer.writerows(orders)
+    lines = ["noise gate %s, se scale %s (defaults when '-')" %
+             (args.gate if args.gate is not None else "-",
+              args.se_scale if args.se_scale is not None else "-"), ""]
+    lines.append("| set | preset | skier-runs | coverage | mean abs error tracked | "
+                 "mean abs error de-biased | max abs error de-biased | mean width |")
+    lines.append("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    coverage_rows = []
+    for group in ["tuning", "held_out"]:
+        for preset in PRESETS:
+            sel = [r for r in rows if r["set"] == group and r["preset"] == preset]
+            if not sel:
+                continue
+            n = len(sel)
+            cov = sum(r["covered"] for r in sel) / n
+            e_tr = sum(abs(r["tracked"] - r["truth"]) for r in sel) / n
+            e_db = sum(abs(r["debiased"] - r["truth"]) for r in sel) / n
+            m_db = max(abs(r["debiased"] - r["truth"]) for r in sel)
+            width = sum(r["upper"] - r["lower"] for r in sel) / n
+            coverage_rows.append({"set": group, "preset": preset, "n": n, "coverage": cov,
+                                  "mean_abs_error_tracked": e_tr, "mean_abs_error_debiased": e_db,
+                                  "max_abs_error_debiased": m_db, "mean_width": width})
+            lines.append("| %s | %s | %d | %.1f%% | %.4f | %.4f | %.4f | %.4f |" %
+                         (group, preset, n, 100 * cov, e_tr, e_db, m_db, width))
+    with open(os.path.join(args.out, "coverage.csv"), "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(coverage_rows[0].keys()))
+        writer.writeheader()
+        writer.writerows(coverage_rows)
+    held = [o for o in orders if o["run"] not in TUNING]
+    if held:
+        right = [o for o in held if o["right_in_truth"]]
+        lines.append("")
+        lines.append("neighbour orders (held out): %d pairs, %d right in the truth; mean stated "
+                     "probability %.3f, share right %.3f" %
+                     (len(held), len(right), sum(o["probability"] for o in held) / len(held),
+                      len(right) / len(held)))
+    lines.append("")
+    lines.append("| run | skier | preset | truth | tracked | de-biased | interval |")
+    lines.append("| --- | --- | --- | --- | --- | --- | --- |")
+    for r in rows:
+        lines.append("| %s | %s | %s | %.3f | %.3f | %.3f | [%.3f, %.3f]%s |" %
+                     (r["run"], r["skier"], r["preset"], r["truth"], r["tracked"], r["debiased"],
+                      r["lower"], r["upper"], "" if r["covered"] else " miss"))
+    open(os.path.join(args.out, "summary.txt"), "w").write("\n".join(lines) + "\n")
+    print("\n".join(lines[:12]))
+    if not args.no_figure:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fig, axes = plt.subplots(1, 3, figsize=(12, 4))
+        for ax, preset in zip(axes, PRESETS):
+            sel = [r for r in rows if r["preset"] == preset]
+            for key, color, label in [("tracked", "tab:orange", "paper's, from pixels"),
+                                      ("debiased", "tab:blue", "de-biased, 95% interval")]:
+                xs = [r["truth"] for r in sel]
+                ys = [r[key] for r in sel]
+                if key == "debiased":
+                    ax.errorbar(xs, ys, yerr=[[r["debiased"] - r["lower"] for r in sel],
+                                              [r["upper"] - r["debiased"] for r in sel]],
+                                fmt="o", ms=3, color=color, label=label, elinewidth=0.8)
+                else:
+                    ax.plot(xs, ys, "x", ms=4, color=color, label=label)
+            lo = min(min(r["truth"], r["lower"]) for r in sel) - 0.02
+            ax.plot([lo, 1.01], [lo, 1.01], "k-", lw=0.6)
+            ax.set_title(preset)
+            ax.set_xlabel("score from the truth")
+        axes[0].set_ylabel("score from pixels")
+        axes[0].legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(os.path.join(args.out, "score_intervals.png"), dpi=90)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
