@@ -119,7 +119,34 @@ def bars_and_lines(out):
     ax.set_title("Scores per preset (tracked)")
     fig.tight_layout()
     figures.append(("Scores per preset (paper Fig. 18)", save(fig, out, "scores.png")))
+    if all("intervals" in s for s in report["skiers"]):
+        figures.append(score_intervals_figure(out, report, truth_by_name))
     return figures
+
+
+def score_intervals_figure(out, report, truth_by_name):
+    """The eq. 12 presets per skier: the paper's value from pixels, the de-biased value with its 95%
+    interval (evaluator/README.md) and the truth's value."""
+    presets = list(report["skiers"][0]["intervals"]["scores"].keys())
+    fig, axes = plt.subplots(1, len(presets), figsize=(4 * len(presets), 3.5))
+    for ax, preset in zip(axes, presets):
+        for i, s in enumerate(report["skiers"]):
+            interval = s["intervals"]["scores"][preset]
+            ax.errorbar([i + 0.1], [interval["estimate"]],
+                        yerr=[[interval["estimate"] - interval["lower"]],
+                              [interval["upper"] - interval["estimate"]]],
+                        fmt="o", color="tab:blue", capsize=3, label="de-biased, 95%" if i == 0 else None)
+            ax.plot([i - 0.1], [s["scores"][preset]], "x", color="tab:orange",
+                    label="paper's (eq. 12)" if i == 0 else None)
+            ax.plot([i], [truth_by_name[s["name"]]["scores"][preset]], "_", ms=14, color="k",
+                    label="truth" if i == 0 else None)
+        ax.set_xticks(range(len(report["skiers"])))
+        ax.set_xticklabels([s["name"] for s in report["skiers"]], rotation=30, ha="right")
+        ax.set_title(preset)
+    axes[0].set_ylabel("score")
+    axes[0].legend(fontsize=7)
+    fig.tight_layout()
+    return ("Scores with 95% intervals from the tracking noise", save(fig, out, "score_intervals.png"))
 
 
 def tracked_vs_true(out, name):
@@ -192,9 +219,19 @@ def write_html(out, report, figures):
     score_rows = []
     for s in report["skiers"]:
         t = next(x for x in report["truth"]["skiers"] if x["name"] == s["name"])
+        def interval(k):
+            if "intervals" not in s:
+                return ""
+            i = s["intervals"]["scores"][k]
+            return "<br>de-biased %.3f [%.3f, %.3f]" % (i["estimate"], i["lower"], i["upper"])
         score_rows.append("<tr><td>%s</td>%s</tr>" % (html.escape(s["name"]), "".join(
-            "<td>%.3f <span class='true'>(%.3f)</span></td>" % (s["scores"][k], t["scores"][k])
+            "<td>%.3f <span class='true'>(%.3f)</span>%s</td>" % (s["scores"][k], t["scores"][k],
+                                                                  interval(k))
             for k in ["similarity", "smoothness", "combined"])))
+    for preset, pairs in report.get("order_probability", {}).items():
+        score_rows.append("<tr><td colspan='4'>%s: %s</td></tr>" % (html.escape(preset), ", ".join(
+            "P(%s above %s) = %.2f" % (html.escape(p["better"]), html.escape(p["worse"]),
+                                       p["probability"]) for p in pairs)))
     def number(value, form, scale=1.0):
         return "&ndash;" if value is None else form % (value * scale)
 
