@@ -121,6 +121,11 @@ std::optional<ScoreUncertainty> UncertaintyOf(const SkierMotion& motion,
       errors.push_back(total(error, kIntervalPresets[p]));
     u.debiased_score[p] = total(components->observed, kIntervalPresets[p]);
     u.interval[p] = BasicInterval(u.debiased_score[p], errors, options.uncertainty.level);
+    u.interval_with_model_error[p] = WithModelError(
+        u.interval[p], options.uncertainty.model_error_sd[p], options.uncertainty.level);
+    // Each of the three presets is at most 1 (a correlation, a ratio, their weighted mean).
+    for (ScoreInterval* interval : {&u.interval[p], &u.interval_with_model_error[p]})
+      interval->upper = std::min(interval->upper, 1.0);
     u.reflected_draws[p] = ReflectedDraws(u.debiased_score[p], errors);
   }
   return u;
@@ -583,6 +588,7 @@ EvaluationReport Evaluate(const std::vector<SkierMotion>& motions, const Evaluat
   }
   report.custom_weights = custom_weights;
   report.interval_level = options.uncertainty.level;
+  report.interval_model_error_sd = options.uncertainty.model_error_sd;
   std::vector<std::string> presets(kPresetNames.begin(), kPresetNames.end());
   if (custom_weights) presets.push_back("custom");
   for (const std::string& preset : presets) {
@@ -703,7 +709,7 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
     skier["criteria"] = criteria;
     if (s.uncertainty) {
       const ScoreUncertainty& u = *s.uncertainty;
-      Json debiased_similarity, debiased_smoothness, debiased_scores, intervals;
+      Json debiased_similarity, debiased_smoothness, debiased_scores, intervals, model_error;
       for (int i = 0; i < 4; ++i)
         debiased_similarity[std::string(kLegPairs[i].motion)] = Nullable(u.debiased.similarity[i]);
       for (int m = 0; m < 11; ++m) {
@@ -713,9 +719,13 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
       for (size_t p = 0; p < kIntervalPresets.size(); ++p) {
         const std::string preset(kIntervalPresets[p]);
         debiased_scores[preset] = Nullable(u.debiased_score[p]);
-        intervals[preset] = {{"estimate", Nullable(u.interval[p].estimate)},
-                             {"lower", Nullable(u.interval[p].lower)},
-                             {"upper", Nullable(u.interval[p].upper)}};
+        intervals[preset] = {
+            {"estimate", Nullable(u.interval[p].estimate)},
+            {"lower", Nullable(u.interval[p].lower)},
+            {"upper", Nullable(u.interval[p].upper)},
+            {"lower_with_model_error", Nullable(u.interval_with_model_error[p].lower)},
+            {"upper_with_model_error", Nullable(u.interval_with_model_error[p].upper)}};
+        model_error[preset] = report.interval_model_error_sd[p];
       }
       skier["debiased"] = {{"similarity", debiased_similarity},
                            {"smoothness", debiased_smoothness},
@@ -723,6 +733,7 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
       skier["intervals"] = {{"level", report.interval_level},
                             {"draws", u.draws},
                             {"method", "basic bootstrap of the de-biased score over noise draws"},
+                            {"model_error_sd", model_error},
                             {"scores", intervals}};
     }
     skier["warnings"] = s.warnings;

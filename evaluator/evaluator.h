@@ -98,7 +98,8 @@ struct ScoreUncertainty {
   ComponentScores debiased;  // eq. 7 and eq. 11 with the noise's expected share removed
   // kIntervalPresets order: eq. 12 of the de-biased components, and its interval.
   std::array<double, 3> debiased_score{};
-  std::array<ScoreInterval, 3> interval;
+  std::array<ScoreInterval, 3> interval;                   // the noise draws alone
+  std::array<ScoreInterval, 3> interval_with_model_error;  // UncertaintyOptions::model_error_sd
   std::array<std::vector<double>, 3> reflected_draws;  // ReflectedDraws, for order probabilities
 };
 
@@ -186,7 +187,8 @@ struct EvaluationReport {
     double probability = 0;
   };
   std::vector<std::pair<std::string, std::vector<NeighbourOrder>>> order_probability;
-  double interval_level = 0.95;  // EvaluationOptions::uncertainty.level
+  double interval_level = 0.95;                     // EvaluationOptions::uncertainty.level
+  std::array<double, 3> interval_model_error_sd{};  // EvaluationOptions::uncertainty's
 };
 
 // Scores every skier, ranks by each preset (and custom weights; RankByScore: a non-finite score

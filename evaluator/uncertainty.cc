@@ -101,6 +101,9 @@ bool UncertaintyOptions::Check(std::string* why) const {
   if (!(level > 0 && level < 1)) return *why = "interval level must lie in (0, 1)", false;
   if (min_draws < 2) return *why = "at least 2 draws are needed", false;
   if (!(noise_gate >= 1)) return *why = "noise_gate must be >= 1", false;
+  for (double sd : model_error_sd) {
+    if (!(sd >= 0)) return *why = "model_error_sd must be >= 0", false;
+  }
   return true;
 }
 
@@ -204,6 +207,20 @@ ScoreInterval BasicInterval(double estimate, std::vector<double> errors, double 
   interval.lower = estimate - (Quantile(errors, (1 + level) / 2) - median);
   interval.upper = estimate - (Quantile(errors, (1 - level) / 2) - median);
   return interval;
+}
+
+ScoreInterval WithModelError(const ScoreInterval& interval, double sd, double level) {
+  // The normal quantile by bisection on Phi(z) = (1 + level) / 2.
+  double low = 0, high = 10;
+  for (int i = 0; i < 100; ++i) {
+    const double z = (low + high) / 2;
+    (0.5 * std::erfc(-z / std::sqrt(2.0)) < (1 + level) / 2 ? low : high) = z;
+  }
+  const double z_sd = (low + high) / 2 * sd;
+  ScoreInterval widened = interval;
+  widened.lower = interval.estimate - std::hypot(interval.estimate - interval.lower, z_sd);
+  widened.upper = interval.estimate + std::hypot(interval.upper - interval.estimate, z_sd);
+  return widened;
 }
 
 std::vector<double> ReflectedDraws(double estimate, const std::vector<double>& errors) {

@@ -21,6 +21,12 @@ struct UncertaintyOptions {
   // 37% of its amplitude on average; with 3, 9% (a noise-only harmonic passes 5% of the time),
   // and it drops true harmonics weaker than about the noise (evaluator/README.md).
   double noise_gate = 3;
+  // What the noise draws cannot show: the de-biased score's own error (non-white tracking error,
+  // attenuation of true motion), a standard deviation per kIntervalPresets entry (similarity,
+  // smoothness, combined), added in quadrature to each side of the noise's interval. Measured on
+  // the tuning set only (the smoothness knob ladder, 30 fps, committed seeds): the RMS error of
+  // the de-biased score against the truth's (results/score_intervals). Zeros: the noise alone.
+  std::array<double, 3> model_error_sd = {0.015, 0.023, 0.020};
 
   bool Check(std::string* why) const;
 };
@@ -87,6 +93,10 @@ struct ScoreInterval {
   double upper = 0;
 };
 ScoreInterval BasicInterval(double estimate, std::vector<double> errors, double level);
+
+// `interval` widened by a model error of standard deviation `sd`: each side's half-width h becomes
+// sqrt(h² + (z sd)²), z the standard normal quantile at (1 + level) / 2 (1.960 for 0.95).
+ScoreInterval WithModelError(const ScoreInterval& interval, double sd, double level);
 
 // The values of a score the interval spans, one per error draw: estimate − (error − median). Empty
 // in, empty out.

@@ -135,6 +135,18 @@ TEST_CASE("evaluator/basic_interval_reflects_the_draws_quantiles", "[evaluator]"
   CHECK(MedianOf({3, 1, 2, 10}) == Approx(2.5).margin(1e-12));
 }
 
+TEST_CASE("evaluator/model_error_widens_each_side_in_quadrature", "[evaluator]") {
+  // z(0.975) = 1.959964, z sd = 0.0979982: sides sqrt(0.1² + 0.098²) = 0.140013 and
+  // sqrt(0.2² + 0.098²) = 0.222719.
+  const ScoreInterval widened = WithModelError({1, 0.9, 1.2}, 0.05, 0.95);
+  CHECK(widened.estimate == 1);
+  CHECK(widened.lower == Approx(1 - 0.140013).margin(1e-6));
+  CHECK(widened.upper == Approx(1 + 0.222719).margin(1e-6));
+  const ScoreInterval same = WithModelError({1, 0.9, 1.2}, 0, 0.95);
+  CHECK(same.lower == Approx(0.9).margin(1e-12));
+  CHECK(same.upper == Approx(1.2).margin(1e-12));
+}
+
 TEST_CASE("evaluator/order_probability_is_the_share_of_kept_orders", "[evaluator]") {
   CHECK(*OrderProbability({1, 2, 3, 4}, {0, 3, 1, 4}) == Approx(0.625).margin(1e-12));
   CHECK_FALSE(OrderProbability({}, {}).has_value());

@@ -126,16 +126,23 @@ def bars_and_lines(out):
 
 def score_intervals_figure(out, report, truth_by_name):
     """The eq. 12 presets per skier: the paper's value from pixels, the de-biased value with its 95%
-    interval (evaluator/README.md) and the truth's value."""
+    intervals, of the noise alone and with the model error (evaluator/README.md), and the truth's
+    value."""
     presets = list(report["skiers"][0]["intervals"]["scores"].keys())
     fig, axes = plt.subplots(1, len(presets), figsize=(4 * len(presets), 3.5))
     for ax, preset in zip(axes, presets):
         for i, s in enumerate(report["skiers"]):
             interval = s["intervals"]["scores"][preset]
             ax.errorbar([i + 0.1], [interval["estimate"]],
+                        yerr=[[interval["estimate"] - interval["lower_with_model_error"]],
+                              [interval["upper_with_model_error"] - interval["estimate"]]],
+                        fmt="none", color="tab:blue", alpha=0.4, capsize=3,
+                        label="95%, with model error" if i == 0 else None)
+            ax.errorbar([i + 0.1], [interval["estimate"]],
                         yerr=[[interval["estimate"] - interval["lower"]],
                               [interval["upper"] - interval["estimate"]]],
-                        fmt="o", color="tab:blue", capsize=3, label="de-biased, 95%" if i == 0 else None)
+                        fmt="o", color="tab:blue", capsize=3, elinewidth=2,
+                        label="de-biased, 95% of the noise" if i == 0 else None)
             ax.plot([i - 0.1], [s["scores"][preset]], "x", color="tab:orange",
                     label="paper's (eq. 12)" if i == 0 else None)
             ax.plot([i], [truth_by_name[s["name"]]["scores"][preset]], "_", ms=14, color="k",
@@ -223,7 +230,9 @@ def write_html(out, report, figures):
             if "intervals" not in s:
                 return ""
             i = s["intervals"]["scores"][k]
-            return "<br>de-biased %.3f [%.3f, %.3f]" % (i["estimate"], i["lower"], i["upper"])
+            return "<br>de-biased %.3f [%.3f, %.3f], with model error [%.3f, %.3f]" % (
+                i["estimate"], i["lower"], i["upper"], i["lower_with_model_error"],
+                i["upper_with_model_error"])
         score_rows.append("<tr><td>%s</td>%s</tr>" % (html.escape(s["name"]), "".join(
             "<td>%.3f <span class='true'>(%.3f)</span>%s</td>" % (s["scores"][k], t["scores"][k],
                                                                   interval(k))

@@ -64,6 +64,10 @@ def main():
                     "tracked": s["scores"][preset], "debiased": interval["estimate"],
                     "lower": interval["lower"], "upper": interval["upper"],
                     "covered": int(interval["lower"] <= true <= interval["upper"]),
+                    "lower_m": interval["lower_with_model_error"],
+                    "upper_m": interval["upper_with_model_error"],
+                    "covered_m": int(interval["lower_with_model_error"] <= true <=
+                                     interval["upper_with_model_error"]),
                 })
         truth_rank = report["truth"]["ranking"]
         for preset, pairs in scored.get("order_probability", {}).items():
@@ -85,9 +89,10 @@ def main():
     lines = ["noise gate %s, se scale %s (defaults when '-')" %
              (args.gate if args.gate is not None else "-",
               args.se_scale if args.se_scale is not None else "-"), ""]
-    lines.append("| set | preset | skier-runs | coverage | mean abs error tracked | "
-                 "mean abs error de-biased | max abs error de-biased | mean width |")
-    lines.append("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    lines.append("| set | preset | skier-runs | coverage, noise | coverage, with model error | "
+                 "mean abs error tracked | mean abs error de-biased | max abs error de-biased | "
+                 "mean width, noise | mean width, with model error |")
+    lines.append("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     coverage_rows = []
     for group in ["tuning", "held_out"]:
         for preset in PRESETS:
@@ -100,11 +105,16 @@ def main():
             e_db = sum(abs(r["debiased"] - r["truth"]) for r in sel) / n
             m_db = max(abs(r["debiased"] - r["truth"]) for r in sel)
             width = sum(r["upper"] - r["lower"] for r in sel) / n
+            cov_m = sum(r["covered_m"] for r in sel) / n
+            width_m = sum(r["upper_m"] - r["lower_m"] for r in sel) / n
             coverage_rows.append({"set": group, "preset": preset, "n": n, "coverage": cov,
+                                  "coverage_with_model_error": cov_m,
                                   "mean_abs_error_tracked": e_tr, "mean_abs_error_debiased": e_db,
-                                  "max_abs_error_debiased": m_db, "mean_width": width})
-            lines.append("| %s | %s | %d | %.1f%% | %.4f | %.4f | %.4f | %.4f |" %
-                         (group, preset, n, 100 * cov, e_tr, e_db, m_db, width))
+                                  "max_abs_error_debiased": m_db, "mean_width": width,
+                                  "mean_width_with_model_error": width_m})
+            lines.append("| %s | %s | %d | %.1f%% | %.1f%% | %.4f | %.4f | %.4f | %.4f | %.4f |" %
+                         (group, preset, n, 100 * cov, 100 * cov_m, e_tr, e_db, m_db, width,
+                          width_m))
     with open(os.path.join(args.out, "coverage.csv"), "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(coverage_rows[0].keys()))
         writer.writeheader()
@@ -118,12 +128,14 @@ def main():
                      (len(held), len(right), sum(o["probability"] for o in held) / len(held),
                       len(right) / len(held)))
     lines.append("")
-    lines.append("| run | skier | preset | truth | tracked | de-biased | interval |")
-    lines.append("| --- | --- | --- | --- | --- | --- | --- |")
+    lines.append("| run | skier | preset | truth | tracked | de-biased | interval, noise | "
+                 "with model error |")
+    lines.append("| --- | --- | --- | --- | --- | --- | --- | --- |")
     for r in rows:
-        lines.append("| %s | %s | %s | %.3f | %.3f | %.3f | [%.3f, %.3f]%s |" %
+        lines.append("| %s | %s | %s | %.3f | %.3f | %.3f | [%.3f, %.3f]%s | [%.3f, %.3f]%s |" %
                      (r["run"], r["skier"], r["preset"], r["truth"], r["tracked"], r["debiased"],
-                      r["lower"], r["upper"], "" if r["covered"] else " miss"))
+                      r["lower"], r["upper"], "" if r["covered"] else " miss", r["lower_m"],
+                      r["upper_m"], "" if r["covered_m"] else " miss"))
     open(os.path.join(args.out, "summary.txt"), "w").write("\n".join(lines) + "\n")
     print("\n".join(lines[:12]))
     if not args.no_figure:
@@ -134,16 +146,20 @@ def main():
         for ax, preset in zip(axes, PRESETS):
             sel = [r for r in rows if r["preset"] == preset]
             for key, color, label in [("tracked", "tab:orange", "paper's, from pixels"),
-                                      ("debiased", "tab:blue", "de-biased, 95% interval")]:
+                                      ("debiased", "tab:blue", "de-biased, 95% interval of the noise")]:
                 xs = [r["truth"] for r in sel]
                 ys = [r[key] for r in sel]
                 if key == "debiased":
+                    ax.errorbar(xs, ys, yerr=[[r["debiased"] - r["lower_m"] for r in sel],
+                                              [r["upper_m"] - r["debiased"] for r in sel]],
+                                fmt="none", color="tab:blue", alpha=0.4, elinewidth=0.8,
+                                label="95% interval with model error")
                     ax.errorbar(xs, ys, yerr=[[r["debiased"] - r["lower"] for r in sel],
                                               [r["upper"] - r["debiased"] for r in sel]],
-                                fmt="o", ms=3, color=color, label=label, elinewidth=0.8)
+                                fmt="o", ms=3, color=color, label=label, elinewidth=1.6)
                 else:
                     ax.plot(xs, ys, "x", ms=4, color=color, label=label)
-            lo = min(min(r["truth"], r["lower"]) for r in sel) - 0.02
+            lo = min(min(r["truth"], r["lower_m"]) for r in sel) - 0.02
             ax.plot([lo, 1.01], [lo, 1.01], "k-", lw=0.6)
             ax.set_title(preset)
             ax.set_xlabel("score from the truth")
