@@ -102,6 +102,13 @@ TEST_CASE("own_clip: the README's commands calibrate, fit, track and score a fil
   INFO(scores.dump().substr(0, 2000));
   REQUIRE(scores["skiers"].size() == 1);
   CHECK(scores["skiers"][0]["name"] == "you");
+  // From the track folder: an interval around each score.
+  const nlohmann::json& smoothness = scores["skiers"][0]["intervals"]["scores"]["smoothness"];
+  INFO("smoothness " << smoothness.dump());
+  CHECK(smoothness["lower_with_model_error"].get<double>() <
+        smoothness["estimate"].get<double>());
+  CHECK(smoothness["estimate"].get<double>() <
+        smoothness["upper_with_model_error"].get<double>());
 }
 
 TEST_CASE("own_clip: a span of a longer clip is tracked from its first frame", "[own_clip]") {
