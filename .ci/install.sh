@@ -40,7 +40,9 @@ dpkg -c "$deb" > "$work/contents"
 for path in ./usr/bin/skiskill ./usr/share/skiskill/body/model/skier.yaml \
             ./usr/share/skiskill/body/model/meshes/trunk.obj \
             ./usr/share/skiskill/scenarios/paper/ladder.yaml ./usr/share/skiskill/tools/plot_report.py \
-            ./usr/include/skiskill/evaluator/evaluator.h ./usr/lib/cmake/skiskill/skiskill-config.cmake \
+            ./usr/include/skiskill/evaluator/evaluator.h ./usr/include/skiskill/pipeline/run.h \
+            ./usr/lib/libskiskill_evaluator.a ./usr/lib/libskiskill_pipeline.a \
+            ./usr/lib/cmake/skiskill/skiskill-config.cmake \
             ./usr/lib/python3/dist-packages/skiskill/__init__.py; do
   grep -q " $path\$" "$work/contents" || { echo "install: the .deb lacks $path"; exit 1; }
 done

@@ -27,7 +27,7 @@ asan() {
   header "sanitizer job: AddressSanitizer + UndefinedBehaviorSanitizer (build-asan)"
   local start=$SECONDS
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSKISKILL_SANITIZE=address,undefined
-  # Only what the selection below runs (not test_tracking, test_sweep): less to build.
+  # Only what the selection below runs (not the pipeline/ tests): less to build.
   cmake --build build-asan -j2 --target skiskill test_common test_body test_render test_scenarios \
     test_evaluator test_tracker test_cli test_bad_input test_camera_cli test_fit
   echo "asan: built in $((SECONDS - start)) s"

@@ -2,7 +2,7 @@
 # them and prints the figures the README and the notes quote.
 foreach(name render_bench tracker_bench evaluator_bench)
   add_executable(${name} ${name}.cc)
-  target_link_libraries(${name} PRIVATE skiskill_app benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE skiskill_pipeline benchmark::benchmark)
   target_compile_options(${name} PRIVATE ${SKISKILL_WARNINGS})
   target_compile_definitions(${name} PRIVATE SKISKILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

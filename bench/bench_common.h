@@ -4,10 +4,10 @@
 #include <vector>
 
 #include "body/body_model.h"
+#include "pipeline/ladder.h"
+#include "pipeline/scenario_render.h"
 #include "render/renderer.h"
 #include "scenarios/generator.h"
-#include "tools/ladder.h"
-#include "tools/scenario_render.h"
 
 namespace skiskill {
 

@@ -4,12 +4,14 @@
 #   <prefix>/share/skiskill/{body/model,scenarios,tools/plot_*.py}   data, found at run time from
 #                                                                    the executable (data_dir.h)
 #   <prefix>/include/skiskill/<module>/*.h                           public headers
-#   <prefix>/lib/libskiskill_<module>.a                              static libraries
+#   <prefix>/lib/libskiskill_<target>.a                              static libraries
 #   <prefix>/lib/cmake/skiskill/                                     find_package(skiskill CONFIG)
 #
-# Two export sets: skiskill-core-targets (common, evaluator: Eigen, yaml-cpp, nlohmann_json) and
-# skiskill-targets (body, render, scenarios, tracker: also assimp, OpenCV, OSMesa, EGL), so that a
-# project using only the evaluator needs none of the GL or vision libraries.
+# Three export sets, so that a project takes only the dependencies of what it uses:
+#   skiskill-core-targets  common, evaluator                   Eigen (and nlohmann_json's headers)
+#   skiskill-io-targets    common_io, evaluator_io             also yaml-cpp and libdl
+#   skiskill-targets       body, render, scenarios, tracker,   also assimp, OpenCV, OSMesa, EGL
+#                          pipeline
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -28,24 +30,27 @@ install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT runtime)
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs COMPONENT runtime
         FILES_MATCHING PATTERN "*.md")
 
-set(skiskill_core_modules common evaluator)
-set(skiskill_full_modules body render scenarios tracker)
-foreach(module ${skiskill_core_modules} ${skiskill_full_modules})
+# Headers by folder; libraries by export set.
+foreach(module common evaluator body render scenarios tracker pipeline)
   file(GLOB headers ${PROJECT_SOURCE_DIR}/${module}/*.h)
   list(FILTER headers EXCLUDE REGEX "_test[^/]*\\.h$")
   install(FILES ${headers} DESTINATION ${SKISKILL_INSTALL_INCLUDEDIR}/${module} COMPONENT dev)
 endforeach()
 
-list(TRANSFORM skiskill_core_modules PREPEND skiskill_ OUTPUT_VARIABLE core_targets)
-list(TRANSFORM skiskill_full_modules PREPEND skiskill_ OUTPUT_VARIABLE full_targets)
-install(TARGETS ${core_targets} EXPORT skiskill-core-targets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
-install(TARGETS ${full_targets} EXPORT skiskill-targets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
-install(EXPORT skiskill-core-targets NAMESPACE skiskill:: DESTINATION ${SKISKILL_INSTALL_CMAKEDIR}
-        COMPONENT dev)
-install(EXPORT skiskill-targets NAMESPACE skiskill:: DESTINATION ${SKISKILL_INSTALL_CMAKEDIR}
-        COMPONENT dev)
+set(skiskill_export_sets core io full)
+set(skiskill_core_targets skiskill_common skiskill_evaluator)
+set(skiskill_io_targets skiskill_common_io skiskill_evaluator_io)
+set(skiskill_full_targets skiskill_body skiskill_render skiskill_scenarios skiskill_tracker
+                          skiskill_pipeline)
+set(skiskill_core_export skiskill-core-targets)
+set(skiskill_io_export skiskill-io-targets)
+set(skiskill_full_export skiskill-targets)
+foreach(set ${skiskill_export_sets})
+  install(TARGETS ${skiskill_${set}_targets} EXPORT ${skiskill_${set}_export}
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
+  install(EXPORT ${skiskill_${set}_export} NAMESPACE skiskill:: DESTINATION ${SKISKILL_INSTALL_CMAKEDIR}
+          COMPONENT dev)
+endforeach()
 
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/skiskill-config.cmake.in
                               ${PROJECT_BINARY_DIR}/skiskill-config.cmake

@@ -8,7 +8,6 @@
 #include "common/body_geometry.h"
 #include "common/error.h"
 #include "common/trajectory.h"
-#include "common/yaml_reader.h"
 #include "evaluator/signal.h"
 
 namespace skiskill {
@@ -198,34 +197,6 @@ Weights PresetWeights(std::string_view preset) {
     throw InputError(
         "", "preset",
         "'" + std::string(preset) + "' has no eq. 12 weights (similarity, smoothness, combined)");
-  }
-  return w;
-}
-
-Weights ReadWeightsFile(const std::string& path) {
-  const YamlMap root(LoadYamlFile(path), path, "");
-  root.AllowOnly({"alpha", "beta"});
-  Weights w;
-  const YamlMap alpha = root.Map("alpha");
-  for (const std::string& key : alpha.Keys()) {
-    int index = -1;
-    for (int i = 0; i < 4; ++i) {
-      if (kLegPairs[i].motion == key) index = i;
-    }
-    if (index < 0)
-      throw InputError(path, alpha.Where(key.c_str()),
-                       "unknown motion (edging, hip_flexion, hip_twist, knee_flexion)");
-    w.alpha[index] = alpha.Number(key.c_str(), 0, -100, 100);
-  }
-  const YamlMap beta = root.Map("beta");
-  for (const std::string& key : beta.Keys()) {
-    int index = -1;
-    for (int i = 0; i < 11; ++i) {
-      if (kSmoothnessMotions[i] == key) index = i;
-    }
-    if (index < 0)
-      throw InputError(path, beta.Where(key.c_str()), "not one of the 11 smoothness motions");
-    w.beta[index] = beta.Number(key.c_str(), 0, -100, 100);
   }
   return w;
 }

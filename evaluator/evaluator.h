@@ -120,8 +120,7 @@ struct Weights {
 
 // "similarity" (alpha = 1/4), "smoothness" (beta = 1/11), "combined" (alpha = beta = 1/15).
 Weights PresetWeights(std::string_view preset);
-// A weights file (YAML or JSON): {alpha: {edging: ..}, beta: {trunk.rz: ..}}; absent terms are 0.
-Weights ReadWeightsFile(const std::string& path);
+// ReadWeightsFile (evaluator/weights_file.h) reads custom weights from a file.
 
 // The presets every report ranks by.
 // smoothness_resampled ranks by the mean frame-rate-independent ratio (a robust variant, beside

@@ -165,16 +165,6 @@ TEST_CASE("evaluator/presets_weigh_eq_12_as_the_paper_does", "[evaluator]") {
   CHECK(PresetScore(s, "expert_observer") == Approx((0.5 + 0.7 + 0.9 + 0.1 + 0.2 + 0.3) / 6));
 }
 
-TEST_CASE("evaluator/a_weights_file_sets_alpha_and_beta_by_name", "[evaluator]") {
-  const fs::path path = TestTemp() / "skiskill_weights.yaml";
-  std::ofstream(path) << "alpha: {knee_flexion: 1.0}\nbeta: {trunk.rz: 0.5}\n";
-  const Weights w = ReadWeightsFile(path.string());
-  CHECK(w.alpha[3] == 1.0);
-  CHECK(w.beta[10] == 0.5);
-  std::ofstream(path) << "alpha: {knee: 1.0}\n";
-  CHECK_THROWS_WITH(ReadWeightsFile(path.string()), Catch::Contains("unknown motion"));
-}
-
 namespace {
 
 // A synthetic lateral (trunk.ty) velocity with a known period, for the period estimate and the

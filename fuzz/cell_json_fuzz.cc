@@ -1,5 +1,5 @@
 // A sweep's cells/<id>/cell.json as `skiskill sweep` and `sweep merge` read it back: through
-// ParseCellJson (tools/sweep_command.h), which checks every field the results use, or throws
+// ParseCellJson (pipeline/sweep.h), which checks every field the results use, or throws
 // InputError. Property: what it accepts, every field access of WriteResults and of the summary
 // (repeated here with at(), for a sweep with the one factor noise_sigma_grey) takes without an
 // exception. Malformed cells once crashed the program (a heap-use-after-free in sweep merge):
@@ -10,7 +10,7 @@
 
 #include "evaluator/evaluator.h"
 #include "fuzz/fuzz_support.h"
-#include "tools/sweep_command.h"
+#include "pipeline/sweep.h"
 
 using namespace skiskill;
 using Json = nlohmann::ordered_json;
@@ -24,7 +24,7 @@ const Json& Field(const Json& json, const char* key) {
   return kAssumeFix ? json.at(key) : json[key];
 }
 
-std::string Number(double value) {  // tools/sweep_command.cc's
+std::string Number(double value) {  // pipeline/sweep.cc's
   std::ostringstream out;
   out.precision(10);
   out << value;

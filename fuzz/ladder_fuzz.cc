@@ -1,7 +1,7 @@
 // Ladder reader (LoadLadder). The input is written into a copy of scenarios/knobs/smoothness/, so
 // the seeds' skier paths (jerk0.yaml, ../smoothness/jerk4.yaml, ...) exist.
 #include "fuzz/fuzz_support.h"
-#include "tools/ladder.h"
+#include "pipeline/ladder.h"
 
 using namespace skiskill;
 

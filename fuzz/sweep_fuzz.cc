@@ -2,7 +2,7 @@
 // copy of scenarios/, so the seeds' ladder paths (../../scenarios/paper/ladder.yaml) exist; a
 // first byte of '#' or anything else chooses that place or tests/ (../scenarios/...).
 #include "fuzz/fuzz_support.h"
-#include "tools/sweep_command.h"
+#include "pipeline/sweep.h"
 
 using namespace skiskill;
 

@@ -5,7 +5,7 @@ pybind11_add_module(skiskill_python MODULE skiskill_module.cc)
 set_target_properties(skiskill_python PROPERTIES
   OUTPUT_NAME _skiskill
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/skiskill)
-target_link_libraries(skiskill_python PRIVATE skiskill_app)
+target_link_libraries(skiskill_python PRIVATE skiskill_pipeline)
 target_compile_options(skiskill_python PRIVATE ${SKISKILL_WARNINGS})
 add_custom_command(TARGET skiskill_python POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/skiskill/__init__.py

@@ -19,10 +19,11 @@
 #include "common/error.h"
 #include "common/trajectory.h"
 #include "evaluator/evaluator.h"
+#include "evaluator/weights_file.h"
+#include "pipeline/evaluate.h"
 #include "render/renderer.h"
 #include "scenarios/generator.h"
 #include "scenarios/scenario.h"
-#include "tools/evaluate_command.h"
 
 namespace py = pybind11;
 

@@ -1,5 +1,6 @@
-# End-to-end tests of the CLI and the pipeline, and one test per scenario file.
-skiskill_add_test(NAME cli SRCS cli_test.cc DEPS skiskill_app)
+# End-to-end tests of the CLI, and one test per scenario file and per ladder (the pipeline's own
+# tests are beside it, in pipeline/).
+skiskill_add_test(NAME cli SRCS cli_test.cc DEPS skiskill_pipeline)
 add_dependencies(test_cli skiskill)
 target_compile_definitions(test_cli PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>")
 
@@ -20,9 +21,6 @@ foreach(scenario ${scenario_files})
                    -P ${PROJECT_SOURCE_DIR}/tests/render_scenario.cmake)
   set_tests_properties("scenario_file: ${test_name} loads and renders" PROPERTIES TIMEOUT 300)
 endforeach()
-
-skiskill_add_test(NAME tracking SRCS tracking_test.cc DEPS skiskill_app)
-
 # Every ladder under scenarios/ runs end to end from the pixels (render, track, evaluate) and must
 # rank its skiers as expected and as the ground truth does: adding a ladder adds its test.
 foreach(ladder ${ladder_files})
@@ -35,11 +33,8 @@ foreach(ladder ${ladder_files})
                    -DPYTHON=/usr/bin/python3 -P ${PROJECT_SOURCE_DIR}/tests/run_ladder.cmake)
   set_tests_properties("ladder: ${test_name} ranks from pixels as expected and as the truth" PROPERTIES TIMEOUT 900)
 endforeach()
-
-skiskill_add_test(NAME sweep SRCS sweep_test.cc DEPS skiskill_app)
-
 # The output contract end to end: refusals, --force, a full disk, SIGINT and SIGKILL.
-skiskill_add_test(NAME safety SRCS safety_test.cc DEPS skiskill_common)
+skiskill_add_test(NAME safety SRCS safety_test.cc DEPS skiskill_common_io)
 add_dependencies(test_safety skiskill)
 target_compile_definitions(test_safety PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>")
 
@@ -72,7 +67,7 @@ target_compile_definitions(test_camera_cli PRIVATE SKISKILL_EXE="$<TARGET_FILE:s
 
 # skiskill fit: the pose helpers and the headless command; the page itself in headless Chromium
 # (tests/browser, driven by playwright-core; tools/install_deps.sh installs both).
-skiskill_add_test(NAME fit SRCS fit_test.cc DEPS skiskill_app)
+skiskill_add_test(NAME fit SRCS fit_test.cc DEPS skiskill_pipeline)
 add_dependencies(test_fit skiskill)
 target_compile_definitions(test_fit PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>")
 find_program(NODE_EXECUTABLE node REQUIRED)

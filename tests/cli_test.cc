@@ -12,8 +12,8 @@
 #include "common/dof.h"
 #include "common/error.h"
 #include "common/files.h"
-#include "tools/evaluate_command.h"
-#include "tools/ladder.h"
+#include "pipeline/evaluate.h"
+#include "pipeline/ladder.h"
 
 namespace fs = std::filesystem;
 using namespace skiskill;

@@ -1,4 +1,6 @@
 // skiskill fit's pose helpers against hand-computed geometry, and the headless command end to end.
+#include "pipeline/fit.h"
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
@@ -9,7 +11,6 @@
 #include "tests/skiskill_process.h"
 #include "tests/temp_folder.h"
 #include "tests/test_support.h"
-#include "tools/fit_command.h"
 
 namespace fs = std::filesystem;
 using namespace skiskill;

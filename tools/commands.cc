@@ -5,12 +5,12 @@
 #include <memory>
 
 #include "common/error.h"
-#include "tools/evaluate_command.h"
-#include "tools/ladder.h"
-#include "tools/run_command.h"
-#include "tools/scenario_render.h"
-#include "tools/sweep_command.h"
-#include "tools/track_command.h"
+#include "pipeline/evaluate.h"
+#include "pipeline/ladder.h"
+#include "pipeline/run.h"
+#include "pipeline/scenario_render.h"
+#include "pipeline/sweep.h"
+#include "pipeline/track.h"
 
 namespace skiskill {
 namespace {

@@ -1,6 +1,6 @@
 // The subcommands' command-line definitions. Each adds its options to a CLI11 subcommand and
-// returns the action to run once parsed (the exit status). The work itself is in the Run*
-// functions beside them.
+// returns the action to run once parsed (the exit status). The work itself is in the pipeline
+// (pipeline/): each action fills a Request and calls its Run* function.
 #pragma once
 
 #include <CLI/CLI.hpp>

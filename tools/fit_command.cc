@@ -6,31 +6,19 @@
 #include <cmath>
 #include <condition_variable>
 #include <deque>
-#include <filesystem>
 #include <future>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <thread>
 
 #include "common/error.h"
-#include "common/files.h"
 #include "common/output_folder.h"
-#include "common/trajectory.h"
-#include "render/overlay.h"
 #include "tools/commands.h"
 #include "tools/fit_page.h"
-#include "tools/parse_number.h"
-#include "tools/track_command.h"
-
-namespace fs = std::filesystem;
 
 namespace skiskill {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr int kMaxCachedFrames = 2000;  // frames kept in memory (640x480 grey: 600 MB)
 
 // Runs tasks one at a time on a thread of its own, each call waiting for its task's result (an
 // exception thrown by the task is rethrown to the caller).
@@ -84,163 +72,6 @@ std::string PoseCsv(const DofVector& q) {
   return out.str();
 }
 
-}  // namespace
-
-FitSession::FitSession(const BodyModel& model, std::unique_ptr<FrameSource> source,
-                       GlBackend backend)
-    : model_(model), source_(std::move(source)), backend_(backend) {}
-
-FitSession::~FitSession() = default;
-
-int FitSession::frame_count() const {
-  return source_->size() >= 0 ? source_->size() : static_cast<int>(frames_.size());
-}
-
-const cv::Mat& FitSession::Frame(int index) {
-  if (index < 0) throw InputError(source_->origin(), "frame", "a frame index is >= 0");
-  while (static_cast<int>(frames_.size()) <= index && !source_done_) {
-    if (frames_.size() >= kMaxCachedFrames) {
-      throw InputError(
-          source_->origin(), "frame",
-          "fit reads at most the first " + std::to_string(kMaxCachedFrames) + " frames of a clip");
-    }
-    cv::Mat grey;
-    if (!source_->Next(&grey)) {
-      source_done_ = true;
-      break;
-    }
-    frames_.push_back(grey.clone());
-  }
-  if (index >= static_cast<int>(frames_.size())) {
-    throw InputError(source_->origin(), "frame",
-                     "frame " + std::to_string(index) + " is past the clip's end (" +
-                         std::to_string(frames_.size()) + " frames)");
-  }
-  return frames_[index];
-}
-
-std::vector<unsigned char> FitSession::OverlayPng(int index, const DofVector& pose) {
-  const cv::Mat& grey = Frame(index);
-  if (!renderer_) {
-    RenderOptions options;
-    options.backend = backend_;
-    options.background = Background::kUniform;
-    renderer_ = std::make_unique<Renderer>(model_, options);
-  }
-  BodyData data;
-  ForwardKinematics(model_, pose, &data);
-  RenderedFrame frame;
-  renderer_->Render(camera(), data, nullptr, true, &frame);
-  std::vector<unsigned char> png;
-  cv::imencode(".png", DrawModelOutline(grey, frame.part_id), png,
-               {cv::IMWRITE_PNG_COMPRESSION, 1});
-  return png;
-}
-
-DofVector FitSession::MovePelvis(const DofVector& pose, double dx_px, double dy_px,
-                                 double depth_m) const {
-  const Camera& cam = camera();
-  const Eigen::Vector3d pelvis_in_world = pose.head<3>();
-  Eigen::Vector3d pelvis_in_cam = cam.cam_from_world * pelvis_in_world;
-  if (pelvis_in_cam.z() <= 0.1) {
-    throw InputError("", "pose", "the pelvis is behind the camera: move it in front first");
-  }
-  // Across the image at the pelvis's depth, then along the line of sight through it.
-  pelvis_in_cam.x() += dx_px * pelvis_in_cam.z() / cam.fx;
-  pelvis_in_cam.y() += dy_px * pelvis_in_cam.z() / cam.fy;
-  const double distance = pelvis_in_cam.norm();
-  pelvis_in_cam *= std::max(0.5, distance + depth_m) / distance;
-  DofVector moved = pose;
-  moved.head<3>() = cam.cam_from_world.inverse() * pelvis_in_cam;
-  return ClampToLimits(model_, moved);
-}
-
-DofVector RoughPose(const BodyModel& model, double x_m, double y_m, double heading_rad) {
-  DofVector q = DofVector::Zero();
-  q[5] = heading_rad;
-  BodyData data;
-  ForwardKinematics(model, q, &data);
-  double lowest = 0;
-  for (int part = 0; part < kNumParts; ++part) {
-    for (const Eigen::Vector3f& v : model.meshes[part].positions_in_part)
-      lowest = std::min(lowest, (data.world_from_part[part] * v.cast<double>()).z());
-  }
-  q[0] = x_m;
-  q[1] = y_m;
-  q[2] = -lowest;  // the lowest point of the standing model on the snow
-  return ClampToLimits(model, q);
-}
-
-DofVector ParsePose(const std::string& text, const BodyModel& model) {
-  std::vector<std::string> fields;
-  std::istringstream in(text);
-  for (std::string field; std::getline(in, field, ',');) fields.push_back(field);
-  if (fields.size() != kNumDofs || (!text.empty() && text.back() == ',')) {
-    throw InputError("", "pose", "expected 22 comma-separated numbers in docs/contracts.md order");
-  }
-  DofVector q;
-  for (int d = 0; d < kNumDofs; ++d) {
-    const std::optional<double> value = ParseFiniteNumber(fields[d]);
-    if (!value) {
-      throw InputError(
-          "", "pose", std::string(kDofNames[d]) + ": \"" + fields[d] + "\" is not a finite number");
-    }
-    q[d] = *value;
-  }
-  const int outside = FirstDofOutsideLimits(model, q, 1e-9);
-  if (outside >= 0) {
-    throw InputError("", "pose",
-                     std::string(kDofNames[outside]) + " is outside its limits [" +
-                         std::to_string(model.limits[outside].lower) + ", " +
-                         std::to_string(model.limits[outside].upper) + "]");
-  }
-  return q;
-}
-
-std::string SaveFit(const FitRequest& request, const DofVector& start, const DofVector& pose) {
-  OutputPolicy policy{"fit", {request.clip, request.camera_path, request.init_path}, request.force};
-  StagedDirectory out(request.out_dir, policy);
-  Trajectory init;
-  init.t_s = {0.0};
-  init.values = pose.transpose();
-  WriteTrajectoryCsv((out.path() / "init.csv").string(), init);
-  nlohmann::ordered_json fit;
-  fit["clip"] = request.clip;
-  fit["frame"] = request.frame;
-  nlohmann::ordered_json start_json, pose_json, moved;
-  for (int d = 0; d < kNumDofs; ++d) {
-    start_json[std::string(kDofNames[d])] = start[d];
-    pose_json[std::string(kDofNames[d])] = pose[d];
-    moved[std::string(kDofNames[d])] = pose[d] - start[d];
-  }
-  fit["start"] = start_json;
-  fit["pose"] = pose_json;
-  fit["moved_from_start"] = moved;
-  WriteFileAtomically(out.path() / "fit.json", fit.dump(2) + "\n");
-  out.Commit();
-  return (fs::path(request.out_dir) / "init.csv").string();
-}
-
-namespace {
-
-DofVector StartPose(const FitRequest& request, const BodyModel& model) {
-  if (!request.init_path.empty() && request.rough) {
-    throw InputError("", "--init", "give --init or --rough, not both");
-  }
-  if (request.rough) {
-    const Eigen::Vector3d& r = *request.rough;
-    if (!r.allFinite()) throw InputError("", "--rough", "expected X,Y,HEADING as finite numbers");
-    return RoughPose(model, r.x(), r.y(), r.z() * kPi / 180);
-  }
-  if (!request.init_path.empty()) {
-    TrackRequest track;  // the same reading of a first pose as `track --init`
-    track.input = request.clip;
-    track.init_path = request.init_path;
-    return InitialPose(track, model);
-  }
-  throw InputError("", "--rough", "a start is needed: --rough X,Y,HEADING or --init POSE.csv");
-}
-
 void Reply(httplib::Response& response, int status, const nlohmann::json& body) {
   response.status = status;
   response.set_content(body.dump(), "application/json");
@@ -277,7 +108,7 @@ int RunFit(const FitRequest& request, std::ostream& log) {
   if (request.out_dir.empty()) throw InputError("", "--out", "an output folder is required");
   const BodyModel model = LoadBodyModel(request.body_model_path);
   FitSession session(model, OpenFrames(request.clip, request.camera_path), request.backend);
-  const DofVector start = StartPose(request, model);
+  const DofVector start = FitStartPose(request, model);
   session.Frame(request.frame);  // the fitted frame exists
   CheckOutputPath(request.out_dir, {request.clip, request.camera_path, request.init_path});
   if (!request.serve) {

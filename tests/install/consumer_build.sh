@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The installed CMake package, used as a user would: installs the build to a temporary prefix,
 # then configures, builds and runs tests/install/consumer against it (find_package(skiskill
-# COMPONENTS evaluator): no GL or OpenCV in its link closure), checks that asking for no component
-# defines every target, and that asking for version 1.0 of a 0.x package fails (SameMajorVersion).
+# COMPONENTS evaluator: its link closure must be skiskill::common, Eigen and nlohmann_json's headers,
+# with no YAML, GL, OpenCV or assimp target, and the program must load none of their libraries),
+# checks that asking for no component defines every target, and that asking for version 1.0 of a
+# 0.x package fails (SameMajorVersion).
 # Usage: consumer_build.sh BUILD_DIR SOURCE_DIR
 source "$(dirname "$0")/install_to_temp.sh" consumer "$1" "$2"
 consumer="$source/tests/install/consumer"
@@ -12,6 +14,11 @@ cmake -S "$consumer" -B "$work/evaluator" -DCMAKE_PREFIX_PATH="$work/prefix" -DC
 grep "skiskill::evaluator links" "$work/configure.log"
 cmake --build "$work/evaluator" -j2 > "$work/build.log" || { cat "$work/build.log"; exit 1; }
 "$work/evaluator/consumer"
+needed=$(readelf -d "$work/evaluator/consumer" | sed -n 's/.*NEEDED.*\[\(.*\)\]/\1/p' | tr '\n' ' ')
+echo "consumer: loads $needed"
+if grep -qiE 'yaml|opencv|OSMesa|EGL|libGL|assimp' <<< "$needed"; then
+  echo "consumer: the evaluator-only program loads a YAML, GL, OpenCV or assimp library"; exit 1
+fi
 
 cmake -S "$consumer" -B "$work/all" -DCMAKE_PREFIX_PATH="$work/prefix" -DSKISKILL_ALL_TARGETS=ON > "$work/all.log" \
   || { cat "$work/all.log"; exit 1; }

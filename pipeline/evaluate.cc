@@ -1,10 +1,11 @@
-#include "tools/evaluate_command.h"
+#include "pipeline/evaluate.h"
 
 #include <algorithm>
 #include <filesystem>
 
 #include "common/error.h"
-#include "tools/ladder.h"
+#include "evaluator/weights_file.h"
+#include "pipeline/ladder.h"
 
 namespace fs = std::filesystem;
 

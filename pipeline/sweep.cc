@@ -1,4 +1,4 @@
-#include "tools/sweep_command.h"
+#include "pipeline/sweep.h"
 
 #include <algorithm>
 #include <atomic>
@@ -18,8 +18,8 @@
 #include "common/output_folder.h"
 #include "common/parallel.h"
 #include "common/yaml_reader.h"
-#include "tools/ladder.h"
-#include "tools/run_command.h"
+#include "pipeline/ladder.h"
+#include "pipeline/run.h"
 
 namespace fs = std::filesystem;
 

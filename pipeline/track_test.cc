@@ -1,15 +1,16 @@
 // Fly tests: render the paper ladder, track it from the pixels, and hold the result to the
 // accuracy bounds against the ground truth.
+#include "pipeline/track.h"
+
 #include <catch2/catch.hpp>
 #include <filesystem>
 
+#include "pipeline/accuracy.h"
+#include "pipeline/ladder.h"
+#include "pipeline/scenario_render.h"
 #include "scenarios/generator.h"
 #include "tests/temp_folder.h"
 #include "tests/test_support.h"
-#include "tools/accuracy.h"
-#include "tools/ladder.h"
-#include "tools/scenario_render.h"
-#include "tools/track_command.h"
 
 namespace fs = std::filesystem;
 using namespace skiskill;

@@ -1,4 +1,4 @@
-#include "tools/track_command.h"
+#include "pipeline/track.h"
 
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>

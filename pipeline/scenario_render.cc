@@ -1,4 +1,4 @@
-#include "tools/scenario_render.h"
+#include "pipeline/scenario_render.h"
 
 #include <filesystem>
 #include <sstream>

@@ -6,7 +6,7 @@
 #include <functional>
 #include <string>
 
-#include "tools/progress.h"
+#include "pipeline/progress.h"
 #include "tracker/track_sequence.h"
 
 namespace skiskill {

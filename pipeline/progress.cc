@@ -1,4 +1,4 @@
-#include "tools/progress.h"
+#include "pipeline/progress.h"
 
 #include <unistd.h>
 

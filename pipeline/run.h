@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "evaluator/evaluator.h"
+#include "pipeline/accuracy.h"
+#include "pipeline/progress.h"
 #include "render/gl_context.h"
 #include "scenarios/scenario.h"
-#include "tools/accuracy.h"
-#include "tools/progress.h"
 #include "tracker/tracker.h"
 
 namespace skiskill {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "tools/progress.h"
+#include "pipeline/progress.h"
 
 namespace skiskill {
 

@@ -1,5 +1,7 @@
 // The sweep end to end on a small grid: the noise-free cell agrees, a rerun gives identical
 // results, a finished cell is not run again, and two shards merge into the same study.
+#include "pipeline/sweep.h"
+
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -8,7 +10,6 @@
 #include "common/error.h"
 #include "common/files.h"
 #include "tests/temp_folder.h"
-#include "tools/sweep_command.h"
 
 namespace fs = std::filesystem;
 using namespace skiskill;

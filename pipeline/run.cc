@@ -1,4 +1,4 @@
-#include "tools/run_command.h"
+#include "pipeline/run.h"
 
 #include <unistd.h>
 
@@ -14,11 +14,11 @@
 #include "common/files.h"
 #include "common/output_folder.h"
 #include "common/parallel.h"
+#include "pipeline/ladder.h"
+#include "pipeline/scenario_render.h"
+#include "pipeline/track.h"
 #include "render/sequence.h"
 #include "scenarios/generator.h"
-#include "tools/ladder.h"
-#include "tools/scenario_render.h"
-#include "tools/track_command.h"
 #include "tracker/frame_source.h"
 #include "tracker/track_sequence.h"
 

@@ -1,4 +1,4 @@
-#include "tools/ladder.h"
+#include "pipeline/ladder.h"
 
 #include <algorithm>
 #include <filesystem>

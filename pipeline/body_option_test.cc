@@ -5,10 +5,10 @@
 #include "common/data_dir.h"
 #include "common/error.h"
 #include "common/files.h"
+#include "pipeline/ladder.h"
+#include "pipeline/run.h"
+#include "pipeline/sweep.h"
 #include "tests/temp_folder.h"
-#include "tools/ladder.h"
-#include "tools/run_command.h"
-#include "tools/sweep_command.h"
 
 namespace fs = std::filesystem;
 using namespace skiskill;

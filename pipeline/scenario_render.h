@@ -7,11 +7,11 @@
 
 #include "body/body_model.h"
 #include "body/camera.h"
+#include "pipeline/progress.h"
 #include "render/renderer.h"
 #include "render/sequence.h"
 #include "scenarios/generator.h"
 #include "scenarios/scenario.h"
-#include "tools/progress.h"
 
 namespace skiskill {
 

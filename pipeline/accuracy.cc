@@ -1,4 +1,4 @@
-#include "tools/accuracy.h"
+#include "pipeline/accuracy.h"
 
 #include <cmath>
 #include <sstream>
