@@ -14,16 +14,12 @@
 #include "common/files.h"
 #include "pipeline/evaluate.h"
 #include "pipeline/ladder.h"
+#include "tests/skiskill_process.h"
 
 namespace fs = std::filesystem;
 using namespace skiskill;
 
 namespace {
-
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
 
 // This process's own scratch folder: ctest runs test cases as parallel processes, so every one
 // writes under a name no other can have.
@@ -33,21 +29,9 @@ fs::path ScratchRoot() {
   return dir;
 }
 
-// Runs the skiskill binary with `arguments` (a shell fragment).
-Result Skiskill(const std::string& arguments, const std::string& environment = "") {
-  static int counter = 0;
-  const fs::path dir = ScratchRoot();
-  fs::create_directories(dir);
-  const fs::path out = dir / ("out" + std::to_string(counter)),
-                 err = dir / ("err" + std::to_string(counter++));
-  const std::string command = environment + " " + SKISKILL_EXE + " " + arguments + " >" +
-                              out.string() + " 2>" + err.string();
-  const int raw = std::system(command.c_str());
-  Result result;
-  result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  result.out = ReadFileOrThrow(out);
-  result.err = ReadFileOrThrow(err);
-  return result;
+// Runs the skiskill binary with `arguments` (a shell fragment) in the test's working folder.
+ProcessResult Skiskill(const std::string& arguments, const std::string& environment = "") {
+  return RunSkiskill(arguments, fs::current_path(), environment);
 }
 
 fs::path Scratch(const std::string& name) {
@@ -86,8 +70,8 @@ std::string Write(const std::string& name, const std::string& text) {
 TEST_CASE("render --trajectory writes docs/contracts.md's frames folder", "[cli]") {
   const std::string trajectory = Write("walk.csv", TrajectoryText(3));
   const fs::path out = Scratch("walk_out");
-  const Result r = Skiskill("render --trajectory " + trajectory + " --out " + out.string() +
-                            " --overlay-every 2 --quiet");
+  const ProcessResult r = Skiskill("render --trajectory " + trajectory + " --out " + out.string() +
+                                   " --overlay-every 2 --quiet");
   INFO(r.err);
   REQUIRE(r.status == 0);
   for (const char* file : {"camera.json", "truth.csv", "frames/000002.png", "parts/000002.png",
@@ -116,7 +100,7 @@ TEST_CASE("bad trajectories exit 2, name the file and leave no output folder", "
   for (const auto& c : cases) {
     const std::string path = Write(c.name, c.text);
     const fs::path out = Scratch(std::string(c.name) + "_out");
-    const Result r =
+    const ProcessResult r =
         Skiskill("render --trajectory " + path + " --out " + out.string() + " --quiet");
     INFO(c.name << ": " << r.err);
     CHECK(r.status == 2);
@@ -129,7 +113,7 @@ TEST_CASE("bad trajectories exit 2, name the file and leave no output folder", "
 TEST_CASE("no GL context is exit 1 with no output folder", "[cli]") {
   const std::string trajectory = Write("nogl.csv", TrajectoryText(2));
   const fs::path out = Scratch("nogl_out");
-  const Result r = Skiskill(
+  const ProcessResult r = Skiskill(
       "render --trajectory " + trajectory + " --out " + out.string() + " --backend egl --quiet",
       "LIBGL_DRIVERS_PATH=/nonexistent");
   CHECK(r.status == 1);
@@ -140,7 +124,7 @@ TEST_CASE("no GL context is exit 1 with no output folder", "[cli]") {
 TEST_CASE("render SCENARIO writes velocity, the resolved scenario and the first pose", "[cli]") {
   const std::string scenario = Write("short.yaml", "name: short\nduration_s: 0.2\nfps: 15\n");
   const fs::path out = Scratch("short_out");
-  const Result r = Skiskill("render " + scenario + " --out " + out.string() + " --quiet");
+  const ProcessResult r = Skiskill("render " + scenario + " --out " + out.string() + " --quiet");
   INFO(r.err);
   REQUIRE(r.status == 0);
   CHECK(fs::exists(out / "frames/000003.png"));
@@ -148,7 +132,7 @@ TEST_CASE("render SCENARIO writes velocity, the resolved scenario and the first 
   CHECK(fs::exists(out / "velocity.csv"));
   CHECK(fs::exists(out / "init.csv"));
   CHECK(ReadFileOrThrow(out / "scenario.resolved.yaml").find("period_s") != std::string::npos);
-  const Result bad =
+  const ProcessResult bad =
       Skiskill("render " + Write("bad.yaml", "fps: 0\n") + " --out " + Scratch("bad_out").string());
   CHECK(bad.status == 2);
   CHECK(bad.err.find("field fps") != std::string::npos);
@@ -179,7 +163,7 @@ TEST_CASE("evaluate takes skiers in command-line order and prints docs/contracts
     arguments += " --velocity " + (out / "velocity.csv").string() + " --name " + skier.name;
   }
   arguments += " --expected-order expert_a expert_b intermediate beginner";
-  const Result r = Skiskill(arguments);
+  const ProcessResult r = Skiskill(arguments);
   INFO(r.err);
   REQUIRE(r.status == 0);
   const nlohmann::json json = nlohmann::json::parse(r.out);
@@ -187,7 +171,7 @@ TEST_CASE("evaluate takes skiers in command-line order and prints docs/contracts
   CHECK(json["skiers"][0]["name"] == "expert_a");
   CHECK(json["ranking"]["combined"][0] == "expert_a");
   CHECK(json["agreement"]["combined"]["kendall_tau"] == 1.0);
-  const Result csv = Skiskill(arguments + " --csv");
+  const ProcessResult csv = Skiskill(arguments + " --csv");
   CHECK(csv.out.substr(0, 4) == "name");
   CHECK(Skiskill("evaluate --velocity /nonexistent.csv").status == 2);
   CHECK(Skiskill("evaluate --bogus").status == 2);
@@ -248,7 +232,7 @@ TEST_CASE("run keeps going past a lost skier: the others are ranked, the report 
                                    "  - {name: jerky, scenario: lost_jerky.yaml}\n"
                                    "  - {name: gone, scenario: lost_gone.yaml}\n");
   const fs::path out = Scratch("lost_out");
-  const Result r =
+  const ProcessResult r =
       Skiskill("run " + ladder + " --out " + out.string() + " --no-figures --quiet --jobs 2");
   INFO(r.err);
   CHECK(r.status == 1);
@@ -282,7 +266,7 @@ TEST_CASE("evaluate refuses absurd positions naming the file and column, never r
   for (int c = 0; c < index; ++c) column = text.find(',', column) + 1;
   text.replace(column, text.find(',', column) - column, "1e200");
   const std::string path = Write("huge.csv", text);
-  const Result r = Skiskill("evaluate --trajectory " + path);
+  const ProcessResult r = Skiskill("evaluate --trajectory " + path);
   INFO(r.err);
   CHECK(r.status == 2);
   CHECK(r.err.find(path) != std::string::npos);
@@ -290,7 +274,7 @@ TEST_CASE("evaluate refuses absurd positions naming the file and column, never r
 }
 
 TEST_CASE("a bad SKISKILL_GL_BACKEND is exit 2 naming the variable, never an abort", "[cli]") {
-  const Result result = Skiskill("--version", "SKISKILL_GL_BACKEND=foo");
+  const ProcessResult result = Skiskill("--version", "SKISKILL_GL_BACKEND=foo");
   CHECK(result.status == 2);
   CHECK_THAT(result.err, Catch::Contains("SKISKILL_GL_BACKEND") && Catch::Contains("'foo'"));
 }
@@ -301,7 +285,7 @@ TEST_CASE("a scenario past the work budget is refused before any work, and --for
   const std::string scenario = Write(
       "huge.yaml", "name: huge\nduration_s: 600\nfps: 1000\nrender: {width: 8192, height: 8192}\n");
   const fs::path out = Scratch("huge_out");
-  const Result r = Skiskill("render " + scenario + " --out " + out.string() + " --quiet");
+  const ProcessResult r = Skiskill("render " + scenario + " --out " + out.string() + " --quiet");
   CHECK(r.status == 2);
   CHECK_THAT(r.err, Catch::Contains(scenario) && Catch::Contains("--force"));
   CHECK_FALSE(fs::exists(out));
@@ -315,7 +299,8 @@ TEST_CASE("a sweep cell that makes a scenario invalid fails naming the key, and 
                                      "/scenarios/knobs/pairs/smoothness.yaml\n"
                                      "cells:\n  - {camera_x_m: 0}\n");
   const fs::path out = Scratch("camera_sweep_out");
-  const Result r = Skiskill("sweep " + sweep + " --out " + out.string() + " --no-figures --quiet");
+  const ProcessResult r =
+      Skiskill("sweep " + sweep + " --out " + out.string() + " --no-figures --quiet");
   INFO(r.err);
   CHECK(r.status == 1);
   CHECK_THAT(r.err, Catch::Contains("c000") && Catch::Contains("camera"));

@@ -16,6 +16,7 @@
 
 #include "common/files.h"
 #include "common/output_folder.h"
+#include "tests/skiskill_process.h"
 #include "tests/temp_folder.h"
 
 namespace fs = std::filesystem;
@@ -25,22 +26,9 @@ namespace {
 
 fs::path FreshDir(const std::string& test) { return FreshTestDir(test); }
 
-struct Result {
-  int status = -1;
-  std::string err;
-};
-
-// Runs skiskill in `cwd` with a shell fragment of arguments.
-Result Skiskill(const fs::path& cwd, const std::string& arguments) {
-  const fs::path err = cwd.parent_path() / (cwd.filename().string() + ".stderr");
-  const std::string command = "cd '" + cwd.string() + "' && " + SKISKILL_EXE + " " + arguments +
-                              " --quiet >/dev/null 2>'" + err.string() + "'";
-  const int raw = std::system(command.c_str());
-  Result result;
-  result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  result.err = ReadFileOrThrow(err);
-  fs::remove(err);
-  return result;
+// Runs skiskill in `cwd` with a shell fragment of arguments, quietly.
+ProcessResult Skiskill(const fs::path& cwd, const std::string& arguments) {
+  return RunSkiskill(arguments + " --quiet", cwd);
 }
 
 // Every file under `dir` with its bytes.
@@ -129,7 +117,7 @@ TEST_CASE(
       // `render` reads short.yaml, not the clip: the clip's sub-folder is an ordinary new folder.
       if (std::string(command.name) != "track" && out.out.find("/clip/sub") != std::string::npos)
         continue;
-      const Result r = Skiskill(root / "cwd", command.arguments + " --out " + out.out);
+      const ProcessResult r = Skiskill(root / "cwd", command.arguments + " --out " + out.out);
       INFO(command.name << " --out " << out.out << ": " << r.err);
       CHECK(r.status == 2);
       CHECK(r.err.find(out.fragment) != std::string::npos);
@@ -149,7 +137,7 @@ TEST_CASE("a skier's name is a name, never a path", "[safety]") {
                                   std::string(".."), std::string("a b"), std::string("")}) {
     WriteTestFile(study / "bad_ladder.yaml",
                   "skiers:\n  - {name: '" + name + "', scenario: smooth.yaml}\n");
-    const Result r = Skiskill(root, "run study/bad_ladder.yaml --out out --no-figures");
+    const ProcessResult r = Skiskill(root, "run study/bad_ladder.yaml --out out --no-figures");
     INFO(name << ": " << r.err);
     CHECK(r.status == 2);
     CHECK(r.err.find("bad_ladder.yaml") != std::string::npos);
@@ -170,7 +158,7 @@ TEST_CASE("rerunning into its own output is a one-liner, and --force keeps other
   REQUIRE(Skiskill(root, render + " --out frames").status == 0);
   CHECK(IsWholeOutput(root / "frames"));
   WriteTestFile(root / "frames" / "README.txt", "my notes");
-  const Result refused = Skiskill(root, render + " --out frames");
+  const ProcessResult refused = Skiskill(root, render + " --out frames");
   CHECK(refused.status == 2);
   CHECK(refused.err.find("README.txt") != std::string::npos);
   REQUIRE(Skiskill(root, render + " --out frames --force").status == 0);

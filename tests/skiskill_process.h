@@ -18,14 +18,16 @@ struct ProcessResult {
   std::string out, err;
 };
 
-// `arguments` is a shell fragment; the command runs in `cwd` (default: the test's own folder).
+// `arguments` is a shell fragment; the command runs in `cwd` (default: the test's own folder) with
+// `environment` ("NAME=value ...", a shell fragment) set for it alone.
 inline ProcessResult RunSkiskill(const std::string& arguments,
-                                 const std::filesystem::path& cwd = TestTemp()) {
+                                 const std::filesystem::path& cwd = TestTemp(),
+                                 const std::string& environment = "") {
   static int counter = 0;
   const std::filesystem::path out = TestTemp() / ("stdout" + std::to_string(counter)),
                               err = TestTemp() / ("stderr" + std::to_string(counter++));
-  const std::string command = "cd '" + cwd.string() + "' && " + SKISKILL_EXE + " " + arguments +
-                              " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const std::string command = "cd '" + cwd.string() + "' && " + environment + " " + SKISKILL_EXE +
+                              " " + arguments + " >'" + out.string() + "' 2>'" + err.string() + "'";
   const int raw = std::system(command.c_str());
   ProcessResult result;
   result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
