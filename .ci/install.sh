@@ -37,12 +37,13 @@ echo "package: $(basename "$deb"), $(du -h "$deb" | cut -f1)"
 dpkg-deb -I "$deb" > /dev/null  # a well-formed package
 dpkg-deb -f "$deb" Package Version Architecture Installed-Size Depends Recommends Suggests
 dpkg -c "$deb" > "$work/contents"
+multiarch=$(gcc -print-multiarch)  # Debian's library folder: x86_64-linux-gnu on amd64
 for path in ./usr/bin/skiskill ./usr/share/skiskill/body/model/skier.yaml \
             ./usr/share/skiskill/body/model/meshes/trunk.obj \
             ./usr/share/skiskill/scenarios/paper/ladder.yaml ./usr/share/skiskill/tools/plot_report.py \
             ./usr/include/skiskill/evaluator/evaluator.h ./usr/include/skiskill/pipeline/run.h \
-            ./usr/lib/libskiskill_evaluator.a ./usr/lib/libskiskill_pipeline.a \
-            ./usr/lib/cmake/skiskill/skiskill-config.cmake \
+            "./usr/lib/$multiarch/libskiskill_evaluator.a" "./usr/lib/$multiarch/libskiskill_pipeline.a" \
+            "./usr/lib/$multiarch/cmake/skiskill/skiskill-config.cmake" \
             ./usr/lib/python3/dist-packages/skiskill/__init__.py; do
   grep -q " $path\$" "$work/contents" || { echo "install: the .deb lacks $path"; exit 1; }
 done

@@ -4,8 +4,9 @@
 #   <prefix>/share/skiskill/{body/model,scenarios,tools/plot_*.py}   data, found at run time from
 #                                                                    the executable (data_dir.h)
 #   <prefix>/include/skiskill/<module>/*.h                           public headers
-#   <prefix>/lib/libskiskill_<target>.a                              static libraries
-#   <prefix>/lib/cmake/skiskill/                                     find_package(skiskill CONFIG)
+#   <prefix>/lib/<multiarch>/libskiskill_<target>.a                  static libraries
+#   <prefix>/lib/<multiarch>/cmake/skiskill/                         find_package(skiskill CONFIG)
+# (<multiarch>: Debian's x86_64-linux-gnu on amd64, as the .deb puts them under /usr.)
 #
 # Three export sets, so that a project takes only the dependencies of what it uses:
 #   skiskill-core-targets  common, evaluator                   Eigen (and nlohmann_json's headers)
@@ -14,6 +15,13 @@
 #                          pipeline
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
+# GNUInstallDirs picks Debian's multiarch folder only for the prefix /usr, but the .deb is made
+# from a build configured for /usr/local (cpack puts it under /usr): so under every prefix, unless
+# CMAKE_INSTALL_LIBDIR was set to something else than GNUInstallDirs' "lib", the libraries and
+# the CMake package go where Debian's own do. find_package searches there.
+if(CMAKE_LIBRARY_ARCHITECTURE AND CMAKE_INSTALL_LIBDIR STREQUAL "lib")
+  set(CMAKE_INSTALL_LIBDIR lib/${CMAKE_LIBRARY_ARCHITECTURE})
+endif()
 
 set(SKISKILL_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/skiskill)
 set(SKISKILL_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/skiskill)
