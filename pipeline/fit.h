@@ -6,11 +6,8 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <functional>
 #include <memory>
-#include <mutex>
 #include <optional>
-#include <ostream>
 #include <string>
 #include <vector>
 
