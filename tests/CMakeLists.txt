@@ -75,3 +75,7 @@ add_test(NAME "fit_page: drag, slider, save and quit in headless Chromium"
          COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/browser/fit_page_test.mjs
                  $<TARGET_FILE:skiskill> ${PROJECT_BINARY_DIR}/fit_page_test)
 set_tests_properties("fit_page: drag, slider, save and quit in headless Chromium" PROPERTIES TIMEOUT 120)
+# README's layers, from the sources' includes: no library includes a layer above it, the evaluator
+# and the YAML-free half of common include no YAML, and only tools/ knows the command line.
+add_test(NAME "layers/one_way: no library includes a layer above it, and the evaluator no YAML"
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/tests/layers.cmake)
