@@ -13,6 +13,8 @@
 #include "pipeline/parse_number.h"
 #include "pipeline/track.h"
 #include "render/overlay.h"
+#include "scenarios/scenario.h"
+#include "tracker/foreground.h"
 
 namespace fs = std::filesystem;
 
@@ -21,6 +23,17 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kMaxCachedFrames = 2000;  // frames kept in memory (640x480 grey: 600 MB)
+
+nlohmann::ordered_json PerDof(const DofVector& q) {
+  nlohmann::ordered_json json;
+  for (int d = 0; d < kNumDofs; ++d) json[std::string(kDofNames[d])] = q[d];
+  return json;
+}
+
+// The silhouette IoU, or null when it was not measured.
+nlohmann::json Iou(const FrameSummary& summary) {
+  return summary.silhouette_measured ? nlohmann::json(summary.silhouette_iou) : nlohmann::json();
+}
 
 }  // namespace
 
@@ -75,6 +88,27 @@ std::vector<unsigned char> FitSession::OverlayPng(int index, const DofVector& po
   return png;
 }
 
+PoseRefinement FitSession::Refine(int index, const DofVector& pose) {
+  const cv::Mat& grey = Frame(index);
+  if (!tracker_) {
+    const TrackerOptions options;
+    const std::unique_ptr<FrameSource> pass = source_->ReopenWholeClip();
+    BackgroundModel background = EstimateBackground(pass.get(), options.foreground);
+    if (background.frames_used < options.foreground.min_background_frames) {
+      throw InputError(source_->origin(), "refine",
+                       "the clip's " + std::to_string(background.frames_used) +
+                           " frames are too few for a background (at least " +
+                           std::to_string(options.foreground.min_background_frames) +
+                           "): the silhouette is unknown; fit by hand (--serve) or write the start "
+                           "as given (--no-refine)");
+    }
+    auto tracker = std::make_unique<Tracker>(model_, camera(), options);
+    tracker->SetBackground(std::move(background));
+    tracker_ = std::move(tracker);
+  }
+  return tracker_->RefinePose(grey, pose);
+}
+
 DofVector FitSession::MovePelvis(const DofVector& pose, double dx_px, double dy_px,
                                  double depth_m) const {
   const Camera& cam = camera();
@@ -93,8 +127,17 @@ DofVector FitSession::MovePelvis(const DofVector& pose, double dx_px, double dy_
   return ClampToLimits(model_, moved);
 }
 
-DofVector RoughPose(const BodyModel& model, double x_m, double y_m, double heading_rad) {
+DofVector RoughPose(const BodyModel& model, double x_m, double y_m, double heading_rad,
+                    std::string_view stance) {
   DofVector q = DofVector::Zero();
+  if (stance == "ski") {
+    const Scenario basic = DefaultScenario();
+    for (int d = 6; d < kNumDofs; ++d) q[d] = basic.dofs[d].mean;
+    q[4] = basic.dofs[4].mean;  // trunk.ry: leaning forward
+  } else if (stance != "upright") {
+    throw InputError("", "--stance",
+                     "expected ski or upright, not \"" + std::string(stance) + "\"");
+  }
   q[5] = heading_rad;
   BodyData data;
   ForwardKinematics(model, q, &data);
@@ -135,7 +178,14 @@ DofVector ParsePose(const std::string& text, const BodyModel& model) {
   return q;
 }
 
-std::string SaveFit(const FitRequest& request, const DofVector& start, const DofVector& pose) {
+nlohmann::ordered_json RefinementJson(const PoseRefinement& refinement) {
+  return {{"silhouette_iou_before", Iou(refinement.before)},
+          {"silhouette_iou_after", Iou(refinement.after)},
+          {"moved", PerDof(refinement.moved)}};
+}
+
+std::string SaveFit(const FitRequest& request, const DofVector& start, const DofVector& pose,
+                    const PoseRefinement* refinement) {
   OutputPolicy policy{"fit", {request.clip, request.camera_path, request.init_path}, request.force};
   StagedDirectory out(request.out_dir, policy);
   Trajectory init;
@@ -145,15 +195,10 @@ std::string SaveFit(const FitRequest& request, const DofVector& start, const Dof
   nlohmann::ordered_json fit;
   fit["clip"] = request.clip;
   fit["frame"] = request.frame;
-  nlohmann::ordered_json start_json, pose_json, moved;
-  for (int d = 0; d < kNumDofs; ++d) {
-    start_json[std::string(kDofNames[d])] = start[d];
-    pose_json[std::string(kDofNames[d])] = pose[d];
-    moved[std::string(kDofNames[d])] = pose[d] - start[d];
-  }
-  fit["start"] = start_json;
-  fit["pose"] = pose_json;
-  fit["moved_from_start"] = moved;
+  fit["start"] = PerDof(start);
+  fit["pose"] = PerDof(pose);
+  fit["moved_from_start"] = PerDof(pose - start);
+  if (refinement) fit["refinement"] = RefinementJson(*refinement);
   WriteFileAtomically(out.path() / "fit.json", fit.dump(2) + "\n");
   out.Commit();
   return (fs::path(request.out_dir) / "init.csv").string();
@@ -166,7 +211,7 @@ DofVector FitStartPose(const FitRequest& request, const BodyModel& model) {
   if (request.rough) {
     const Eigen::Vector3d& r = *request.rough;
     if (!r.allFinite()) throw InputError("", "--rough", "expected X,Y,HEADING as finite numbers");
-    return RoughPose(model, r.x(), r.y(), r.z() * kPi / 180);
+    return RoughPose(model, r.x(), r.y(), r.z() * kPi / 180, request.stance);
   }
   if (!request.init_path.empty()) {
     TrackRequest track;  // the same reading of a first pose as `track --init`

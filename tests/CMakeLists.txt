@@ -70,11 +70,16 @@ target_compile_definitions(test_camera_cli PRIVATE SKISKILL_EXE="$<TARGET_FILE:s
 skiskill_add_test(NAME fit SRCS fit_test.cc DEPS skiskill_pipeline)
 add_dependencies(test_fit skiskill)
 target_compile_definitions(test_fit PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>")
+# The README's "Your own clip" commands, run as written.
+skiskill_add_test(NAME own_clip SRCS own_clip_test.cc DEPS skiskill_tracker)
+add_dependencies(test_own_clip skiskill)
+target_compile_definitions(test_own_clip PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>"
+                                                 SKISKILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 find_program(NODE_EXECUTABLE node REQUIRED)
-add_test(NAME "fit_page: drag, slider, save and quit in headless Chromium"
+add_test(NAME "fit_page: drag, slider, refine, save and quit in headless Chromium"
          COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/browser/fit_page_test.mjs
                  $<TARGET_FILE:skiskill> ${PROJECT_BINARY_DIR}/fit_page_test)
-set_tests_properties("fit_page: drag, slider, save and quit in headless Chromium" PROPERTIES TIMEOUT 120)
+set_tests_properties("fit_page: drag, slider, refine, save and quit in headless Chromium" PROPERTIES TIMEOUT 120)
 # README's layers, from the sources' includes: no library includes a layer above it, the evaluator
 # and the YAML-free half of common include no YAML, and only tools/ knows the command line.
 add_test(NAME "layers/one_way: no library includes a layer above it, and the evaluator no YAML"

@@ -12,6 +12,7 @@
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -115,7 +116,27 @@ int RunFit(const FitRequest& request, std::ostream& log) {
   session.Frame(request.frame);  // the fitted frame exists
   CheckOutputPath(request.out_dir, {request.clip, request.camera_path, request.init_path});
   if (!request.serve) {
-    log << "wrote " << SaveFit(request, start, start) << "\n";
+    if (!request.refine) {
+      log << "wrote " << SaveFit(request, start, start) << "\n";
+      return 0;
+    }
+    const PoseRefinement refined = session.Refine(request.frame, start);
+    session.ReleaseRenderer();
+    const double refuse = TrackerOptions().refuse_initial_iou;
+    if (!refined.after.silhouette_measured || refined.after.silhouette_iou < refuse) {
+      throw RunError("the refined pose does not agree with frame " + std::to_string(request.frame) +
+                     "'s foreground (silhouette IoU " +
+                     (refined.after.silhouette_measured
+                          ? std::to_string(refined.after.silhouette_iou)
+                          : std::string("not measured")) +
+                     ", at least " + std::to_string(refuse) +
+                     " needed): nothing written; start nearer the skier, or fit with --serve");
+    }
+    log << "refined against frame " << request.frame << "'s silhouette: IoU "
+        << (refined.before.silhouette_measured ? std::to_string(refined.before.silhouette_iou)
+                                               : std::string("-"))
+        << " -> " << refined.after.silhouette_iou << "\n";
+    log << "wrote " << SaveFit(request, start, refined.pose, &refined) << "\n";
     return 0;
   }
 
@@ -179,11 +200,27 @@ int RunFit(const FitRequest& request, std::ostream& log) {
                     pose, Number(body, "dx_px"), Number(body, "dy_px"), Number(body, "depth_m"));
                 Reply(res, 200, {{"pose", PoseCsv(moved)}});
               }));
-  server.Post("/api/save", guarded([&](const httplib::Request& req, httplib::Response& res) {
+  // The last refinement, saved in fit.json while the pose is still the one it reached.
+  std::optional<PoseRefinement> last_refinement;
+  server.Post("/api/refine", guarded([&](const httplib::Request& req, httplib::Response& res) {
                 const nlohmann::json body = RequestJson(req);
                 const DofVector pose = ParsePose(PoseField(body), model);
-                Reply(res, 200, {{"path", SaveFit(request, start, pose)}});
+                const int frame = static_cast<int>(Number(body, "frame"));
+                if (frame != Number(body, "frame") || frame < 0)
+                  throw InputError("", "frame", "expected a frame index");
+                last_refinement = session.Refine(frame, pose);
+                nlohmann::ordered_json reply = RefinementJson(*last_refinement);
+                reply["pose"] = PoseCsv(last_refinement->pose);
+                Reply(res, 200, reply);
               }));
+  server.Post(
+      "/api/save", guarded([&](const httplib::Request& req, httplib::Response& res) {
+        const nlohmann::json body = RequestJson(req);
+        const DofVector pose = ParsePose(PoseField(body), model);
+        const bool refined = last_refinement && last_refinement->pose == pose;
+        Reply(res, 200,
+              {{"path", SaveFit(request, start, pose, refined ? &*last_refinement : nullptr)}});
+      }));
   // Quit: the main thread, not a handler, stops the server (a handler's stop() leaves accept()
   // waiting), once the reply is on its way.
   std::mutex quit_mutex;
@@ -237,8 +274,15 @@ std::function<int()> DefineFitCommand(CLI::App* app) {
                   "HEADING degrees from +x toward +y")
       ->delimiter(',')
       ->expected(3);
+  app->add_option("--stance", request->stance,
+                  "the rough start's joints: ski (the basic slalom stance) or upright (every "
+                  "joint 0)")
+      ->capture_default_str();
   app->add_option("--frame", request->frame, "the frame to fit on")->capture_default_str();
   app->add_flag("--serve", request->serve, "serve the fitting page on 127.0.0.1");
+  app->add_flag("!--no-refine", request->refine,
+                "headless: write the start pose as given, without refining it against the "
+                "frame's silhouette");
   app->add_option("--port", request->port, "the page's port (0: any free one)")
       ->check(CLI::Range(0, 65535));
   app->add_option("--body", request->body_model_path, "body model file");
