@@ -11,13 +11,14 @@ The numbers of docs/tracker.md's tables come from it.
 Renders are kept in --out and reused; each track flag set gets its own track folder.
 """
 import argparse
-import csv
 import math
 import os
 import subprocess
 import sys
 
 import numpy as np
+
+from study_common import EVALUATED, load, statuses
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # What each condition adds to a scenario (scenarios/README.md's keys).
@@ -27,14 +28,7 @@ CONDITIONS = {
     'plain': 'render: {texture: {contrast_grey: 10, feature_size_m: 0.1}}\n',
     'lighting_plain': 'render: {lighting: true, texture: {contrast_grey: 20, feature_size_m: 0.06}}\n',
 }
-EVALUATED = ['r_upper_leg.rx', 'r_upper_leg.ry', 'r_upper_leg.rz', 'r_lower_leg.ry',
-             'l_upper_leg.rx', 'l_upper_leg.ry', 'l_upper_leg.rz', 'l_lower_leg.ry',
-             'trunk.ty', 'trunk.tz', 'trunk.rz']
 
-
-def load(path):
-    rows = list(csv.DictReader(open(path)))
-    return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
 
 
 def main():
@@ -63,11 +57,9 @@ def main():
                              args.track_flags, capture_output=True, text=True)
         if run.returncode == 2:
             sys.exit(run.stderr)
-        statuses = {}
-        for row in csv.DictReader(open(os.path.join(track, 'diagnostics.csv'))):
-            statuses[row['status']] = statuses.get(row['status'], 0) + 1
+        counts = statuses(os.path.join(track, 'diagnostics.csv'))
         if not os.path.exists(os.path.join(track, 'velocity.csv')):
-            print(f'{name:13s} no track {statuses}')
+            print(f'{name:13s} no track {counts}')
             continue
         true_v, tracked_v = load(os.path.join(frames, 'velocity.csv')), load(os.path.join(track, 'velocity.csv'))
         true_q, tracked_q = load(os.path.join(frames, 'truth.csv')), load(os.path.join(track, 'track.csv'))
@@ -80,7 +72,7 @@ def main():
         worst = min(corr, key=corr.get)
         print(f'{name:13s} velocity corr worst {corr[worst]:.3f} ({worst}) mean '
               f'{np.mean(list(corr.values())):.3f}; joint RMSE mean {np.mean(joints):.2f} worst '
-              f'{max(joints):.2f} deg; pelvis worst {pelvis * 100:.1f} cm; {statuses}'
+              f'{max(joints):.2f} deg; pelvis worst {pelvis * 100:.1f} cm; {counts}'
               + ('' if run.returncode == 0 else ' (lost)'))
 
 

@@ -10,7 +10,6 @@ the joint position RMSE, and the frames' statuses. Then ranks the skiers by `ski
       [--seed 3] [--skiers scenarios/paper:expert_a,expert_b,intermediate,beginner]
 """
 import argparse
-import csv
 import json
 import math
 import os
@@ -19,15 +18,10 @@ import subprocess
 
 import numpy as np
 
+from study_common import EVALUATED, load, statuses
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-EVALUATED = ['r_upper_leg.rx', 'r_upper_leg.ry', 'r_upper_leg.rz', 'r_lower_leg.ry',
-             'l_upper_leg.rx', 'l_upper_leg.ry', 'l_upper_leg.rz', 'l_lower_leg.ry',
-             'trunk.ty', 'trunk.tz', 'trunk.rz']
 
-
-def load(path):
-    rows = list(csv.DictReader(open(path)))
-    return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
 
 
 def main():
@@ -64,13 +58,11 @@ def main():
         track = subprocess.run([args.skiskill, 'track', frames, '--init',
                                 os.path.join(fit_dir, 'init.csv'), '--out', track_dir, '--quiet'],
                                capture_output=True, text=True)
-        statuses = {}
-        for row in csv.DictReader(open(os.path.join(track_dir, 'diagnostics.csv'))):
-            statuses[row['status']] = statuses.get(row['status'], 0) + 1
+        counts = statuses(os.path.join(track_dir, 'diagnostics.csv'))
         line = (f'{name:13s} fit IoU {refinement["silhouette_iou_before"]:.2f} -> '
                 f'{refinement["silhouette_iou_after"]:.2f}; ')
         if track.returncode:
-            print(line + f'track lost {statuses}')
+            print(line + f'track lost {counts}')
             continue
         true_v, tracked_v = load(os.path.join(frames, 'velocity.csv')), load(os.path.join(track_dir, 'velocity.csv'))
         tracked_q = load(os.path.join(track_dir, 'track.csv'))
@@ -80,7 +72,7 @@ def main():
         worst = min(corr, key=corr.get)
         print(line + f'velocity corr worst {corr[worst]:.3f} ({worst}) mean '
               f'{np.mean(list(corr.values())):.3f}; joint RMSE mean {np.mean(joints):.2f} worst '
-              f'{max(joints):.2f} deg; {statuses}')
+              f'{max(joints):.2f} deg; {counts}')
         evaluate += ['--velocity', os.path.join(track_dir, 'velocity.csv'), '--name', name]
     if len(evaluate) == 4 * len(names):
         report = json.loads(subprocess.run([args.skiskill, 'evaluate'] + evaluate, check=True,
