@@ -512,24 +512,23 @@ void Tracker::RefineInitialPose(const cv::Mat& grey) {
   for (int pass = 0; pass < kBlobAlignPasses; ++pass) {
     if (!AlignToForegroundBlob(grey)) break;
   }
-  if (visibility_->empty) RenderVisibility(pose_, visibility_.get());
+  // visibility_ is of pose_ throughout: as the caller left it, as each alignment left it, and
+  // rendered again after each accepted solve.
   const DofVector aligned = pose_;
   frame_points_.clear();
   visible_anchors_.clear();
   prior_scale_ = kRefinePriorScale;
-  for (int pass = 0; pass < kRefinePasses; ++pass) {
-    RenderVisibility(pose_, visibility_.get());
-    if (visibility_->empty) break;
+  for (int pass = 0; pass < kRefinePasses && !visibility_->empty; ++pass) {
     CollectContour(*visibility_, true, &contour_points_);
     DofVector q = pose_;
     FrameSummary scratch;
     if (!Solve(*current_, region.get(), aligned, &q, &scratch)) break;
     pose_ = q;
+    RenderVisibility(pose_, visibility_.get());
   }
   prior_scale_ = 1;
   previous_pose_ = pose_;
   refinement_ = pose_ - hand_fit;
-  RenderVisibility(pose_, visibility_.get());
 }
 
 PoseRefinement Tracker::RefinePose(const cv::Mat& grey, const DofVector& pose) {
