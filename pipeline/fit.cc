@@ -179,9 +179,21 @@ DofVector ParsePose(const std::string& text, const BodyModel& model) {
 }
 
 nlohmann::ordered_json RefinementJson(const PoseRefinement& refinement) {
-  return {{"silhouette_iou_before", Iou(refinement.before)},
-          {"silhouette_iou_after", Iou(refinement.after)},
-          {"moved", PerDof(refinement.moved)}};
+  nlohmann::ordered_json json = {{"silhouette_iou_before", Iou(refinement.before)},
+                                 {"silhouette_iou_after", Iou(refinement.after)},
+                                 {"moved", PerDof(refinement.moved)}};
+  const FrameSummary& after = refinement.after;
+  if (after.silhouette_se_measured) {
+    json["silhouette_standard_error"] =
+        PerDof(Eigen::Map<const DofVector>(after.silhouette_standard_error.data()));
+    nlohmann::ordered_json undetermined = nlohmann::ordered_json::array();
+    for (int d : after.undetermined_dofs) undetermined.push_back(kDofNames[d]);
+    json["undetermined_by_silhouette"] = undetermined;
+  } else {
+    json["silhouette_standard_error"] = nullptr;
+    json["undetermined_by_silhouette"] = nullptr;
+  }
+  return json;
 }
 
 std::string SaveFit(const FitRequest& request, const DofVector& start, const DofVector& pose,

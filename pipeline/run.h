@@ -41,6 +41,9 @@ struct SkierRun {
   int frames = 0;             // frames tracked (up to the lost one)
   int frames_total = 0;       // frames rendered
   int frames_weak = 0;        // frames the tracker marked weak
+  // DOFs whose absolute value frame 0's silhouette does not determine (FrameSummary): the hand
+  // fit's values, which no check of the track can confirm.
+  std::vector<std::string> undetermined_by_silhouette;
   std::string status = "ok";  // "ok", "weak" (some frames weak), "lost" (left out of the ranking)
   bool lost = false;
   std::string message;  // why the track was lost

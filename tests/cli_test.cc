@@ -2,6 +2,7 @@
 // evaluator on the scenario library's ground truth.
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
@@ -244,6 +245,10 @@ TEST_CASE("run keeps going past a lost skier: the others are ranked, the report 
   CHECK(report["agrees_with_expected_order"] == true);  // on the skiers that were tracked
   bool found = false;
   for (const auto& skier : report["tracking"]) {
+    // Every skier says what frame 0's silhouette could not check (the frontal view: the knees).
+    const nlohmann::json& undetermined = skier["undetermined_by_silhouette"];
+    CHECK(std::find(undetermined.begin(), undetermined.end(), "r_lower_leg.ry") !=
+          undetermined.end());
     if (skier["name"] != "gone") continue;
     found = true;
     CHECK(skier["status"] == "lost");

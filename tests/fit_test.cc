@@ -1,6 +1,7 @@
 // skiskill fit's pose helpers against hand-computed geometry, and the headless command end to end.
 #include "pipeline/fit.h"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
@@ -97,6 +98,17 @@ TEST_CASE("fit: headless refinement pulls a rough start onto the skier", "[fit]"
   CHECK(fit["pose"]["trunk.ty"] == init.values(0, ty));
   CHECK(fit["refinement"]["moved"]["trunk.ty"].get<double>() ==
         Approx(init.values(0, ty) - start_y).margin(1e-12));
+  // What the silhouette cannot check from this frontal view is named, in fit.json and on stdout:
+  // the pelvis's distance and the knees keep the start's values; its height is determined.
+  const nlohmann::json& undetermined = fit["refinement"]["undetermined_by_silhouette"];
+  auto named = [&](const char* dof) {
+    return std::find(undetermined.begin(), undetermined.end(), dof) != undetermined.end();
+  };
+  CHECK(named("trunk.tx"));
+  CHECK(named("r_lower_leg.ry"));
+  CHECK_FALSE(named("trunk.tz"));
+  CHECK(fit["refinement"]["silhouette_standard_error"]["trunk.tz"].get<double>() < 0.0333);
+  CHECK(r.out.find("not determined by the silhouette") != std::string::npos);
 
   // No blob near the start (4 m off to the side): refused, nothing written.
   const ProcessResult far = RunSkiskill(

@@ -183,7 +183,11 @@ document.getElementById("refine").addEventListener("click", async () => {
     state.refined = reply;
     setPose(reply.pose);
     say("refined: silhouette IoU " + iouText(reply.silhouette_iou_before) + " \u2192 " +
-        iouText(reply.silhouette_iou_after) + "; moved " + movedText(reply.moved));
+        iouText(reply.silhouette_iou_after) + "; moved " + movedText(reply.moved) +
+        (reply.undetermined_by_silhouette && reply.undetermined_by_silhouette.length
+             ? ". Not determined by the silhouette (set by eye): " +
+                   reply.undetermined_by_silhouette.join(", ")
+             : ""));
   } catch (e) { say(e.message, true); }
 });
 document.getElementById("save").addEventListener("click", async () => {

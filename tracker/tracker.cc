@@ -102,6 +102,8 @@ bool TrackerOptions::Check(std::string* why) const {
   if (!(refuse_initial_iou >= 0 && refuse_initial_iou <= 1))
     return *why = "refuse_initial_iou must be in [0, 1]", false;
   if (!(region_weight >= 0)) return *why = "region_weight must be >= 0", false;
+  if (!(undetermined_se_rad > 0 && undetermined_se_m > 0))
+    return *why = "undetermined_se_rad and undetermined_se_m must be positive", false;
   if (!(brightness.min_gain > 0 && brightness.min_gain <= 1 && brightness.max_gain >= 1))
     return *why = "brightness gains must satisfy 0 < min_gain <= 1 <= max_gain", false;
   if (!(brightness.min_template_std_grey >= 0 && brightness.trim_scales > 0))
@@ -409,6 +411,36 @@ void Tracker::JudgeSilhouette(const cv::Mat& grey, FrameSummary* summary) {
   }
 }
 
+void Tracker::MeasureSilhouetteInformation(const Pyramid& region, FrameSummary* summary) const {
+  summary->silhouette_se_measured = false;
+  summary->undetermined_dofs.clear();
+  if (visibility_->empty) return;
+  std::vector<SurfacePoint> points;
+  CollectContour(*visibility_, true, &points);
+  std::vector<const SurfacePoint*> pointers;
+  for (const SurfacePoint& p : points) pointers.push_back(&p);
+  const std::vector<float> weights(points.size(), 1.f);
+  std::array<bool, kNumParts> resolved;
+  resolved.fill(true);
+  std::vector<Row> rows;
+  BuildRows(pointers, weights, pointers.size(), region, 0, 1, resolved, pose_, &rows);
+  if (rows.empty()) return;
+  std::array<std::vector<double>, kNumParts> scratch;
+  const std::array<double, kNumParts> scales = RobustScales(rows, kMinRegionScale, &scratch);
+  NormalEquations equations;
+  BuildNormalEquations(rows, scales, part_dofs_, options_.huber_k, &equations);
+  DofMatrix A = equations.hessian;
+  for (int d = 0; d < kNumDofs; ++d) A(d, d) += 1.0;  // (1 rad)^-2, (1 m)^-2
+  double condition = 0;
+  if (!Uncertainty(A, &summary->silhouette_standard_error, &condition)) return;
+  summary->silhouette_se_measured = true;
+  for (int d = 0; d < kNumDofs; ++d) {
+    const double limit =
+        IsTranslationDof(d) ? options_.undetermined_se_m : options_.undetermined_se_rad;
+    if (summary->silhouette_standard_error[d] > limit) summary->undetermined_dofs.push_back(d);
+  }
+}
+
 std::unique_ptr<Tracker::Pyramid> Tracker::RegionPyramid(const cv::Mat& grey) const {
   if (!background_ || options_.region_weight <= 0 || visibility_->empty) return nullptr;
   // Only around the model (the render's region, grown by kRegionMarginPx): the outline points
@@ -546,6 +578,8 @@ PoseRefinement Tracker::RefinePose(const cv::Mat& grey, const DofVector& pose) {
   MeasureSilhouette(grey, &result.before);
   RefineInitialPose(grey);
   MeasureSilhouette(grey, &result.after);
+  if (const std::unique_ptr<Pyramid> region = RegionPyramid(grey))
+    MeasureSilhouetteInformation(*region, &result.after);
   result.pose = pose_;
   result.moved = refinement_;
   // Not initialised for tracking: Initialize starts again from its own pose.
@@ -590,6 +624,19 @@ FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_p
   }
   weak_run_ = 0;
   JudgeSilhouette(grey, &summary);
+  if (const std::unique_ptr<Pyramid> region = RegionPyramid(grey)) {
+    MeasureSilhouetteInformation(*region, &summary);
+    if (!summary.undetermined_dofs.empty()) {
+      summary.message += "; not determined by the silhouette (the hand fit's values, unchecked):";
+      for (int d : summary.undetermined_dofs) {
+        const bool translation = IsTranslationDof(d);
+        const double se = summary.silhouette_standard_error[d];
+        summary.message += " " + std::string(kDofNames[d]) + " ±" +
+                           std::to_string(translation ? se * 100 : se * 180 / M_PI) +
+                           (translation ? " cm" : " deg");
+      }
+    }
+  }
   if (summary.silhouette_measured && summary.silhouette_iou < options_.refuse_initial_iou) {
     throw InputError("", "initial pose",
                      "the hand-fitted pose does not agree with the first frame's foreground "

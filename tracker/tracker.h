@@ -56,6 +56,13 @@ struct TrackerOptions {
   int min_part_pixels = 40;           // parts with fewer rendered pixels are not judged, px
   int lost_after_weak_frames = 15;    // frames
   double refuse_initial_iou = 0.5;  // a hand fit below this IoU at frame 0 is refused, 0-1
+  // A DOF whose absolute value frame 0's silhouette pins no better than this standard error is
+  // "not determined by the silhouette" (frame 0's message, report.json, fit.json): an error of
+  // the hand fit there is invisible to every check. The defaults are a third of the errors the
+  // tracker must not hide (10 deg, 10 cm), so that such an error would stand 3 standard errors
+  // out where the DOF is determined. docs/tracker.md has the measurement.
+  double undetermined_se_rad = 0.0582;  // rad (10/3 deg)
+  double undetermined_se_m = 0.0333;    // m (10/3 cm)
   // Region term: weight of each outline point's foreground-probability residual (target one half,
   // in probability x 255, robustly scaled like the brightness rows) beside a brightness row's
   // weight of 1. 0: the silhouette only judges, it does not pull.
@@ -97,6 +104,13 @@ struct FrameSummary {
   double worst_part_foreground = 0;  // least share of a judged part's pixels on foreground, 0-1
   int worst_part = -1;               // that part (docs/contracts.md order), -1 when none judged
   std::array<double, kNumDofs> standard_error{};  // rad or m, from the solve's covariance
+  // Frame 0 only, when a background is known: how well the silhouette alone pins each DOF's
+  // absolute value at the hand fit (rad or m; SilhouetteStandardErrors), and which DOFs it does
+  // not determine (above TrackerOptions::undetermined_se_*): their values are the hand fit's,
+  // and no later check can see an error in them.
+  bool silhouette_se_measured = false;
+  std::array<double, kNumDofs> silhouette_standard_error{};
+  std::vector<int> undetermined_dofs;
   TrackStatus status = TrackStatus::kOk;
   std::string message;  // why, when not kOk
   double render_ms = 0, solve_ms = 0;
@@ -167,6 +181,10 @@ class Tracker {
   // as surface points for the region term.
   void CollectContour(const Visibility& visibility, bool interior,
                       std::vector<SurfacePoint>* points) const;
+  // Fills summary's silhouette_standard_error and undetermined_dofs at pose_ (visibility_): the
+  // region term's outline and interior rows at level 0 against `region`, robustly scaled,
+  // inverted under a weak prior (1 rad, 1 m) that keeps what the silhouette cannot see finite.
+  void MeasureSilhouetteInformation(const Pyramid& region, FrameSummary* summary) const;
   // Fills summary's silhouette agreement at the current visibility against grey's foreground.
   void MeasureSilhouette(const cv::Mat& grey, FrameSummary* summary) const;
   // Measures the silhouette agreement; a disagreeing frame is weak, the lost_after_weak_frames-th

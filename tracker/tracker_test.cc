@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -293,4 +294,48 @@ TEST_CASE("tracker/standard_errors_read_back_from_diagnostics_csv", "[tracker]")
   WriteFileAtomically(file, "frame,se.trunk.tx\n0,0\n");
   CHECK_THROWS_WITH(ReadStandardErrors(file.string(), 1), Catch::Contains("no column se.trunk.ty"));
   fs::remove(file);
+}
+
+TEST_CASE("tracker/the_silhouette_says_which_dofs_of_the_hand_fit_it_cannot_check",
+          "[tracker][foreground]") {
+  // The paper's frontal view: the skier comes toward the camera. Knee flexion and the pelvis's
+  // distance move the body along the line of sight and hardly change its outline; the pelvis's
+  // height, lateral place and the trunk's lateral lean do. (Measured here: knee 11 deg, depth
+  // 30 cm, edging 4 deg, lean 2.4 deg, height 1.8 cm.)
+  const Short s = RenderShort("silhouette_se", 30);
+  auto frame0 = [&](const DofVector& pose) {
+    auto source = OpenFramesFolder(s.dir.string());
+    TrackerOptions options;
+    options.lost_after_weak_frames = 0;
+    return TrackFrames(DefaultModelForTests(), source.get(), pose, options).frames.front();
+  };
+  const FrameSummary truth = frame0(s.motion.initial_pose);
+  REQUIRE(truth.silhouette_se_measured);
+  auto se = [&](const char* dof) { return truth.silhouette_standard_error[DofIndexOrDie(dof)]; };
+  auto undetermined = [&](const char* dof) {
+    const std::vector<int>& u = truth.undetermined_dofs;
+    return std::find(u.begin(), u.end(), DofIndexOrDie(dof)) != u.end();
+  };
+  INFO("standard errors: knee " << se("r_lower_leg.ry") << " rad, depth " << se("trunk.tx")
+                                << " m, edging " << se("r_upper_leg.rx") << " rad, height "
+                                << se("trunk.tz") << " m");
+  CHECK(undetermined("r_lower_leg.ry"));
+  CHECK(undetermined("trunk.tx"));
+  CHECK_FALSE(undetermined("trunk.rx"));
+  CHECK(se("r_upper_leg.rx") < 0.5 * se("r_lower_leg.ry"));
+  CHECK_FALSE(undetermined("trunk.ty"));
+  CHECK_FALSE(undetermined("trunk.tz"));
+  CHECK(truth.message.find("not determined by the silhouette") != std::string::npos);
+  CHECK(truth.message.find("r_lower_leg.ry") != std::string::npos);
+  // What the standard errors claim, seen in the silhouette itself: the same 8 deg costs the knee
+  // (standard error 11 deg) much less IoU than edging (4 deg).
+  const double step = 8 * M_PI / 180;
+  DofVector knee = s.motion.initial_pose, edging = s.motion.initial_pose;
+  knee[DofIndexOrDie("r_lower_leg.ry")] += step;
+  edging[DofIndexOrDie("r_upper_leg.rx")] += step;
+  const double knee_drop = truth.silhouette_iou - frame0(knee).silhouette_iou;
+  const double edging_drop = truth.silhouette_iou - frame0(edging).silhouette_iou;
+  INFO("IoU " << truth.silhouette_iou << ": 8 deg of knee costs " << knee_drop << ", of edging "
+              << edging_drop);
+  CHECK(knee_drop < 0.5 * edging_drop);
 }
