@@ -37,6 +37,16 @@ TrackAccuracy CompareToTruth(const Trajectory& truth_position, const Trajectory&
     ++joints;
   }
   a.mean_joint_rmse_rad = sum / joints;
+  for (int i = 0; i < n; ++i) {
+    bool any = false;
+    for (int d = 6; d < kNumDofs; ++d) {
+      const bool off =
+          std::abs(tracked_position.values(i, d) - truth_position.values(i, d)) > kJointOffRad;
+      a.frames_off[d] += off;
+      any = any || off;
+    }
+    a.frames_any_joint_off += any;
+  }
   a.pelvis_rmse_m =
       std::sqrt(a.position_rmse[0] * a.position_rmse[0] + a.position_rmse[1] * a.position_rmse[1] +
                 a.position_rmse[2] * a.position_rmse[2]);

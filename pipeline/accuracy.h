@@ -19,7 +19,14 @@ struct TrackAccuracy {
   double max_joint_rmse_rad = 0;
   double pelvis_rmse_m = 0;  // of the pelvis position (trunk.tx, ty, tz together)
   int frames = 0;            // compared (the shorter of the two)
+  // Per DOF, the frames where a joint (the 16 joint DOFs, not the trunk) is more than
+  // kJointOffRad from the truth; 0 for the trunk's DOFs. What a status of "ok" must not hide
+  // for long (docs/tracker.md).
+  std::array<int, kNumDofs> frames_off{};
+  int frames_any_joint_off = 0;  // frames where any joint is
 };
+
+constexpr double kJointOffRad = 10 * 3.14159265358979323846 / 180;  // 10 deg
 
 TrackAccuracy CompareToTruth(const Trajectory& truth_position, const Trajectory& truth_velocity,
                              const Trajectory& tracked_position,

@@ -70,6 +70,10 @@ const std::vector<SweepFactor>& FactorTable() {
        }},
       {"texture_contrast_grey", 0, 128, false, false,
        [](double v, Scenario* s, TrackerOptions*) { s->render.texture_contrast_grey = v; }},
+      {"texture_feature_size_m", 0.005, 1, false, false,
+       [](double v, Scenario* s, TrackerOptions*) { s->render.texture_feature_size_m = v; }},
+      {"lighting", 0, 1, true, false,
+       [](double v, Scenario* s, TrackerOptions*) { s->render.lighting = v > 0.5; }},
       {"init_error_rad", 0, 1, false, false,
        [](double v, Scenario* s, TrackerOptions*) { s->init_error.sigma_rad = v; }},
       {"camera_x_m", -1000, 1000, false, false,
@@ -78,6 +82,12 @@ const std::vector<SweepFactor>& FactorTable() {
        [](double v, Scenario*, TrackerOptions* t) { t->smoother.strength = v; }},
       {"kalman_accel_sigma", 1e-3, 1e4, false, true,
        [](double v, Scenario*, TrackerOptions* t) { t->smoother.accel_sigma_rad = v; }},
+      {"region_weight", 0, 100, false, true,
+       [](double v, Scenario*, TrackerOptions* t) { t->region_weight = v; }},
+      {"refine_hand_fit", 0, 1, true, true,
+       [](double v, Scenario*, TrackerOptions* t) { t->refine_initial_pose = v > 0.5; }},
+      {"brightness", 0, 1, true, true,
+       [](double v, Scenario*, TrackerOptions* t) { t->compensate_brightness = v > 0.5; }},
   };
   return table;
 }
@@ -217,7 +227,19 @@ Json RunCell(const Sweep& sweep, const SweepCell& cell, const fs::path& cell_dir
         }
         return count ? sum / count : 0.0;
       };
+      Json off_long = Json::array();  // joints more than 10 deg off for more than 10 frames
+      for (int d = 0; d < kNumDofs; ++d) {
+        if (run.accuracy.frames_off[d] > 10) off_long.push_back(std::string(kDofNames[d]));
+      }
       skiers.push_back({{"name", run.name},
+                        {"status", run.status},
+                        {"frames_weak", run.frames_weak},
+                        {"undetermined_by_silhouette", run.undetermined_by_silhouette},
+                        {"mean_joint_rmse_deg", run.accuracy.mean_joint_rmse_rad * 180 / M_PI},
+                        {"max_joint_rmse_deg", run.accuracy.max_joint_rmse_rad * 180 / M_PI},
+                        {"pelvis_rmse_m", run.accuracy.pelvis_rmse_m},
+                        {"frames_any_joint_off_10deg", run.accuracy.frames_any_joint_off},
+                        {"joints_off_10deg_over_10_frames", off_long},
                         {"velocity_correlation", correlation},
                         {"velocity_rmse", rmse},
                         {"smoothness_tracked", PresetScore(tracked, "smoothness")},

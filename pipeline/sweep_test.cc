@@ -45,6 +45,15 @@ TEST_CASE("a small sweep: the noise-free cell agrees and a rerun is identical", 
   CHECK(cell["values"]["noise_sigma_grey"] == 0.0);
   CHECK(cell["agreement"]["combined"]["agrees"] == true);
   CHECK(cell["agreement"]["smoothness"]["agrees"] == true);
+  // Each skier's accuracy and what its track said of itself, side by side: a noise-free,
+  // perfect start keeps every joint within 10 deg, and frame 0 names what it could not check.
+  for (const auto& skier : cell["skiers"]) {
+    CHECK(skier["status"] == "ok");
+    CHECK(skier["frames_any_joint_off_10deg"] == 0);
+    CHECK(skier["joints_off_10deg_over_10_frames"].empty());
+    CHECK(skier["mean_joint_rmse_deg"].get<double>() < 2);
+    CHECK_FALSE(skier["undetermined_by_silhouette"].empty());
+  }
   Run(b);
   CHECK(ReadFileOrThrow(a / "sweep.csv") == ReadFileOrThrow(b / "sweep.csv"));
   CHECK(ReadFileOrThrow(a / "summary.json") == ReadFileOrThrow(b / "summary.json"));
@@ -129,6 +138,11 @@ TEST_CASE("sweep factor values outside their key's range are refused by name", "
       {"motion_blur_samples: [1000000]", "outside its range"},
       {"init_error_rad: [1000]", "outside its range"},
       {"frame_step: [2.5]", "whole number"},
+      {"lighting: [2]", "outside its range"},
+      {"lighting: [0.5]", "whole number"},
+      {"refine_hand_fit: [-1]", "outside its range"},
+      {"region_weight: [-1]", "outside its range"},
+      {"texture_feature_size_m: [0]", "outside its range"},
       {"fps: [30, 30]", "twice"},
   };
   for (const auto& c : cases) {

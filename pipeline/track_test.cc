@@ -73,3 +73,19 @@ TEST_CASE(
     }
   }
 }
+
+TEST_CASE("accuracy/frames_off_counts_the_frames_a_joint_is_more_than_10_deg_off", "[tracking]") {
+  Trajectory truth;
+  for (int i = 0; i < 30; ++i) truth.t_s.push_back(i / 30.0);
+  truth.values = Eigen::MatrixXd::Zero(30, kNumDofs);
+  Trajectory tracked = truth;
+  const int knee = DofIndexOrDie("r_lower_leg.ry"), edging = DofIndexOrDie("l_upper_leg.rx");
+  tracked.values.block(5, knee, 12, 1).setConstant(0.2);           // 11.5 deg, frames 5-16
+  tracked.values.col(edging).setConstant(0.17);                    // 9.7 deg: under the line
+  tracked.values.col(DofIndexOrDie("trunk.rz")).setConstant(1.0);  // the trunk is not a joint
+  const TrackAccuracy a = CompareToTruth(truth, truth, tracked, truth);
+  CHECK(a.frames_off[knee] == 12);
+  CHECK(a.frames_off[edging] == 0);
+  CHECK(a.frames_off[DofIndexOrDie("trunk.rz")] == 0);
+  CHECK(a.frames_any_joint_off == 12);
+}

@@ -288,7 +288,7 @@ void Tracker::CollectPoints(const Visibility& v, const Pyramid& pyramid,
 void Tracker::CollectContour(const Visibility& v, bool interior,
                              std::vector<SurfacePoint>* points) const {
   points->clear();
-  if (v.empty || options_.region_weight <= 0) return;
+  if (v.empty) return;
   const Eigen::Isometry3d world_from_cam = camera_.cam_from_world.inverse();
   std::array<Eigen::Isometry3d, kNumParts> part_from_world;
   for (int p = 0; p < kNumParts; ++p) part_from_world[p] = v.pose.world_from_part[p].inverse();
@@ -441,8 +441,10 @@ void Tracker::MeasureSilhouetteInformation(const Pyramid& region, FrameSummary* 
   }
 }
 
-std::unique_ptr<Tracker::Pyramid> Tracker::RegionPyramid(const cv::Mat& grey) const {
-  if (!background_ || options_.region_weight <= 0 || visibility_->empty) return nullptr;
+std::unique_ptr<Tracker::Pyramid> Tracker::RegionPyramid(const cv::Mat& grey,
+                                                        bool measure_only) const {
+  if (!background_ || visibility_->empty) return nullptr;
+  if (options_.region_weight <= 0 && !measure_only) return nullptr;
   // Only around the model (the render's region, grown by kRegionMarginPx): the outline points
   // reach no further within a frame. The corner is a multiple of 2^levels so that the window's
   // pyramid samples the same points as the image's.
@@ -578,7 +580,7 @@ PoseRefinement Tracker::RefinePose(const cv::Mat& grey, const DofVector& pose) {
   MeasureSilhouette(grey, &result.before);
   RefineInitialPose(grey);
   MeasureSilhouette(grey, &result.after);
-  if (const std::unique_ptr<Pyramid> region = RegionPyramid(grey))
+  if (const std::unique_ptr<Pyramid> region = RegionPyramid(grey, /*measure_only=*/true))
     MeasureSilhouetteInformation(*region, &result.after);
   result.pose = pose_;
   result.moved = refinement_;
@@ -624,7 +626,7 @@ FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_p
   }
   weak_run_ = 0;
   JudgeSilhouette(grey, &summary);
-  if (const std::unique_ptr<Pyramid> region = RegionPyramid(grey)) {
+  if (const std::unique_ptr<Pyramid> region = RegionPyramid(grey, /*measure_only=*/true)) {
     MeasureSilhouetteInformation(*region, &summary);
     if (!summary.undetermined_dofs.empty()) {
       summary.message += "; not determined by the silhouette (the hand fit's values, unchecked):";

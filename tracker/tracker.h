@@ -170,7 +170,9 @@ class Tracker {
   bool Solve(const Pyramid& next, const Pyramid* region, const DofVector& predicted, DofVector* q,
              FrameSummary* summary);
   // Frame 0's foreground probability pyramid (x 255) for the region term; null without one.
-  std::unique_ptr<Pyramid> RegionPyramid(const cv::Mat& grey) const;
+  // measure_only: also when the region term is off (region_weight 0), for
+  // MeasureSilhouetteInformation.
+  std::unique_ptr<Pyramid> RegionPyramid(const cv::Mat& grey, bool measure_only = false) const;
   // Moves pose_ to agree with grey's silhouette: AlignToForegroundBlob, then the region term alone.
   void RefineInitialPose(const cv::Mat& grey);
   // Moves the pelvis so the rendered silhouette (visibility_ at pose_) lands on the foreground
