@@ -96,6 +96,13 @@ nlohmann::ordered_json Nullable(const std::optional<double>& value) {
                                         : nlohmann::ordered_json(nullptr);
 }
 
+// A share as a percentage, "95%".
+std::string Percent(double share) {
+  std::ostringstream out;
+  out << share * 100 << "%";
+  return out.str();
+}
+
 // The de-biased scores and intervals of kIntervalPresets from the motion's noise draws (evaluator/
 // README.md); nullopt when it has too few.
 std::optional<ScoreUncertainty> UncertaintyOf(const SkierMotion& motion,
@@ -119,11 +126,12 @@ std::optional<ScoreUncertainty> UncertaintyOf(const SkierMotion& motion,
     for (const ComponentScores& error : components->errors)
       errors.push_back(total(error, kIntervalPresets[p]));
     u.debiased_score[p] = total(components->observed, kIntervalPresets[p]);
-    u.interval[p] = BasicInterval(u.debiased_score[p], errors, options.uncertainty.level);
-    u.interval_with_model_error[p] = WithModelError(
-        u.interval[p], options.uncertainty.model_error_sd[p], options.uncertainty.level);
+    u.noise_only_interval[p] =
+        BasicInterval(u.debiased_score[p], errors, options.uncertainty.level);
+    u.interval[p] = WithModelError(u.noise_only_interval[p],
+                                   options.uncertainty.model_error_sd[p], options.uncertainty.level);
     // Each of the three presets is at most 1 (a correlation, a ratio, their weighted mean).
-    for (ScoreInterval* interval : {&u.interval[p], &u.interval_with_model_error[p]})
+    for (ScoreInterval* interval : {&u.interval[p], &u.noise_only_interval[p]})
       interval->upper = std::min(interval->upper, 1.0);
     u.reflected_draws[p] = ReflectedDraws(u.debiased_score[p], errors);
   }
@@ -560,6 +568,10 @@ EvaluationReport Evaluate(const std::vector<SkierMotion>& motions, const Evaluat
   report.custom_weights = custom_weights;
   report.interval_level = options.uncertainty.level;
   report.interval_model_error_sd = options.uncertainty.model_error_sd;
+  if (options.uncertainty.MeasuredSettings()) {
+    report.interval_measured_coverage = options.uncertainty.measured_coverage;
+    report.noise_only_measured_coverage = options.uncertainty.noise_only_measured_coverage;
+  }
   std::vector<std::string> presets(kPresetNames.begin(), kPresetNames.end());
   if (custom_weights) presets.push_back("custom");
   for (const std::string& preset : presets) {
@@ -690,22 +702,40 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
       for (size_t p = 0; p < kIntervalPresets.size(); ++p) {
         const std::string preset(kIntervalPresets[p]);
         debiased_scores[preset] = Nullable(u.debiased_score[p]);
+        auto coverage = [p](const std::optional<std::array<double, 3>>& measured) {
+          return measured ? Json((*measured)[p]) : Json(nullptr);
+        };
+        // The interval to read first; the noise's alone last, named as what it is.
         intervals[preset] = {
             {"estimate", Nullable(u.interval[p].estimate)},
             {"lower", Nullable(u.interval[p].lower)},
             {"upper", Nullable(u.interval[p].upper)},
-            {"lower_with_model_error", Nullable(u.interval_with_model_error[p].lower)},
-            {"upper_with_model_error", Nullable(u.interval_with_model_error[p].upper)}};
+            {"measured_coverage", coverage(report.interval_measured_coverage)},
+            {"noise_only",
+             {{"lower", Nullable(u.noise_only_interval[p].lower)},
+              {"upper", Nullable(u.noise_only_interval[p].upper)},
+              {"measured_coverage", coverage(report.noise_only_measured_coverage)},
+              {"note", "the tracking noise's draws alone, without the model error: not a " +
+                           Percent(report.interval_level) +
+                           " interval of the true score (see measured_coverage)"}}}};
         model_error[preset] = report.interval_model_error_sd[p];
       }
       skier["debiased"] = {{"similarity", debiased_similarity},
                            {"smoothness", debiased_smoothness},
                            {"scores", debiased_scores}};
-      skier["intervals"] = {{"level", report.interval_level},
-                            {"draws", u.draws},
-                            {"method", "basic bootstrap of the de-biased score over noise draws"},
-                            {"model_error_sd", model_error},
-                            {"scores", intervals}};
+      skier["intervals"] = {
+          {"nominal_level", report.interval_level},
+          {"draws", u.draws},
+          {"method",
+           "de-biased score; basic bootstrap over the tracking noise's draws, each side widened in "
+           "quadrature by z x model_error_sd"},
+          {"model_error_sd", model_error},
+          {"measured_on",
+           report.interval_measured_coverage
+               ? "share of 46 held-out noise-free synthetic skier-runs whose truth's score the "
+                 "interval covered, at these settings (results/score_intervals)"
+               : "not measured at these settings (measured_coverage null)"},
+          {"scores", intervals}};
     }
     skier["warnings"] = s.warnings;
     skiers.push_back(skier);

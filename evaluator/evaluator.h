@@ -96,10 +96,13 @@ inline constexpr std::array<std::string_view, 3> kIntervalPresets = {"similarity
 struct ScoreUncertainty {
   int draws = 0;             // noise draws used
   ComponentScores debiased;  // eq. 7 and eq. 11 with the noise's expected share removed
-  // kIntervalPresets order: eq. 12 of the de-biased components, and its interval.
+  // kIntervalPresets order: eq. 12 of the de-biased components, and its intervals.
   std::array<double, 3> debiased_score{};
-  std::array<ScoreInterval, 3> interval;                   // the noise draws alone
-  std::array<ScoreInterval, 3> interval_with_model_error;  // UncertaintyOptions::model_error_sd
+  // The interval to read: the noise's widened by UncertaintyOptions::model_error_sd.
+  std::array<ScoreInterval, 3> interval;
+  // The noise draws alone: NOT an interval of the true score at the nominal level (it covered
+  // 41% / 9% / 7% of held-out truths; UncertaintyOptions::noise_only_measured_coverage).
+  std::array<ScoreInterval, 3> noise_only_interval;
   std::array<std::vector<double>, 3> reflected_draws;  // ReflectedDraws, for order probabilities
 };
 
@@ -188,6 +191,10 @@ struct EvaluationReport {
   std::vector<std::pair<std::string, std::vector<NeighbourOrder>>> order_probability;
   double interval_level = 0.95;                     // EvaluationOptions::uncertainty.level
   std::array<double, 3> interval_model_error_sd{};  // EvaluationOptions::uncertainty's
+  // EvaluationOptions::uncertainty's measured coverages, nullopt when its settings are not those
+  // they were measured at (UncertaintyOptions::MeasuredSettings).
+  std::optional<std::array<double, 3>> interval_measured_coverage;
+  std::optional<std::array<double, 3>> noise_only_measured_coverage;
 };
 
 // Scores every skier, ranks by each preset (and custom weights; RankByScore: a non-finite score

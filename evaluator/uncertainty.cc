@@ -97,12 +97,24 @@ void TakeOffMedianError(std::optional<double>* value, const std::vector<Componen
 
 }  // namespace
 
+bool UncertaintyOptions::MeasuredSettings() const {
+  const UncertaintyOptions defaults;
+  return level == defaults.level && noise_gate == defaults.noise_gate &&
+         model_error_sd == defaults.model_error_sd;
+}
+
 bool UncertaintyOptions::Check(std::string* why) const {
   if (!(level > 0 && level < 1)) return *why = "interval level must lie in (0, 1)", false;
   if (min_draws < 2) return *why = "at least 2 draws are needed", false;
   if (!(noise_gate >= 1)) return *why = "noise_gate must be >= 1", false;
   for (double sd : model_error_sd) {
     if (!(sd >= 0)) return *why = "model_error_sd must be >= 0", false;
+  }
+  for (const auto& coverage : {measured_coverage, noise_only_measured_coverage}) {
+    if (!coverage) continue;
+    for (double c : *coverage) {
+      if (!(c >= 0 && c <= 1)) return *why = "a measured coverage must lie in [0, 1]", false;
+    }
   }
   return true;
 }

@@ -27,7 +27,17 @@ struct UncertaintyOptions {
   // the tuning set only (the smoothness knob ladder, 30 fps, committed seeds): the RMS error of
   // the de-biased score against the truth's (results/score_intervals). Zeros: the noise alone.
   std::array<double, 3> model_error_sd = {0.015, 0.023, 0.020};
+  // The share of held-out skier-runs whose truth's score each interval covered, measured with
+  // these defaults (level, noise_gate, model_error_sd; the tracker's se_scale 1.3) on 46 noise-free
+  // synthetic skier-runs (results/score_intervals), kIntervalPresets order, in [0, 1]: reported
+  // beside each interval so that none is read as covering `level` of the time when it does not.
+  // Set by the caller to nullopt when the settings differ (no coverage was measured for them).
+  std::optional<std::array<double, 3>> measured_coverage = {{0.957, 0.761, 0.783}};
+  // The same for the noise draws' interval alone (without the model error): far from `level`.
+  std::optional<std::array<double, 3>> noise_only_measured_coverage = {{0.413, 0.087, 0.065}};
 
+  // Whether level, noise_gate and model_error_sd are the defaults the coverages were measured at.
+  bool MeasuredSettings() const;
   bool Check(std::string* why) const;
 };
 

@@ -178,7 +178,7 @@ TEST_CASE("evaluator/noise_draws_cover_similarity_and_shrink_the_smoothness_erro
       const SkierScores scores = ScoreSkier(motion, EvaluationOptions());
       REQUIRE(scores.uncertainty);
       const double true_similarity = PresetScore(truth, "similarity");
-      const ScoreInterval& interval = scores.uncertainty->interval[0];
+      const ScoreInterval& interval = scores.uncertainty->noise_only_interval[0];
       covered += interval.lower <= true_similarity && true_similarity <= interval.upper;
       const double true_smoothness = PresetScore(truth, "smoothness");
       paper_error += std::abs(PresetScore(scores, "smoothness") - true_smoothness) / seeds;
@@ -191,4 +191,51 @@ TEST_CASE("evaluator/noise_draws_cover_similarity_and_shrink_the_smoothness_erro
     CHECK(covered <= 0.99 * seeds);
     CHECK(debiased_error < 0.15 * paper_error);
   }
+}
+
+TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluator]") {
+  // The interval a reader finds first (lower, upper) is the one with the model error, and it
+  // holds the noise's alone, which is named noise_only and carries its measured coverage; with
+  // settings other than those the coverage was measured at, the coverage is null.
+  const Eigen::MatrixXd clean = SkierVelocity(0.15);
+  const int n = static_cast<int>(clean.rows());
+  std::mt19937_64 random(3);
+  auto noise = [&] {
+    Eigen::MatrixXd e(n, kNumDofs);
+    for (int d = 0; d < kNumDofs; ++d) e.col(d) = WhiteNoise(n, 0.05, &random);
+    return e;
+  };
+  SkierMotion motion = MotionOf(clean + noise());
+  for (int b = 0; b < 100; ++b) motion.velocity_noise_draws.push_back(noise());
+  EvaluationOptions options;
+  const nlohmann::ordered_json json = ReportToJson(Evaluate({motion}, options, {}, std::nullopt));
+  const nlohmann::ordered_json& intervals = json["skiers"][0]["intervals"];
+  CHECK_FALSE(intervals.contains("level"));
+  CHECK(intervals["nominal_level"].get<double>() == 0.95);
+  const std::array<double, 3> with_model = {0.957, 0.761, 0.783}, noise_only = {0.413, 0.087, 0.065};
+  for (size_t p = 0; p < kIntervalPresets.size(); ++p) {
+    const nlohmann::ordered_json& i = intervals["scores"][std::string(kIntervalPresets[p])];
+    INFO(kIntervalPresets[p] << ": " << i.dump());
+    CHECK(i.begin().key() == "estimate");
+    CHECK(std::next(i.begin()).key() == "lower");
+    CHECK_FALSE(i.contains("lower_with_model_error"));
+    const double lower = i["lower"], upper = i["upper"];
+    const double noise_lower = i["noise_only"]["lower"], noise_upper = i["noise_only"]["upper"];
+    CHECK(lower < noise_lower);
+    CHECK(noise_lower <= i["estimate"].get<double>());
+    CHECK(i["estimate"].get<double>() <= noise_upper);
+    CHECK(noise_upper <= upper);
+    // The model error's half-width alone is 1.96 x model_error_sd (0.015, 0.023, 0.020).
+    CHECK(i["estimate"].get<double>() - lower >= 1.96 * options.uncertainty.model_error_sd[p] - 1e-9);
+    CHECK(i["measured_coverage"].get<double>() == with_model[p]);
+    CHECK(i["noise_only"]["measured_coverage"].get<double>() == noise_only[p]);
+    CHECK(i["noise_only"]["note"].get<std::string>().find("not a 95% interval") !=
+          std::string::npos);
+  }
+  options.uncertainty.noise_gate = 1;
+  const nlohmann::ordered_json other =
+      ReportToJson(Evaluate({motion}, options, {}, std::nullopt))["skiers"][0]["intervals"];
+  CHECK(other["scores"]["smoothness"]["measured_coverage"].is_null());
+  CHECK(other["scores"]["smoothness"]["noise_only"]["measured_coverage"].is_null());
+  CHECK(other["measured_on"].get<std::string>().find("not measured") != std::string::npos);
 }

@@ -27,13 +27,27 @@ EvaluationReport RunEvaluate(const EvaluateRequest& request) {
                                                      : fs::path(input.path).stem().string();
     if (input.is_track_folder) {
       const fs::path folder(input.path);
-      SkierMotion motion = MotionFromVelocityCsv((folder / "velocity.csv").string(), name);
       const Trajectory raw = ReadTrajectoryCsv((folder / "track_raw.csv").string());
+      const Eigen::MatrixXd standard_errors =
+          ReadStandardErrors((folder / "diagnostics.csv").string(), raw.num_frames());
+      SkierMotion motion;
+      if (request.resmooth) {
+        if (raw.num_frames() < 2)
+          throw InputError((folder / "track_raw.csv").string(), "", "fewer than 2 frames");
+        std::vector<bool> translation(kNumDofs);
+        for (int d = 0; d < kNumDofs; ++d) translation[d] = IsTranslationDof(d);
+        const double dt = (raw.t_s.back() - raw.t_s.front()) / (raw.num_frames() - 1);
+        Eigen::MatrixXd position, velocity;
+        SmoothTrajectory(dt, raw.values, standard_errors, translation, request.smoother,
+                         &position, &velocity);
+        motion = MotionFromVelocity(raw.t_s, velocity, name, (folder / "track_raw.csv").string());
+      } else {
+        motion = MotionFromVelocityCsv((folder / "velocity.csv").string(), name);
+      }
       NoiseDrawOptions draws = request.noise;
       draws.seed = NoiseSeed(name);
-      motion.velocity_noise_draws = DrawNoiseOfTrack(
-          raw, ReadStandardErrors((folder / "diagnostics.csv").string(), raw.num_frames()),
-          SmootherOptions(), draws);
+      motion.velocity_noise_draws =
+          DrawNoiseOfTrack(raw, standard_errors, request.smoother, draws);
       motions.push_back(std::move(motion));
       continue;
     }
@@ -45,7 +59,19 @@ EvaluationReport RunEvaluate(const EvaluateRequest& request) {
                      "nothing to evaluate: give --velocity, --trajectory, --track or --ladder");
   std::optional<Weights> weights;
   if (!request.weights_path.empty()) weights = ReadWeightsFile(request.weights_path);
-  EvaluationReport report = Evaluate(motions, request.options, expected, weights);
+  EvaluationOptions options = request.options;
+  const SmootherOptions default_smoother;
+  if (request.noise.se_scale != NoiseDrawOptions().se_scale ||
+      request.smoother.noise != default_smoother.noise ||
+      request.smoother.estimate_measurement_scale != default_smoother.estimate_measurement_scale ||
+      request.smoother.accel_sigma_rad != default_smoother.accel_sigma_rad ||
+      request.smoother.accel_sigma_m != default_smoother.accel_sigma_m ||
+      request.smoother.strength != default_smoother.strength) {
+    // The intervals' coverage was measured at the default noise level and smoother only.
+    options.uncertainty.measured_coverage.reset();
+    options.uncertainty.noise_only_measured_coverage.reset();
+  }
+  EvaluationReport report = Evaluate(motions, options, expected, weights);
   // Central differences of positions rate a skier smoother than a tracker's velocity estimate
   // (about +0.03 combined on the tracked paper ladder, evaluator/README.md): one ranking of both
   // kinds of input is flagged on every skier read from a file.

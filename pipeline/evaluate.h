@@ -15,9 +15,9 @@ struct EvaluateInput {
   std::string path;
   bool is_trajectory = false;  // positions, differentiated; else velocities
   std::string name;            // default: the file's stem
-  // A track folder (velocity.csv, track_raw.csv, diagnostics.csv): its velocity.csv, with draws of
-  // its tracking noise (DrawNoiseOfTrack, default smoother options) for intervals; name: the
-  // folder's.
+  // A track folder (velocity.csv, track_raw.csv, diagnostics.csv): its velocity.csv (or, with
+  // EvaluateRequest::resmooth, its raw track smoothed again), with draws of its tracking noise
+  // (DrawNoiseOfTrack with EvaluateRequest::smoother) for intervals; name: the folder's.
   bool is_track_folder = false;
 };
 
@@ -28,6 +28,12 @@ struct EvaluateRequest {
   std::string weights_path;                 // custom eq. 12 weights
   EvaluationOptions options;
   NoiseDrawOptions noise;  // --track inputs' noise draws (the seed: NoiseSeed of the name)
+  // --track inputs: the smoother their velocity.csv was made with (the draws are smoothed alike:
+  // the track command's options, the defaults unless it was given others)...
+  SmootherOptions smoother;
+  // ... or, when true, the velocity scored is track_raw.csv smoothed again with `smoother` (its
+  // standard errors from diagnostics.csv), not velocity.csv: to compare smoothers on one track.
+  bool resmooth = false;
 };
 
 // The ladder's skiers (true motion) first, then the inputs in order. When the inputs mix

@@ -102,13 +102,16 @@ TEST_CASE("own_clip: the README's commands calibrate, fit, track and score a fil
   INFO(scores.dump().substr(0, 2000));
   REQUIRE(scores["skiers"].size() == 1);
   CHECK(scores["skiers"][0]["name"] == "you");
-  // From the track folder: an interval around each score.
+  // From the track folder: an interval around each score (with the model error), holding the
+  // noise's alone, which is named as such and says how often it covered the truth.
   const nlohmann::json& smoothness = scores["skiers"][0]["intervals"]["scores"]["smoothness"];
   INFO("smoothness " << smoothness.dump());
-  CHECK(smoothness["lower_with_model_error"].get<double>() <
-        smoothness["estimate"].get<double>());
-  CHECK(smoothness["estimate"].get<double>() <
-        smoothness["upper_with_model_error"].get<double>());
+  CHECK(smoothness["lower"].get<double>() < smoothness["estimate"].get<double>());
+  CHECK(smoothness["estimate"].get<double>() < smoothness["upper"].get<double>());
+  CHECK(smoothness["lower"].get<double>() <= smoothness["noise_only"]["lower"].get<double>());
+  CHECK(smoothness["noise_only"]["upper"].get<double>() <= smoothness["upper"].get<double>());
+  CHECK(smoothness["measured_coverage"].get<double>() < 0.95);
+  CHECK(smoothness["noise_only"]["measured_coverage"].get<double>() < 0.2);
 }
 
 TEST_CASE("own_clip: a span of a longer clip is tracked from its first frame", "[own_clip]") {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <iostream>
+#include <map>
 #include <memory>
 
 #include "common/error.h"
@@ -19,6 +20,14 @@ constexpr const char* kForceHelp =
     "go on despite a refusal that is about size or place, not correctness: run a scenario past the "
     "work budget (scenarios/README.md), or write into an --out folder holding files skiskill did "
     "not write (they are kept; only skiskill's own files are replaced)";
+
+// --smoother-noise's values (tracker/smoother.h).
+const std::map<std::string, SmootherNoise> kSmootherNoiseNames = {
+    {"fixed", SmootherNoise::kFixed}, {"likelihood", SmootherNoise::kLikelihood}};
+
+constexpr const char* kSmootherNoiseHelp =
+    "Kalman process noise per DOF: fixed (--accel-sigma, --accel-sigma-m) or likelihood (estimated "
+    "from the track: the innovation likelihood's maximum per DOF; tracker/smoother.h)";
 
 constexpr const char* kRunBodyHelp =
     "body model file for every skier without its own body: in the ladder (default: the installed "
@@ -229,6 +238,11 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
   app->add_option("--accel-sigma-m", o.smoother.accel_sigma_m,
                   "Kalman process noise on translations, m/s^2/sqrt(Hz)")
       ->capture_default_str();
+  app->add_option("--smoother-noise", o.smoother.noise, kSmootherNoiseHelp)
+      ->transform(CLI::CheckedTransformer(kSmootherNoiseNames));
+  app->add_flag("--smoother-estimate-scale", o.smoother.estimate_measurement_scale,
+                "with --smoother-noise likelihood: estimate a scale on the measurement variance "
+                "per DOF too");
   app->add_option("--prior", o.prior_accel_rad, "constant-velocity prior on rotations, rad/s^2")
       ->capture_default_str();
   app->add_option("--prior-m", o.prior_accel_m, "constant-velocity prior on translations, m/s^2")
@@ -298,6 +312,17 @@ std::function<int()> DefineEvaluateCommand(CLI::App* app) {
   app->add_option("--noise-se-scale", request->noise.se_scale,
                   "--track: the tracking noise's standard deviation / the solve's standard error "
                   "(tracker/smoother.h)");
+  app->add_option("--smoother-noise", request->smoother.noise,
+                  std::string("--track: the smoother the track was made with, for its noise "
+                              "draws. ") +
+                      kSmootherNoiseHelp)
+      ->transform(CLI::CheckedTransformer(kSmootherNoiseNames));
+  app->add_flag("--smoother-estimate-scale", request->smoother.estimate_measurement_scale,
+                "--track, with --smoother-noise likelihood: the scale on the measurement variance "
+                "was estimated too");
+  app->add_flag("--resmooth", request->resmooth,
+                "--track: score track_raw.csv smoothed again with --smoother-noise instead of "
+                "velocity.csv (to compare smoothers on one track)");
   app->add_option(
       "--preset", *preset,
       "print only this preset's ranking to stderr (similarity, smoothness, combined, ...)");

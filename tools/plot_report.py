@@ -133,16 +133,18 @@ def score_intervals_figure(out, report, truth_by_name):
     for ax, preset in zip(axes, presets):
         for i, s in enumerate(report["skiers"]):
             interval = s["intervals"]["scores"][preset]
-            ax.errorbar([i + 0.1], [interval["estimate"]],
-                        yerr=[[interval["estimate"] - interval["lower_with_model_error"]],
-                              [interval["upper_with_model_error"] - interval["estimate"]]],
-                        fmt="none", color="tab:blue", alpha=0.4, capsize=3,
-                        label="95%, with model error" if i == 0 else None)
+            noise = interval["noise_only"]
             ax.errorbar([i + 0.1], [interval["estimate"]],
                         yerr=[[interval["estimate"] - interval["lower"]],
                               [interval["upper"] - interval["estimate"]]],
+                        fmt="none", color="tab:blue", alpha=0.4, capsize=3,
+                        label="de-biased, with model error (%s)" % coverage_text(interval)
+                        if i == 0 else None)
+            ax.errorbar([i + 0.1], [interval["estimate"]],
+                        yerr=[[interval["estimate"] - noise["lower"]],
+                              [noise["upper"] - interval["estimate"]]],
                         fmt="o", color="tab:blue", capsize=3, elinewidth=2,
-                        label="de-biased, 95% of the noise" if i == 0 else None)
+                        label="noise only (%s)" % coverage_text(noise) if i == 0 else None)
             ax.plot([i - 0.1], [s["scores"][preset]], "x", color="tab:orange",
                     label="paper's (eq. 12)" if i == 0 else None)
             ax.plot([i], [truth_by_name[s["name"]]["scores"][preset]], "_", ms=14, color="k",
@@ -153,7 +155,14 @@ def score_intervals_figure(out, report, truth_by_name):
     axes[0].set_ylabel("score")
     axes[0].legend(fontsize=7)
     fig.tight_layout()
-    return ("Scores with 95% intervals from the tracking noise", save(fig, out, "score_intervals.png"))
+    return ("De-biased scores with intervals (nominal 95%; measured held-out coverage in the legend)",
+            save(fig, out, "score_intervals.png"))
+
+
+def coverage_text(interval):
+    """What an interval's measured coverage of the truth was, as a legend or table says it."""
+    coverage = interval.get("measured_coverage")
+    return "coverage not measured" if coverage is None else "covered %.0f%% held out" % (100 * coverage)
 
 
 def tracked_vs_true(out, name):
@@ -230,9 +239,11 @@ def write_html(out, report, figures):
             if "intervals" not in s:
                 return ""
             i = s["intervals"]["scores"][k]
-            return "<br>de-biased %.3f [%.3f, %.3f], with model error [%.3f, %.3f]" % (
-                i["estimate"], i["lower"], i["upper"], i["lower_with_model_error"],
-                i["upper_with_model_error"])
+            noise = i["noise_only"]
+            return ("<br>de-biased %.3f [%.3f, %.3f] (%s)<br><small>noise only [%.3f, %.3f] (%s): "
+                    "not a %g%% interval of the true score</small>") % (
+                i["estimate"], i["lower"], i["upper"], coverage_text(i), noise["lower"],
+                noise["upper"], coverage_text(noise), 100 * s["intervals"]["nominal_level"])
         score_rows.append("<tr><td>%s</td>%s</tr>" % (html.escape(s["name"]), "".join(
             "<td>%.3f <span class='true'>(%.3f)</span>%s</td>" % (s["scores"][k], t["scores"][k],
                                                                   interval(k))

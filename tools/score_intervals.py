@@ -11,10 +11,15 @@ OUT/summary.txt and OUT/score_intervals.png. The tuning set (smoothness_s0_f30, 
 noise scale was measured on) is reported apart from the held-out sets.
 
 usage: score_intervals.py SKISKILL RUNS OUT [--gate G] [--se-scale S]
+       [--smoother-noise fixed|likelihood [--smoother-estimate-scale]] [--recalibrate-model-error]
+
+With --smoother-noise every track_raw.csv is smoothed again with that smoother
+(`evaluate --resmooth`) and scored: the same raw tracks, another smoother (tracker/smoother.h).
 """
 import argparse
 import csv
 import json
+import math
 import os
 import subprocess
 import sys
@@ -39,8 +44,20 @@ def main():
     parser.add_argument("--gate", type=float)
     parser.add_argument("--se-scale", type=float)
     parser.add_argument("--no-figure", action="store_true")
+    parser.add_argument("--smoother-noise", choices=["fixed", "likelihood"],
+                        help="re-smooth each track_raw.csv with this smoother (evaluate --resmooth)")
+    parser.add_argument("--smoother-estimate-scale", action="store_true",
+                        help="with --smoother-noise likelihood: estimate the measurement scale too")
+    parser.add_argument("--recalibrate-model-error", action="store_true",
+                        help="widen the noise's intervals by the RMS error of the de-biased score "
+                        "on the tuning set of this very run (for a smoother other than the one "
+                        "model_error_sd was measured with), in place of the reported ones")
     args = parser.parse_args()
     extra = []
+    if args.smoother_noise is not None:
+        extra += ["--resmooth", "--smoother-noise", args.smoother_noise]
+        if args.smoother_estimate_scale:
+            extra += ["--smoother-estimate-scale"]
     if args.gate is not None:
         extra += ["--noise-gate", str(args.gate)]
     if args.se_scale is not None:
@@ -62,12 +79,13 @@ def main():
                     "set": "tuning" if tag in TUNING else "held_out", "run": tag,
                     "skier": s["name"], "preset": preset, "truth": true,
                     "tracked": s["scores"][preset], "debiased": interval["estimate"],
-                    "lower": interval["lower"], "upper": interval["upper"],
-                    "covered": int(interval["lower"] <= true <= interval["upper"]),
-                    "lower_m": interval["lower_with_model_error"],
-                    "upper_m": interval["upper_with_model_error"],
-                    "covered_m": int(interval["lower_with_model_error"] <= true <=
-                                     interval["upper_with_model_error"]),
+                    "lower": interval["noise_only"]["lower"],
+                    "upper": interval["noise_only"]["upper"],
+                    "covered": int(interval["noise_only"]["lower"] <= true <=
+                                   interval["noise_only"]["upper"]),
+                    "lower_m": interval["lower"],
+                    "upper_m": interval["upper"],
+                    "covered_m": int(interval["lower"] <= true <= interval["upper"]),
                 })
         truth_rank = report["truth"]["ranking"]
         for preset, pairs in scored.get("order_probability", {}).items():
@@ -77,6 +95,21 @@ def main():
                 orders.append({"run": tag, "preset": preset, "better": pair["better"],
                                "worse": pair["worse"], "probability": pair["probability"],
                                "right_in_truth": int(right)})
+    recalibrated = {}
+    if args.recalibrate_model_error:
+        # evaluator/uncertainty.cc's WithModelError on the noise's interval, with the sd measured
+        # on this run's tuning set only; upper at most 1 as the program clamps it.
+        for preset in PRESETS:
+            tuning = [r for r in rows if r["set"] == "tuning" and r["preset"] == preset]
+            sd = (sum((r["debiased"] - r["truth"]) ** 2 for r in tuning) / len(tuning)) ** 0.5
+            recalibrated[preset] = sd
+            for r in rows:
+                if r["preset"] != preset:
+                    continue
+                z = 1.959964 * sd
+                r["lower_m"] = r["debiased"] - math.hypot(r["debiased"] - r["lower"], z)
+                r["upper_m"] = min(1.0, r["debiased"] + math.hypot(r["upper"] - r["debiased"], z))
+                r["covered_m"] = int(r["lower_m"] <= r["truth"] <= r["upper_m"])
     os.makedirs(args.out, exist_ok=True)
     with open(os.path.join(args.out, "skier_runs.csv"), "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
@@ -86,9 +119,15 @@ def main():
         writer = csv.DictWriter(f, fieldnames=list(orders[0].keys()))
         writer.writeheader()
         writer.writerows(orders)
-    lines = ["noise gate %s, se scale %s (defaults when '-')" %
+    lines = ["noise gate %s, se scale %s, smoother %s%s (defaults when '-')" %
              (args.gate if args.gate is not None else "-",
-              args.se_scale if args.se_scale is not None else "-"), ""]
+              args.se_scale if args.se_scale is not None else "-",
+              args.smoother_noise or "- (velocity.csv as tracked)",
+              " with measurement scale" if args.smoother_estimate_scale else "")]
+    if recalibrated:
+        lines.append("model error sd recalibrated on the tuning set: " + ", ".join(
+            "%s %.4f" % (p, recalibrated[p]) for p in PRESETS))
+    lines.append("")
     lines.append("| set | preset | skier-runs | coverage, noise | coverage, with model error | "
                  "mean abs error tracked | mean abs error de-biased | max abs error de-biased | "
                  "mean width, noise | mean width, with model error |")

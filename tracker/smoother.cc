@@ -4,8 +4,71 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace skiskill {
+
+namespace {
+
+// The constant-velocity model's transition and process noise for a step of dt and an accel sigma.
+void Model(double dt, double accel, Eigen::Matrix2d* F, Eigen::Matrix2d* Q) {
+  *F << 1, dt, 0, 1;
+  *Q << dt * dt * dt / 3, dt * dt / 2, dt * dt / 2, dt;
+  *Q *= accel * accel;
+}
+
+// The floor on a DOF's measurement standard error.
+double FloorOf(const SmootherOptions& options, bool translation) {
+  return translation ? options.min_sigma_m : options.min_sigma_rad;
+}
+
+// The measurement variance of frame i (frame 0: the given pose, known to the floor).
+double MeasurementVariance(int i, double sigma, double floor, double strength,
+                           const DofNoise& noise) {
+  if (i == 0) return floor * floor;
+  const double s = std::max(sigma, floor);
+  return s * s * strength * noise.measurement_scale;
+}
+
+// Golden-section search for the maximum of f on [a, b] (log space), 30 steps.
+template <typename F>
+double GoldenMaximum(const F& f, double a, double b) {
+  const double ratio = (std::sqrt(5.0) - 1) / 2;
+  double c = b - ratio * (b - a), d = a + ratio * (b - a);
+  double fc = f(c), fd = f(d);
+  for (int i = 0; i < 30; ++i) {
+    if (fc > fd) {
+      b = d, d = c, fd = fc;
+      c = b - ratio * (b - a), fc = f(c);
+    } else {
+      a = c, c = d, fc = fd;
+      d = a + ratio * (b - a), fd = f(d);
+    }
+  }
+  return fc > fd ? c : d;
+}
+
+// The maximum of the likelihood over log accel for a fixed measurement scale: the best of a log
+// grid, refined by golden section between its neighbours. Returns {log accel, likelihood}.
+template <typename F>
+std::pair<double, double> BestLogAccel(const F& likelihood, double low, double high) {
+  constexpr int kGrid = 41;
+  std::vector<double> values(kGrid);
+  int best = 0;
+  for (int g = 0; g < kGrid; ++g) {
+    values[g] = likelihood(low + (high - low) * g / (kGrid - 1));
+    if (values[g] > values[best]) best = g;
+  }
+  const double step = (high - low) / (kGrid - 1);
+  const double a = low + step * std::max(0, best - 1), b = low + step * std::min(kGrid - 1, best + 1);
+  const double x = GoldenMaximum(likelihood, a, b);
+  const double value = likelihood(x);
+  if (value >= values[best]) return {x, value};
+  return {low + step * best, values[best]};
+}
+
+}  // namespace
 
 bool SmootherOptions::Check(std::string* why) const {
   if (!(accel_sigma_rad > 0 && accel_sigma_m > 0))
@@ -13,23 +76,113 @@ bool SmootherOptions::Check(std::string* why) const {
   if (!(strength > 0)) return *why = "smoothing strength must be positive", false;
   if (!(min_sigma_rad > 0 && min_sigma_m > 0))
     return *why = "minimum sigmas must be positive", false;
+  if (!(min_accel_factor > 0 && min_accel_factor < max_accel_factor &&
+        std::isfinite(max_accel_factor)))
+    return *why = "the accel search range must satisfy 0 < min_accel_factor < max_accel_factor",
+           false;
+  if (!(max_measurement_scale >= 1 && std::isfinite(max_measurement_scale)))
+    return *why = "max_measurement_scale must be >= 1", false;
   return true;
+}
+
+double InnovationLogLikelihood(double dt, const Eigen::VectorXd& q, const Eigen::VectorXd& sigma,
+                               double floor, double strength, const DofNoise& noise) {
+  const int n = static_cast<int>(q.size());
+  Eigen::Matrix2d F, Q;
+  Model(dt, noise.accel_sigma, &F, &Q);
+  Eigen::Vector2d x(q[0], 0);
+  Eigen::Matrix2d P;
+  P << floor * floor, 0, 0, 1e4;
+  double log_likelihood = 0;
+  for (int i = 0; i < n; ++i) {
+    if (i > 0) {
+      x = F * x;
+      P = F * P * F.transpose() + Q;
+    }
+    const double innovation_variance =
+        P(0, 0) + MeasurementVariance(i, sigma[i], floor, strength, noise);
+    const double innovation = q[i] - x[0];
+    if (i >= 2) {
+      log_likelihood -= 0.5 * (std::log(2 * M_PI * innovation_variance) +
+                               innovation * innovation / innovation_variance);
+    }
+    const Eigen::Vector2d gain = P.col(0) / innovation_variance;
+    x += gain * innovation;
+    P -= gain * P.row(0);
+  }
+  return log_likelihood;
+}
+
+std::vector<DofNoise> EstimateSmootherNoise(double dt, const Eigen::MatrixXd& q,
+                                            const Eigen::MatrixXd& sigma,
+                                            const std::vector<bool>& translation,
+                                            const SmootherOptions& options) {
+  const int dofs = static_cast<int>(q.cols());
+  std::vector<DofNoise> noise(dofs);
+  for (int d = 0; d < dofs; ++d) {
+    noise[d].accel_sigma = translation[d] ? options.accel_sigma_m : options.accel_sigma_rad;
+  }
+  if (options.noise == SmootherNoise::kFixed || q.rows() < 8) return noise;
+  for (int d = 0; d < dofs; ++d) {
+    const double fixed = noise[d].accel_sigma, floor = FloorOf(options, translation[d]);
+    const Eigen::VectorXd column = q.col(d), se = sigma.col(d);
+    const double low = std::log(fixed * options.min_accel_factor),
+                 high = std::log(fixed * options.max_accel_factor);
+    auto best_for_scale = [&](double scale) {
+      return BestLogAccel(
+          [&](double log_accel) {
+            return InnovationLogLikelihood(dt, column, se, floor, options.strength,
+                                           {std::exp(log_accel), scale});
+          },
+          low, high);
+    };
+    if (!options.estimate_measurement_scale) {
+      noise[d].accel_sigma = std::exp(best_for_scale(1.0).first);
+      continue;
+    }
+    // A log grid of scales, then golden section on the scale between the best's neighbours (the
+    // accel profiled out at each).
+    constexpr int kScales = 13;
+    const double scale_low = -std::log(options.max_measurement_scale),
+                 scale_high = std::log(options.max_measurement_scale);
+    const double step = (scale_high - scale_low) / (kScales - 1);
+    int best = 0;
+    std::vector<double> values(kScales);
+    for (int g = 0; g < kScales; ++g) {
+      values[g] = best_for_scale(std::exp(scale_low + step * g)).second;
+      if (values[g] > values[best]) best = g;
+    }
+    const double log_scale = GoldenMaximum(
+        [&](double s) { return best_for_scale(std::exp(s)).second; },
+        scale_low + step * std::max(0, best - 1), scale_low + step * std::min(kScales - 1, best + 1));
+    const double chosen = best_for_scale(std::exp(log_scale)).second >= values[best]
+                              ? log_scale
+                              : scale_low + step * best;
+    noise[d].measurement_scale = std::exp(chosen);
+    noise[d].accel_sigma = std::exp(best_for_scale(noise[d].measurement_scale).first);
+  }
+  return noise;
 }
 
 void SmoothTrajectory(double dt, const Eigen::MatrixXd& q, const Eigen::MatrixXd& sigma,
                       const std::vector<bool>& translation, const SmootherOptions& options,
                       Eigen::MatrixXd* q_smooth, Eigen::MatrixXd* q_dot_smooth) {
+  SmoothTrajectoryWith(dt, q, sigma, translation, options,
+                       EstimateSmootherNoise(dt, q, sigma, translation, options), q_smooth,
+                       q_dot_smooth);
+}
+
+void SmoothTrajectoryWith(double dt, const Eigen::MatrixXd& q, const Eigen::MatrixXd& sigma,
+                          const std::vector<bool>& translation, const SmootherOptions& options,
+                          const std::vector<DofNoise>& noise, Eigen::MatrixXd* q_smooth,
+                          Eigen::MatrixXd* q_dot_smooth) {
   const int n = static_cast<int>(q.rows()), dofs = static_cast<int>(q.cols());
   q_smooth->resize(n, dofs);
   q_dot_smooth->resize(n, dofs);
-  Eigen::Matrix2d F;
-  F << 1, dt, 0, 1;
   for (int d = 0; d < dofs; ++d) {
-    const double accel = translation[d] ? options.accel_sigma_m : options.accel_sigma_rad;
-    const double floor = translation[d] ? options.min_sigma_m : options.min_sigma_rad;
-    Eigen::Matrix2d Q;
-    Q << dt * dt * dt / 3, dt * dt / 2, dt * dt / 2, dt;
-    Q *= accel * accel;
+    const double floor = FloorOf(options, translation[d]);
+    Eigen::Matrix2d F, Q;
+    Model(dt, noise[d].accel_sigma, &F, &Q);
     std::vector<Eigen::Vector2d> x_filtered(n), x_predicted(n);
     std::vector<Eigen::Matrix2d> p_filtered(n), p_predicted(n);
     // Frame 0: the pose is given; its velocity is unknown.
@@ -43,9 +196,8 @@ void SmoothTrajectory(double dt, const Eigen::MatrixXd& q, const Eigen::MatrixXd
       }
       x_predicted[i] = x;
       p_predicted[i] = P;
-      const double s = std::max(sigma(i, d), floor);
-      const double r = (i == 0 ? floor * floor : s * s * options.strength);
-      const double innovation_variance = P(0, 0) + r;
+      const double innovation_variance =
+          P(0, 0) + MeasurementVariance(i, sigma(i, d), floor, options.strength, noise[d]);
       const Eigen::Vector2d gain = P.col(0) / innovation_variance;
       x += gain * (q(i, d) - x[0]);
       P -= gain * P.row(0);
@@ -82,6 +234,7 @@ std::uint64_t NoiseSeed(const std::string& name) {
 std::vector<Eigen::MatrixXd> DrawVelocityNoise(double dt_s, const Eigen::MatrixXd& sigma,
                                                const std::vector<bool>& translation,
                                                const SmootherOptions& options,
+                                               const std::vector<DofNoise>& noise,
                                                const NoiseDrawOptions& draw_options) {
   const int n = static_cast<int>(sigma.rows()), dofs = static_cast<int>(sigma.cols());
   std::vector<Eigen::MatrixXd> draws;
@@ -97,7 +250,7 @@ std::vector<Eigen::MatrixXd> DrawVelocityNoise(double dt_s, const Eigen::MatrixX
     for (int i = 1; i < n; ++i) {
       for (int d = 0; d < dofs; ++d) e(i, d) = normal() * draw_options.se_scale * sigma(i, d);
     }
-    SmoothTrajectory(dt_s, e, sigma, translation, options, &e_smooth, &e_dot);
+    SmoothTrajectoryWith(dt_s, e, sigma, translation, options, noise, &e_smooth, &e_dot);
     draws.push_back(std::move(e_dot));
   }
   return draws;

@@ -10,21 +10,69 @@
 
 namespace skiskill {
 
+// How the smoother's noise is set per DOF.
+enum class SmootherNoise {
+  kFixed,       // accel_sigma_rad / accel_sigma_m for every DOF, measurement = the solve's SE
+  kLikelihood,  // estimated from the track itself: EstimateSmootherNoise
+};
+
 struct SmootherOptions {
   double accel_sigma_rad = 3;    // process noise: white acceleration, rad/s² per sqrt(Hz)
   double accel_sigma_m = 1;      // the same for translations, m/s² per sqrt(Hz)
   double strength = 1.0;         // measurement variance x this: > 1 smooths more, < 1 less
   double min_sigma_rad = 0.002;  // floor on a measurement's standard error, rad
   double min_sigma_m = 0.001;    // m
+  // kFixed: the accel sigmas above (the behaviour before issue #14's item 2, and the default:
+  // results/score_intervals measured no gain from kLikelihood). kLikelihood: per DOF, the accel
+  // sigma (and, with estimate_measurement_scale, a scale on the measurement variance) that
+  // maximise the Kalman filter's innovation likelihood of that DOF's raw track.
+  SmootherNoise noise = SmootherNoise::kFixed;
+  bool estimate_measurement_scale = false;  // kLikelihood: estimate the scale too (else 1)
+  // kLikelihood's search range, unitless factors of accel_sigma_rad / accel_sigma_m: the accel
+  // sigma is searched over [low, high] x the fixed one on a log scale; the measurement scale (a
+  // factor on the variance) over [1 / max_measurement_scale, max_measurement_scale].
+  double min_accel_factor = 0.01;
+  double max_accel_factor = 100;
+  double max_measurement_scale = 64;
 
   bool Check(std::string* why) const;
 };
 
+// The smoother's noise for one DOF.
+struct DofNoise {
+  double accel_sigma = 0;        // white acceleration, rad/s² (m/s²) per sqrt(Hz)
+  double measurement_scale = 1;  // the measurement variance max(se, floor)² x strength x this
+};
+
+// The Kalman filter's log-likelihood of one DOF's track q (frames) given per-frame standard errors
+// sigma (floored at `floor`) and the noise: sum over frames 2.. of −(log(2π S_i) + v_i² / S_i) / 2,
+// v_i the innovation and S_i its variance (frames 0 and 1 are left out: frame 0 is given and the
+// velocity's prior is diffuse).
+double InnovationLogLikelihood(double dt_s, const Eigen::VectorXd& q, const Eigen::VectorXd& sigma,
+                               double floor, double strength, const DofNoise& noise);
+
+// Per DOF (columns of q), the noise `options` asks for: the fixed accel sigmas, or (kLikelihood)
+// the maximum of InnovationLogLikelihood over a log grid of 41 accel sigmas (x 13 measurement
+// scales when estimated) refined by golden-section search in the best grid cell. Uses the track
+// only, never a truth. Under 8 frames, the fixed values.
+std::vector<DofNoise> EstimateSmootherNoise(double dt_s, const Eigen::MatrixXd& q,
+                                            const Eigen::MatrixXd& sigma,
+                                            const std::vector<bool>& translation,
+                                            const SmootherOptions& options);
+
 // q and sigma: frames x DOFs; translation[d] says which DOFs are in metres. Frame 0 is taken as
-// known (its q is the hand-fitted pose). Fills smoothed q and dq/dt (frames x DOFs).
+// known (its q is the hand-fitted pose). Fills smoothed q and dq/dt (frames x DOFs), with the noise
+// EstimateSmootherNoise gives.
 void SmoothTrajectory(double dt_s, const Eigen::MatrixXd& q, const Eigen::MatrixXd& sigma,
                       const std::vector<bool>& translation, const SmootherOptions& options,
                       Eigen::MatrixXd* q_smooth, Eigen::MatrixXd* q_dot_smooth);
+
+// The same with the noise given per DOF (noise.size() == q.cols()): the smoother is linear in q
+// for a given noise.
+void SmoothTrajectoryWith(double dt_s, const Eigen::MatrixXd& q, const Eigen::MatrixXd& sigma,
+                          const std::vector<bool>& translation, const SmootherOptions& options,
+                          const std::vector<DofNoise>& noise, Eigen::MatrixXd* q_smooth,
+                          Eigen::MatrixXd* q_dot_smooth);
 
 // The tracking noise of one track, as the evaluator's intervals need it (issue #14): white noise
 // of se_scale x the solve's standard error per frame and DOF. The solve's standard errors are too
@@ -44,11 +92,13 @@ struct NoiseDrawOptions {
 
 // Each frames x DOFs: the smoothed velocity of one draw of the noise (none at frame 0, the given
 // pose), a sample of the error the noise leaves in the smoothed velocity (m/s, rad/s). sigma,
-// translation and options as for SmoothTrajectory, which is linear in q: the draws are the
-// smoothed noise alone. Deterministic for a given seed.
+// translation, options and noise (the track's, EstimateSmootherNoise of its raw q) as for
+// SmoothTrajectoryWith, which is linear in q: the draws are the smoothed noise alone.
+// Deterministic for a given seed.
 std::vector<Eigen::MatrixXd> DrawVelocityNoise(double dt_s, const Eigen::MatrixXd& sigma,
                                                const std::vector<bool>& translation,
                                                const SmootherOptions& options,
+                                               const std::vector<DofNoise>& noise,
                                                const NoiseDrawOptions& draw_options);
 
 // A seed from a name (FNV-1a): each skier's draws differ, and repeat from run to run.

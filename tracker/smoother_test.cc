@@ -1,6 +1,7 @@
 #include "tracker/smoother.h"
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <random>
 
 using namespace skiskill;
@@ -61,7 +62,9 @@ TEST_CASE("tracker/noise_draws_carry_the_noise_through_the_smoother", "[tracker]
   SmootherOptions options;
   NoiseDrawOptions draws;
   draws.se_scale = 3;
-  const std::vector<Eigen::MatrixXd> found = DrawVelocityNoise(dt, sigma, {false}, options, draws);
+  const std::vector<DofNoise> fixed = {{options.accel_sigma_rad, 1}};
+  const std::vector<Eigen::MatrixXd> found =
+      DrawVelocityNoise(dt, sigma, {false}, options, fixed, draws);
   REQUIRE(found.size() == 200);
   double real_variance = 0, drawn_variance = 0;
   for (int r = 0; r < 200; ++r) {
@@ -77,8 +80,139 @@ TEST_CASE("tracker/noise_draws_carry_the_noise_through_the_smoother", "[tracker]
   // differences, 0.006 sqrt(2) / dt = 0.255.
   CHECK(std::sqrt(drawn_variance) > 0.127);
   CHECK(std::sqrt(drawn_variance) < 0.255);
-  CHECK(DrawVelocityNoise(dt, sigma, {false}, options, draws)[17] == found[17]);
+  CHECK(DrawVelocityNoise(dt, sigma, {false}, options, fixed, draws)[17] == found[17]);
   draws.seed = NoiseSeed("expert_a");
-  CHECK(DrawVelocityNoise(dt, sigma, {false}, options, draws)[17] != found[17]);
+  CHECK(DrawVelocityNoise(dt, sigma, {false}, options, fixed, draws)[17] != found[17]);
   CHECK(NoiseSeed("expert_a") != NoiseSeed("expert_b"));
+}
+
+namespace {
+
+// A constant-velocity track driven by white acceleration of accel (per sqrt(Hz)), measured with
+// white noise of measurement_sd; sigma claims se (a column of frames). Deterministic for a seed.
+Eigen::VectorXd RandomWalkTrack(int n, double dt, double accel, double measurement_sd,
+                                unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal(0, 1);
+  Eigen::VectorXd q(n);
+  double position = 0, velocity = 1;
+  for (int i = 0; i < n; ++i) {
+    if (i > 0) {
+      // The exact discretisation of the white-acceleration model (Q of tracker/smoother.cc).
+      const double a = normal(rng), b = normal(rng);
+      const double dv = accel * std::sqrt(dt) * a;
+      const double dp = accel * std::sqrt(dt * dt * dt) * (a / 2 + b / std::sqrt(12.0));
+      position += velocity * dt + dp;
+      velocity += dv;
+    }
+    q[i] = position + (i > 0 ? measurement_sd * normal(rng) : 0);
+  }
+  return q;
+}
+
+}  // namespace
+
+TEST_CASE("tracker/smoother_estimates_the_process_noise_it_was_driven_by", "[tracker]") {
+  // 20 tracks of 600 frames at 30 fps, accel 2 rad/s²/sqrt(Hz), measured with the stated standard
+  // error 0.003 rad: the estimated accel sigma is within 15% of 2 for each, and the median within
+  // 5%; the fixed option keeps 3.
+  const int n = 600, tracks = 20;
+  const double dt = 1 / 30.0, accel = 2, se = 0.003;
+  SmootherOptions options;
+  options.noise = SmootherNoise::kLikelihood;
+  options.min_sigma_rad = 1e-4;
+  std::vector<double> found;
+  for (int t = 0; t < tracks; ++t) {
+    Eigen::MatrixXd q(n, 1);
+    q.col(0) = RandomWalkTrack(n, dt, accel, se, 100 + t);
+    const Eigen::MatrixXd sigma = Eigen::MatrixXd::Constant(n, 1, se);
+    const std::vector<DofNoise> noise = EstimateSmootherNoise(dt, q, sigma, {false}, options);
+    REQUIRE(noise.size() == 1);
+    INFO("track " << t << ": accel " << noise[0].accel_sigma);
+    CHECK(noise[0].accel_sigma == Approx(accel).epsilon(0.15));
+    CHECK(noise[0].measurement_scale == 1);
+    found.push_back(noise[0].accel_sigma);
+  }
+  std::sort(found.begin(), found.end());
+  CHECK((found[9] + found[10]) / 2 == Approx(accel).epsilon(0.05));
+  SmootherOptions fixed = options;
+  fixed.noise = SmootherNoise::kFixed;
+  Eigen::MatrixXd q(n, 1);
+  q.col(0) = RandomWalkTrack(n, dt, accel, se, 1);
+  CHECK(EstimateSmootherNoise(dt, q, Eigen::MatrixXd::Constant(n, 1, se), {false}, fixed)[0]
+            .accel_sigma == 3);
+}
+
+TEST_CASE("tracker/smoother_estimates_a_measurement_noise_the_solve_understates", "[tracker]") {
+  // The solve claims 0.002 rad; the measurement noise is 0.006 (3x, variance 9x, as issue #14
+  // found the solve's standard errors too small). With the scale estimated, the scale comes out
+  // 9 within 25% and the accel 2 within 20%, on each of 10 tracks of 900 frames.
+  const int n = 900;
+  const double dt = 1 / 30.0, accel = 2;
+  SmootherOptions options;
+  options.noise = SmootherNoise::kLikelihood;
+  options.estimate_measurement_scale = true;
+  options.min_sigma_rad = 1e-4;
+  for (unsigned seed = 0; seed < 10; ++seed) {
+    Eigen::MatrixXd q(n, 1);
+    q.col(0) = RandomWalkTrack(n, dt, accel, 0.006, 200 + seed);
+    const std::vector<DofNoise> noise =
+        EstimateSmootherNoise(dt, q, Eigen::MatrixXd::Constant(n, 1, 0.002), {false}, options);
+    INFO("seed " << seed << ": accel " << noise[0].accel_sigma << ", scale "
+                 << noise[0].measurement_scale);
+    CHECK(noise[0].measurement_scale == Approx(9).epsilon(0.25));
+    CHECK(noise[0].accel_sigma == Approx(accel).epsilon(0.2));
+  }
+}
+
+TEST_CASE("tracker/innovation_likelihood_peaks_at_the_estimate", "[tracker]") {
+  // The likelihood at the estimate is above that at 0.7x and 1.4x it, and the estimate is a
+  // stationary point: the likelihood changes by less than 1e-3 at 1.001x.
+  const int n = 600;
+  const double dt = 1 / 60.0, se = 0.002;
+  Eigen::MatrixXd q(n, 1);
+  q.col(0) = RandomWalkTrack(n, dt, 5, se, 9);
+  const Eigen::VectorXd sigma = Eigen::VectorXd::Constant(n, se);
+  SmootherOptions options;
+  options.noise = SmootherNoise::kLikelihood;
+  options.min_sigma_rad = 1e-4;
+  const double best =
+      EstimateSmootherNoise(dt, q, sigma, {false}, options)[0].accel_sigma;
+  auto likelihood = [&](double accel) {
+    return InnovationLogLikelihood(dt, q.col(0), sigma, options.min_sigma_rad, 1, {accel, 1});
+  };
+  INFO("estimate " << best);
+  CHECK(best == Approx(5).epsilon(0.2));
+  CHECK(likelihood(best) > likelihood(0.7 * best));
+  CHECK(likelihood(best) > likelihood(1.4 * best));
+  CHECK(std::abs(likelihood(1.001 * best) - likelihood(best)) < 1e-3);
+  CHECK(std::abs(likelihood(best / 1.001) - likelihood(best)) < 1e-3);
+}
+
+TEST_CASE("tracker/estimated_noise_smooths_as_given_and_draws_follow_it", "[tracker]") {
+  // SmoothTrajectory with kLikelihood equals SmoothTrajectoryWith of the estimate; the noise draws
+  // of a track are smoothed with its own estimate, not one estimated from the noise.
+  const int n = 300;
+  const double dt = 1 / 30.0;
+  Eigen::MatrixXd q(n, 2), sigma = Eigen::MatrixXd::Constant(n, 2, 0.003);
+  q.col(0) = RandomWalkTrack(n, dt, 1, 0.003, 4);
+  q.col(1) = RandomWalkTrack(n, dt, 0.2, 0.003, 5);
+  SmootherOptions options;
+  options.noise = SmootherNoise::kLikelihood;
+  const std::vector<bool> translation = {false, true};
+  const std::vector<DofNoise> noise = EstimateSmootherNoise(dt, q, sigma, translation, options);
+  Eigen::MatrixXd a, a_dot, b, b_dot;
+  SmoothTrajectory(dt, q, sigma, translation, options, &a, &a_dot);
+  SmoothTrajectoryWith(dt, q, sigma, translation, options, noise, &b, &b_dot);
+  CHECK(a == b);
+  CHECK(a_dot == b_dot);
+  NoiseDrawOptions draws;
+  draws.draws = 3;
+  const std::vector<Eigen::MatrixXd> found =
+      DrawVelocityNoise(dt, sigma, translation, options, noise, draws);
+  // Another noise smooths the draws otherwise; the same noise repeats them.
+  std::vector<DofNoise> other = noise;
+  other[0].accel_sigma *= 4;
+  CHECK(DrawVelocityNoise(dt, sigma, translation, options, other, draws)[1] != found[1]);
+  CHECK(DrawVelocityNoise(dt, sigma, translation, options, noise, draws)[1] == found[1]);
 }

@@ -169,7 +169,11 @@ std::vector<Eigen::MatrixXd> DrawNoiseOfTrack(const Trajectory& raw,
   std::vector<bool> translation(kNumDofs);
   for (int d = 0; d < kNumDofs; ++d) translation[d] = IsTranslationDof(d);
   const double dt = (raw.t_s.back() - raw.t_s.front()) / (n - 1);
-  return DrawVelocityNoise(dt, standard_errors, translation, smoother, options);
+  // The track's own noise (estimated from its raw solves when the smoother estimates it), so that
+  // each draw is smoothed as the track was.
+  const std::vector<DofNoise> noise =
+      EstimateSmootherNoise(dt, raw.values, standard_errors, translation, smoother);
+  return DrawVelocityNoise(dt, standard_errors, translation, smoother, noise, options);
 }
 
 }  // namespace skiskill
