@@ -107,6 +107,7 @@ std::string Percent(double share) {
 // README.md); nullopt when it has too few.
 std::optional<ScoreUncertainty> UncertaintyOf(const SkierMotion& motion,
                                               const std::vector<FramePeriod>& periods,
+                                              const SkierScores& paper,
                                               const EvaluationOptions& options) {
   const std::optional<DebiasedComponents> components =
       DebiasComponents(motion.velocity, motion.velocity_noise_draws, periods,
@@ -128,8 +129,11 @@ std::optional<ScoreUncertainty> UncertaintyOf(const SkierMotion& motion,
     u.debiased_score[p] = total(components->observed, kIntervalPresets[p]);
     u.noise_only_interval[p] =
         BasicInterval(u.debiased_score[p], errors, options.uncertainty.level);
-    u.interval[p] = WithModelError(u.noise_only_interval[p],
-                                   options.uncertainty.model_error_sd[p], options.uncertainty.level);
+    u.model_error_sd[p] = ModelErrorSd(
+        options.uncertainty.model_error_sd[p], options.uncertainty.model_error_per_correction[p],
+        PresetScore(paper, kIntervalPresets[p]), u.debiased_score[p]);
+    u.interval[p] =
+        WithModelError(u.noise_only_interval[p], u.model_error_sd[p], options.uncertainty.level);
     // Each of the three presets is at most 1 (a correlation, a ratio, their weighted mean).
     for (ScoreInterval* interval : {&u.interval[p], &u.noise_only_interval[p]})
       interval->upper = std::min(interval->upper, 1.0);
@@ -534,7 +538,7 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
   if (!motion.velocity_noise_draws.empty()) {
     std::vector<FramePeriod> periods;
     for (size_t k = 0; k < starts.size(); ++k) periods.push_back({starts[k], lengths[k]});
-    s.uncertainty = UncertaintyOf(motion, periods, options);
+    s.uncertainty = UncertaintyOf(motion, periods, s, options);
     if (!s.uncertainty) {
       s.warnings.push_back("too few noise draws (" +
                            std::to_string(motion.velocity_noise_draws.size()) + ", at least " +
@@ -568,6 +572,7 @@ EvaluationReport Evaluate(const std::vector<SkierMotion>& motions, const Evaluat
   report.custom_weights = custom_weights;
   report.interval_level = options.uncertainty.level;
   report.interval_model_error_sd = options.uncertainty.model_error_sd;
+  report.interval_model_error_per_correction = options.uncertainty.model_error_per_correction;
   if (options.uncertainty.MeasuredSettings()) {
     report.interval_measured_coverage = options.uncertainty.measured_coverage;
     report.noise_only_measured_coverage = options.uncertainty.noise_only_measured_coverage;
@@ -711,6 +716,7 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
             {"lower", Nullable(u.interval[p].lower)},
             {"upper", Nullable(u.interval[p].upper)},
             {"measured_coverage", coverage(report.interval_measured_coverage)},
+            {"model_error_sd", u.model_error_sd[p]},
             {"noise_only",
              {{"lower", Nullable(u.noise_only_interval[p].lower)},
               {"upper", Nullable(u.noise_only_interval[p].upper)},
@@ -718,7 +724,8 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
               {"note", "the tracking noise's draws alone, without the model error: not a " +
                            Percent(report.interval_level) +
                            " interval of the true score (see measured_coverage)"}}}};
-        model_error[preset] = report.interval_model_error_sd[p];
+        model_error[preset] = {{"floor", report.interval_model_error_sd[p]},
+                               {"per_correction", report.interval_model_error_per_correction[p]}};
       }
       skier["debiased"] = {{"similarity", debiased_similarity},
                            {"smoothness", debiased_smoothness},
@@ -728,12 +735,13 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
           {"draws", u.draws},
           {"method",
            "de-biased score; basic bootstrap over the tracking noise's draws, each side widened in "
-           "quadrature by z x model_error_sd"},
-          {"model_error_sd", model_error},
+           "quadrature by z x the model error's sd: max(floor, per_correction x |paper's score - "
+           "de-biased score|)"},
+          {"model_error", model_error},
           {"measured_on",
            report.interval_measured_coverage
-               ? "share of 46 held-out noise-free synthetic skier-runs whose truth's score the "
-                 "interval covered, at these settings (results/score_intervals)"
+               ? "share of 70 held-out noise-free synthetic skier-runs (15, 30, 60 fps) whose "
+                 "truth's score the interval covered, at these settings (results/score_intervals)"
                : "not measured at these settings (measured_coverage null)"},
           {"scores", intervals}};
     }

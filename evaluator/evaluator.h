@@ -101,8 +101,9 @@ struct ScoreUncertainty {
   // The interval to read: the noise's widened by UncertaintyOptions::model_error_sd.
   std::array<ScoreInterval, 3> interval;
   // The noise draws alone: NOT an interval of the true score at the nominal level (it covered
-  // 41% / 9% / 7% of held-out truths; UncertaintyOptions::noise_only_measured_coverage).
+  // 39% / 10% / 9% of held-out truths; UncertaintyOptions::noise_only_measured_coverage).
   std::array<ScoreInterval, 3> noise_only_interval;
+  std::array<double, 3> model_error_sd{};  // the model error's sd `interval` was widened by
   std::array<std::vector<double>, 3> reflected_draws;  // ReflectedDraws, for order probabilities
 };
 
@@ -191,6 +192,7 @@ struct EvaluationReport {
   std::vector<std::pair<std::string, std::vector<NeighbourOrder>>> order_probability;
   double interval_level = 0.95;                     // EvaluationOptions::uncertainty.level
   std::array<double, 3> interval_model_error_sd{};  // EvaluationOptions::uncertainty's
+  std::array<double, 3> interval_model_error_per_correction{};  // the same
   // EvaluationOptions::uncertainty's measured coverages, nullopt when its settings are not those
   // they were measured at (UncertaintyOptions::MeasuredSettings).
   std::optional<std::array<double, 3>> interval_measured_coverage;

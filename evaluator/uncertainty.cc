@@ -100,7 +100,8 @@ void TakeOffMedianError(std::optional<double>* value, const std::vector<Componen
 bool UncertaintyOptions::MeasuredSettings() const {
   const UncertaintyOptions defaults;
   return level == defaults.level && noise_gate == defaults.noise_gate &&
-         model_error_sd == defaults.model_error_sd;
+         model_error_sd == defaults.model_error_sd &&
+         model_error_per_correction == defaults.model_error_per_correction;
 }
 
 bool UncertaintyOptions::Check(std::string* why) const {
@@ -109,6 +110,10 @@ bool UncertaintyOptions::Check(std::string* why) const {
   if (!(noise_gate >= 1)) return *why = "noise_gate must be >= 1", false;
   for (double sd : model_error_sd) {
     if (!(sd >= 0)) return *why = "model_error_sd must be >= 0", false;
+  }
+  for (double c : model_error_per_correction) {
+    if (!(c >= 0 && std::isfinite(c)))
+      return *why = "model_error_per_correction must be finite and >= 0", false;
   }
   for (const auto& coverage : {measured_coverage, noise_only_measured_coverage}) {
     if (!coverage) continue;
@@ -219,6 +224,12 @@ ScoreInterval BasicInterval(double estimate, std::vector<double> errors, double 
   interval.lower = estimate - (Quantile(errors, (1 + level) / 2) - median);
   interval.upper = estimate - (Quantile(errors, (1 - level) / 2) - median);
   return interval;
+}
+
+double ModelErrorSd(double floor_sd, double per_correction, double paper_score,
+                    double debiased_score) {
+  const double correction = std::abs(paper_score - debiased_score);
+  return std::isfinite(correction) ? std::max(floor_sd, per_correction * correction) : floor_sd;
 }
 
 ScoreInterval WithModelError(const ScoreInterval& interval, double sd, double level) {

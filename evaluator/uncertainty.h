@@ -27,16 +27,25 @@ struct UncertaintyOptions {
   // the tuning set only (the smoothness knob ladder, 30 fps, committed seeds): the RMS error of
   // the de-biased score against the truth's (results/score_intervals). Zeros: the noise alone.
   std::array<double, 3> model_error_sd = {0.015, 0.023, 0.020};
+  // ... and at least this x the size of the de-biasing correction, |paper's score − de-biased
+  // score| (unitless, kIntervalPresets order): the model error's standard deviation is
+  // max(model_error_sd, model_error_per_correction x correction). Measured on the same tuning set:
+  // sqrt(Σ error² / Σ correction²) over its 5 skier-runs. The correction is what the track knows
+  // of its own error's size: it is largest where the error above the 3rd harmonic is (60 fps, the
+  // smoothest skiers). Zeros: the constant alone.
+  std::array<double, 3> model_error_per_correction = {5.008, 0.396, 0.461};
   // The share of held-out skier-runs whose truth's score each interval covered, measured with
-  // these defaults (level, noise_gate, model_error_sd; the tracker's se_scale 1.3) on 46 noise-free
-  // synthetic skier-runs (results/score_intervals), kIntervalPresets order, in [0, 1]: reported
-  // beside each interval so that none is read as covering `level` of the time when it does not.
-  // Set by the caller to nullopt when the settings differ (no coverage was measured for them).
-  std::optional<std::array<double, 3>> measured_coverage = {{0.957, 0.761, 0.783}};
+  // these defaults (level, noise_gate, model error; the tracker's se_scale 1.3 and fixed
+  // smoother) on 70 noise-free synthetic skier-runs at 15, 30 and 60 fps (results/
+  // score_intervals), kIntervalPresets order, in [0, 1]: reported beside each interval so that
+  // none is read as covering `level` of the time when it does not. nullopt: not measured (the
+  // evaluator reports null when its own settings are not these; callers reset it for theirs).
+  std::optional<std::array<double, 3>> measured_coverage = {{0.943, 0.843, 0.857}};
   // The same for the noise draws' interval alone (without the model error): far from `level`.
-  std::optional<std::array<double, 3>> noise_only_measured_coverage = {{0.413, 0.087, 0.065}};
+  std::optional<std::array<double, 3>> noise_only_measured_coverage = {{0.386, 0.100, 0.086}};
 
-  // Whether level, noise_gate and model_error_sd are the defaults the coverages were measured at.
+  // Whether level, noise_gate, model_error_sd and model_error_per_correction are the defaults the
+  // coverages were measured at.
   bool MeasuredSettings() const;
   bool Check(std::string* why) const;
 };
@@ -103,6 +112,12 @@ struct ScoreInterval {
   double upper = 0;
 };
 ScoreInterval BasicInterval(double estimate, std::vector<double> errors, double level);
+
+// The model error's standard deviation of one score: max(floor_sd, per_correction x
+// |paper_score − debiased_score|) (UncertaintyOptions::model_error_sd and
+// model_error_per_correction); floor_sd when the correction is not finite.
+double ModelErrorSd(double floor_sd, double per_correction, double paper_score,
+                    double debiased_score);
 
 // `interval` widened by a model error of standard deviation `sd`: each side's half-width h becomes
 // sqrt(h² + (z sd)²), z the standard normal quantile at (1 + level) / 2 (1.960 for 0.95).

@@ -147,6 +147,14 @@ TEST_CASE("evaluator/model_error_widens_each_side_in_quadrature", "[evaluator]")
   CHECK(same.upper == Approx(1.2).margin(1e-12));
 }
 
+TEST_CASE("evaluator/model_error_grows_with_the_correction_past_its_floor", "[evaluator]") {
+  CHECK(ModelErrorSd(0.02, 0.5, 0.80, 0.83) == Approx(0.02).margin(1e-12));  // 0.015 < floor
+  CHECK(ModelErrorSd(0.02, 0.5, 0.80, 0.90) == Approx(0.05).margin(1e-12));  // either sign
+  CHECK(ModelErrorSd(0.02, 0.5, 0.90, 0.80) == Approx(0.05).margin(1e-12));
+  CHECK(ModelErrorSd(0.02, 0.0, 0.50, 0.90) == Approx(0.02).margin(1e-12));
+  CHECK(ModelErrorSd(0.02, 0.5, std::nan(""), 0.9) == Approx(0.02).margin(1e-12));
+}
+
 TEST_CASE("evaluator/order_probability_is_the_share_of_kept_orders", "[evaluator]") {
   CHECK(*OrderProbability({1, 2, 3, 4}, {0, 3, 1, 4}) == Approx(0.625).margin(1e-12));
   CHECK_FALSE(OrderProbability({}, {}).has_value());
@@ -212,7 +220,8 @@ TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluato
   const nlohmann::ordered_json& intervals = json["skiers"][0]["intervals"];
   CHECK_FALSE(intervals.contains("level"));
   CHECK(intervals["nominal_level"].get<double>() == 0.95);
-  const std::array<double, 3> with_model = {0.957, 0.761, 0.783}, noise_only = {0.413, 0.087, 0.065};
+  const std::array<double, 3> with_model = {0.943, 0.843, 0.857}, noise_only = {0.386, 0.100, 0.086};
+  const std::array<double, 3> floor_sd = {0.015, 0.023, 0.020}, per_correction = {5.008, 0.396, 0.461};
   for (size_t p = 0; p < kIntervalPresets.size(); ++p) {
     const nlohmann::ordered_json& i = intervals["scores"][std::string(kIntervalPresets[p])];
     INFO(kIntervalPresets[p] << ": " << i.dump());
@@ -226,7 +235,13 @@ TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluato
     CHECK(i["estimate"].get<double>() <= noise_upper);
     CHECK(noise_upper <= upper);
     // The model error's half-width alone is 1.96 x model_error_sd (0.015, 0.023, 0.020).
-    CHECK(i["estimate"].get<double>() - lower >= 1.96 * options.uncertainty.model_error_sd[p] - 1e-9);
+    CHECK(i["estimate"].get<double>() - lower >= 1.96 * floor_sd[p] - 1e-9);
+    // The model error's sd: the floor, or the share of the de-biasing correction when larger.
+    const double paper = json["skiers"][0]["scores"][std::string(kIntervalPresets[p])];
+    CHECK(i["model_error_sd"].get<double>() ==
+          Approx(std::max(floor_sd[p], per_correction[p] *
+                                           std::abs(paper - i["estimate"].get<double>())))
+              .margin(1e-12));
     CHECK(i["measured_coverage"].get<double>() == with_model[p]);
     CHECK(i["noise_only"]["measured_coverage"].get<double>() == noise_only[p]);
     CHECK(i["noise_only"]["note"].get<std::string>().find("not a 95% interval") !=

@@ -27,6 +27,9 @@ DEFAULT_SETS = [
     "paper:0:30", "paper:1000:30", "paper:2000:15", "paper:3000:60",
     "stance:0:30", "symmetry:0:30", "trunk:0:30",
     "smoothness:1000:30", "symmetry:1000:15", "trunk:1000:60",
+    # Added after the model error's form was chosen on the sets above: a fresh held-out set that
+    # nothing was chosen or tuned on (results/score_intervals/README.md).
+    "paper:4000:60", "trunk:2000:15", "symmetry:2000:60", "smoothness:2000:15", "stance:1000:60",
 ]
 
 

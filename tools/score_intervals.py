@@ -26,6 +26,14 @@ import sys
 
 PRESETS = ["similarity", "smoothness", "combined"]
 TUNING = {"smoothness_s0_f30"}
+# Held out and fresh: added after the model error's form was chosen on the other held-out runs.
+FRESH = {"paper_s4000_f60", "trunk_s2000_f15", "symmetry_s2000_f60", "smoothness_s2000_f15",
+         "stance_s1000_f60"}
+
+
+def fps_of(tag):
+    """The frame rate of a run folder named LADDER_sOFFSET_fFPS."""
+    return int(tag.rsplit("_f", 1)[1])
 
 
 def evaluate(skiskill, run_dir, names, extra):
@@ -48,10 +56,14 @@ def main():
                         help="re-smooth each track_raw.csv with this smoother (evaluate --resmooth)")
     parser.add_argument("--smoother-estimate-scale", action="store_true",
                         help="with --smoother-noise likelihood: estimate the measurement scale too")
+    parser.add_argument("--compare", metavar="OUT_BEFORE",
+                        help="another output of this script on the same runs: paired errors")
     parser.add_argument("--recalibrate-model-error", action="store_true",
-                        help="widen the noise's intervals by the RMS error of the de-biased score "
-                        "on the tuning set of this very run (for a smoother other than the one "
-                        "model_error_sd was measured with), in place of the reported ones")
+                        help="widen the noise's intervals by a model error measured on the tuning "
+                        "set of this very run (the floor: the de-biased score's RMS error; per "
+                        "correction: sqrt(sum error^2 / sum correction^2)), as evaluator/"
+                        "uncertainty.h does, in place of the reported ones (for a smoother other "
+                        "than the one the defaults were measured with)")
     args = parser.parse_args()
     extra = []
     if args.smoother_noise is not None:
@@ -62,7 +74,7 @@ def main():
         extra += ["--noise-gate", str(args.gate)]
     if args.se_scale is not None:
         extra += ["--noise-se-scale", str(args.se_scale)]
-    rows, orders = [], []
+    rows, orders, rankings = [], [], []
     for tag in sorted(os.listdir(args.runs)):
         report_path = os.path.join(args.runs, tag, "report.json")
         if not os.path.exists(report_path):
@@ -88,6 +100,9 @@ def main():
                     "covered_m": int(interval["lower"] <= true <= interval["upper"]),
                 })
         truth_rank = report["truth"]["ranking"]
+        for preset in PRESETS:
+            rankings.append({"run": tag, "preset": preset,
+                             "same_as_truth": int(scored["ranking"][preset] == truth_rank[preset])})
         for preset, pairs in scored.get("order_probability", {}).items():
             order = truth_rank[preset]
             for pair in pairs:
@@ -101,11 +116,15 @@ def main():
         # on this run's tuning set only; upper at most 1 as the program clamps it.
         for preset in PRESETS:
             tuning = [r for r in rows if r["set"] == "tuning" and r["preset"] == preset]
-            sd = (sum((r["debiased"] - r["truth"]) ** 2 for r in tuning) / len(tuning)) ** 0.5
-            recalibrated[preset] = sd
+            errors = sum((r["debiased"] - r["truth"]) ** 2 for r in tuning)
+            corrections = sum((r["tracked"] - r["debiased"]) ** 2 for r in tuning)
+            floor = (errors / len(tuning)) ** 0.5
+            per_correction = (errors / corrections) ** 0.5 if corrections > 0 else 0.0
+            recalibrated[preset] = (floor, per_correction)
             for r in rows:
                 if r["preset"] != preset:
                     continue
+                sd = max(floor, per_correction * abs(r["tracked"] - r["debiased"]))
                 z = 1.959964 * sd
                 r["lower_m"] = r["debiased"] - math.hypot(r["debiased"] - r["lower"], z)
                 r["upper_m"] = min(1.0, r["debiased"] + math.hypot(r["upper"] - r["debiased"], z))
@@ -125,17 +144,20 @@ def main():
               args.smoother_noise or "- (velocity.csv as tracked)",
               " with measurement scale" if args.smoother_estimate_scale else "")]
     if recalibrated:
-        lines.append("model error sd recalibrated on the tuning set: " + ", ".join(
-            "%s %.4f" % (p, recalibrated[p]) for p in PRESETS))
+        lines.append("model error recalibrated on the tuning set (floor sd, per correction): " +
+                     ", ".join("%s %.4f, %.3f" % (p, *recalibrated[p]) for p in PRESETS))
     lines.append("")
     lines.append("| set | preset | skier-runs | coverage, noise | coverage, with model error | "
                  "mean abs error tracked | mean abs error de-biased | max abs error de-biased | "
                  "mean width, noise | mean width, with model error |")
     lines.append("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     coverage_rows = []
-    for group in ["tuning", "held_out"]:
+    groups = [("tuning", lambda r: r["set"] == "tuning"),
+              ("held_out", lambda r: r["set"] == "held_out"),
+              ("of which fresh", lambda r: r["run"] in FRESH)]
+    for group, member in groups:
         for preset in PRESETS:
-            sel = [r for r in rows if r["set"] == group and r["preset"] == preset]
+            sel = [r for r in rows if member(r) and r["preset"] == preset]
             if not sel:
                 continue
             n = len(sel)
@@ -158,6 +180,55 @@ def main():
         writer = csv.DictWriter(f, fieldnames=list(coverage_rows[0].keys()))
         writer.writeheader()
         writer.writerows(coverage_rows)
+    lines.append("")
+    lines.append("Held out by frame rate:")
+    lines.append("")
+    lines.append("| fps | preset | skier-runs | coverage, noise | coverage, with model error | "
+                 "mean abs error tracked | mean abs error de-biased | max abs error de-biased |")
+    lines.append("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    for fps in sorted({fps_of(r["run"]) for r in rows}):
+        for preset in PRESETS:
+            sel = [r for r in rows if r["set"] == "held_out" and r["preset"] == preset and
+                   fps_of(r["run"]) == fps]
+            if not sel:
+                continue
+            n = len(sel)
+            lines.append("| %d | %s | %d | %.1f%% | %.1f%% | %.4f | %.4f | %.4f |" % (
+                fps, preset, n, 100 * sum(r["covered"] for r in sel) / n,
+                100 * sum(r["covered_m"] for r in sel) / n,
+                sum(abs(r["tracked"] - r["truth"]) for r in sel) / n,
+                sum(abs(r["debiased"] - r["truth"]) for r in sel) / n,
+                max(abs(r["debiased"] - r["truth"]) for r in sel)))
+    lines.append("")
+    lines.append("Rankings from pixels (paper's eq. 12) equal to the truth's: " + ", ".join(
+        "%s %s" % (r["run"], "".join(p[:2] if r2["same_as_truth"] else "--"
+                                     for p in PRESETS
+                                     for r2 in rankings if r2["run"] == r["run"] and
+                                     r2["preset"] == p))
+        for r in rankings if r["preset"] == PRESETS[0]) +
+        " (si sm co: similarity, smoothness, combined; -- differs); %d of %d" %
+        (sum(r["same_as_truth"] for r in rankings), len(rankings)))
+    if args.compare:
+        before = {}
+        with open(os.path.join(args.compare, "skier_runs.csv")) as f:
+            for r in csv.DictReader(f):
+                before[(r["run"], r["skier"], r["preset"])] = r
+        lines.append("")
+        lines.append("Against %s, the same skier-runs, held out (error = |score − truth|):" %
+                     args.compare)
+        lines.append("")
+        lines.append("| preset | score | mean error before | mean error now | better | worse |")
+        lines.append("| --- | --- | --- | --- | --- | --- |")
+        for preset in PRESETS:
+            sel = [r for r in rows if r["set"] == "held_out" and r["preset"] == preset]
+            for key in ["tracked", "debiased"]:
+                now = [abs(r[key] - r["truth"]) for r in sel]
+                was = [abs(float(before[(r["run"], r["skier"], preset)][key]) - r["truth"])
+                       for r in sel]
+                lines.append("| %s | %s | %.4f | %.4f | %d | %d |" % (
+                    preset, "paper's" if key == "tracked" else "de-biased", sum(was) / len(was),
+                    sum(now) / len(now), sum(n < w - 1e-9 for n, w in zip(now, was)),
+                    sum(n > w + 1e-9 for n, w in zip(now, was))))
     held = [o for o in orders if o["run"] not in TUNING]
     if held:
         right = [o for o in held if o["right_in_truth"]]
@@ -176,7 +247,9 @@ def main():
                       r["lower"], r["upper"], "" if r["covered"] else " miss", r["lower_m"],
                       r["upper_m"], "" if r["covered_m"] else " miss"))
     open(os.path.join(args.out, "summary.txt"), "w").write("\n".join(lines) + "\n")
-    print("\n".join(lines[:12]))
+    print("\n".join(line for line in lines if not line.startswith("| ") or
+                    not any(line.startswith("| %s_" % l) for l in
+                            ["paper", "smoothness", "stance", "symmetry", "trunk"])))
     if not args.no_figure:
         import matplotlib
         matplotlib.use("Agg")
@@ -185,14 +258,14 @@ def main():
         for ax, preset in zip(axes, PRESETS):
             sel = [r for r in rows if r["preset"] == preset]
             for key, color, label in [("tracked", "tab:orange", "paper's, from pixels"),
-                                      ("debiased", "tab:blue", "de-biased, 95% interval of the noise")]:
+                                      ("debiased", "tab:blue", "de-biased, the noise's interval alone")]:
                 xs = [r["truth"] for r in sel]
                 ys = [r[key] for r in sel]
                 if key == "debiased":
                     ax.errorbar(xs, ys, yerr=[[r["debiased"] - r["lower_m"] for r in sel],
                                               [r["upper_m"] - r["debiased"] for r in sel]],
                                 fmt="none", color="tab:blue", alpha=0.4, elinewidth=0.8,
-                                label="95% interval with model error")
+                                label="interval with model error (nominal 95%)")
                     ax.errorbar(xs, ys, yerr=[[r["debiased"] - r["lower"] for r in sel],
                                               [r["upper"] - r["debiased"] for r in sel]],
                                 fmt="o", ms=3, color=color, label=label, elinewidth=1.6)

@@ -33,7 +33,7 @@ struct SmootherOptions {
   // factor on the variance) over [1 / max_measurement_scale, max_measurement_scale].
   double min_accel_factor = 0.01;
   double max_accel_factor = 100;
-  double max_measurement_scale = 64;
+  double max_measurement_scale = 1024;
 
   bool Check(std::string* why) const;
 };
