@@ -22,10 +22,13 @@ struct SmootherOptions {
   double strength = 1.0;         // measurement variance x this: > 1 smooths more, < 1 less
   double min_sigma_rad = 0.002;  // floor on a measurement's standard error, rad
   double min_sigma_m = 0.001;    // m
-  // kFixed: the accel sigmas above (the behaviour before issue #14's item 2, and the default:
-  // results/score_intervals measured no gain from kLikelihood). kLikelihood: per DOF, the accel
-  // sigma (and, with estimate_measurement_scale, a scale on the measurement variance) that
-  // maximise the Kalman filter's innovation likelihood of that DOF's raw track.
+  // kFixed: the accel sigmas above (the behaviour before issue #14's item 2, and the default).
+  // kLikelihood: per DOF, the accel sigma (and, with estimate_measurement_scale, a scale on the
+  // measurement variance) that maximise the Kalman filter's innovation likelihood of that DOF's
+  // raw track. Measured on 70 held-out skier-runs (results/score_intervals/README.md): it lowers
+  // the paper's eq. 11 error from pixels by a third but raises the de-biased score's (0.043
+  // against 0.037 smoothness); with the scale, better on some held-out runs and worse on fresh
+  // ones. Hence not the default.
   SmootherNoise noise = SmootherNoise::kFixed;
   bool estimate_measurement_scale = false;  // kLikelihood: estimate the scale too (else 1)
   // kLikelihood's search range, unitless factors of accel_sigma_rad / accel_sigma_m: the accel
