@@ -220,8 +220,10 @@ TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluato
   const nlohmann::ordered_json& intervals = json["skiers"][0]["intervals"];
   CHECK_FALSE(intervals.contains("level"));
   CHECK(intervals["nominal_level"].get<double>() == 0.95);
-  const std::array<double, 3> with_model = {0.943, 0.843, 0.857}, noise_only = {0.386, 0.100, 0.086};
-  const std::array<double, 3> floor_sd = {0.015, 0.023, 0.020}, per_correction = {5.008, 0.396, 0.461};
+  const std::array<double, 3> with_model = {0.943, 0.843, 0.857},
+                              noise_only = {0.386, 0.100, 0.086};
+  const std::array<double, 3> floor_sd = {0.015, 0.023, 0.020},
+                              per_correction = {5.008, 0.396, 0.461};
   for (size_t p = 0; p < kIntervalPresets.size(); ++p) {
     const nlohmann::ordered_json& i = intervals["scores"][std::string(kIntervalPresets[p])];
     INFO(kIntervalPresets[p] << ": " << i.dump());
@@ -239,8 +241,8 @@ TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluato
     // The model error's sd: the floor, or the share of the de-biasing correction when larger.
     const double paper = json["skiers"][0]["scores"][std::string(kIntervalPresets[p])];
     CHECK(i["model_error_sd"].get<double>() ==
-          Approx(std::max(floor_sd[p], per_correction[p] *
-                                           std::abs(paper - i["estimate"].get<double>())))
+          Approx(std::max(floor_sd[p],
+                          per_correction[p] * std::abs(paper - i["estimate"].get<double>())))
               .margin(1e-12));
     CHECK(i["measured_coverage"].get<double>() == with_model[p]);
     CHECK(i["noise_only"]["measured_coverage"].get<double>() == noise_only[p]);

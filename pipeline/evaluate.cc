@@ -38,16 +38,15 @@ EvaluationReport RunEvaluate(const EvaluateRequest& request) {
         for (int d = 0; d < kNumDofs; ++d) translation[d] = IsTranslationDof(d);
         const double dt = (raw.t_s.back() - raw.t_s.front()) / (raw.num_frames() - 1);
         Eigen::MatrixXd position, velocity;
-        SmoothTrajectory(dt, raw.values, standard_errors, translation, request.smoother,
-                         &position, &velocity);
+        SmoothTrajectory(dt, raw.values, standard_errors, translation, request.smoother, &position,
+                         &velocity);
         motion = MotionFromVelocity(raw.t_s, velocity, name, (folder / "track_raw.csv").string());
       } else {
         motion = MotionFromVelocityCsv((folder / "velocity.csv").string(), name);
       }
       NoiseDrawOptions draws = request.noise;
       draws.seed = NoiseSeed(name);
-      motion.velocity_noise_draws =
-          DrawNoiseOfTrack(raw, standard_errors, request.smoother, draws);
+      motion.velocity_noise_draws = DrawNoiseOfTrack(raw, standard_errors, request.smoother, draws);
       motions.push_back(std::move(motion));
       continue;
     }

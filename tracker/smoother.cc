@@ -61,7 +61,8 @@ std::pair<double, double> BestLogAccel(const F& likelihood, double low, double h
     if (values[g] > values[best]) best = g;
   }
   const double step = (high - low) / (kGrid - 1);
-  const double a = low + step * std::max(0, best - 1), b = low + step * std::min(kGrid - 1, best + 1);
+  const double a = low + step * std::max(0, best - 1),
+               b = low + step * std::min(kGrid - 1, best + 1);
   const double x = GoldenMaximum(likelihood, a, b);
   const double value = likelihood(x);
   if (value >= values[best]) return {x, value};
@@ -152,9 +153,10 @@ std::vector<DofNoise> EstimateSmootherNoise(double dt, const Eigen::MatrixXd& q,
       values[g] = best_for_scale(std::exp(scale_low + step * g)).second;
       if (values[g] > values[best]) best = g;
     }
-    const double log_scale = GoldenMaximum(
-        [&](double s) { return best_for_scale(std::exp(s)).second; },
-        scale_low + step * std::max(0, best - 1), scale_low + step * std::min(kScales - 1, best + 1));
+    const double log_scale =
+        GoldenMaximum([&](double s) { return best_for_scale(std::exp(s)).second; },
+                      scale_low + step * std::max(0, best - 1),
+                      scale_low + step * std::min(kScales - 1, best + 1));
     const double chosen = best_for_scale(std::exp(log_scale)).second >= values[best]
                               ? log_scale
                               : scale_low + step * best;

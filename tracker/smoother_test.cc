@@ -1,7 +1,7 @@
 #include "tracker/smoother.h"
 
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <random>
 
 using namespace skiskill;
@@ -176,8 +176,7 @@ TEST_CASE("tracker/innovation_likelihood_peaks_at_the_estimate", "[tracker]") {
   SmootherOptions options;
   options.noise = SmootherNoise::kLikelihood;
   options.min_sigma_rad = 1e-4;
-  const double best =
-      EstimateSmootherNoise(dt, q, sigma, {false}, options)[0].accel_sigma;
+  const double best = EstimateSmootherNoise(dt, q, sigma, {false}, options)[0].accel_sigma;
   auto likelihood = [&](double accel) {
     return InnovationLogLikelihood(dt, q.col(0), sigma, options.min_sigma_rad, 1, {accel, 1});
   };
