@@ -112,6 +112,25 @@ TEST_CASE("own_clip: the README's commands calibrate, fit, track and score a fil
   CHECK(smoothness["noise_only"]["upper"].get<double>() <= smoothness["upper"].get<double>());
   CHECK(smoothness["measured_coverage"].get<double>() < 0.95);
   CHECK(smoothness["noise_only"]["measured_coverage"].get<double>() < 0.2);
+  // The raw track smoothed again with the smoother it was made with gives the same scores; the
+  // smoother's noise estimated from the track gives others, and no coverage (none was measured).
+  for (const std::string smoother : {"fixed", "likelihood"}) {
+    const ProcessResult again = RunSkiskill(
+        "evaluate --track track --name you --resmooth --smoother-noise " + smoother, dir);
+    INFO(smoother << ": " << again.err);
+    REQUIRE(again.status == 0);
+    const nlohmann::json resmoothed = nlohmann::json::parse(again.out)["skiers"][0];
+    const double paper = scores["skiers"][0]["scores"]["smoothness"].get<double>(),
+                 now = resmoothed["scores"]["smoothness"].get<double>();
+    const nlohmann::json& coverage = resmoothed["intervals"]["scores"]["smoothness"];
+    if (smoother == "fixed") {
+      CHECK(now == Approx(paper).margin(1e-6));
+      CHECK(coverage["measured_coverage"] == smoothness["measured_coverage"]);
+    } else {
+      CHECK(std::abs(now - paper) > 1e-4);
+      CHECK(coverage["measured_coverage"].is_null());
+    }
+  }
 }
 
 TEST_CASE("own_clip: a span of a longer clip is tracked from its first frame", "[own_clip]") {
