@@ -16,10 +16,16 @@ harmonic k, the amplitude S_k (eqs. 8-10) of five velocity series is taken:
                errors): what the smoother alone does
   fd_raw       central differences of the raw per-frame track
   tracked      the smoothed velocity the evaluator scores (velocity.csv)
+  kf_lik_true  the smoother with its process noise estimated from the raw track
+               (tracker/smoother.h SmootherNoise::kLikelihood: per DOF, the accel sigma that
+               maximises the Kalman filter's innovation likelihood of the raw track), run on the
+               true positions: what that smoother alone does
+  tracked_lik  the same smoother on the raw track: what `--smoother-noise likelihood` would score
 
 The ratio's error, tracked - true, is split into the smoother's own effect on a perfect track
 (kf_true - true) and what the tracking error adds through the smoother (tracked - kf_true). The
-differentiation alternative (fd_raw, fd_true) is listed beside.
+differentiation alternative (fd_raw, fd_true) is listed beside, and so is the same split for the
+smoother whose noise is estimated from the track (kf_lik_true - true, tracked_lik - kf_lik_true).
 
 --check-smoother: the Python smoother below, run on each skier's raw track and standard errors,
 must give the velocity.csv that tracker/smoother.cc gave (to 1e-6), or exit 1: the kf_true column is
@@ -40,12 +46,12 @@ import numpy as np
 
 SMOOTHNESS = ["r_upper_leg.rx", "r_upper_leg.ry", "r_upper_leg.rz", "r_lower_leg.ry", "l_upper_leg.rx",
               "l_upper_leg.ry", "l_upper_leg.rz", "l_lower_leg.ry", "trunk.ty", "trunk.tz", "trunk.rz"]
-SERIES = ["true", "fd_true", "kf_true", "fd_raw", "tracked"]
+SERIES = ["true", "fd_true", "kf_true", "fd_raw", "tracked", "kf_lik_true", "tracked_lik"]
 MAIN_HARMONICS = 3  # eq. 11: the main components are k <= 3
 
 # tracker/smoother.h's SmootherOptions defaults (the run's own options are not in report.json).
 SMOOTHER = {"accel_sigma_rad": 3.0, "accel_sigma_m": 1.0, "strength": 1.0, "min_sigma_rad": 0.002,
-            "min_sigma_m": 0.001}
+            "min_sigma_m": 0.001, "min_accel_factor": 0.01, "max_accel_factor": 100.0}
 
 
 def read_csv(path):
@@ -66,9 +72,70 @@ def read_csv(path):
     return columns
 
 
-def rts_velocity(dt, q, sigma, translation):
-    """tracker/smoother.cc's SmoothTrajectory for one DOF: the smoothed velocity."""
-    accel = SMOOTHER["accel_sigma_m" if translation else "accel_sigma_rad"]
+def log_likelihood(dt, q, sigma, floor, accel):
+    """tracker/smoother.cc's InnovationLogLikelihood (measurement scale 1), in plain floats."""
+    q11, q12, q22 = accel * accel * dt ** 3 / 3, accel * accel * dt * dt / 2, accel * accel * dt
+    x0, x1 = q[0], 0.0
+    p00, p01, p11 = floor * floor, 0.0, 1e4
+    total = 0.0
+    for i in range(len(q)):
+        if i > 0:
+            x0 += dt * x1
+            p00, p01, p11 = (p00 + 2 * dt * p01 + dt * dt * p11 + q11, p01 + dt * p11 + q12,
+                             p11 + q22)
+        r = floor * floor if i == 0 else max(sigma[i], floor) ** 2 * SMOOTHER["strength"]
+        s = p00 + r
+        v = q[i] - x0
+        if i >= 2:
+            total -= 0.5 * (math.log(2 * math.pi * s) + v * v / s)
+        g0, g1 = p00 / s, p01 / s
+        x0, x1 = x0 + g0 * v, x1 + g1 * v
+        p00, p01, p11 = p00 - g0 * p00, p01 - g0 * p01, p11 - g1 * p01
+    return total
+
+
+def golden_maximum(f, a, b):
+    """tracker/smoother.cc's GoldenMaximum: 30 steps."""
+    ratio = (math.sqrt(5.0) - 1) / 2
+    c, d = b - ratio * (b - a), a + ratio * (b - a)
+    fc, fd = f(c), f(d)
+    for _ in range(30):
+        if fc > fd:
+            b, d, fd = d, c, fc
+            c = b - ratio * (b - a)
+            fc = f(c)
+        else:
+            a, c, fc = c, d, fd
+            d = a + ratio * (b - a)
+            fd = f(d)
+    return c if fc > fd else d
+
+
+def estimated_accel(dt, q, sigma, translation):
+    """tracker/smoother.cc's EstimateSmootherNoise (kLikelihood, no measurement scale), one DOF."""
+    fixed = SMOOTHER["accel_sigma_m" if translation else "accel_sigma_rad"]
+    floor = SMOOTHER["min_sigma_m" if translation else "min_sigma_rad"]
+    if len(q) < 8:
+        return fixed
+    low = math.log(fixed * SMOOTHER["min_accel_factor"])
+    high = math.log(fixed * SMOOTHER["max_accel_factor"])
+
+    def f(log_accel):
+        return log_likelihood(dt, q, sigma, floor, math.exp(log_accel))
+
+    grid = 41
+    step = (high - low) / (grid - 1)
+    values = [f(low + step * g) for g in range(grid)]
+    best = max(range(grid), key=lambda g: (values[g], -g))
+    x = golden_maximum(f, low + step * max(0, best - 1), low + step * min(grid - 1, best + 1))
+    return math.exp(x) if f(x) >= values[best] else math.exp(low + step * best)
+
+
+def rts_velocity(dt, q, sigma, translation, accel=None):
+    """tracker/smoother.cc's SmoothTrajectory for one DOF: the smoothed velocity (with the fixed
+    accel sigma, or the one given)."""
+    if accel is None:
+        accel = SMOOTHER["accel_sigma_m" if translation else "accel_sigma_rad"]
     floor = SMOOTHER["min_sigma_m" if translation else "min_sigma_rad"]
     n = len(q)
     F = np.array([[1.0, dt], [0.0, 1.0]])
@@ -126,12 +193,15 @@ def skier_series(folder, name):
     for motion in SMOOTHNESS:
         sigma = diagnostics["se." + motion][:n]
         translation = motion.startswith("trunk.t")
+        accel = estimated_accel(dt, list(raw[motion]), list(sigma), translation)
         series[motion] = {
             "true": truth_velocity[motion][:n],
             "fd_true": np.gradient(truth[motion][:n], dt),
             "kf_true": rts_velocity(dt, truth[motion][:n], sigma, translation),
             "fd_raw": np.gradient(raw[motion], dt),
             "tracked": tracked[motion][:n],
+            "kf_lik_true": rts_velocity(dt, truth[motion][:n], sigma, translation, accel),
+            "tracked_lik": rts_velocity(dt, raw[motion], sigma, translation, accel),
         }
     return dt, series
 
@@ -222,14 +292,16 @@ def summarise(ratio_rows, budget_rows, out):
     for r in ratio_rows:
         if (r[0], r[1]) not in skiers:
             skiers.append((r[0], r[1]))
-    print(f"{'skier':28s} " + " ".join(f"{s:>8s}" for s in SERIES) + "   smoother  tracking")
+    print(f"{'skier':28s} " + " ".join(f"{s:>11s}" for s in SERIES) +
+          "   smoother  tracking  smoother_lik  tracking_lik")
     mean_ratio = {}
     for ladder, name in skiers:
         rows = [r for r in ratio_rows if (r[0], r[1]) == (ladder, name)]
         m = {s: np.mean([float(r[3 + i]) for r in rows]) for i, s in enumerate(SERIES)}
         mean_ratio[(ladder, name)] = m
-        print(f"{ladder + '/' + name:28s} " + " ".join(f"{m[s]:8.3f}" for s in SERIES) +
-              f"   {m['kf_true'] - m['true']:+8.3f}  {m['tracked'] - m['kf_true']:+8.3f}")
+        print(f"{ladder + '/' + name:28s} " + " ".join(f"{m[s]:11.3f}" for s in SERIES) +
+              f"   {m['kf_true'] - m['true']:+8.3f}  {m['tracked'] - m['kf_true']:+8.3f}"
+              f"  {m['kf_lik_true'] - m['true']:+12.3f}  {m['tracked_lik'] - m['kf_lik_true']:+12.3f}")
 
     fig, axes = plt.subplots(1, 2, figsize=(13, 4.8))
     # Left: per skier, the ratio's error split into the smoother's and the tracking's share.
@@ -249,7 +321,8 @@ def summarise(ratio_rows, budget_rows, out):
     axes[0].set_title("where the ratio's error comes from")
     # Right: the amplitude error per harmonic, mean over motions, periods and skiers.
     kmax = max(int(r[4]) for r in budget_rows)
-    for key, style in [("kf_true", "-"), ("tracked", "-"), ("fd_raw", "--"), ("fd_true", ":")]:
+    for key, style in [("kf_true", "-"), ("tracked", "-"), ("fd_raw", "--"), ("fd_true", ":"),
+                       ("tracked_lik", "-.")]:
         i = 5 + SERIES.index(key)
         err = []
         for k in range(1, kmax + 1):
