@@ -12,8 +12,18 @@ namespace fs = std::filesystem;
 
 namespace skiskill {
 
+namespace {
+
+// velocity.csv against the raw track smoothed again: a difference larger than this share of the
+// largest velocity (plus 1, in m/s or rad/s) means another smoother made it. The files' 8-9
+// significant digits leave about 1e-7.
+constexpr double kSmootherTolerance = 1e-4;
+
+}  // namespace
+
 EvaluationReport RunEvaluate(const EvaluateRequest& request) {
   std::vector<SkierMotion> motions;
+  std::vector<bool> mismatched;  // per --track input without resmooth, in order
   std::vector<std::string> expected = request.expected_order;
   if (!request.ladder_path.empty()) {
     const Ladder ladder = LoadLadder(request.ladder_path);
@@ -30,19 +40,23 @@ EvaluationReport RunEvaluate(const EvaluateRequest& request) {
       const Trajectory raw = ReadTrajectoryCsv((folder / "track_raw.csv").string());
       const Eigen::MatrixXd standard_errors =
           ReadStandardErrors((folder / "diagnostics.csv").string(), raw.num_frames());
+      if (raw.num_frames() < 2)
+        throw InputError((folder / "track_raw.csv").string(), "", "fewer than 2 frames");
+      // The raw track smoothed with the smoother the draws will be smoothed with.
+      std::vector<bool> translation(kNumDofs);
+      for (int d = 0; d < kNumDofs; ++d) translation[d] = IsTranslationDof(d);
+      const double dt = (raw.t_s.back() - raw.t_s.front()) / (raw.num_frames() - 1);
+      Eigen::MatrixXd position, velocity;
+      SmoothTrajectory(dt, raw.values, standard_errors, translation, request.smoother, &position,
+                       &velocity);
       SkierMotion motion;
       if (request.resmooth) {
-        if (raw.num_frames() < 2)
-          throw InputError((folder / "track_raw.csv").string(), "", "fewer than 2 frames");
-        std::vector<bool> translation(kNumDofs);
-        for (int d = 0; d < kNumDofs; ++d) translation[d] = IsTranslationDof(d);
-        const double dt = (raw.t_s.back() - raw.t_s.front()) / (raw.num_frames() - 1);
-        Eigen::MatrixXd position, velocity;
-        SmoothTrajectory(dt, raw.values, standard_errors, translation, request.smoother, &position,
-                         &velocity);
         motion = MotionFromVelocity(raw.t_s, velocity, name, (folder / "track_raw.csv").string());
       } else {
         motion = MotionFromVelocityCsv((folder / "velocity.csv").string(), name);
+        mismatched.push_back(motion.velocity.rows() != velocity.rows() ||
+                             (motion.velocity - velocity).cwiseAbs().maxCoeff() >
+                                 kSmootherTolerance * (1 + velocity.cwiseAbs().maxCoeff()));
       }
       NoiseDrawOptions draws = request.noise;
       draws.seed = NoiseSeed(name);
@@ -70,7 +84,26 @@ EvaluationReport RunEvaluate(const EvaluateRequest& request) {
     options.uncertainty.measured_coverage.reset();
     options.uncertainty.noise_only_measured_coverage.reset();
   }
+  if (std::find(mismatched.begin(), mismatched.end(), true) != mismatched.end()) {
+    // The draws would not be smoothed as the velocity scored was: no coverage holds.
+    options.uncertainty.measured_coverage.reset();
+    options.uncertainty.noise_only_measured_coverage.reset();
+  }
   EvaluationReport report = Evaluate(motions, options, expected, weights);
+  {
+    size_t track = 0;
+    const size_t first_input = report.skiers.size() - request.inputs.size();
+    for (size_t i = 0; i < request.inputs.size(); ++i) {
+      if (!request.inputs[i].is_track_folder || request.resmooth) continue;
+      if (mismatched[track++]) {
+        report.skiers[first_input + i].warnings.push_back(
+            "velocity.csv is not track_raw.csv smoothed with the smoother given (--smoother-noise "
+            "and the track's options): the noise draws are not smoothed as the velocity was, so "
+            "the intervals' measured coverage does not apply (give the options the track was made "
+            "with, or --resmooth)");
+      }
+    }
+  }
   // Central differences of positions rate a skier smoother than a tracker's velocity estimate
   // (about +0.03 combined on the tracked paper ladder, evaluator/README.md): one ranking of both
   // kinds of input is flagged on every skier read from a file.

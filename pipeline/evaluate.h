@@ -29,7 +29,8 @@ struct EvaluateRequest {
   EvaluationOptions options;
   NoiseDrawOptions noise;  // --track inputs' noise draws (the seed: NoiseSeed of the name)
   // --track inputs: the smoother their velocity.csv was made with (the draws are smoothed alike:
-  // the track command's options, the defaults unless it was given others)...
+  // the track command's options, the defaults unless it was given others; when velocity.csv is
+  // not track_raw.csv smoothed with it, the skier gets a warning and no coverage is claimed)...
   SmootherOptions smoother;
   // ... or, when true, the velocity scored is track_raw.csv smoothed again with `smoother` (its
   // standard errors from diagnostics.csv), not velocity.csv: to compare smoothers on one track.

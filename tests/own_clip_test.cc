@@ -131,6 +131,17 @@ TEST_CASE("own_clip: the README's commands calibrate, fit, track and score a fil
       CHECK(coverage["measured_coverage"].is_null());
     }
   }
+  // Told another smoother than the track was made with, without --resmooth: the draws would not
+  // match velocity.csv, which it says, and it claims no coverage.
+  const ProcessResult other =
+      RunSkiskill("evaluate --track track --name you --smoother-noise likelihood", dir);
+  REQUIRE(other.status == 0);
+  const nlohmann::json mismatched = nlohmann::json::parse(other.out)["skiers"][0];
+  CHECK(mismatched["intervals"]["scores"]["smoothness"]["measured_coverage"].is_null());
+  CHECK(mismatched["warnings"].dump().find("not track_raw.csv smoothed with the smoother given") !=
+        std::string::npos);
+  CHECK(scores["skiers"][0]["warnings"].dump().find("not track_raw.csv smoothed") ==
+        std::string::npos);
 }
 
 TEST_CASE("own_clip: a span of a longer clip is tracked from its first frame", "[own_clip]") {

@@ -238,7 +238,10 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
   app->add_option("--accel-sigma-m", o.smoother.accel_sigma_m,
                   "Kalman process noise on translations, m/s^2/sqrt(Hz)")
       ->capture_default_str();
-  app->add_option("--smoother-noise", o.smoother.noise, kSmootherNoiseHelp)
+  app->add_option("--smoother-noise", o.smoother.noise,
+                  std::string(kSmootherNoiseHelp) +
+                      ". Give evaluate --track the same, or it warns that its intervals do not "
+                      "apply")
       ->transform(CLI::CheckedTransformer(kSmootherNoiseNames));
   app->add_flag("--smoother-estimate-scale", o.smoother.estimate_measurement_scale,
                 "with --smoother-noise likelihood: estimate a scale on the measurement variance "
