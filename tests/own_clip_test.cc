@@ -102,13 +102,46 @@ TEST_CASE("own_clip: the README's commands calibrate, fit, track and score a fil
   INFO(scores.dump().substr(0, 2000));
   REQUIRE(scores["skiers"].size() == 1);
   CHECK(scores["skiers"][0]["name"] == "you");
-  // From the track folder: an interval around each score.
+  // From the track folder: an interval around each score (with the model error), holding the
+  // noise's alone, which is named as such and says how often it covered the truth.
   const nlohmann::json& smoothness = scores["skiers"][0]["intervals"]["scores"]["smoothness"];
   INFO("smoothness " << smoothness.dump());
-  CHECK(smoothness["lower_with_model_error"].get<double>() <
-        smoothness["estimate"].get<double>());
-  CHECK(smoothness["estimate"].get<double>() <
-        smoothness["upper_with_model_error"].get<double>());
+  CHECK(smoothness["lower"].get<double>() < smoothness["estimate"].get<double>());
+  CHECK(smoothness["estimate"].get<double>() < smoothness["upper"].get<double>());
+  CHECK(smoothness["lower"].get<double>() <= smoothness["noise_only"]["lower"].get<double>());
+  CHECK(smoothness["noise_only"]["upper"].get<double>() <= smoothness["upper"].get<double>());
+  CHECK(smoothness["measured_coverage"].get<double>() < 0.95);
+  CHECK(smoothness["noise_only"]["measured_coverage"].get<double>() < 0.2);
+  // The raw track smoothed again with the smoother it was made with gives the same scores; the
+  // smoother's noise estimated from the track gives others, and no coverage (none was measured).
+  for (const std::string smoother : {"fixed", "likelihood"}) {
+    const ProcessResult again = RunSkiskill(
+        "evaluate --track track --name you --resmooth --smoother-noise " + smoother, dir);
+    INFO(smoother << ": " << again.err);
+    REQUIRE(again.status == 0);
+    const nlohmann::json resmoothed = nlohmann::json::parse(again.out)["skiers"][0];
+    const double paper = scores["skiers"][0]["scores"]["smoothness"].get<double>(),
+                 now = resmoothed["scores"]["smoothness"].get<double>();
+    const nlohmann::json& coverage = resmoothed["intervals"]["scores"]["smoothness"];
+    if (smoother == "fixed") {
+      CHECK(now == Approx(paper).margin(1e-6));
+      CHECK(coverage["measured_coverage"] == smoothness["measured_coverage"]);
+    } else {
+      CHECK(std::abs(now - paper) > 1e-4);
+      CHECK(coverage["measured_coverage"].is_null());
+    }
+  }
+  // Told another smoother than the track was made with, without --resmooth: the draws would not
+  // match velocity.csv, which it says, and it claims no coverage.
+  const ProcessResult other =
+      RunSkiskill("evaluate --track track --name you --smoother-noise likelihood", dir);
+  REQUIRE(other.status == 0);
+  const nlohmann::json mismatched = nlohmann::json::parse(other.out)["skiers"][0];
+  CHECK(mismatched["intervals"]["scores"]["smoothness"]["measured_coverage"].is_null());
+  CHECK(mismatched["warnings"].dump().find("not track_raw.csv smoothed with the smoother given") !=
+        std::string::npos);
+  CHECK(scores["skiers"][0]["warnings"].dump().find("not track_raw.csv smoothed") ==
+        std::string::npos);
 }
 
 TEST_CASE("own_clip: a span of a longer clip is tracked from its first frame", "[own_clip]") {
