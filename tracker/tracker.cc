@@ -442,7 +442,7 @@ void Tracker::MeasureSilhouetteInformation(const Pyramid& region, FrameSummary* 
 }
 
 std::unique_ptr<Tracker::Pyramid> Tracker::RegionPyramid(const cv::Mat& grey,
-                                                        bool measure_only) const {
+                                                         bool measure_only) const {
   if (!background_ || visibility_->empty) return nullptr;
   if (options_.region_weight <= 0 && !measure_only) return nullptr;
   // Only around the model (the render's region, grown by kRegionMarginPx): the outline points
