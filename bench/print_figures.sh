@@ -30,7 +30,9 @@ for b in json.load(sys.stdin)["benchmarks"]:
 echo "== peak memory, tracking 1000 frames"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-printf 'name: long\nduration_s: 33.3\nfps: 30\nslalom: {speed_mps: 0.0, start_x_m: 0.0}\n' > "$work/long.yaml"
+# Gliding slowly toward the camera (5 m in 33 s): a skier who never leaves a pixel would be the
+# background's mode there, and the hand fit would be refused (docs/tracker.md, "Short clips").
+printf 'name: long\nduration_s: 33.3\nfps: 30\nslalom: {speed_mps: 0.15, start_x_m: -2.5}\n' > "$work/long.yaml"
 "$build/skiskill" render "$work/long.yaml" --out "$work/frames" --no-ground-truth --quiet
 /usr/bin/time -f "  %M KB peak resident, %e s wall for %C" "$build/skiskill" track "$work/frames" --init "$work/frames/init.csv" --out "$work/track" --quiet 2>&1 | sed "s|$work|TMP|g"
 echo "== the default run (4 skiers, ~90 frames each, 640x480, 2 jobs)"
