@@ -607,13 +607,19 @@ EvaluationReport Evaluate(const std::vector<SkierMotion>& motions, const Evaluat
                                             [](const SkierScores& s) { return s.uncertainty; });
   for (size_t p = 0; p < kIntervalPresets.size() && all_uncertain; ++p) {
     const std::vector<std::string>& ranking = *FindRanking(report, kIntervalPresets[p]);
-    auto draws_of = [&](const std::string& name) -> const std::vector<double>& {
+    auto uncertainty_of = [&](const std::string& name) -> const ScoreUncertainty& {
       const auto it = std::find(names.begin(), names.end(), name);
-      return report.skiers[it - names.begin()].uncertainty->reflected_draws[p];
+      return *report.skiers[it - names.begin()].uncertainty;
     };
     std::vector<EvaluationReport::NeighbourOrder> orders;
     for (size_t i = 0; i + 1 < ranking.size(); ++i) {
-      if (const auto probability = OrderProbability(draws_of(ranking[i]), draws_of(ranking[i + 1])))
+      // The noise draws and each skier's model error (the interval's), so that an order the
+      // intervals cannot tell apart is not stated as certain.
+      const ScoreUncertainty& better = uncertainty_of(ranking[i]);
+      const ScoreUncertainty& worse = uncertainty_of(ranking[i + 1]);
+      if (const auto probability =
+              OrderProbability(better.reflected_draws[p], worse.reflected_draws[p],
+                               better.model_error_sd[p], worse.model_error_sd[p]))
         orders.push_back({ranking[i], ranking[i + 1], *probability});
     }
     report.order_probability.emplace_back(std::string(kIntervalPresets[p]), orders);

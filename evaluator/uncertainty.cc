@@ -261,11 +261,19 @@ double MedianOf(std::vector<double> values) {
 }
 
 std::optional<double> OrderProbability(const std::vector<double>& better,
-                                       const std::vector<double>& worse) {
+                                       const std::vector<double>& worse, double better_model_sd,
+                                       double worse_model_sd) {
   if (better.empty() || better.size() != worse.size()) return std::nullopt;
+  const double sd = std::hypot(better_model_sd, worse_model_sd);
   double kept = 0;
-  for (size_t i = 0; i < better.size(); ++i)
-    kept += better[i] > worse[i] ? 1 : better[i] == worse[i] ? 0.5 : 0;
+  for (size_t i = 0; i < better.size(); ++i) {
+    const double margin = better[i] - worse[i];
+    if (sd > 0) {
+      kept += 0.5 * std::erfc(-margin / (sd * std::sqrt(2.0)));  // Φ(margin / sd)
+    } else {
+      kept += margin > 0 ? 1 : margin == 0 ? 0.5 : 0;
+    }
+  }
   return kept / static_cast<double>(better.size());
 }
 

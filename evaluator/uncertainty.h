@@ -127,11 +127,15 @@ ScoreInterval WithModelError(const ScoreInterval& interval, double sd, double le
 // in, empty out.
 std::vector<double> ReflectedDraws(double estimate, const std::vector<double>& errors);
 
-// The share of draws i in which better[i] > worse[i] (ties count half): how likely an order is
-// right. The two vectors are paired by index (independent noise per skier); nullopt when empty or
-// of different lengths.
+// How likely an order is right: the mean over draws i of P(better[i] + e_b > worse[i] + e_w),
+// where e_b and e_w are each skier's model error, independent and normal with standard deviations
+// better_model_sd and worse_model_sd (the score's error the noise draws do not carry): Φ((better[i]
+// − worse[i]) / sqrt(sd_b² + sd_w²)). With both 0, the share of draws with better[i] > worse[i]
+// (ties half). The vectors are paired by index (independent noise per skier); nullopt when empty
+// or of different lengths.
 std::optional<double> OrderProbability(const std::vector<double>& better,
-                                       const std::vector<double>& worse);
+                                       const std::vector<double>& worse, double better_model_sd = 0,
+                                       double worse_model_sd = 0);
 
 // The median (type 7 quantile 0.5) of values; 0 when empty.
 double MedianOf(std::vector<double> values);

@@ -155,10 +155,18 @@ TEST_CASE("evaluator/model_error_grows_with_the_correction_past_its_floor", "[ev
   CHECK(ModelErrorSd(0.02, 0.5, std::nan(""), 0.9) == Approx(0.02).margin(1e-12));
 }
 
-TEST_CASE("evaluator/order_probability_is_the_share_of_kept_orders", "[evaluator]") {
+TEST_CASE("evaluator/order_probability_is_the_share_of_kept_orders_widened_by_model_error",
+          "[evaluator]") {
   CHECK(*OrderProbability({1, 2, 3, 4}, {0, 3, 1, 4}) == Approx(0.625).margin(1e-12));
   CHECK_FALSE(OrderProbability({}, {}).has_value());
   CHECK_FALSE(OrderProbability({1}, {1, 2}).has_value());
+  // With model errors: the mean of Φ(margin / sqrt(sd_b² + sd_w²)), by hand. Margins 0.01 and
+  // 0.03 over sd sqrt(0.02² + 0.02²) = 0.028284: Φ(0.35355) = 0.638163, Φ(1.06066) = 0.855578.
+  CHECK(*OrderProbability({0.51, 0.53}, {0.5, 0.5}, 0.02, 0.02) ==
+        Approx((0.638163 + 0.855578) / 2).margin(1e-5));
+  // Draws that never cross are no longer certain when the model errors dwarf their margin.
+  CHECK(*OrderProbability({0.39, 0.39}, {0.378, 0.378}, 0.02, 0.02) < 0.7);
+  CHECK(*OrderProbability({0.39, 0.39}, {0.378, 0.378}) == 1.0);
 }
 
 TEST_CASE("evaluator/noise_draws_cover_similarity_and_shrink_the_smoothness_error", "[evaluator]") {
