@@ -312,3 +312,40 @@ TEST_CASE("a sweep cell that makes a scenario invalid fails naming the key, and 
   const nlohmann::json summary = nlohmann::json::parse(ReadFileOrThrow(out / "summary.json"));
   CHECK(summary["cells_failed"] == 1);
 }
+
+TEST_CASE("run names the neighbours whose order may be wrong, and a wrong one is among them",
+          "[cli]") {
+  // The paper ladder in a plain suit (texture contrast 10 grey): today the combined ranking from
+  // pixels swaps the intermediate and the beginner (results/sensitivity/realism). Whatever the
+  // tracker gets wrong, a wrong neighbour order must not be stated as near-certain.
+  std::string skiers;
+  for (const char* name : {"expert_a", "expert_b", "intermediate", "beginner"}) {
+    const std::string text = ReadFileOrThrow(fs::path(SKISKILL_SOURCE_DIR) / "scenarios/paper" /
+                                             (std::string(name) + ".yaml"));
+    Write(std::string("plain/") + name + ".yaml",
+          text + "\nrender: {texture: {contrast_grey: 10}}\n");
+    skiers += "  - {name: " + std::string(name) + ", scenario: " + name + ".yaml}\n";
+  }
+  const std::string ladder =
+      Write("plain/ladder.yaml",
+            "expected_order: [expert_a, expert_b, intermediate, beginner]\nskiers:\n" + skiers);
+  const fs::path out = Scratch("plain_out");
+  const ProcessResult r = Skiskill("run " + ladder + " --out " + out.string() + " --no-figures");
+  INFO(r.err);
+  const nlohmann::json report = nlohmann::json::parse(ReadFileOrThrow(out / "report.json"));
+  const std::vector<std::string> expected = report["expected_order"];
+  int wrong = 0;
+  for (const auto& order : report["order_probability"]["combined"]) {
+    const auto better = std::find(expected.begin(), expected.end(), order["better"]);
+    const auto worse = std::find(expected.begin(), expected.end(), order["worse"]);
+    if (better < worse) continue;  // right in the truth
+    ++wrong;
+    INFO(order.dump());
+    CHECK(order["probability"].get<double>() < 0.9);
+    CHECK(r.err.find("combined: " + order["better"].get<std::string>() + " before " +
+                     order["worse"].get<std::string>()) != std::string::npos);
+  }
+  // The condition ranks wrong today; if the tracker learns to rank it right, pick a harder one.
+  CHECK(wrong >= 1);
+  CHECK(r.status == 3);  // the ranking disagreed with the expected order
+}

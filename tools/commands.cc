@@ -1,6 +1,7 @@
 #include "tools/commands.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -28,6 +29,9 @@ const std::map<std::string, SmootherNoise> kSmootherNoiseNames = {
 constexpr const char* kSmootherNoiseHelp =
     "Kalman process noise per DOF: fixed (--accel-sigma, --accel-sigma-m) or likelihood (estimated "
     "from the track: the innovation likelihood's maximum per DOF; tracker/smoother.h)";
+
+// run's summary lists the neighbours in a ranking whose order is less likely to be right than this.
+constexpr double kConfidentOrder = 0.9;
 
 constexpr const char* kRunBodyHelp =
     "body model file for every skier without its own body: in the ladder (default: the installed "
@@ -71,6 +75,23 @@ std::function<int()> DefineRunCommand(CLI::App* app) {
       for (const std::string& name : report.weak) names += " " + name;
       summary += "\n  these rankings rest on tracks with weak frames:" + names +
                  " (tracking.frames_weak in report.json)";
+    }
+    // Neighbours whose order the tracking noise and model error leave in doubt.
+    std::string doubtful;
+    for (const auto& [preset, orders] : report.tracked.order_probability) {
+      for (const EvaluationReport::NeighbourOrder& order : orders) {
+        if (order.probability >= kConfidentOrder) continue;
+        char probability[16];
+        std::snprintf(probability, sizeof probability, "%.2f", order.probability);
+        doubtful += "\n    " + preset + ": " + order.better + " before " + order.worse + " (" +
+                    probability + ")";
+      }
+    }
+    if (!doubtful.empty()) {
+      summary +=
+          "\n  orders that may be wrong (the probability that each is right, from the "
+          "tracking noise and the scores' model error; order_probability in report.json):" +
+          doubtful;
     }
     progress.Message(summary + "\nreport: " + request->out_dir + "/report.html, " +
                      request->out_dir + "/report.json (" + std::to_string(report.wall_s) + " s)");
