@@ -22,6 +22,9 @@ asan_unit='^(common|body|render|scenarios|evaluator|tracker|cli|bad_input|camera
 # Reduced end-to-end set: two scenario files rendered by the program, and the sweep test case that
 # runs a cell end to end.
 asan_e2e='^scenario_file: (paper/expert_a|knobs/smoothness/jerk4) '
+# Left out: the plain-suit ladder (4 skiers rendered and tracked, 100 s under ASan); the other
+# cli:run cases run the same pipeline, and what it adds (run's summary) is string formatting.
+asan_skip='^cli:run names the neighbours whose order may be wrong'
 
 asan() {
   header "sanitizer job: AddressSanitizer + UndefinedBehaviorSanitizer (build-asan)"
@@ -34,7 +37,8 @@ asan() {
   export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1
   export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
   export LSAN_OPTIONS="suppressions=$root/.ci/lsan.supp:print_suppressions=0"
-  ctest --test-dir build-asan --output-on-failure -j2 --no-tests=error -R "$asan_unit|$asan_e2e"
+  ctest --test-dir build-asan --output-on-failure -j2 --no-tests=error -R "$asan_unit|$asan_e2e" \
+    -E "$asan_skip"
   echo "asan: done in $((SECONDS - start)) s"
 }
 

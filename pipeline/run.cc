@@ -113,9 +113,10 @@ SkierOutcome RunSkier(const SkierInput& input, const BodyModel& model, const Run
     outcome.run.frames_weak += frame.status == TrackStatus::kWeak;
   }
   outcome.run.status = result.lost ? "lost" : outcome.run.frames_weak > 0 ? "weak" : "ok";
-  if (!result.frames.empty()) {
+  if (!result.frames.empty() && result.frames.front().silhouette_se_measured) {
+    outcome.run.undetermined_by_silhouette.emplace();
     for (int d : result.frames.front().undetermined_dofs)
-      outcome.run.undetermined_by_silhouette.emplace_back(kDofNames[d]);
+      outcome.run.undetermined_by_silhouette->emplace_back(kDofNames[d]);
   }
   outcome.run.lost = result.lost;
   outcome.run.message = result.message;
@@ -305,7 +306,9 @@ nlohmann::ordered_json RunReportToJson(const RunReport& report) {
                         {"frames", run.frames},
                         {"frames_total", run.frames_total},
                         {"frames_weak", run.frames_weak},
-                        {"undetermined_by_silhouette", run.undetermined_by_silhouette},
+                        {"undetermined_by_silhouette",
+                         run.undetermined_by_silhouette ? Json(*run.undetermined_by_silhouette)
+                                                        : Json(nullptr)},
                         {"min_velocity_correlation", a.min_evaluated_correlation},
                         {"mean_joint_rmse_deg", a.mean_joint_rmse_rad * 180 / M_PI},
                         {"max_joint_rmse_deg", a.max_joint_rmse_rad * 180 / M_PI},

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,8 +43,9 @@ struct SkierRun {
   int frames_total = 0;       // frames rendered
   int frames_weak = 0;        // frames the tracker marked weak
   // DOFs whose absolute value frame 0's silhouette does not determine (FrameSummary): the hand
-  // fit's values, which no check of the track can confirm.
-  std::vector<std::string> undetermined_by_silhouette;
+  // fit's values, which no check of the track can confirm. Unset when it was not measured (no
+  // background: a clip too short, or the silhouette check off).
+  std::optional<std::vector<std::string>> undetermined_by_silhouette;
   std::string status = "ok";  // "ok", "weak" (some frames weak), "lost" (left out of the ranking)
   bool lost = false;
   std::string message;  // why the track was lost

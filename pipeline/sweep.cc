@@ -234,7 +234,9 @@ Json RunCell(const Sweep& sweep, const SweepCell& cell, const fs::path& cell_dir
       skiers.push_back({{"name", run.name},
                         {"status", run.status},
                         {"frames_weak", run.frames_weak},
-                        {"undetermined_by_silhouette", run.undetermined_by_silhouette},
+                        {"undetermined_by_silhouette",
+                         run.undetermined_by_silhouette ? Json(*run.undetermined_by_silhouette)
+                                                        : Json(nullptr)},
                         {"mean_joint_rmse_deg", run.accuracy.mean_joint_rmse_rad * 180 / M_PI},
                         {"max_joint_rmse_deg", run.accuracy.max_joint_rmse_rad * 180 / M_PI},
                         {"pelvis_rmse_m", run.accuracy.pelvis_rmse_m},

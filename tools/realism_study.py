@@ -63,7 +63,7 @@ def summarise(cell):
     for s in tracked:
         if s['status'] == 'ok' and s['joints_off_10deg_over_10_frames']:
             row['hidden'] += 1
-            if set(s['joints_off_10deg_over_10_frames']) <= set(s['undetermined_by_silhouette']):
+            if set(s['joints_off_10deg_over_10_frames']) <= set(s['undetermined_by_silhouette'] or []):
                 row['hidden_said'] += 1
     return row
 
