@@ -304,13 +304,10 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
         " (" + std::to_string(result.track_ms / std::max<size_t>(1, result.frames.size() - 1)) +
         " ms/frame)");
     if (!result.frames.empty() && !result.frames.front().undetermined_dofs.empty()) {
-      std::string names;
-      for (int d : result.frames.front().undetermined_dofs)
-        names += " " + std::string(kDofNames[d]);
       progress.Message(
-          "not determined by frame 0's silhouette, so no check can see an error of "
-          "the first pose in them (diagnostics.csv, frame 0):" +
-          names);
+          "not determined by frame 0's silhouette (± its standard error), so no check can see an "
+          "error of the first pose in them (diagnostics.csv, frame 0):" +
+          UndeterminedDofsText(result.frames.front()));
     }
     return 0;
   };

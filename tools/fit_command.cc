@@ -138,13 +138,8 @@ int RunFit(const FitRequest& request, std::ostream& log) {
         << " -> " << refined.after.silhouette_iou << "\n";
     if (!refined.after.undetermined_dofs.empty()) {
       log << "not determined by the silhouette (they keep the start's values; set them by eye with "
-             "--serve where the clip shows them):";
-      for (int d : refined.after.undetermined_dofs) {
-        const double se = refined.after.silhouette_standard_error[d];
-        log << " " << kDofNames[d] << " ±" << (IsTranslationDof(d) ? se * 100 : se * 180 / M_PI)
-            << (IsTranslationDof(d) ? " cm" : " deg");
-      }
-      log << "\n";
+             "--serve where the clip shows them):"
+          << UndeterminedDofsText(refined.after) << "\n";
     }
     log << "wrote " << SaveFit(request, start, refined.pose, &refined) << "\n";
     return 0;

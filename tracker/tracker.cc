@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
@@ -58,6 +59,23 @@ inline float Bilinear(const cv::Mat& image, double x, double y) {
 }
 
 }  // namespace
+
+std::string DofValueText(int dof, double value) {
+  const bool translation = IsTranslationDof(dof);
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f %s", translation ? value * 100 : value * 180 / M_PI,
+                translation ? "cm" : "deg");
+  return text;
+}
+
+std::string UndeterminedDofsText(const FrameSummary& frame) {
+  std::string text;
+  if (!frame.silhouette_se_measured) return text;
+  for (int d : frame.undetermined_dofs)
+    text += " " + std::string(kDofNames[d]) + " ±" +
+            DofValueText(d, frame.silhouette_standard_error[d]);
+  return text;
+}
 
 const char* TrackStatusName(TrackStatus status) {
   switch (status) {
@@ -618,10 +636,7 @@ FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_p
     for (int d = 0; d < kNumDofs; ++d) {
       const bool translation = IsTranslationDof(d);
       if (std::abs(refinement_[d]) < (translation ? 0.005 : 0.5 * M_PI / 180)) continue;
-      summary.message +=
-          " " + std::string(kDofNames[d]) + " " +
-          std::to_string(translation ? refinement_[d] * 100 : refinement_[d] * 180 / M_PI) +
-          (translation ? " cm" : " deg");
+      summary.message += " " + std::string(kDofNames[d]) + " " + DofValueText(d, refinement_[d]);
     }
   }
   weak_run_ = 0;
@@ -629,14 +644,8 @@ FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_p
   if (const std::unique_ptr<Pyramid> region = RegionPyramid(grey, /*measure_only=*/true)) {
     MeasureSilhouetteInformation(*region, &summary);
     if (!summary.undetermined_dofs.empty()) {
-      summary.message += "; not determined by the silhouette (the hand fit's values, unchecked):";
-      for (int d : summary.undetermined_dofs) {
-        const bool translation = IsTranslationDof(d);
-        const double se = summary.silhouette_standard_error[d];
-        summary.message += " " + std::string(kDofNames[d]) + " ±" +
-                           std::to_string(translation ? se * 100 : se * 180 / M_PI) +
-                           (translation ? " cm" : " deg");
-      }
+      summary.message += "; not determined by the silhouette (the hand fit's values, unchecked):" +
+                         UndeterminedDofsText(summary);
     }
   }
   if (summary.silhouette_measured && summary.silhouette_iou < options_.refuse_initial_iou) {

@@ -124,6 +124,14 @@ struct PoseRefinement {
   FrameSummary before, after;
 };
 
+// A DOF's value in the unit people read: "-3.2 deg" for a rotation (given in rad), "4.5 cm" for a
+// translation (given in m), one decimal.
+std::string DofValueText(int dof, double value);
+
+// frame's undetermined DOFs, each with its silhouette standard error: " trunk.tx ±22.0 cm knee..."
+// (one leading space per DOF; empty when none, or when not measured).
+std::string UndeterminedDofsText(const FrameSummary& frame);
+
 class Tracker {
  public:
   // Throws RunError when no GL context can be made, InputError for bad options.

@@ -326,7 +326,9 @@ TEST_CASE("tracker/the_silhouette_says_which_dofs_of_the_hand_fit_it_cannot_chec
   CHECK_FALSE(undetermined("trunk.ty"));
   CHECK_FALSE(undetermined("trunk.tz"));
   CHECK(truth.message.find("not determined by the silhouette") != std::string::npos);
-  CHECK(truth.message.find("r_lower_leg.ry") != std::string::npos);
+  CHECK(truth.message.find("r_lower_leg.ry ±" +
+                           DofValueText(DofIndexOrDie("r_lower_leg.ry"), se("r_lower_leg.ry"))) !=
+        std::string::npos);
   // What the standard errors claim, seen in the silhouette itself: the same 8 deg costs the knee
   // (standard error 11 deg) much less IoU than edging (4 deg).
   const double step = 8 * M_PI / 180;
@@ -338,4 +340,20 @@ TEST_CASE("tracker/the_silhouette_says_which_dofs_of_the_hand_fit_it_cannot_chec
   INFO("IoU " << truth.silhouette_iou << ": 8 deg of knee costs " << knee_drop << ", of edging "
               << edging_drop);
   CHECK(knee_drop < 0.5 * edging_drop);
+}
+
+TEST_CASE("tracker/undetermined_dofs_are_written_with_their_standard_error_in_deg_or_cm",
+          "[tracker]") {
+  CHECK(DofValueText(DofIndexOrDie("trunk.tx"), 0.2234) == "22.3 cm");
+  CHECK(DofValueText(DofIndexOrDie("r_lower_leg.ry"), M_PI / 18) == "10.0 deg");
+  CHECK(DofValueText(DofIndexOrDie("trunk.rz"), -0.01) == "-0.6 deg");
+  FrameSummary frame;
+  frame.undetermined_dofs = {DofIndexOrDie("trunk.tx"), DofIndexOrDie("l_lower_leg.ry")};
+  frame.silhouette_standard_error[DofIndexOrDie("trunk.tx")] = 0.22;
+  frame.silhouette_standard_error[DofIndexOrDie("l_lower_leg.ry")] = 0.1745;
+  CHECK(UndeterminedDofsText(frame).empty());  // not measured: nothing to say
+  frame.silhouette_se_measured = true;
+  CHECK(UndeterminedDofsText(frame) == " trunk.tx ±22.0 cm l_lower_leg.ry ±10.0 deg");
+  frame.undetermined_dofs.clear();
+  CHECK(UndeterminedDofsText(frame).empty());
 }
