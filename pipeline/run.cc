@@ -120,6 +120,7 @@ SkierOutcome RunSkier(const SkierInput& input, const BodyModel& model, const Run
   }
   outcome.run.lost = result.lost;
   outcome.run.message = result.message;
+  outcome.run.reacquired_frames = result.reacquired_frames;
   WriteTrajectoryCsv(skier_dir / "truth.csv", truth_position);
   WriteTrajectoryCsv(skier_dir / "truth_velocity.csv", truth_velocity);
   if (!result.lost) {
@@ -306,6 +307,7 @@ nlohmann::ordered_json RunReportToJson(const RunReport& report) {
                         {"frames", run.frames},
                         {"frames_total", run.frames_total},
                         {"frames_weak", run.frames_weak},
+                        {"reacquired_frames", run.reacquired_frames},
                         {"undetermined_by_silhouette",
                          run.undetermined_by_silhouette ? Json(*run.undetermined_by_silhouette)
                                                         : Json(nullptr)},

@@ -46,6 +46,7 @@ struct SkierRun {
   // fit's values, which no check of the track can confirm. Unset when it was not measured (no
   // background: a clip too short, or the silhouette check off).
   std::optional<std::vector<std::string>> undetermined_by_silhouette;
+  std::vector<int> reacquired_frames;  // where the track was lost and re-acquired (weak frames)
   std::string status = "ok";  // "ok", "weak" (some frames weak), "lost" (left out of the ranking)
   bool lost = false;
   std::string message;  // why the track was lost

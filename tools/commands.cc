@@ -286,6 +286,12 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
   app->add_flag("--refine-hand-fit", o.refine_initial_pose,
                 "refine the first pose against frame 0's silhouette before tracking (off: it "
                 "moves a perfect fit; docs/tracker.md)");
+  app->add_option("--max-reacquisitions", o.max_reacquisitions,
+                  "a track lost by its silhouette or residual is refined against that frame's "
+                  "silhouette and goes on when it agrees again (the frame is weak), at most this "
+                  "many times (0: stop at the first loss; docs/tracker.md)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   app->add_flag("--force", request->force, kForceHelp);
   app->add_flag("--quiet", *quiet, "no progress lines");
   return [=] {
@@ -303,6 +309,13 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
         "tracked " + std::to_string(result.frames.size()) + " frames into " + request->out_dir +
         " (" + std::to_string(result.track_ms / std::max<size_t>(1, result.frames.size() - 1)) +
         " ms/frame)");
+    if (!result.reacquired_frames.empty()) {
+      std::string frames;
+      for (int frame : result.reacquired_frames) frames += " " + std::to_string(frame);
+      progress.Message("lost and re-acquired against the silhouette at frame(s)" + frames +
+                       " (weak; diagnostics.csv says what moved): the frames before each were "
+                       "off the skier");
+    }
     if (!result.frames.empty() && !result.frames.front().undetermined_dofs.empty()) {
       progress.Message(
           "not determined by frame 0's silhouette (± its standard error), so no check can see an "

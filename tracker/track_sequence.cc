@@ -47,6 +47,7 @@ TrackResult TrackFrames(const BodyModel& model, FrameSource* source, const DofVe
     result.track_ms +=
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     result.frames.push_back(summary);
+    if (summary.reacquired) result.reacquired_frames.push_back(summary.frame);
     if (summary.status == TrackStatus::kLost) {
       result.lost = true;
       result.message =

@@ -18,7 +18,8 @@ struct TrackResult {
   Trajectory velocity;               // velocity.csv
   std::vector<FrameSummary> frames;  // one per frame read, the lost one included
   bool lost = false;
-  std::string message;  // why it was lost
+  std::string message;                 // why it was lost
+  std::vector<int> reacquired_frames;  // lost there and re-acquired (FrameSummary::reacquired)
   double track_ms = 0;  // time in Tracker::Track (rendering and solving), all frames
 };
 

@@ -35,6 +35,11 @@ constexpr int kRefinePasses = 4;          // render, outline, solve; repeated
 constexpr double kMinBlobShare = 0.2;
 constexpr double kBlobSearchHeights = 2;
 constexpr int kBlobAlignPasses = 2;
+// SearchLimbs: a 5-value grid of this step per DOF of the limb, then a 3-value grid of the fine
+// step around the best (up to ±0.75 rad from the start); the IoU a move costs, per rad^2.
+constexpr double kLimbSearchCoarseRad = 0.3;
+constexpr double kLimbSearchFineRad = 0.1;
+constexpr double kLimbMoveCost = 0.01;
 constexpr float kContourTarget = 127.5f;  // the outline sits where the probability is one half
 constexpr float kInteriorTarget = 255.f;  // the inside is foreground
 constexpr int kInteriorStep = 4;  // grid step of the interior region points, px
@@ -117,6 +122,7 @@ bool TrackerOptions::Check(std::string* why) const {
     return *why = "weak_part_foreground must be in [0, 1]", false;
   if (min_part_pixels < 1) return *why = "min_part_pixels must be >= 1", false;
   if (lost_after_weak_frames < 0) return *why = "lost_after_weak_frames must be >= 0", false;
+  if (max_reacquisitions < 0) return *why = "max_reacquisitions must be >= 0", false;
   if (!(refuse_initial_iou >= 0 && refuse_initial_iou <= 1))
     return *why = "refuse_initial_iou must be in [0, 1]", false;
   if (!(region_weight >= 0)) return *why = "region_weight must be >= 0", false;
@@ -356,6 +362,38 @@ void Tracker::SetBackground(BackgroundModel background) {
   background_ = std::make_unique<BackgroundModel>(std::move(background));
 }
 
+struct Tracker::SilhouetteCounts {
+  int intersection = 0, union_count = 0;
+  std::array<int, kNumParts> part_pixels{}, part_on_foreground{};
+  double Iou() const { return union_count ? static_cast<double>(intersection) / union_count : 0.0; }
+};
+
+Tracker::SilhouetteCounts Tracker::CountSilhouette(const Visibility& v, const cv::Rect& window,
+                                                   const cv::Mat& mask,
+                                                   const cv::Mat& trusted) const {
+  SilhouetteCounts counts;
+  for (int r = 0; r < window.height; ++r) {
+    const int roi_row = window.y + r - v.y0;
+    const bool row_in_roi = roi_row >= 0 && roi_row < v.part_id.rows;
+    const std::uint8_t* id = row_in_roi ? v.part_id.ptr<std::uint8_t>(roi_row) : nullptr;
+    const std::uint8_t* fg = mask.ptr<std::uint8_t>(r);
+    const std::uint8_t* trust = trusted.ptr<std::uint8_t>(r);
+    for (int c = 0; c < window.width; ++c) {
+      if (!trust[c]) continue;
+      const int roi_col = window.x + c - v.x0;
+      const int part = id && roi_col >= 0 && roi_col < v.part_id.cols ? id[roi_col] : 0;
+      const bool model = part > 0, foreground = fg[c] > 0;
+      counts.intersection += model && foreground;
+      counts.union_count += model || foreground;
+      if (model) {
+        ++counts.part_pixels[part - 1];
+        counts.part_on_foreground[part - 1] += foreground;
+      }
+    }
+  }
+  return counts;
+}
+
 void Tracker::MeasureSilhouette(const cv::Mat& grey, FrameSummary* summary) const {
   summary->silhouette_measured = false;
   if (!background_ || visibility_->empty) return;
@@ -373,37 +411,90 @@ void Tracker::MeasureSilhouette(const cv::Mat& grey, FrameSummary* summary) cons
   local.spread = background_->spread(window);
   local.trusted = background_->trusted(window);
   Foreground(grey(window), local, options_.foreground, &mask, nullptr);
-  cv::Mat ids = cv::Mat::zeros(window.size(), CV_8U);
-  v.part_id(cv::Rect(0, 0, w, h)).copyTo(ids(cv::Rect(v.x0 - window.x, v.y0 - window.y, w, h)));
-  std::array<int, kNumParts> part_pixels{}, part_on_foreground{};
-  int intersection = 0, union_count = 0;
-  for (int r = 0; r < window.height; ++r) {
-    const std::uint8_t* id = ids.ptr<std::uint8_t>(r);
-    const std::uint8_t* fg = mask.ptr<std::uint8_t>(r);
-    const std::uint8_t* trusted = local.trusted.ptr<std::uint8_t>(r);
-    for (int c = 0; c < window.width; ++c) {
-      if (!trusted[c]) continue;
-      const bool model = id[c] > 0, foreground = fg[c] > 0;
-      intersection += model && foreground;
-      union_count += model || foreground;
-      if (model) {
-        ++part_pixels[id[c] - 1];
-        part_on_foreground[id[c] - 1] += foreground;
-      }
-    }
-  }
-  summary->silhouette_measured = union_count > 0;
-  summary->silhouette_iou = union_count ? static_cast<double>(intersection) / union_count : 0.0;
+  const SilhouetteCounts counts = CountSilhouette(v, window, mask, local.trusted);
+  summary->silhouette_measured = counts.union_count > 0;
+  summary->silhouette_iou = counts.Iou();
   summary->worst_part = -1;
   summary->worst_part_foreground = 1;
   for (int part = 0; part < kNumParts; ++part) {
-    if (part_pixels[part] < options_.min_part_pixels) continue;
-    const double share = static_cast<double>(part_on_foreground[part]) / part_pixels[part];
+    if (counts.part_pixels[part] < options_.min_part_pixels) continue;
+    const double share = static_cast<double>(counts.part_on_foreground[part]) / counts.part_pixels[part];
     if (share < summary->worst_part_foreground) {
       summary->worst_part_foreground = share;
       summary->worst_part = part;
     }
   }
+}
+
+bool Tracker::SearchLimbs(const cv::Mat& grey) {
+  if (!background_ || visibility_->empty) return false;
+  // One window and one foreground mask for every candidate: the model's region grown by half its
+  // size each way, so a limb swung out stays inside.
+  const Visibility& v0 = *visibility_;
+  const int w = std::min(v0.part_id.cols, camera_.width - v0.x0);
+  const int h = std::min(v0.part_id.rows, camera_.height - v0.y0);
+  const cv::Rect window =
+      cv::Rect(v0.x0 - std::max(16, w / 2), v0.y0 - std::max(16, h / 2), 2 * w, 2 * h) &
+      cv::Rect(0, 0, camera_.width, camera_.height);
+  BackgroundModel local;
+  local.grey = background_->grey(window);
+  local.spread = background_->spread(window);
+  local.trusted = background_->trusted(window);
+  cv::Mat mask;
+  Foreground(grey(window), local, options_.foreground, &mask, nullptr);
+  auto misses = [&](const SilhouetteCounts& counts, const std::vector<int>& parts) {
+    for (int part : parts) {
+      if (counts.part_pixels[part] >= options_.min_part_pixels &&
+          counts.part_on_foreground[part] <
+              options_.weak_part_foreground * counts.part_pixels[part])
+        return true;
+    }
+    return false;
+  };
+  bool moved_any = false;
+  Visibility candidate;
+  for (int top = 0; top < kNumParts; ++top) {
+    if (model_.parts[top].parent != 0) continue;  // limbs hang from the trunk, the root
+    std::vector<int> limb = {top}, dofs;
+    for (int part = top + 1; part < kNumParts; ++part) {  // parents precede their children
+      if (std::find(limb.begin(), limb.end(), model_.parts[part].parent) != limb.end())
+        limb.push_back(part);
+    }
+    for (int part : limb) dofs.insert(dofs.end(), own_dofs_[part].begin(), own_dofs_[part].end());
+    if (dofs.empty()) continue;
+    SilhouetteCounts counts = CountSilhouette(*visibility_, window, mask, local.trusted);
+    if (!misses(counts, limb)) continue;
+    // Score: IoU less kLimbMoveCost per rad^2 moved, so that where the silhouette cannot tell
+    // (flexion toward the camera) the limb stays where it was.
+    const DofVector start = pose_;
+    DofVector best = pose_;
+    double best_score = counts.Iou();
+    for (const double step : {kLimbSearchCoarseRad, kLimbSearchFineRad}) {
+      const DofVector centre = best;
+      const int k = static_cast<int>(dofs.size());
+      const int values = step == kLimbSearchCoarseRad ? 5 : 3;
+      int combinations = 1;
+      for (int i = 0; i < k; ++i) combinations *= values;
+      for (int index = 0; index < combinations; ++index) {
+        DofVector q = centre;
+        for (int i = 0, rest = index; i < k; ++i, rest /= values)
+          q[dofs[i]] += (rest % values - values / 2) * step;
+        q = ClampToLimits(model_, q);
+        RenderVisibility(q, &candidate);
+        if (candidate.empty) continue;
+        const double moved = (q - start).squaredNorm();
+        const double score =
+            CountSilhouette(candidate, window, mask, local.trusted).Iou() - kLimbMoveCost * moved;
+        if (score > best_score + 1e-9) best_score = score, best = q;
+      }
+    }
+    if (best != start) {
+      pose_ = best;
+      RenderVisibility(pose_, visibility_.get());
+      moved_any = true;
+    }
+  }
+  return moved_any;
 }
 
 void Tracker::JudgeSilhouette(const cv::Mat& grey, FrameSummary* summary) {
@@ -554,33 +645,94 @@ bool Tracker::AlignToForegroundBlob(const cv::Mat& grey) {
   return !visibility_->empty;
 }
 
-void Tracker::RefineInitialPose(const cv::Mat& grey) {
-  const DofVector hand_fit = pose_;
+DofVector Tracker::RefineToSilhouette(const cv::Mat& grey) {
+  const DofVector start = pose_;
   const std::unique_ptr<Pyramid> region = RegionPyramid(grey);
-  if (!region) return;
+  if (!region) return DofVector::Zero();
   // First the whole model onto the foreground blob it belongs to (the region term's pull reaches
   // only a few pixels past the outline), then the silhouette alone: no brightness rows (no
   // template yet), a prior centred on the aligned pose (it holds what the silhouette cannot see).
+  // A limb the solve leaves off the silhouette is then searched on a grid (SearchLimbs), and the
+  // solve run again from there. visibility_ is of pose_ throughout: as the caller left it, as
+  // each alignment and the search left it, and rendered again after each accepted solve.
   for (int pass = 0; pass < kBlobAlignPasses; ++pass) {
     if (!AlignToForegroundBlob(grey)) break;
   }
-  // visibility_ is of pose_ throughout: as the caller left it, as each alignment left it, and
-  // rendered again after each accepted solve.
-  const DofVector aligned = pose_;
   frame_points_.clear();
   visible_anchors_.clear();
   prior_scale_ = kRefinePriorScale;
-  for (int pass = 0; pass < kRefinePasses && !visibility_->empty; ++pass) {
-    CollectContour(*visibility_, true, &contour_points_);
-    DofVector q = pose_;
-    FrameSummary scratch;
-    if (!Solve(*current_, region.get(), aligned, &q, &scratch)) break;
-    pose_ = q;
-    RenderVisibility(pose_, visibility_.get());
-  }
+  auto solve_region_alone = [&] {
+    const DofVector centre = pose_;
+    for (int pass = 0; pass < kRefinePasses && !visibility_->empty; ++pass) {
+      CollectContour(*visibility_, true, &contour_points_);
+      DofVector q = pose_;
+      FrameSummary scratch;
+      if (!Solve(*current_, region.get(), centre, &q, &scratch)) break;
+      pose_ = q;
+      RenderVisibility(pose_, visibility_.get());
+    }
+  };
+  solve_region_alone();
+  if (SearchLimbs(grey)) solve_region_alone();
   prior_scale_ = 1;
   previous_pose_ = pose_;
-  refinement_ = pose_ - hand_fit;
+  return pose_ - start;
+}
+
+void Tracker::Reacquire(const cv::Mat& grey, FrameSummary* summary) {
+  if (!background_ || reacquisitions_ >= options_.max_reacquisitions || visibility_->empty) return;
+  ++reacquisitions_;
+  const DofVector lost_pose = pose_, lost_previous = previous_pose_;
+  const std::vector<SurfacePoint> lost_points = frame_points_;
+  const std::vector<int> lost_visible = visible_anchors_;
+  const DofVector moved = RefineToSilhouette(grey);
+  FrameSummary check;
+  if (!visibility_->empty) MeasureSilhouette(grey, &check);
+  const bool agrees = check.silhouette_measured && check.silhouette_iou >= options_.weak_iou &&
+                      (check.worst_part < 0 ||
+                       check.worst_part_foreground >= options_.weak_part_foreground);
+  std::vector<SurfacePoint> points;
+  if (agrees) CollectPoints(*visibility_, *current_, &points);
+  const std::string attempt = "refined against this frame's silhouette (re-acquisition " +
+                              std::to_string(reacquisitions_) + " of at most " +
+                              std::to_string(options_.max_reacquisitions) + "): IoU " +
+                              (check.silhouette_measured ? std::to_string(check.silhouette_iou)
+                                                         : std::string("not measured"));
+  if (!agrees || static_cast<int>(points.size()) < options_.min_points) {
+    // Stays lost, at the pose it was lost at (for the overlay and the last row).
+    pose_ = lost_pose;
+    previous_pose_ = lost_previous;
+    frame_points_ = lost_points;
+    visible_anchors_ = lost_visible;
+    RenderVisibility(pose_, visibility_.get());
+    CollectContour(*visibility_, false, &contour_points_);
+    summary->message += "; not re-acquired: " + attempt;
+    return;
+  }
+  // The track starts again here: this frame's appearance is the new anchor, and no velocity is
+  // carried over from the frames that were lost.
+  frame_points_ = std::move(points);
+  CollectContour(*visibility_, false, &contour_points_);
+  anchors_ = frame_points_;
+  SelectVisibleAnchors(*visibility_);
+  previous_pose_ = pose_;
+  weak_run_ = 0;
+  std::string moved_text;
+  for (int d = 0; d < kNumDofs; ++d) {
+    if (std::abs(moved[d]) >= (IsTranslationDof(d) ? 0.005 : 0.5 * M_PI / 180))
+      moved_text += " " + std::string(kDofNames[d]) + " " + DofValueText(d, moved[d]);
+  }
+  summary->status = TrackStatus::kWeak;
+  summary->reacquired = true;
+  summary->message = "re-acquired: the track was lost (" + summary->message + "); " + attempt +
+                     ", a new appearance anchor; moved:" +
+                     (moved_text.empty() ? std::string(" nothing") : moved_text);
+  summary->silhouette_measured = check.silhouette_measured;
+  summary->silhouette_iou = check.silhouette_iou;
+  summary->worst_part = check.worst_part;
+  summary->worst_part_foreground = check.worst_part_foreground;
+  summary->points_used = static_cast<int>(frame_points_.size());
+  summary->anchor_points = static_cast<int>(visible_anchors_.size());
 }
 
 PoseRefinement Tracker::RefinePose(const cv::Mat& grey, const DofVector& pose) {
@@ -596,7 +748,7 @@ PoseRefinement Tracker::RefinePose(const cv::Mat& grey, const DofVector& pose) {
     throw InputError("", "pose", "the camera does not see the model at this pose");
   PoseRefinement result;
   MeasureSilhouette(grey, &result.before);
-  RefineInitialPose(grey);
+  refinement_ = RefineToSilhouette(grey);
   MeasureSilhouette(grey, &result.after);
   if (const std::unique_ptr<Pyramid> region = RegionPyramid(grey, /*measure_only=*/true))
     MeasureSilhouetteInformation(*region, &result.after);
@@ -620,7 +772,7 @@ FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_p
   if (visibility_->empty)
     throw InputError("", "initial pose", "the camera does not see the model at the first pose");
   refinement_.setZero();
-  if (options_.refine_initial_pose) RefineInitialPose(grey);
+  if (options_.refine_initial_pose) refinement_ = RefineToSilhouette(grey);
   CollectPoints(*visibility_, *current_, &frame_points_);
   CollectContour(*visibility_, false, &contour_points_);
   if (static_cast<int>(frame_points_.size()) < options_.min_points) {
@@ -640,6 +792,7 @@ FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_p
     }
   }
   weak_run_ = 0;
+  reacquisitions_ = 0;
   JudgeSilhouette(grey, &summary);
   if (const std::unique_ptr<Pyramid> region = RegionPyramid(grey, /*measure_only=*/true)) {
     MeasureSilhouetteInformation(*region, &summary);
@@ -879,6 +1032,7 @@ FrameSummary Tracker::Track(const cv::Mat& grey) {
   SelectVisibleAnchors(*visibility_);
   summary.render_ms = MsSince(render_start);
 
+  bool reacquirable = false;  // lost where the silhouette may find the skier again
   if (!solved) {
     summary.status = TrackStatus::kLost;  // summary.message says why
   } else if (!pose_.allFinite()) {
@@ -892,6 +1046,7 @@ FrameSummary Tracker::Track(const cv::Mat& grey) {
     summary.message = "too few visible points (" + std::to_string(frame_points_.size()) + ")";
   } else if (summary.residual_rms > LostResidual(summary.residual_rms)) {
     summary.status = TrackStatus::kLost;
+    reacquirable = true;
     summary.message =
         "the residual blew up (" + std::to_string(summary.residual_rms) + " grey levels RMS)";
   } else if (summary.condition_number > 1e10 ||
@@ -900,7 +1055,11 @@ FrameSummary Tracker::Track(const cv::Mat& grey) {
     summary.message = "poorly constrained (condition " + std::to_string(summary.condition_number) +
                       ", " + std::to_string(frame_points_.size()) + " points)";
   }
-  if (summary.status != TrackStatus::kLost) JudgeSilhouette(grey, &summary);
+  if (summary.status != TrackStatus::kLost) {
+    JudgeSilhouette(grey, &summary);
+    reacquirable = summary.status == TrackStatus::kLost;
+  }
+  if (reacquirable) Reacquire(grey, &summary);
   return summary;
 }
 

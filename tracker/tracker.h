@@ -56,6 +56,12 @@ struct TrackerOptions {
   int min_part_pixels = 40;           // parts with fewer rendered pixels are not judged, px
   int lost_after_weak_frames = 15;    // frames
   double refuse_initial_iou = 0.5;  // a hand fit below this IoU at frame 0 is refused, 0-1
+  // Re-acquisition: a frame lost by its silhouette (the weak run above) or by its residual is
+  // refined against its own silhouette, as the hand fit is (the region term alone, a prior at the
+  // lost pose); when the refined model agrees with the silhouette (not weak by the rules above)
+  // the track goes on from there with a new appearance anchor, and that frame is weak, its message
+  // saying so. At most this many times per clip (0: a lost track stops at once).
+  int max_reacquisitions = 3;
   // A DOF whose absolute value frame 0's silhouette pins no better than this standard error is
   // "not determined by the silhouette" (frame 0's message, report.json, fit.json): an error of
   // the hand fit there is invisible to every check. The defaults are a third of the errors the
@@ -111,6 +117,8 @@ struct FrameSummary {
   bool silhouette_se_measured = false;
   std::array<double, kNumDofs> silhouette_standard_error{};
   std::vector<int> undetermined_dofs;
+  // The track was lost at this frame and re-acquired against its silhouette (status weak).
+  bool reacquired = false;
   TrackStatus status = TrackStatus::kOk;
   std::string message;  // why, when not kOk
   double render_ms = 0, solve_ms = 0;
@@ -181,8 +189,18 @@ class Tracker {
   // measure_only: also when the region term is off (region_weight 0), for
   // MeasureSilhouetteInformation.
   std::unique_ptr<Pyramid> RegionPyramid(const cv::Mat& grey, bool measure_only = false) const;
-  // Moves pose_ to agree with grey's silhouette: AlignToForegroundBlob, then the region term alone.
-  void RefineInitialPose(const cv::Mat& grey);
+  // Moves pose_ to agree with grey's silhouette (current_ must be grey's pyramid):
+  // AlignToForegroundBlob, then the region term alone. Returns how far pose_ moved.
+  DofVector RefineToSilhouette(const cv::Mat& grey);
+  // A frame lost by its silhouette or residual (summary, current_ and pose_ of it): refined
+  // against its silhouette and, when that agrees, the track starts again there (max_reacquisitions).
+  void Reacquire(const cv::Mat& grey, FrameSummary* summary);
+  // A limb (a part hanging from the trunk, with the parts below it) of which some part lies
+  // mostly off the foreground (under weak_part_foreground of its pixels; needs a background) is
+  // beyond the region term's reach of a few pixels: its joints' DOFs are searched on a grid
+  // around pose_ for the model's silhouette IoU against grey's foreground, less a small cost on
+  // the move, coarse then fine. Moves pose_ (and visibility_) to the best; true when it moved.
+  bool SearchLimbs(const cv::Mat& grey);
   // Moves the pelvis so the rendered silhouette (visibility_ at pose_) lands on the foreground
   // blob it overlaps most, or the nearest one: centroids together, at the pelvis's depth. False
   // when there is no background, no silhouette or no blob.
@@ -197,6 +215,11 @@ class Tracker {
   void MeasureSilhouetteInformation(const Pyramid& region, FrameSummary* summary) const;
   // Fills summary's silhouette agreement at the current visibility against grey's foreground.
   void MeasureSilhouette(const cv::Mat& grey, FrameSummary* summary) const;
+  // The pixels of `visibility` inside `window` (an image rectangle) against `mask` (foreground,
+  // 255) where `trusted`: both of the window's size.
+  struct SilhouetteCounts;
+  SilhouetteCounts CountSilhouette(const Visibility& visibility, const cv::Rect& window,
+                                   const cv::Mat& mask, const cv::Mat& trusted) const;
   // Measures the silhouette agreement; a disagreeing frame is weak, the lost_after_weak_frames-th
   // in a row lost.
   void JudgeSilhouette(const cv::Mat& grey, FrameSummary* summary);
@@ -223,6 +246,7 @@ class Tracker {
   double prior_scale_ = 1;                       // on the prior's precision (looser while refining)
   DofVector refinement_ = DofVector::Zero();     // refined minus hand-fitted first pose
   int weak_run_ = 0;                             // consecutive frames weak by their silhouette
+  int reacquisitions_ = 0;                       // of this clip
 };
 
 }  // namespace skiskill

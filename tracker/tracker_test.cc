@@ -357,3 +357,64 @@ TEST_CASE("tracker/undetermined_dofs_are_written_with_their_standard_error_in_de
   frame.undetermined_dofs.clear();
   CHECK(UndeterminedDofsText(frame).empty());
 }
+
+TEST_CASE("tracker/refinement_brings_back_a_limb_the_silhouette_misses", "[tracker][foreground]") {
+  // The right arm of the hand fit swung 0.5 rad (29 deg) out to the side: it lies on the snow,
+  // beyond the region term's reach of a few pixels. The limb search puts it back on the skier.
+  const Short s = RenderShort("limb_search", 30);
+  const int arm = DofIndexOrDie("r_upper_arm.rx");
+  DofVector off = s.motion.initial_pose;
+  off[arm] -= 0.5;
+  auto source = OpenFramesFolder(s.dir.string());
+  cv::Mat grey;
+  REQUIRE(source->Next(&grey));
+  Tracker tracker(DefaultModelForTests(), source->camera(), TrackerOptions());
+  tracker.SetBackground(EstimateBackground(source->ReopenWholeClip().get(), ForegroundOptions()));
+  const PoseRefinement refined = tracker.RefinePose(grey, off);
+  INFO("IoU " << refined.before.silhouette_iou << " -> " << refined.after.silhouette_iou
+              << "; worst part " << refined.before.worst_part_foreground << " -> "
+              << refined.after.worst_part_foreground << "; arm error "
+              << refined.pose[arm] - s.motion.initial_pose[arm] << " rad");
+  CHECK(refined.before.worst_part_foreground < 0.3);  // the arm is off the skier ...
+  CHECK(refined.after.worst_part_foreground > 0.6);   // ... and back on it
+  CHECK(refined.after.silhouette_iou > refined.before.silhouette_iou + 0.02);
+  CHECK(std::abs(refined.pose[arm] - s.motion.initial_pose[arm]) < 0.1);
+}
+
+TEST_CASE("tracker/a_track_lost_by_its_silhouette_is_reacquired_and_says_so",
+          "[tracker][foreground]") {
+  // The same arm off at the hand fit, not refined: its frames disagree with the silhouette, and
+  // the 5th in a row is lost. Re-acquired against that frame's silhouette, the track goes on.
+  const Short s = RenderShort("reacquire", 30);
+  const int arm = DofIndexOrDie("r_upper_arm.rx");
+  DofVector off = s.motion.initial_pose;
+  off[arm] -= 0.5;
+  auto track = [&](int max_reacquisitions) {
+    TrackerOptions options;
+    options.lost_after_weak_frames = 5;
+    options.max_reacquisitions = max_reacquisitions;
+    auto source = OpenFramesFolder(s.dir.string());
+    return TrackFrames(DefaultModelForTests(), source.get(), off, options);
+  };
+  const TrackResult stops = track(0);
+  CHECK(stops.lost);
+  CHECK(stops.frames.back().frame == 4);
+  const TrackResult goes_on = track(3);
+  REQUIRE_FALSE(goes_on.lost);
+  REQUIRE(goes_on.frames.size() == 30);
+  const FrameSummary& again = goes_on.frames[4];
+  INFO(again.message);
+  CHECK(again.reacquired);
+  CHECK(again.status == TrackStatus::kWeak);
+  CHECK(again.message.find("re-acquired: the track was lost (the model has disagreed with the "
+                           "silhouette for 5 frames") != std::string::npos);
+  CHECK(again.message.find("r_upper_arm.rx") != std::string::npos);  // what moved
+  int reacquired = 0, ok_after = 0;
+  for (const FrameSummary& frame : goes_on.frames) reacquired += frame.reacquired;
+  for (size_t i = 5; i < goes_on.frames.size(); ++i)
+    ok_after += goes_on.frames[i].status == TrackStatus::kOk;
+  CHECK(reacquired == 1);
+  CHECK(ok_after == 25);
+  const int last = goes_on.raw.num_frames() - 1;
+  CHECK(std::abs(goes_on.raw.values(last, arm) - s.motion.position.values(last, arm)) < 0.1);
+}
