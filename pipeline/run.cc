@@ -301,25 +301,25 @@ nlohmann::ordered_json RunReportToJson(const RunReport& report) {
       const auto& value = a.velocity_correlation[DofIndexOrDie(dof)];
       correlation[std::string(dof)] = value ? Json(*value) : Json(nullptr);
     }
-    tracking.push_back({{"name", run.name},
-                        {"status", run.status},
-                        {"message", run.message},
-                        {"frames", run.frames},
-                        {"frames_total", run.frames_total},
-                        {"frames_weak", run.frames_weak},
-                        {"reacquired_frames", run.reacquired_frames},
-                        {"undetermined_by_silhouette",
-                         run.undetermined_by_silhouette ? Json(*run.undetermined_by_silhouette)
-                                                        : Json(nullptr)},
-                        {"min_velocity_correlation", a.min_evaluated_correlation},
-                        {"mean_joint_rmse_deg", a.mean_joint_rmse_rad * 180 / M_PI},
-                        {"max_joint_rmse_deg", a.max_joint_rmse_rad * 180 / M_PI},
-                        {"pelvis_rmse_m", a.pelvis_rmse_m},
-                        {"velocity_correlation", correlation},
-                        {"seconds",
-                         {{"render", run.times.render_s},
-                          {"track", run.times.track_s},
-                          {"evaluate", run.times.evaluate_s}}}});
+    tracking.push_back(
+        {{"name", run.name},
+         {"status", run.status},
+         {"message", run.message},
+         {"frames", run.frames},
+         {"frames_total", run.frames_total},
+         {"frames_weak", run.frames_weak},
+         {"reacquired_frames", run.reacquired_frames},
+         {"undetermined_by_silhouette",
+          run.undetermined_by_silhouette ? Json(*run.undetermined_by_silhouette) : Json(nullptr)},
+         {"min_velocity_correlation", a.min_evaluated_correlation},
+         {"mean_joint_rmse_deg", a.mean_joint_rmse_rad * 180 / M_PI},
+         {"max_joint_rmse_deg", a.max_joint_rmse_rad * 180 / M_PI},
+         {"pelvis_rmse_m", a.pelvis_rmse_m},
+         {"velocity_correlation", correlation},
+         {"seconds",
+          {{"render", run.times.render_s},
+           {"track", run.times.track_s},
+           {"evaluate", run.times.evaluate_s}}}});
     if (run.lost) {  // no accuracy for a track that did not reach the end
       for (const char* key : {"min_velocity_correlation", "mean_joint_rmse_deg",
                               "max_joint_rmse_deg", "pelvis_rmse_m", "velocity_correlation"})

@@ -418,7 +418,8 @@ void Tracker::MeasureSilhouette(const cv::Mat& grey, FrameSummary* summary) cons
   summary->worst_part_foreground = 1;
   for (int part = 0; part < kNumParts; ++part) {
     if (counts.part_pixels[part] < options_.min_part_pixels) continue;
-    const double share = static_cast<double>(counts.part_on_foreground[part]) / counts.part_pixels[part];
+    const double share =
+        static_cast<double>(counts.part_on_foreground[part]) / counts.part_pixels[part];
     if (share < summary->worst_part_foreground) {
       summary->worst_part_foreground = share;
       summary->worst_part = part;
@@ -688,9 +689,9 @@ void Tracker::Reacquire(const cv::Mat& grey, FrameSummary* summary) {
   const DofVector moved = RefineToSilhouette(grey);
   FrameSummary check;
   if (!visibility_->empty) MeasureSilhouette(grey, &check);
-  const bool agrees = check.silhouette_measured && check.silhouette_iou >= options_.weak_iou &&
-                      (check.worst_part < 0 ||
-                       check.worst_part_foreground >= options_.weak_part_foreground);
+  const bool agrees =
+      check.silhouette_measured && check.silhouette_iou >= options_.weak_iou &&
+      (check.worst_part < 0 || check.worst_part_foreground >= options_.weak_part_foreground);
   std::vector<SurfacePoint> points;
   if (agrees) CollectPoints(*visibility_, *current_, &points);
   const std::string attempt = "refined against this frame's silhouette (re-acquisition " +

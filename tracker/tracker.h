@@ -193,7 +193,8 @@ class Tracker {
   // AlignToForegroundBlob, then the region term alone. Returns how far pose_ moved.
   DofVector RefineToSilhouette(const cv::Mat& grey);
   // A frame lost by its silhouette or residual (summary, current_ and pose_ of it): refined
-  // against its silhouette and, when that agrees, the track starts again there (max_reacquisitions).
+  // against its silhouette and, when that agrees, the track starts again there
+  // (max_reacquisitions).
   void Reacquire(const cv::Mat& grey, FrameSummary* summary);
   // A limb (a part hanging from the trunk, with the parts below it) of which some part lies
   // mostly off the foreground (under weak_part_foreground of its pixels; needs a background) is
