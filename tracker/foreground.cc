@@ -51,6 +51,8 @@ bool ForegroundOptions::Check(std::string* why) const {
   if (!(max_background_spread_sigmas > 0))
     return *why = "max_background_spread_sigmas must be positive", false;
   if (close_px < 0 || close_px > 31) return *why = "close_px must be in [0, 31]", false;
+  if (!(shadow_ratio == 0 || (shadow_ratio >= 0.2 && shadow_ratio < 1)))
+    return *why = "shadow_ratio must be 0 (off) or in [0.2, 1)", false;
   return true;
 }
 
@@ -136,13 +138,21 @@ BackgroundModel EstimateBackground(FrameSource* source, const ForegroundOptions&
 
 void Foreground(const cv::Mat& grey, const BackgroundModel& background,
                 const ForegroundOptions& options, cv::Mat* mask, cv::Mat* probability) {
+  const cv::Mat frame = Blurred(grey, options.blur_sigma_px);
   cv::Mat difference;
-  cv::absdiff(Blurred(grey, options.blur_sigma_px), background.grey, difference);
+  cv::absdiff(frame, background.grey, difference);
   // The noise scale of the difference, from the (mostly background) trusted pixels.
   const double sigma =
       std::max(options.noise_floor_grey, 1.4826 * MaskedMedian(difference, background.trusted, 3));
   const double threshold = std::max(options.threshold_sigmas * sigma, options.min_threshold_grey);
   cv::Mat raw = (difference > threshold) & background.trusted;
+  // Shadow: darker than the background by a factor of at least shadow_ratio (the grey levels are
+  // at least 1 in the ratio's denominator: a black background has no shadow to show).
+  cv::Mat ratio;
+  if (options.shadow_ratio > 0) {
+    cv::divide(frame, cv::max(background.grey, 1.0), ratio);
+    raw &= ~((ratio >= options.shadow_ratio) & (ratio < 1.0));
+  }
   if (options.close_px > 0) {
     const cv::Mat kernel =
         cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(options.close_px, options.close_px));
@@ -155,6 +165,14 @@ void Foreground(const cv::Mat& grey, const BackgroundModel& background,
     cv::Mat z = (difference - threshold) * (-4.0 / threshold);
     cv::exp(z, z);
     *probability = 1.0 / (1.0 + z);
+    if (!ratio.empty()) {
+      // Darker pixels: times a logistic ramp falling from 1 below shadow_ratio to 0 above it.
+      cv::Mat w = (ratio - options.shadow_ratio) * (4.0 / kShadowRampRatio);
+      cv::exp(w, w);
+      cv::Mat in_shadow_ramp = 1.0 / (1.0 + w);
+      in_shadow_ramp.setTo(1.0, ratio >= 1.0);
+      cv::multiply(*probability, in_shadow_ramp, *probability);
+    }
     probability->setTo(0.5, ~background.trusted);
   }
 }

@@ -29,6 +29,12 @@ struct ForegroundOptions {
   // background (the skier stood there in most sampled frames): it is neither fore- nor background.
   double max_background_spread_sigmas = 6;
   int close_px = 5;  // morphological closing of the mask: fills texture that matches the background
+  // Cast shadows (0: off, the default). A shadow darkens the background it falls on by a factor,
+  // so a pixel darker than the background with frame / background at least this ratio (and under
+  // 1) is shadow, not foreground. Real footage in daylight casts soft shadows round the feet that
+  // the difference alone takes for the body (examples/vtest: 0.7). Off for rendered clips: they
+  // have no shadows, and a suit a little darker than the snow would be lost.
+  double shadow_ratio = 0;
   std::string background_image;  // a supplied background (8-bit grey, the frames' size) instead
 
   bool Check(std::string* why) const;
@@ -56,7 +62,11 @@ BackgroundModel BackgroundFromFrames(const std::vector<cv::Mat>& frames,
 BackgroundModel EstimateBackground(FrameSource* source, const ForegroundOptions& options);
 
 // Per frame: mask (CV_8U, 255 foreground) and probability (CV_32F in [0, 1], 0.5 where the
-// background is not trusted).
+// background is not trusted). With options.shadow_ratio set, a pixel in shadow (see there) is
+// background in the mask, and its probability falls by a logistic ramp in the ratio, centred on
+// shadow_ratio and kShadowRampRatio wide.
+inline constexpr double kShadowRampRatio = 0.05;  // ratio units, the probability's ramp width
+
 void Foreground(const cv::Mat& grey, const BackgroundModel& background,
                 const ForegroundOptions& options, cv::Mat* mask, cv::Mat* probability);
 

@@ -103,6 +103,84 @@ TEST_CASE("tracker/foreground_mask_finds_the_object_under_noise", "[tracker][for
   }
 }
 
+namespace {
+
+// A bright textured ground (grey 150, texture sigma 6) under a dark textured object (grey 40) that
+// casts a shadow beside it: the ground there times `shadow_factor`; and a second object only a
+// little darker than the ground (its grey / the ground's = `pale_factor`), as a pale suit on snow.
+struct ShadowScene {
+  std::vector<cv::Mat> frames;
+  std::vector<cv::Rect> object, shadow, pale;
+};
+
+ShadowScene MakeShadowScene(int frames, double shadow_factor, double pale_factor) {
+  ShadowScene scene;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> texture(0, 6), noise(0, 2);
+  cv::Mat ground(120, 200, CV_32F);
+  for (int r = 0; r < ground.rows; ++r)
+    for (int c = 0; c < ground.cols; ++c) ground.at<float>(r, c) = 150 + texture(rng);
+  cv::GaussianBlur(ground, ground, cv::Size(), 1.0);
+  for (int i = 0; i < frames; ++i) {
+    cv::Mat frame = ground.clone();
+    const int x = 10 + i * 150 / frames;
+    const cv::Rect object(x, 20, 16, 60), shadow(x, 80, 16, 25), pale(x + 20, 20, 16, 60);
+    frame(shadow) *= shadow_factor;
+    frame(pale) *= pale_factor;
+    for (int r = object.y; r < object.br().y; ++r)
+      for (int c = object.x; c < object.br().x; ++c) frame.at<float>(r, c) = 40 + texture(rng);
+    for (int r = 0; r < frame.rows; ++r)
+      for (int c = 0; c < frame.cols; ++c) frame.at<float>(r, c) += noise(rng);
+    cv::Mat frame8;
+    frame.convertTo(frame8, CV_8U);
+    scene.frames.push_back(frame8);
+    scene.object.push_back(object);
+    scene.shadow.push_back(shadow);
+    scene.pale.push_back(pale);
+  }
+  return scene;
+}
+
+double ShareOn(const cv::Mat& mask, const cv::Rect& rect) {
+  return static_cast<double>(cv::countNonZero(mask(rect))) / rect.area();
+}
+
+}  // namespace
+
+TEST_CASE("tracker/a_cast_shadow_is_background_only_with_shadow_ratio_set",
+          "[tracker][foreground]") {
+  const ShadowScene scene = MakeShadowScene(25, 0.8, 0.85);
+  ForegroundOptions plain;
+  const BackgroundModel background = BackgroundFromFrames(scene.frames, plain);
+  ForegroundOptions shadows = plain;
+  shadows.shadow_ratio = 0.7;
+  std::string why;
+  REQUIRE(shadows.Check(&why));
+  for (int i : {0, 12, 24}) {
+    INFO("frame " << i);
+    const cv::Rect object = scene.object[i], shadow = scene.shadow[i], pale = scene.pale[i];
+    const cv::Rect shadow_core(shadow.x + 3, shadow.y + 3, shadow.width - 6, shadow.height - 6);
+    const cv::Rect object_core(object.x + 3, object.y + 3, object.width - 6, object.height - 6);
+    cv::Mat mask, probability;
+    // Off (the default): the shadow, 20% darker than the ground, is foreground, as is the pale
+    // object.
+    Foreground(scene.frames[i], background, plain, &mask, &probability);
+    CHECK(ShareOn(mask, shadow) > 0.9);
+    CHECK(ShareOn(mask, pale) > 0.9);
+    // On: the shadow is background (mask and probability), the dark object is untouched, and the
+    // pale object, darker than the ground by a factor a shadow could have, is lost with it.
+    Foreground(scene.frames[i], background, shadows, &mask, &probability);
+    // (Its first rows touch the object: the blur of 1 px and the closing of 5 px join 1-2 of its 25
+    // rows to it.)
+    CHECK(ShareOn(mask, shadow) < 0.08);
+    CHECK(ShareOn(mask, shadow_core) == 0);
+    CHECK(cv::mean(probability(shadow_core))[0] < 0.02);
+    CHECK(Iou(mask, object) > 0.9);
+    CHECK(cv::mean(probability(object_core))[0] > 0.95);
+    CHECK(ShareOn(mask, pale) < 0.02);
+  }
+}
+
 TEST_CASE("tracker/foreground_options_out_of_range_are_refused", "[tracker][foreground]") {
   ForegroundOptions options;
   options.mode_share = 0;
@@ -113,4 +191,17 @@ TEST_CASE("tracker/foreground_options_out_of_range_are_refused", "[tracker][fore
   options.background_frames = 1;
   CHECK_FALSE(options.Check(&why));
   CHECK(why.find("background_frames") != std::string::npos);
+  for (double ratio : {-0.1, 0.1, 1.0, 1.5}) {
+    options = ForegroundOptions();
+    options.shadow_ratio = ratio;
+    INFO("shadow_ratio " << ratio);
+    CHECK_FALSE(options.Check(&why));
+    CHECK(why.find("shadow_ratio") != std::string::npos);
+  }
+  for (double ratio : {0.0, 0.2, 0.7, 0.95}) {
+    options = ForegroundOptions();
+    options.shadow_ratio = ratio;
+    INFO("shadow_ratio " << ratio);
+    CHECK(options.Check(&why));
+  }
 }
