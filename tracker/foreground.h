@@ -31,9 +31,10 @@ struct ForegroundOptions {
   int close_px = 5;  // morphological closing of the mask: fills texture that matches the background
   // Cast shadows (0: off, the default). A shadow darkens the background it falls on by a factor,
   // so a pixel darker than the background with frame / background at least this ratio (and under
-  // 1) is shadow, not foreground. Real footage in daylight casts soft shadows round the feet that
-  // the difference alone takes for the body (examples/vtest: 0.7). Off for rendered clips: they
-  // have no shadows, and a suit a little darker than the snow would be lost.
+  // 1) is shadow, not foreground. In daylight footage the soft shadow round a walker's feet is
+  // foreground by the difference alone, several times the body's own area (OpenCV's vtest.avi,
+  // pedestrians on asphalt and grass; 0.7 leaves the body's outline). Off for rendered clips: they
+  // have no shadows, and a suit a little darker than the snow would be lost (test).
   double shadow_ratio = 0;
   std::string background_image;  // a supplied background (8-bit grey, the frames' size) instead
 
