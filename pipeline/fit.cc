@@ -38,8 +38,8 @@ nlohmann::json Iou(const FrameSummary& summary) {
 }  // namespace
 
 FitSession::FitSession(const BodyModel& model, std::unique_ptr<FrameSource> source,
-                       GlBackend backend)
-    : model_(model), source_(std::move(source)), backend_(backend) {}
+                       GlBackend backend, const ForegroundOptions& foreground)
+    : model_(model), source_(std::move(source)), backend_(backend), foreground_(foreground) {}
 
 FitSession::~FitSession() = default;
 
@@ -91,7 +91,8 @@ std::vector<unsigned char> FitSession::OverlayPng(int index, const DofVector& po
 PoseRefinement FitSession::Refine(int index, const DofVector& pose) {
   const cv::Mat& grey = Frame(index);
   if (!tracker_) {
-    const TrackerOptions options;
+    TrackerOptions options;
+    options.foreground = foreground_;
     const std::unique_ptr<FrameSource> pass = source_->ReopenWholeClip();
     BackgroundModel background = EstimateBackground(pass.get(), options.foreground);
     if (background.frames_used < options.foreground.min_background_frames) {
@@ -193,6 +194,12 @@ nlohmann::ordered_json RefinementJson(const PoseRefinement& refinement) {
     json["silhouette_standard_error"] = nullptr;
     json["undetermined_by_silhouette"] = nullptr;
   }
+  // What the refinement moved the angles the silhouette checks: the start's error there, and
+  // the estimate of its error where the silhouette cannot check (Tracker's JudgeHandFit).
+  json["hand_fit_error_rms_deg"] = after.hand_fit_error_measured
+                                       ? nlohmann::ordered_json(after.hand_fit_error_rms_rad * 180 / M_PI)
+                                       : nlohmann::ordered_json(nullptr);
+  json["unchecked_likely_off"] = after.hand_fit_error_measured && after.status != TrackStatus::kOk;
   return json;
 }
 

@@ -36,6 +36,7 @@ struct FitRequest {
   int port = 0;                // 0: any free port
   bool force = false;          // write into an --out folder holding other files (keeping them)
   GlBackend backend = DefaultGlBackend();
+  ForegroundOptions foreground;  // the silhouette's foreground (shadow_ratio: cast shadows)
 };
 
 // What the page works on: the clip's frames (read once, on demand), the camera and the model.
@@ -44,7 +45,8 @@ struct FitRequest {
 class FitSession {
  public:
   // Throws InputError for a clip that cannot be opened (naming it).
-  FitSession(const BodyModel& model, std::unique_ptr<FrameSource> source, GlBackend backend);
+  FitSession(const BodyModel& model, std::unique_ptr<FrameSource> source, GlBackend backend,
+             const ForegroundOptions& foreground = ForegroundOptions());
   ~FitSession();
 
   const Camera& camera() const { return source_->camera(); }
@@ -72,6 +74,7 @@ class FitSession {
   const BodyModel& model_;
   std::unique_ptr<FrameSource> source_;
   GlBackend backend_;
+  ForegroundOptions foreground_;
   std::vector<cv::Mat> frames_;
   bool source_done_ = false;
   std::unique_ptr<Renderer> renderer_;

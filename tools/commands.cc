@@ -232,6 +232,8 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
                   "the scene without the skier (8-bit grey, the frames' size) instead of one "
                   "learnt from the clip");
   app->add_option("--body", request->body_model_path, "body model file")->capture_default_str();
+  app->add_option("--shadow-ratio", o.foreground.shadow_ratio, kShadowRatioHelp)
+      ->capture_default_str();
   app->add_option("--backend", *backend, "GL backend: egl or osmesa")->capture_default_str();
   app->add_option("--overlay-every", request->overlay_every, "write overlay/ every N frames")
       ->check(CLI::Range(0, 1000000));

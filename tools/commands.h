@@ -16,4 +16,9 @@ std::function<int()> DefineSweepCommand(CLI::App* app);
 std::function<int()> DefineCameraCommand(CLI::App* app);  // tools/camera_command.cc
 std::function<int()> DefineFitCommand(CLI::App* app);     // tools/fit_command.cc
 
+// Shared by track and fit.
+inline constexpr const char* kShadowRatioHelp =
+    "cast shadows: a pixel darker than the background by a factor in [this, 1) is background, "
+    "not foreground (0: off; 0.7 for daylight footage with soft shadows; docs/tracker.md)";
+
 }  // namespace skiskill

@@ -111,7 +111,8 @@ std::string PoseField(const nlohmann::json& json) {
 int RunFit(const FitRequest& request, std::ostream& log) {
   if (request.out_dir.empty()) throw InputError("", "--out", "an output folder is required");
   const BodyModel model = LoadBodyModel(request.body_model_path);
-  FitSession session(model, OpenFrames(request.clip, request.camera_path), request.backend);
+  FitSession session(model, OpenFrames(request.clip, request.camera_path), request.backend,
+                     request.foreground);
   const DofVector start = FitStartPose(request, model);
   session.Frame(request.frame);  // the fitted frame exists
   CheckOutputPath(request.out_dir, {request.clip, request.camera_path, request.init_path});
@@ -140,6 +141,12 @@ int RunFit(const FitRequest& request, std::ostream& log) {
       log << "not determined by the silhouette (they keep the start's values; set them by eye with "
              "--serve where the clip shows them):"
           << UndeterminedDofsText(refined.after) << "\n";
+    }
+    if (refined.after.hand_fit_error_measured && refined.after.status != TrackStatus::kOk) {
+      log << "the refinement moved the joint angles the silhouette checks by "
+          << refined.after.hand_fit_error_rms_rad * 180 / M_PI
+          << " deg RMS, so the start was at least that far off: those it cannot check are likely "
+             "off as far or further (fit.json: hand_fit_error_rms_deg)\n";
     }
     log << "wrote " << SaveFit(request, start, refined.pose, &refined) << "\n";
     return 0;
@@ -291,6 +298,8 @@ std::function<int()> DefineFitCommand(CLI::App* app) {
   app->add_option("--port", request->port, "the page's port (0: any free one)")
       ->check(CLI::Range(0, 65535));
   app->add_option("--body", request->body_model_path, "body model file");
+  app->add_option("--shadow-ratio", request->foreground.shadow_ratio, kShadowRatioHelp)
+      ->capture_default_str();
   app->add_option("--backend", *backend, "GL backend: egl or osmesa")->capture_default_str();
   app->add_flag("--force", request->force,
                 "write into an --out folder holding files skiskill did not write (kept)");

@@ -187,6 +187,11 @@ document.getElementById("refine").addEventListener("click", async () => {
         (reply.undetermined_by_silhouette && reply.undetermined_by_silhouette.length
              ? ". Not determined by the silhouette (set by eye): " +
                    reply.undetermined_by_silhouette.join(", ")
+             : "") +
+        (reply.unchecked_likely_off
+             ? ". The checked angles moved " + reply.hand_fit_error_rms_deg.toFixed(1) +
+                   "\u00b0 RMS: the start was at least that far off, and the unchecked ones " +
+                   "likely are too"
              : ""));
   } catch (e) { say(e.message, true); }
 });

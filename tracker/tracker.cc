@@ -65,12 +65,18 @@ inline float Bilinear(const cv::Mat& image, double x, double y) {
 
 }  // namespace
 
-std::string DofValueText(int dof, double value) {
-  const bool translation = IsTranslationDof(dof);
-  char text[32];
-  std::snprintf(text, sizeof text, "%.1f %s", translation ? value * 100 : value * 180 / M_PI,
-                translation ? "cm" : "deg");
+namespace {
+
+std::string OneDecimal(double value, const char* unit) {
+  char text[48];
+  std::snprintf(text, sizeof text, "%.1f %s", value, unit);
   return text;
+}
+
+}  // namespace
+
+std::string DofValueText(int dof, double value) {
+  return IsTranslationDof(dof) ? OneDecimal(value * 100, "cm") : OneDecimal(value * 180 / M_PI, "deg");
 }
 
 std::string UndeterminedDofsText(const FrameSummary& frame) {
@@ -680,6 +686,33 @@ DofVector Tracker::RefineToSilhouette(const cv::Mat& grey) {
   return pose_ - start;
 }
 
+void Tracker::JudgeHandFit(const DofVector& moved, FrameSummary* summary) const {
+  summary->hand_fit_error_measured = false;
+  if (!summary->silhouette_se_measured) return;
+  const std::vector<int>& undetermined = summary->undetermined_dofs;
+  double sum = 0;
+  int count = 0;
+  for (int d = 0; d < kNumDofs; ++d) {
+    if (IsTranslationDof(d) ||
+        std::find(undetermined.begin(), undetermined.end(), d) != undetermined.end())
+      continue;
+    sum += moved[d] * moved[d];
+    ++count;
+  }
+  if (count == 0) return;
+  summary->hand_fit_error_measured = true;
+  summary->hand_fit_error_rms_rad = std::sqrt(sum / count);
+  summary->message += std::string(summary->message.empty() ? "" : "; ") +
+                      "the refinement moved the " + std::to_string(count) +
+                      " joint angles the silhouette checks by " +
+                      OneDecimal(summary->hand_fit_error_rms_rad * 180 / M_PI, "deg") +
+                      " RMS (at most the hand fit's error there: its prior holds it back)";
+  if (summary->hand_fit_error_rms_rad <= options_.undetermined_se_rad || undetermined.empty())
+    return;
+  if (summary->status == TrackStatus::kOk) summary->status = TrackStatus::kWeak;
+  summary->message += ": those it cannot check are likely off as far or further; set them by eye";
+}
+
 void Tracker::Reacquire(const cv::Mat& grey, FrameSummary* summary) {
   if (!background_ || reacquisitions_ >= options_.max_reacquisitions || visibility_->empty) return;
   ++reacquisitions_;
@@ -751,8 +784,10 @@ PoseRefinement Tracker::RefinePose(const cv::Mat& grey, const DofVector& pose) {
   MeasureSilhouette(grey, &result.before);
   refinement_ = RefineToSilhouette(grey);
   MeasureSilhouette(grey, &result.after);
-  if (const std::unique_ptr<Pyramid> region = RegionPyramid(grey, /*measure_only=*/true))
+  if (const std::unique_ptr<Pyramid> region = RegionPyramid(grey, /*measure_only=*/true)) {
     MeasureSilhouetteInformation(*region, &result.after);
+    JudgeHandFit(refinement_, &result.after);
+  }
   result.pose = pose_;
   result.moved = refinement_;
   // Not initialised for tracking: Initialize starts again from its own pose.
@@ -801,6 +836,7 @@ FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_p
       summary.message += "; not determined by the silhouette (the hand fit's values, unchecked):" +
                          UndeterminedDofsText(summary);
     }
+    if (options_.refine_initial_pose) JudgeHandFit(refinement_, &summary);
   }
   if (summary.silhouette_measured && summary.silhouette_iou < options_.refuse_initial_iou) {
     throw InputError("", "initial pose",

@@ -117,6 +117,13 @@ struct FrameSummary {
   bool silhouette_se_measured = false;
   std::array<double, kNumDofs> silhouette_standard_error{};
   std::vector<int> undetermined_dofs;
+  // Frame 0 refined against the silhouette (refine_initial_pose, RefinePose), with
+  // silhouette_se_measured: the RMS of how far the refinement moved the rotations the silhouette
+  // determines, rad. A lower bound on the hand fit's error there (the refinement's prior holds
+  // the move back), and so on its error in the DOFs no check can see: above undetermined_se_rad
+  // frame 0 is weak.
+  bool hand_fit_error_measured = false;
+  double hand_fit_error_rms_rad = 0;
   // The track was lost at this frame and re-acquired against its silhouette (status weak).
   bool reacquired = false;
   TrackStatus status = TrackStatus::kOk;
@@ -214,6 +221,9 @@ class Tracker {
   // region term's outline and interior rows at level 0 against `region`, robustly scaled,
   // inverted under a weak prior (1 rad, 1 m) that keeps what the silhouette cannot see finite.
   void MeasureSilhouetteInformation(const Pyramid& region, FrameSummary* summary) const;
+  // Fills summary's hand_fit_error_* from `moved` (refined minus hand fit) and its
+  // undetermined_dofs; a hand fit off by more than undetermined_se_rad there makes it weak.
+  void JudgeHandFit(const DofVector& moved, FrameSummary* summary) const;
   // Fills summary's silhouette agreement at the current visibility against grey's foreground.
   void MeasureSilhouette(const cv::Mat& grey, FrameSummary* summary) const;
   // The pixels of `visibility` inside `window` (an image rectangle) against `mask` (foreground,

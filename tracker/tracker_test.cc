@@ -418,3 +418,31 @@ TEST_CASE("tracker/a_track_lost_by_its_silhouette_is_reacquired_and_says_so",
   const int last = goes_on.raw.num_frames() - 1;
   CHECK(std::abs(goes_on.raw.values(last, arm) - s.motion.position.values(last, arm)) < 0.1);
 }
+
+TEST_CASE("tracker/a_refinement_that_moves_the_checked_angles_far_says_the_rest_is_suspect",
+          "[tracker][foreground]") {
+  const Short s = RenderShort("hand_fit_error", 30);
+  auto source = OpenFramesFolder(s.dir.string());
+  cv::Mat grey;
+  REQUIRE(source->Next(&grey));
+  Tracker tracker(DefaultModelForTests(), source->camera(), TrackerOptions());
+  tracker.SetBackground(EstimateBackground(source->ReopenWholeClip().get(), ForegroundOptions()));
+  // From the true pose the refinement moves the checked angles by the foreground's bias only.
+  const PoseRefinement good = tracker.RefinePose(grey, s.motion.initial_pose);
+  REQUIRE(good.after.hand_fit_error_measured);
+  INFO("from the truth: " << good.after.hand_fit_error_rms_rad * 180 / M_PI << " deg RMS");
+  CHECK(good.after.hand_fit_error_rms_rad < 0.5 * TrackerOptions().undetermined_se_rad);
+  CHECK(good.after.status == TrackStatus::kOk);
+  // Both arms' abduction 15 deg off (determined angles): their moves are the error, and the
+  // undetermined angles are said to be likely as far off.
+  DofVector off = s.motion.initial_pose;
+  off[DofIndexOrDie("r_upper_arm.rx")] -= 0.26;
+  off[DofIndexOrDie("l_upper_arm.rx")] += 0.26;
+  const PoseRefinement bad = tracker.RefinePose(grey, off);
+  REQUIRE(bad.after.hand_fit_error_measured);
+  INFO("from the arms off: " << bad.after.hand_fit_error_rms_rad * 180 / M_PI << " deg RMS: "
+                             << bad.after.message);
+  CHECK(bad.after.hand_fit_error_rms_rad > TrackerOptions().undetermined_se_rad);
+  CHECK(bad.after.status == TrackStatus::kWeak);
+  CHECK(bad.after.message.find("likely off as far or further") != std::string::npos);
+}
