@@ -27,7 +27,6 @@ constexpr double kMinRejectedDamping = 1e-2;
 constexpr double kMinRegionScale = 8;
 constexpr double kRegionBlurPx = 2;
 constexpr int kRegionMarginPx = 64;  // the region term's window around the rendered model, px
-constexpr double kRefinePriorScale = 1;   // the refinement's prior against a frame's
 constexpr int kRefinePasses = 4;          // render, outline, solve; repeated
 // The refinement's first, coarse step (AlignToForegroundBlob): blobs smaller than this share of
 // the model's pixels are ignored; with no blob under the model, one within this many model heights
@@ -129,6 +128,8 @@ bool TrackerOptions::Check(std::string* why) const {
   if (min_part_pixels < 1) return *why = "min_part_pixels must be >= 1", false;
   if (lost_after_weak_frames < 0) return *why = "lost_after_weak_frames must be >= 0", false;
   if (max_reacquisitions < 0) return *why = "max_reacquisitions must be >= 0", false;
+  if (!(refine_prior_sigma_rad > 0 && refine_prior_sigma_m > 0))
+    return *why = "refine_prior_sigma_rad and refine_prior_sigma_m must be positive", false;
   if (!(refuse_initial_iou >= 0 && refuse_initial_iou <= 1))
     return *why = "refuse_initial_iou must be in [0, 1]", false;
   if (!(region_weight >= 0)) return *why = "region_weight must be >= 0", false;
@@ -667,7 +668,7 @@ DofVector Tracker::RefineToSilhouette(const cv::Mat& grey) {
   }
   frame_points_.clear();
   visible_anchors_.clear();
-  prior_scale_ = kRefinePriorScale;
+  refining_ = true;
   auto solve_region_alone = [&] {
     const DofVector centre = pose_;
     for (int pass = 0; pass < kRefinePasses && !visibility_->empty; ++pass) {
@@ -681,7 +682,7 @@ DofVector Tracker::RefineToSilhouette(const cv::Mat& grey) {
   };
   solve_region_alone();
   if (SearchLimbs(grey)) solve_region_alone();
-  prior_scale_ = 1;
+  refining_ = false;
   previous_pose_ = pose_;
   return pose_ - start;
 }
@@ -906,17 +907,19 @@ bool Tracker::Solve(const Pyramid& next, const Pyramid* region, const DofVector&
     set_weight.push_back(static_cast<float>(options_.anchor_weight));
   }
   // The constant-velocity prior, 0.5 (q - predicted)^T P (q - predicted).
+  // Refining against the silhouette, the prior is the hand fit's own error instead.
   DofVector prior_precision;
   for (int d = 0; d < kNumDofs; ++d) {
     const double dt = 1 / camera_.fps;
+    const bool translation = IsTranslationDof(d);
     const double sigma =
-        (IsTranslationDof(d) ? options_.prior_accel_m : options_.prior_accel_rad) * dt * dt;
+        refining_ ? (translation ? options_.refine_prior_sigma_m : options_.refine_prior_sigma_rad)
+                  : (translation ? options_.prior_accel_m : options_.prior_accel_rad) * dt * dt;
     prior_precision[d] = 1 / (sigma * sigma);
   }
   // The first step has no velocity to predict with: the prior would hold the gliding skier still.
   // (Joints move a prior sigma a frame at most; the pelvis ten times that.)
-  if (frame_ == 1) prior_precision.head<3>() *= kFirstStepPriorScale;
-  prior_precision *= prior_scale_;
+  if (frame_ == 1 && !refining_) prior_precision.head<3>() *= kFirstStepPriorScale;
   auto prior_cost = [&](const DofVector& x) {
     return 0.5 * (x - predicted).cwiseProduct(prior_precision).dot(x - predicted);
   };

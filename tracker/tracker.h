@@ -79,6 +79,13 @@ struct TrackerOptions {
   // foreground's holes and closing bias the silhouette's optimum), and the paper ladder's joint
   // RMSE goes from 0.2 to 1.6 deg (docs/tracker.md).
   bool refine_initial_pose = false;
+  // The refinement's prior, centred on the pose it starts from, per DOF: the constant-velocity
+  // prior's one-frame sigma at 30 fps (prior_accel x dt^2), where the refinement was measured,
+  // now the same at every frame rate (it was 9x looser at 10 fps). Looser is worse: at 3 deg and
+  // 2 cm, refining the perfect first pose left a joint > 10 deg off for > 10 frames in 2 of the
+  // 4 paper skiers (tools/hand_fit_study.py, docs/tracker.md).
+  double refine_prior_sigma_rad = 0.03;  // rad
+  double refine_prior_sigma_m = 0.01;    // m
   // Shading: each part's brightness may change against its first-frame templates by a gain and
   // an offset, estimated with the pose and taken out of its residuals (CompensateBrightness).
   // Without it a part turning to or from the light breaks brightness constancy
@@ -254,7 +261,7 @@ class Tracker {
   int frame_ = 0;
   std::vector<double> early_residuals_;          // of the first frames: the noise floor
   std::unique_ptr<BackgroundModel> background_;  // null: silhouettes not measured
-  double prior_scale_ = 1;                       // on the prior's precision (looser while refining)
+  bool refining_ = false;  // Solve's prior is the hand fit's error (refine_prior_sigma_*)
   DofVector refinement_ = DofVector::Zero();     // refined minus hand-fitted first pose
   int weak_run_ = 0;                             // consecutive frames weak by their silhouette
   int reacquisitions_ = 0;                       // of this clip
