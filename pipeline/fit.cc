@@ -196,9 +196,10 @@ nlohmann::ordered_json RefinementJson(const PoseRefinement& refinement) {
   }
   // What the refinement moved the angles the silhouette checks: the start's error there, and
   // the estimate of its error where the silhouette cannot check (Tracker's JudgeHandFit).
-  json["hand_fit_error_rms_deg"] = after.hand_fit_error_measured
-                                       ? nlohmann::ordered_json(after.hand_fit_error_rms_rad * 180 / M_PI)
-                                       : nlohmann::ordered_json(nullptr);
+  json["hand_fit_error_rms_deg"] =
+      after.hand_fit_error_measured
+          ? nlohmann::ordered_json(after.hand_fit_error_rms_rad * 180 / M_PI)
+          : nlohmann::ordered_json(nullptr);
   json["unchecked_likely_off"] = after.hand_fit_error_measured && after.status != TrackStatus::kOk;
   return json;
 }

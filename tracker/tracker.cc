@@ -26,7 +26,7 @@ constexpr double kDampingIncrease = 10;
 constexpr double kMinRejectedDamping = 1e-2;
 constexpr double kMinRegionScale = 8;
 constexpr double kRegionBlurPx = 2;
-constexpr int kRegionMarginPx = 64;  // the region term's window around the rendered model, px
+constexpr int kRegionMarginPx = 64;       // the region term's window around the rendered model, px
 constexpr int kRefinePasses = 4;          // render, outline, solve; repeated
 // The refinement's first, coarse step (AlignToForegroundBlob): blobs smaller than this share of
 // the model's pixels are ignored; with no blob under the model, one within this many model heights
@@ -75,7 +75,8 @@ std::string OneDecimal(double value, const char* unit) {
 }  // namespace
 
 std::string DofValueText(int dof, double value) {
-  return IsTranslationDof(dof) ? OneDecimal(value * 100, "cm") : OneDecimal(value * 180 / M_PI, "deg");
+  return IsTranslationDof(dof) ? OneDecimal(value * 100, "cm")
+                               : OneDecimal(value * 180 / M_PI, "deg");
 }
 
 std::string UndeterminedDofsText(const FrameSummary& frame) {

@@ -440,8 +440,8 @@ TEST_CASE("tracker/a_refinement_that_moves_the_checked_angles_far_says_the_rest_
   off[DofIndexOrDie("l_upper_arm.rx")] += 0.26;
   const PoseRefinement bad = tracker.RefinePose(grey, off);
   REQUIRE(bad.after.hand_fit_error_measured);
-  INFO("from the arms off: " << bad.after.hand_fit_error_rms_rad * 180 / M_PI << " deg RMS: "
-                             << bad.after.message);
+  INFO("from the arms off: " << bad.after.hand_fit_error_rms_rad * 180 / M_PI
+                             << " deg RMS: " << bad.after.message);
   CHECK(bad.after.hand_fit_error_rms_rad > TrackerOptions().undetermined_se_rad);
   CHECK(bad.after.status == TrackStatus::kWeak);
   CHECK(bad.after.message.find("likely off as far or further") != std::string::npos);
