@@ -238,6 +238,7 @@ Json RunCell(const Sweep& sweep, const SweepCell& cell, const fs::path& cell_dir
       skiers.push_back({{"name", run.name},
                         {"status", run.status},
                         {"frames_weak", run.frames_weak},
+                        {"reacquired_frames", run.reacquired_frames},
                         {"undetermined_by_silhouette",
                          run.undetermined_by_silhouette ? Json(*run.undetermined_by_silhouette)
                                                         : Json(nullptr)},
