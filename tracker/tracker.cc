@@ -39,6 +39,8 @@ constexpr int kBlobAlignPasses = 2;
 constexpr double kLimbSearchCoarseRad = 0.3;
 constexpr double kLimbSearchFineRad = 0.1;
 constexpr double kLimbMoveCost = 0.01;
+// JudgeHandFit: fewer determined joint angles than this estimate nothing.
+constexpr int kMinCheckedAngles = 3;
 constexpr float kContourTarget = 127.5f;  // the outline sits where the probability is one half
 constexpr float kInteriorTarget = 255.f;  // the inside is foreground
 constexpr int kInteriorStep = 4;  // grid step of the interior region points, px
@@ -701,7 +703,15 @@ void Tracker::JudgeHandFit(const DofVector& moved, FrameSummary* summary) const 
     sum += moved[d] * moved[d];
     ++count;
   }
-  if (count == 0) return;
+  // Too few checked angles say nothing of the rest (a fit far off leaves the robust scales so
+  // wide that nearly every DOF is undetermined: one checked angle barely moved, 10 deg elsewhere).
+  if (count < kMinCheckedAngles) {
+    summary->message += std::string(summary->message.empty() ? "" : "; ") + "only " +
+                        std::to_string(count) +
+                        " joint angle(s) checked by the silhouette: how far off the hand fit is "
+                        "cannot be told";
+    return;
+  }
   summary->hand_fit_error_measured = true;
   summary->hand_fit_error_rms_rad = std::sqrt(sum / count);
   summary->message += std::string(summary->message.empty() ? "" : "; ") +
