@@ -703,24 +703,26 @@ void Tracker::JudgeHandFit(const DofVector& moved, FrameSummary* summary) const 
     sum += moved[d] * moved[d];
     ++count;
   }
-  // Too few checked angles say nothing of the rest (a fit far off leaves the robust scales so
-  // wide that nearly every DOF is undetermined: one checked angle barely moved, 10 deg elsewhere).
-  if (count < kMinCheckedAngles) {
-    summary->message += std::string(summary->message.empty() ? "" : "; ") + "only " +
-                        std::to_string(count) +
+  if (count == 0) return;
+  const double rms = std::sqrt(sum / count);
+  const bool far_off = rms > options_.undetermined_se_rad && !undetermined.empty();
+  const std::string separator = summary->message.empty() ? "" : "; ";
+  // A large move is evidence of a bad fit however few angles made it (it is a lower bound); a
+  // small one from too few angles says nothing of the rest (a fit far off leaves the robust
+  // scales so wide that nearly every DOF is undetermined: one checked angle, barely moved).
+  if (!far_off && count < kMinCheckedAngles) {
+    summary->message += separator + "only " + std::to_string(count) +
                         " joint angle(s) checked by the silhouette: how far off the hand fit is "
                         "cannot be told";
     return;
   }
   summary->hand_fit_error_measured = true;
-  summary->hand_fit_error_rms_rad = std::sqrt(sum / count);
-  summary->message += std::string(summary->message.empty() ? "" : "; ") +
-                      "the refinement moved the " + std::to_string(count) +
+  summary->hand_fit_error_rms_rad = rms;
+  summary->message += separator + "the refinement moved the " + std::to_string(count) +
                       " joint angles the silhouette checks by " +
-                      OneDecimal(summary->hand_fit_error_rms_rad * 180 / M_PI, "deg") +
+                      OneDecimal(rms * 180 / M_PI, "deg") +
                       " RMS (at most the hand fit's error there: its prior holds it back)";
-  if (summary->hand_fit_error_rms_rad <= options_.undetermined_se_rad || undetermined.empty())
-    return;
+  if (!far_off) return;
   if (summary->status == TrackStatus::kOk) summary->status = TrackStatus::kWeak;
   summary->message += ": those it cannot check are likely off as far or further; set them by eye";
 }
