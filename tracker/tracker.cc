@@ -74,6 +74,16 @@ std::string OneDecimal(double value, const char* unit) {
   return text;
 }
 
+// " name value" for every DOF of `moved` (rad, m) beyond 0.5 deg / 5 mm; empty when none.
+std::string MovedDofsText(const DofVector& moved) {
+  std::string text;
+  for (int d = 0; d < kNumDofs; ++d) {
+    if (std::abs(moved[d]) >= (IsTranslationDof(d) ? 0.005 : 0.5 * M_PI / 180))
+      text += " " + std::string(kDofNames[d]) + " " + DofValueText(d, moved[d]);
+  }
+  return text;
+}
+
 }  // namespace
 
 std::string DofValueText(int dof, double value) {
@@ -372,6 +382,14 @@ void Tracker::SetBackground(BackgroundModel background) {
   background_ = std::make_unique<BackgroundModel>(std::move(background));
 }
 
+BackgroundModel Tracker::BackgroundIn(const cv::Rect& window) const {
+  BackgroundModel local;
+  local.grey = background_->grey(window);
+  local.spread = background_->spread(window);
+  local.trusted = background_->trusted(window);
+  return local;
+}
+
 struct Tracker::SilhouetteCounts {
   int intersection = 0, union_count = 0;
   std::array<int, kNumParts> part_pixels{}, part_on_foreground{};
@@ -416,10 +434,7 @@ void Tracker::MeasureSilhouette(const cv::Mat& grey, FrameSummary* summary) cons
   const cv::Rect window = cv::Rect(v.x0 - grow_x, v.y0 - grow_y, w + 2 * grow_x, h + 2 * grow_y) &
                           cv::Rect(0, 0, camera_.width, camera_.height);
   cv::Mat mask;
-  BackgroundModel local;
-  local.grey = background_->grey(window);
-  local.spread = background_->spread(window);
-  local.trusted = background_->trusted(window);
+  const BackgroundModel local = BackgroundIn(window);
   Foreground(grey(window), local, options_.foreground, &mask, nullptr);
   const SilhouetteCounts counts = CountSilhouette(v, window, mask, local.trusted);
   summary->silhouette_measured = counts.union_count > 0;
@@ -447,10 +462,7 @@ bool Tracker::SearchLimbs(const cv::Mat& grey) {
   const cv::Rect window =
       cv::Rect(v0.x0 - std::max(16, w / 2), v0.y0 - std::max(16, h / 2), 2 * w, 2 * h) &
       cv::Rect(0, 0, camera_.width, camera_.height);
-  BackgroundModel local;
-  local.grey = background_->grey(window);
-  local.spread = background_->spread(window);
-  local.trusted = background_->trusted(window);
+  const BackgroundModel local = BackgroundIn(window);
   cv::Mat mask;
   Foreground(grey(window), local, options_.foreground, &mask, nullptr);
   auto misses = [&](const SilhouetteCounts& counts, const std::vector<int>& parts) {
@@ -576,10 +588,7 @@ std::unique_ptr<Tracker::Pyramid> Tracker::RegionPyramid(const cv::Mat& grey,
   const int y1 = std::min(camera_.height, v.y0 + v.part_id.rows + kRegionMarginPx);
   if (x1 - x0 < align || y1 - y0 < align) return nullptr;
   const cv::Rect window(x0, y0, x1 - x0, y1 - y0);
-  BackgroundModel local;
-  local.grey = background_->grey(window);
-  local.spread = background_->spread(window);
-  local.trusted = background_->trusted(window);
+  const BackgroundModel local = BackgroundIn(window);
   cv::Mat mask, probability;
   Foreground(grey(window), local, options_.foreground, &mask, &probability);
   // A smooth probability, in grey-level units, whose pyramid pulls from afar.
@@ -765,11 +774,7 @@ void Tracker::Reacquire(const cv::Mat& grey, FrameSummary* summary) {
   SelectVisibleAnchors(*visibility_);
   previous_pose_ = pose_;
   weak_run_ = 0;
-  std::string moved_text;
-  for (int d = 0; d < kNumDofs; ++d) {
-    if (std::abs(moved[d]) >= (IsTranslationDof(d) ? 0.005 : 0.5 * M_PI / 180))
-      moved_text += " " + std::string(kDofNames[d]) + " " + DofValueText(d, moved[d]);
-  }
+  const std::string moved_text = MovedDofsText(moved);
   summary->status = TrackStatus::kWeak;
   summary->reacquired = true;
   summary->message = "re-acquired: the track was lost (" + summary->message + "); " + attempt +
@@ -834,12 +839,7 @@ FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_p
   summary.message = "hand-fitted pose";
   if (refinement_.any()) {
     // How far the refinement moved the hand fit: every DOF that moved more than 0.5 deg / 5 mm.
-    summary.message += ", refined against the silhouette:";
-    for (int d = 0; d < kNumDofs; ++d) {
-      const bool translation = IsTranslationDof(d);
-      if (std::abs(refinement_[d]) < (translation ? 0.005 : 0.5 * M_PI / 180)) continue;
-      summary.message += " " + std::string(kDofNames[d]) + " " + DofValueText(d, refinement_[d]);
-    }
+    summary.message += ", refined against the silhouette:" + MovedDofsText(refinement_);
   }
   weak_run_ = 0;
   reacquisitions_ = 0;

@@ -231,6 +231,8 @@ class Tracker {
   // Fills summary's hand_fit_error_* from `moved` (refined minus hand fit) and its
   // undetermined_dofs; a hand fit off by more than undetermined_se_rad there makes it weak.
   void JudgeHandFit(const DofVector& moved, FrameSummary* summary) const;
+  // The background model's part in `window` (an image rectangle; needs background_).
+  BackgroundModel BackgroundIn(const cv::Rect& window) const;
   // Fills summary's silhouette agreement at the current visibility against grey's foreground.
   void MeasureSilhouette(const cv::Mat& grey, FrameSummary* summary) const;
   // The pixels of `visibility` inside `window` (an image rectangle) against `mask` (foreground,
