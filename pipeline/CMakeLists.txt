@@ -8,3 +8,4 @@ skiskill_add_library(NAME skiskill_pipeline
 skiskill_add_test(NAME pipeline/body_option SRCS body_option_test.cc DEPS skiskill_pipeline)
 skiskill_add_test(NAME pipeline/tracking SRCS track_test.cc DEPS skiskill_pipeline)
 skiskill_add_test(NAME pipeline/sweep SRCS sweep_test.cc DEPS skiskill_pipeline)
+skiskill_add_test(NAME pipeline/ladder SRCS ladder_test.cc DEPS skiskill_pipeline)

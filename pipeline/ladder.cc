@@ -25,7 +25,7 @@ std::string SkierBodyPath(const LadderSkier& skier, const std::string& run_body)
 
 Ladder LoadLadder(const std::string& path) {
   const YamlMap root(LoadYamlFile(path), path, "");
-  root.AllowOnly({"name", "expected_order", "skiers", "description", "check"});
+  root.AllowOnly({"name", "expected_order", "skiers", "description", "check", "tracker"});
   Ladder ladder;
   ladder.path = path;
   ladder.name = root.String("name", fs::path(path).stem().string());
@@ -84,6 +84,13 @@ Ladder LoadLadder(const std::string& path) {
       }
       ladder.check_presets.push_back(preset);
     }
+  }
+  if (root.Has("tracker")) {
+    const YamlMap tracker = root.Map("tracker");
+    tracker.AllowOnly({"refine_hand_fit", "brightness"});
+    if (tracker.Has("refine_hand_fit"))
+      ladder.refine_hand_fit = tracker.Boolean("refine_hand_fit", false);
+    if (tracker.Has("brightness")) ladder.brightness = tracker.Boolean("brightness", false);
   }
   if (root.Has("expected_order")) {
     const std::vector<std::string> order = root.StringList("expected_order");

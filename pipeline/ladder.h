@@ -2,6 +2,7 @@
 // of them, best first.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,11 @@ struct Ladder {
   // The presets whose ranking must equal expected_order (key `check`; default smoothness and
   // combined, the paper's observer-matching scores).
   std::vector<std::string> check_presets = {"smoothness", "combined"};
+  // How its skiers' frames are tracked (key `tracker`), where the ladder says so: as a user of a
+  // real clip would (`fit` refines the hand fit; shading wants --brightness). Unset: the run's.
+  std::optional<bool>
+      refine_hand_fit;             // tracker.refine_hand_fit: TrackerOptions::refine_initial_pose
+  std::optional<bool> brightness;  // tracker.brightness: TrackerOptions::compensate_brightness
 };
 
 // Reads and checks a ladder: every skier has a unique name and exactly one of scenario/trajectory,

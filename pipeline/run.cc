@@ -201,16 +201,23 @@ RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
     }
     inputs.push_back(std::move(input));
   }
+  // The tracker as the ladder asks, then as the caller adjusts it.
+  RunRequest tracked_as = request;
+  if (ladder.refine_hand_fit) tracked_as.tracker.refine_initial_pose = *ladder.refine_hand_fit;
+  if (ladder.brightness) tracked_as.tracker.compensate_brightness = *ladder.brightness;
+  if (request.adjust_tracker) request.adjust_tracker(&tracked_as.tracker);
   StagedDirectory out(request.out_dir, {"run", input_paths, request.force});
   const int n = static_cast<int>(ladder.skiers.size());
   std::vector<SkierOutcome> outcomes(n);
   ParallelFor(n, request.jobs, [&](int i) {
-    outcomes[i] = RunSkier(inputs[i], *inputs[i].model, request,
+    outcomes[i] = RunSkier(inputs[i], *inputs[i].model, tracked_as,
                            out.path() / "skiers" / ladder.skiers[i].name, progress);
   });
 
   RunReport report;
   report.check_presets = ladder.check_presets;
+  report.hand_fit_refined = tracked_as.tracker.refine_initial_pose;
+  report.brightness = tracked_as.tracker.compensate_brightness;
   std::vector<SkierMotion> tracked, truth;
   for (SkierOutcome& outcome : outcomes) {
     if (outcome.run.lost) {
@@ -278,9 +285,20 @@ RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
   return report;
 }
 
+bool OrderRestsOnWeakTrack(const RunReport& report, const EvaluationReport::NeighbourOrder& order) {
+  return std::find(report.weak.begin(), report.weak.end(), order.better) != report.weak.end() ||
+         std::find(report.weak.begin(), report.weak.end(), order.worse) != report.weak.end();
+}
+
 nlohmann::ordered_json RunReportToJson(const RunReport& report) {
   using Json = nlohmann::ordered_json;
   Json json = ReportToJson(report.tracked);
+  for (const auto& [preset, orders] : report.tracked.order_probability) {
+    for (size_t i = 0; i < orders.size(); ++i) {
+      json["order_probability"][preset][i]["rests_on_weak_track"] =
+          OrderRestsOnWeakTrack(report, orders[i]);
+    }
+  }
   json["source"] = "tracked";
   json["check_presets"] = report.check_presets;
   json["agrees_with_expected_order"] = report.agrees;
@@ -289,6 +307,8 @@ nlohmann::ordered_json RunReportToJson(const RunReport& report) {
   json["complete"] = report.lost.empty();
   json["lost"] = report.lost;
   json["rests_on_weak_tracks"] = report.weak;
+  json["tracker"] = {{"refine_hand_fit", report.hand_fit_refined},
+                     {"brightness", report.brightness}};
   Json truth = ReportToJson(report.truth);
   json["truth"] = {{"skiers", truth["skiers"]},
                    {"ranking", truth["ranking"]},

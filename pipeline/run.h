@@ -30,6 +30,9 @@ struct RunRequest {
   bool figures = true;       // draw the PNG figures and report.html (tools/plot_report.py)
   // Applied to every scenario skier before rendering (a sweep's degradations); identity if empty.
   std::function<void(Scenario*)> adjust_scenario;
+  // Applied to `tracker` after the ladder's own `tracker:` settings (a sweep's tracker factors,
+  // which therefore win); identity if empty.
+  std::function<void(TrackerOptions*)> adjust_tracker;
   bool force = false;  // --force: write into a folder holding other files (keeping them)
 };
 
@@ -63,6 +66,8 @@ struct RunReport {
   std::vector<std::string> weak;  // skiers ranked on a track with weak frames
   bool agrees = false;            // every checked preset's tracked ranking equals expected_order
   bool matches_truth = false;     // ... and equals the ranking from the truth
+  bool hand_fit_refined = false;  // the tracker refined each first pose (the ladder's tracker:)
+  bool brightness = false;        // ... and compensated brightness per part
   double wall_s = 0;
   double figures_s = 0;
 };
@@ -72,6 +77,12 @@ struct RunReport {
 // track is lost is reported (report.lost, its status), left out of the ranking from tracked data,
 // and the others are ranked; the CLI then exits 1.
 RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress);
+
+// Whether `order` compares a skier ranked on a track with weak frames (report.weak). Order
+// probabilities and intervals were calibrated on tracks without any (evaluator/README.md): on a
+// weak track the error of the pose can be far larger than the noise and model error allow for, so
+// the stated probability is not a measured one there (report.json: `rests_on_weak_track`).
+bool OrderRestsOnWeakTrack(const RunReport& report, const EvaluationReport::NeighbourOrder& order);
 
 // report.json: docs/contracts.md's shape from the tracked data, with the truth's scores and
 // rankings, per-skier tracking accuracy and the time each stage took.

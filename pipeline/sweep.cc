@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -158,10 +159,12 @@ Json RunCell(const Sweep& sweep, const SweepCell& cell, const fs::path& cell_dir
   request.out_dir = (cell_dir / "run").string();
   request.jobs = 1;
   request.figures = false;
-  for (const FactorValue& v : cell.values) {
-    const SweepFactor& factor = *FindFactor(v.factor);
-    if (factor.tracker) factor.apply(v.value, nullptr, &request.tracker);
-  }
+  request.adjust_tracker = [&](TrackerOptions* tracker) {
+    for (const FactorValue& v : cell.values) {
+      const SweepFactor& factor = *FindFactor(v.factor);
+      if (factor.tracker) factor.apply(v.value, nullptr, tracker);
+    }
+  };
   request.adjust_scenario = [&](Scenario* scenario) {
     for (const FactorValue& v : cell.values) {
       const SweepFactor& factor = *FindFactor(v.factor);
@@ -202,6 +205,31 @@ Json RunCell(const Sweep& sweep, const SweepCell& cell, const fs::path& cell_dir
       agreement[preset] = entry;
     }
     json["agreement"] = agreement;
+    // The stated probability of each neighbour order from pixels, beside whether the truth's
+    // scores order the two skiers the same way: a wrong order stated as likely, on tracks that
+    // were all "ok", is a confidence that lied (tools/realism_study.py counts them).
+    Json orders = Json::object();
+    for (const auto& [preset, pairs] : report.tracked.order_probability) {
+      Json list = Json::array();
+      for (const EvaluationReport::NeighbourOrder& order : pairs) {
+        const auto truth_score = [&](const std::string& name) {
+          for (const SkierScores& s : report.truth.skiers) {
+            if (s.name == name) return PresetScore(s, preset);
+          }
+          return std::numeric_limits<double>::quiet_NaN();
+        };
+        const double better = truth_score(order.better), worse = truth_score(order.worse);
+        list.push_back(
+            {{"better", order.better},
+             {"worse", order.worse},
+             {"probability", order.probability},
+             {"rests_on_weak_track", OrderRestsOnWeakTrack(report, order)},
+             {"right_in_truth", std::isfinite(better) && std::isfinite(worse) ? Json(better > worse)
+                                                                              : Json(nullptr)}});
+      }
+      orders[preset] = list;
+    }
+    json["order_probability"] = orders;
     Json skiers = Json::array();
     for (size_t i = 0; i < report.skiers.size(); ++i) {
       const SkierRun& run = report.skiers[i];

@@ -54,6 +54,16 @@ TEST_CASE("a small sweep: the noise-free cell agrees and a rerun is identical", 
     CHECK(skier["mean_joint_rmse_deg"].get<double>() < 2);
     CHECK_FALSE(skier["undetermined_by_silhouette"].empty());
   }
+  // Each neighbour order's stated probability beside the truth's order: noise-free, on "ok"
+  // tracks, an order stated as likely is right.
+  REQUIRE(cell["order_probability"].contains("combined"));
+  for (const auto& [preset, orders] : cell["order_probability"].items()) {
+    for (const auto& order : orders) {
+      CHECK(order["rests_on_weak_track"] == false);
+      REQUIRE(order["right_in_truth"].is_boolean());
+      if (order["probability"].get<double>() >= 0.9) CHECK(order["right_in_truth"] == true);
+    }
+  }
   Run(b);
   CHECK(ReadFileOrThrow(a / "sweep.csv") == ReadFileOrThrow(b / "sweep.csv"));
   CHECK(ReadFileOrThrow(a / "summary.json") == ReadFileOrThrow(b / "summary.json"));

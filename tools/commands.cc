@@ -76,15 +76,19 @@ std::function<int()> DefineRunCommand(CLI::App* app) {
       summary += "\n  these rankings rest on tracks with weak frames:" + names +
                  " (tracking.frames_weak in report.json)";
     }
-    // Neighbours whose order the tracking noise and model error leave in doubt.
+    // Neighbours whose order the tracking noise and model error leave in doubt, and those whose
+    // probability is not a calibrated one (a weak track).
     std::string doubtful;
     for (const auto& [preset, orders] : report.tracked.order_probability) {
       for (const EvaluationReport::NeighbourOrder& order : orders) {
-        if (order.probability >= kConfidentOrder) continue;
+        const bool weak = OrderRestsOnWeakTrack(report, order);
+        if (order.probability >= kConfidentOrder && !weak) continue;
         char probability[16];
         std::snprintf(probability, sizeof probability, "%.2f", order.probability);
         doubtful += "\n    " + preset + ": " + order.better + " before " + order.worse + " (" +
-                    probability + ")";
+                    probability +
+                    (weak ? "; on a weak track, where this probability is not calibrated" : "") +
+                    ")";
       }
     }
     if (!doubtful.empty()) {

@@ -250,8 +250,10 @@ def write_html(out, report, figures):
             for k in ["similarity", "smoothness", "combined"])))
     for preset, pairs in report.get("order_probability", {}).items():
         score_rows.append("<tr><td colspan='4'>%s: %s</td></tr>" % (html.escape(preset), ", ".join(
-            "P(%s above %s) = %.2f" % (html.escape(p["better"]), html.escape(p["worse"]),
-                                       p["probability"]) for p in pairs)))
+            "P(%s above %s) = %.2f%s" % (
+                html.escape(p["better"]), html.escape(p["worse"]), p["probability"],
+                " (on a weak track: not calibrated)" if p.get("rests_on_weak_track") else "")
+            for p in pairs)))
     def number(value, form, scale=1.0):
         return "&ndash;" if value is None else form % (value * scale)
 

@@ -1,0 +1,108 @@
+// A ladder's own settings (docs/contracts.md, "ladder"): its tracker: block, read, checked and
+// applied, under a sweep's tracker factors.
+#include "pipeline/ladder.h"
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "common/data_dir.h"
+#include "common/error.h"
+#include "common/files.h"
+#include "pipeline/run.h"
+#include "tests/temp_folder.h"
+
+namespace fs = std::filesystem;
+using namespace skiskill;
+
+namespace {
+
+const fs::path kScenarios = DataDir() / "scenarios/knobs/smoothness";
+
+fs::path WriteLadder(const fs::path& path, const std::string& tracker_block) {
+  WriteTestFile(
+      path, "name: tracked\nexpected_order: [smooth, jerky]\n" + tracker_block +
+                "skiers:\n  - {name: smooth, scenario: " + (kScenarios / "jerk0.yaml").string() +
+                "}\n  - {name: jerky, scenario: " + (kScenarios / "jerk4.yaml").string() + "}\n");
+  return path;
+}
+
+// Frame 0's message in a skier's diagnostics.csv (its 14th column, unquoted: no commas in it).
+std::string FrameZeroMessage(const fs::path& skier_dir) {
+  const std::string text = ReadFileOrThrow(skier_dir / "diagnostics.csv");
+  const size_t row = text.find('\n') + 1;
+  std::string line = text.substr(row, text.find('\n', row) - row);
+  size_t at = 0;
+  for (int column = 0; column < 13; ++column) at = line.find(',', at) + 1;
+  return line.substr(at, line.find(',', at) - at);
+}
+
+}  // namespace
+
+TEST_CASE("pipeline/ladder_tracker_block_is_read_and_a_bad_one_is_refused_by_name", "[ladder]") {
+  const fs::path dir = FreshTestDir("ladder_tracker_block");
+  const Ladder plain = LoadLadder(WriteLadder(dir / "plain.yaml", "").string());
+  CHECK_FALSE(plain.refine_hand_fit.has_value());
+  CHECK_FALSE(plain.brightness.has_value());
+  const Ladder refined =
+      LoadLadder(WriteLadder(dir / "refined.yaml", "tracker: {refine_hand_fit: true}\n").string());
+  REQUIRE(refined.refine_hand_fit.has_value());
+  CHECK(*refined.refine_hand_fit);
+  CHECK_FALSE(refined.brightness.has_value());
+  const Ladder both = LoadLadder(
+      WriteLadder(dir / "both.yaml", "tracker: {refine_hand_fit: false, brightness: true}\n")
+          .string());
+  CHECK_FALSE(*both.refine_hand_fit);
+  CHECK(*both.brightness);
+  for (const auto& [block, named] : std::vector<std::pair<std::string, std::string>>{
+           {"tracker: {smooth: true}\n", "smooth"},
+           {"tracker: {brightness: 3}\n", "brightness"},
+           {"tracker: [1, 2]\n", "tracker"}}) {
+    const fs::path path = WriteLadder(dir / "bad.yaml", block);
+    CHECK_THROWS_WITH(LoadLadder(path.string()),
+                      Catch::Contains(path.string()) && Catch::Contains(named));
+  }
+}
+
+TEST_CASE("pipeline/ladder_tracker_block_reaches_the_tracker_and_a_sweep_factor_overrides_it",
+          "[ladder]") {
+  const fs::path dir = FreshTestDir("ladder_tracker_run");
+  RunRequest request;
+  request.figures = false;
+  request.jobs = 2;
+  request.ladder_path =
+      WriteLadder(dir / "ladder.yaml", "tracker: {refine_hand_fit: true}\n").string();
+  request.out_dir = (dir / "refined").string();
+  const RunReport refined = RunPipeline(request, nullptr);
+  CHECK(refined.hand_fit_refined);
+  CHECK_FALSE(refined.brightness);
+  const nlohmann::json report = nlohmann::json::parse(ReadFileOrThrow(dir / "refined/report.json"));
+  CHECK(report["tracker"]["refine_hand_fit"] == true);
+  CHECK(report["tracker"]["brightness"] == false);
+  // The refinement judged the hand fit in frame 0's message; without it there is no such word.
+  CHECK_THAT(FrameZeroMessage(dir / "refined/skiers/smooth"), Catch::Contains("refinement"));
+
+  request.out_dir = (dir / "overridden").string();
+  request.adjust_tracker = [](TrackerOptions* tracker) {
+    tracker->refine_initial_pose = false;
+    tracker->compensate_brightness = true;
+  };
+  const RunReport overridden = RunPipeline(request, nullptr);
+  CHECK_FALSE(overridden.hand_fit_refined);
+  CHECK(overridden.brightness);
+  CHECK_THAT(FrameZeroMessage(dir / "overridden/skiers/smooth"),
+             !Catch::Contains("refinement") && Catch::Contains("hand-fitted pose"));
+}
+
+TEST_CASE("pipeline/an_order_that_compares_a_weak_track_is_marked_as_not_calibrated", "[ladder]") {
+  RunReport report;
+  report.weak = {"b"};
+  report.tracked.order_probability = {{"combined", {{"a", "b", 0.99}, {"c", "d", 0.97}}}};
+  CHECK(OrderRestsOnWeakTrack(report, {"a", "b", 0.99}));
+  CHECK(OrderRestsOnWeakTrack(report, {"b", "c", 0.5}));
+  CHECK_FALSE(OrderRestsOnWeakTrack(report, {"c", "d", 0.97}));
+  const nlohmann::ordered_json json = RunReportToJson(report);
+  CHECK(json["order_probability"]["combined"][0]["rests_on_weak_track"] == true);
+  CHECK(json["order_probability"]["combined"][1]["rests_on_weak_track"] == false);
+  CHECK(json["order_probability"]["combined"][1]["probability"] == 0.97);
+}
