@@ -53,6 +53,14 @@ TrackAccuracy CompareToTruth(const Trajectory& truth_position, const Trajectory&
   return a;
 }
 
+std::vector<std::string> JointsOffLong(const TrackAccuracy& accuracy) {
+  std::vector<std::string> names;
+  for (int d = 0; d < kNumDofs; ++d) {
+    if (accuracy.frames_off[d] > kJointOffLongFrames) names.emplace_back(kDofNames[d]);
+  }
+  return names;
+}
+
 std::string AccuracyCsv(const TrackAccuracy& a) {
   std::ostringstream out;
   out.precision(6);

@@ -5,6 +5,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "common/trajectory.h"
 
@@ -27,6 +28,11 @@ struct TrackAccuracy {
 };
 
 constexpr double kJointOffRad = 10 * 3.14159265358979323846 / 180;  // 10 deg
+constexpr int kJointOffLongFrames = 10;  // ... for more frames than this: a hidden error
+
+// The joints more than kJointOffRad off the truth for more than kJointOffLongFrames frames, by name
+// (docs/contracts.md order): what a track whose frames are all "ok" must not have.
+std::vector<std::string> JointsOffLong(const TrackAccuracy& accuracy);
 
 TrackAccuracy CompareToTruth(const Trajectory& truth_position, const Trajectory& truth_velocity,
                              const Trajectory& tracked_position,

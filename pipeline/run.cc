@@ -336,13 +336,15 @@ nlohmann::ordered_json RunReportToJson(const RunReport& report) {
          {"max_joint_rmse_deg", a.max_joint_rmse_rad * 180 / M_PI},
          {"pelvis_rmse_m", a.pelvis_rmse_m},
          {"velocity_correlation", correlation},
+         {"joints_off_10deg_over_10_frames", JointsOffLong(a)},
          {"seconds",
           {{"render", run.times.render_s},
            {"track", run.times.track_s},
            {"evaluate", run.times.evaluate_s}}}});
     if (run.lost) {  // no accuracy for a track that did not reach the end
-      for (const char* key : {"min_velocity_correlation", "mean_joint_rmse_deg",
-                              "max_joint_rmse_deg", "pelvis_rmse_m", "velocity_correlation"})
+      for (const char* key :
+           {"min_velocity_correlation", "mean_joint_rmse_deg", "max_joint_rmse_deg",
+            "pelvis_rmse_m", "velocity_correlation", "joints_off_10deg_over_10_frames"})
         tracking.back()[key] = nullptr;
     }
   }

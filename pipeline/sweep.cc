@@ -77,6 +77,16 @@ const std::vector<SweepFactor>& FactorTable() {
        [](double v, Scenario* s, TrackerOptions*) { s->render.lighting = v > 0.5; }},
       {"init_error_rad", 0, 1, false, false,
        [](double v, Scenario* s, TrackerOptions*) { s->init_error.sigma_rad = v; }},
+      {"init_error_m", 0, 1, false, false,
+       [](double v, Scenario* s, TrackerOptions*) { s->init_error.sigma_m = v; }},
+      {"init_error_seed", 0, 1 << 30, true, false,
+       [](double v, Scenario* s, TrackerOptions*) {
+         s->init_error.seed = static_cast<int>(std::lround(v));
+       }},
+      {"degrade_seed", 0, 1 << 30, true, false,
+       [](double v, Scenario* s, TrackerOptions*) {
+         s->degrade.seed = static_cast<int>(std::lround(v));
+       }},
       {"camera_x_m", -1000, 1000, false, false,
        [](double v, Scenario* s, TrackerOptions*) { s->render.camera_position_m[0] = v; }},
       {"smoothing_strength", 1e-3, 1e3, false, true,
@@ -259,28 +269,24 @@ Json RunCell(const Sweep& sweep, const SweepCell& cell, const fs::path& cell_dir
         }
         return count ? sum / count : 0.0;
       };
-      Json off_long = Json::array();  // joints more than 10 deg off for more than 10 frames
-      for (int d = 0; d < kNumDofs; ++d) {
-        if (run.accuracy.frames_off[d] > 10) off_long.push_back(std::string(kDofNames[d]));
-      }
-      skiers.push_back({{"name", run.name},
-                        {"status", run.status},
-                        {"frames_weak", run.frames_weak},
-                        {"reacquired_frames", run.reacquired_frames},
-                        {"undetermined_by_silhouette",
-                         run.undetermined_by_silhouette ? Json(*run.undetermined_by_silhouette)
-                                                        : Json(nullptr)},
-                        {"mean_joint_rmse_deg", run.accuracy.mean_joint_rmse_rad * 180 / M_PI},
-                        {"max_joint_rmse_deg", run.accuracy.max_joint_rmse_rad * 180 / M_PI},
-                        {"pelvis_rmse_m", run.accuracy.pelvis_rmse_m},
-                        {"frames_any_joint_off_10deg", run.accuracy.frames_any_joint_off},
-                        {"joints_off_10deg_over_10_frames", off_long},
-                        {"velocity_correlation", correlation},
-                        {"velocity_rmse", rmse},
-                        {"smoothness_tracked", PresetScore(tracked, "smoothness")},
-                        {"smoothness_truth", PresetScore(truth, "smoothness")},
-                        {"smoothness_resampled_tracked", mean(tracked.smoothness_resampled)},
-                        {"smoothness_resampled_truth", mean(truth.smoothness_resampled)}});
+      skiers.push_back(
+          {{"name", run.name},
+           {"status", run.status},
+           {"frames_weak", run.frames_weak},
+           {"reacquired_frames", run.reacquired_frames},
+           {"undetermined_by_silhouette",
+            run.undetermined_by_silhouette ? Json(*run.undetermined_by_silhouette) : Json(nullptr)},
+           {"mean_joint_rmse_deg", run.accuracy.mean_joint_rmse_rad * 180 / M_PI},
+           {"max_joint_rmse_deg", run.accuracy.max_joint_rmse_rad * 180 / M_PI},
+           {"pelvis_rmse_m", run.accuracy.pelvis_rmse_m},
+           {"frames_any_joint_off_10deg", run.accuracy.frames_any_joint_off},
+           {"joints_off_10deg_over_10_frames", JointsOffLong(run.accuracy)},
+           {"velocity_correlation", correlation},
+           {"velocity_rmse", rmse},
+           {"smoothness_tracked", PresetScore(tracked, "smoothness")},
+           {"smoothness_truth", PresetScore(truth, "smoothness")},
+           {"smoothness_resampled_tracked", mean(tracked.smoothness_resampled)},
+           {"smoothness_resampled_truth", mean(truth.smoothness_resampled)}});
     }
     json["skiers"] = skiers;
   } catch (const std::exception& e) {  // a lost track, or a degradation the pipeline cannot take

@@ -22,11 +22,21 @@ foreach(scenario ${scenario_files})
   set_tests_properties("scenario_file: ${test_name} loads and renders" PROPERTIES TIMEOUT 300)
 endforeach()
 # Every ladder under scenarios/ runs end to end from the pixels (render, track, evaluate) and must
-# rank its skiers as expected and as the ground truth does: adding a ladder adds its test.
+# rank its skiers as expected and as the ground truth does: adding a ladder adds its test. Those
+# under realistic/ (a real camera's frames, where the ranking is right for some draws and not
+# others) must instead say where they may be wrong: no "ok" track hiding a joint 10 deg off, no
+# wrong order stated as likely on tracks all "ok" (tests/check_honest_run.py).
 foreach(ladder ${ladder_files})
   file(RELATIVE_PATH relative ${PROJECT_SOURCE_DIR}/scenarios ${ladder})
   string(REGEX REPLACE "\\.yaml$" "" test_name ${relative})
   string(REPLACE "/" "_" out_name ${test_name})
+  if(relative MATCHES "^realistic/")
+    add_test(NAME "ladder: ${test_name} says where its results may be wrong"
+             COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/check_honest_run.py
+                     $<TARGET_FILE:skiskill> ${ladder} ${PROJECT_BINARY_DIR}/ladder_runs/${out_name})
+    set_tests_properties("ladder: ${test_name} says where its results may be wrong" PROPERTIES TIMEOUT 900)
+    continue()
+  endif()
   add_test(NAME "ladder: ${test_name} ranks from pixels as expected and as the truth"
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:skiskill> -DLADDER=${ladder}
                    -DOUT=${PROJECT_BINARY_DIR}/ladder_runs/${out_name}

@@ -3,7 +3,9 @@
 level, the region term on and off, how the paper ladder tracked (rankings, worst velocity
 correlation, joint and pelvis errors, lost and weak tracks) and whether any track hid a joint
 more than 10 deg off for more than 10 frames behind statuses that were all "ok" (and, if so,
-whether the frame-0 silhouette had said it could not check that joint).
+whether the frame-0 silhouette had said it could not check that joint), and the neighbour orders
+stated at 0.9 or more that the truth orders the other way (of them, how many were not marked as
+resting on a weak track: a confidence that lied).
 
   ./build/skiskill sweep results/sensitivity/realism.yaml --out DIR
   /usr/bin/python3 tools/realism_study.py DIR [--figure DIR/figures/realism.png] > table.md
@@ -12,6 +14,8 @@ import argparse
 import glob
 import json
 import os
+
+from study_common import confident_wrong_orders
 
 FACTORS = [('init_error_rad', 'hand-fit error σ (deg)', lambda v: round(v * 180 / 3.14159265)),
            ('texture_contrast_grey', 'texture contrast (grey)', lambda v: round(v)),
@@ -65,6 +69,8 @@ def summarise(cell):
             row['hidden'] += 1
             if set(s['joints_off_10deg_over_10_frames']) <= set(s['undetermined_by_silhouette'] or []):
                 row['hidden_said'] += 1
+    orders = confident_wrong_orders(cell)
+    row['wrong_orders'] = '%d (%d)' % orders if orders else '–'
     return row
 
 
@@ -85,8 +91,9 @@ def main():
     print('| condition | region term | combined / smoothness rank right | tracks lost / with weak '
           'frames | worst velocity corr. | mean joint RMSE, worst skier (deg) | worst joint RMSE '
           '(deg) | pelvis RMSE, worst (cm) | all-"ok" tracks hiding a joint > 10 deg off > 10 '
-          'frames (of them, named undetermined at frame 0) |')
-    print('| --- | --- | --- | --- | --- | --- | --- | --- | --- |')
+          'frames (of them, named undetermined at frame 0) | wrong orders stated ≥ 0.9 (of them, '
+          'not marked as on a weak track) |')
+    print('| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |')
     order = [('baseline', 0)] + [(f, v) for f, _, _ in FACTORS
                                  for (g, v) in sorted(k for k in groups if k[0] == f)]
     labels = {f: (name, show) for f, name, show in FACTORS}
@@ -97,13 +104,14 @@ def main():
         for how in sorted(groups[key], key=lambda h: (h.startswith('off'), len(h))):
             r = groups[key][how]
             if 'failed' in r:
-                print(f'| {name} | {how} | refused: {r["failed"]} | | | | | | |')
+                print(f'| {name} | {how} | refused: {r["failed"]} | | | | | | | |')
                 continue
             print(f'| {name} | {how} | '
                   f'{"yes" if r["combined"] else "no"} / {"yes" if r["smoothness"] else "no"} | '
                   f'{r["lost"]} / {r["weak"]} | {fmt(r, "min_corr", ".3f")} | '
                   f'{fmt(r, "mean_joint", ".2f")} | {fmt(r, "max_joint", ".1f")} | '
-                  f'{fmt(r, "pelvis_cm", ".1f")} | {r["hidden"]} ({r["hidden_said"]}) |')
+                  f'{fmt(r, "pelvis_cm", ".1f")} | {r["hidden"]} ({r["hidden_said"]}) | '
+                  f'{r["wrong_orders"]} |')
     if args.figure:
         import matplotlib
         matplotlib.use('Agg')

@@ -1,5 +1,5 @@
-"""What tools/condition_study.py and tools/rough_start_study.py share: the evaluated motions and
-reading skiskill's CSV files into numpy columns."""
+"""What the study scripts of tools/ share: the evaluated motions, reading skiskill's CSV files into
+numpy columns, and counting the orders a sweep cell stated wrongly."""
 import csv
 
 import numpy as np
@@ -22,3 +22,19 @@ def statuses(diagnostics_csv):
     for row in csv.DictReader(open(diagnostics_csv)):
         counts[row['status']] = counts.get(row['status'], 0) + 1
     return counts
+
+
+def confident_wrong_orders(cell, level=0.9):
+    """A sweep cell's neighbour orders (cell.json `order_probability`, every preset) stated at
+    `level` or more that the truth's scores order the other way: (how many, how many of them were
+    on tracks all "ok", i.e. not marked `rests_on_weak_track`: a confidence that lied); None for a
+    cell.json older than those fields."""
+    if 'order_probability' not in cell:
+        return None
+    wrong, unmarked = 0, 0
+    for orders in cell.get('order_probability', {}).values():
+        for order in orders:
+            if order['probability'] >= level and order['right_in_truth'] is False:
+                wrong += 1
+                unmarked += not order['rests_on_weak_track']
+    return wrong, unmarked

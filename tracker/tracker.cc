@@ -712,17 +712,18 @@ void Tracker::JudgeHandFit(const DofVector& moved, FrameSummary* summary) const 
     sum += moved[d] * moved[d];
     ++count;
   }
-  if (count == 0) return;
-  const double rms = std::sqrt(sum / count);
+  const double rms = count > 0 ? std::sqrt(sum / count) : 0;
   const bool far_off = rms > options_.undetermined_se_rad && !undetermined.empty();
   const std::string separator = summary->message.empty() ? "" : "; ";
   // A large move is evidence of a bad fit however few angles made it (it is a lower bound); a
-  // small one from too few angles says nothing of the rest (a fit far off leaves the robust
-  // scales so wide that nearly every DOF is undetermined: one checked angle, barely moved).
+  // small one from too few angles says nothing of the rest (a fit far off, or frames so noisy,
+  // that the robust scales leave nearly every DOF undetermined: one or two checked angles, barely
+  // moved). Then nothing vouches for the hand fit, and the track must not read as checked: weak.
   if (!far_off && count < kMinCheckedAngles) {
+    if (summary->status == TrackStatus::kOk) summary->status = TrackStatus::kWeak;
     summary->message += separator + "only " + std::to_string(count) +
                         " joint angle(s) checked by the silhouette: how far off the hand fit is "
-                        "cannot be told";
+                        "cannot be told, so nothing vouches for it; check it by eye";
     return;
   }
   summary->hand_fit_error_measured = true;

@@ -446,3 +446,28 @@ TEST_CASE("tracker/a_refinement_that_moves_the_checked_angles_far_says_the_rest_
   CHECK(bad.after.status == TrackStatus::kWeak);
   CHECK(bad.after.message.find("likely off as far or further") != std::string::npos);
 }
+
+TEST_CASE("tracker/a_refined_hand_fit_that_too_few_angles_check_is_weak", "[tracker][foreground]") {
+  const Short s = RenderShort("hand_fit_unchecked", 30);
+  auto source = OpenFramesFolder(s.dir.string());
+  cv::Mat grey;
+  REQUIRE(source->Next(&grey));
+  Tracker tracker(DefaultModelForTests(), source->camera(), TrackerOptions());
+  tracker.SetBackground(EstimateBackground(source->ReopenWholeClip().get(), ForegroundOptions()));
+  // Frames this noisy widen the robust scales until the silhouette pins almost no joint angle:
+  // the refinement cannot tell how far off the hand fit is, so frame 0 must not read as checked.
+  cv::Mat noise(grey.size(), CV_16S);
+  cv::theRNG().state = 7;
+  cv::randn(noise, 0, 60);
+  cv::Mat noisy;
+  grey.convertTo(noisy, CV_16S);
+  noisy += noise;
+  noisy.convertTo(noisy, CV_8U);
+  const PoseRefinement refined = tracker.RefinePose(noisy, s.motion.initial_pose);
+  INFO(refined.after.message);
+  CHECK(refined.after.undetermined_dofs.size() > 16);
+  CHECK_FALSE(refined.after.hand_fit_error_measured);
+  CHECK(refined.after.status == TrackStatus::kWeak);
+  CHECK(refined.after.message.find("cannot be told, so nothing vouches for it") !=
+        std::string::npos);
+}

@@ -1,0 +1,52 @@
+#!/usr/bin/python3
+"""A table of a real-camera sweep (results/sensitivity/real_camera.yaml and
+real_camera_smoothness.yaml): per draw of the hand-fit error and the noise, whether the ladder's
+checked rankings came out right, how its tracks did against the truth, what they said of themselves,
+and the neighbour orders stated at 0.9 or more that the truth orders the other way (and of those,
+how many were not marked as resting on a weak track: a confidence that lied).
+
+  ./build/skiskill sweep results/sensitivity/real_camera.yaml --out DIR
+  /usr/bin/python3 tools/real_camera_study.py DIR > table.md
+"""
+import argparse
+import glob
+import json
+import os
+
+from study_common import confident_wrong_orders
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser.add_argument('folder')
+    args = parser.parse_args()
+    print('| hand-fit seed / noise seed | checked rankings right | tracks lost / weak | worst velocity '
+          'corr. | mean joint RMSE, worst skier (deg) | pelvis RMSE, worst (cm) | smoothness error, '
+          'worst (tracked − true) | wrong orders stated ≥ 0.9 (not marked weak) |')
+    print('| --- | --- | --- | --- | --- | --- | --- | --- |')
+    for path in sorted(glob.glob(os.path.join(args.folder, 'cells', '*', 'cell.json'))):
+        cell = json.load(open(path))
+        seeds = '%d / %d' % (cell['values']['init_error_seed'], cell['values']['degrade_seed'])
+        if cell.get('failed'):
+            print(f'| {seeds} | failed: {cell.get("message", "?")} | | | | | | |')
+            continue
+        tracked = [s for s in cell['skiers'] if not s.get('lost')]
+        # Both ladders check smoothness and combined (their ladder.yaml).
+        right = all(a['agrees'] and a['matches_truth'] for p, a in cell['agreement'].items()
+                    if p in ('smoothness', 'combined'))
+        wrong, unmarked = confident_wrong_orders(cell) or (0, 0)
+        worst_corr = min((min(v for v in s['velocity_correlation'].values() if v is not None)
+                          for s in tracked), default=float('nan'))
+        joint = max((s['mean_joint_rmse_deg'] for s in tracked), default=float('nan'))
+        pelvis = max((100 * s['pelvis_rmse_m'] for s in tracked), default=float('nan'))
+        smooth = max((s['smoothness_tracked'] - s['smoothness_truth'] for s in tracked),
+                     key=abs, default=float('nan'))
+        lost = len(cell['skiers']) - len(tracked)
+        weak = sum(s['status'] != 'ok' for s in tracked)
+        print(f'| {seeds} | {"yes" if right and not lost else "no"} | {lost} / {weak} | '
+              f'{worst_corr:.3f} | {joint:.1f} | {pelvis:.1f} | {smooth:+.3f} | '
+              f'{wrong} ({unmarked}) |')
+
+
+if __name__ == '__main__':
+    main()
