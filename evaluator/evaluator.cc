@@ -281,6 +281,7 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
   if (!options.Check(&why)) throw InputError("", "evaluation options", why);
   SkierScores s;
   s.name = motion.name;
+  s.weak_track = motion.weak_track;
   const int n = static_cast<int>(motion.t_s.size());
   const double fps = motion.fps();
   if (n < 4 || fps <= 0)
@@ -539,6 +540,12 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
     std::vector<FramePeriod> periods;
     for (size_t k = 0; k < starts.size(); ++k) periods.push_back({starts[k], lengths[k]});
     s.uncertainty = UncertaintyOf(motion, periods, s, options);
+    if (s.uncertainty && motion.weak_track) {
+      s.warnings.push_back(
+          "the track has weak frames: its intervals and the order probabilities it enters were "
+          "not calibrated on such tracks, whose error can be far larger than the noise draws and "
+          "the model error allow for (measured_coverage null; rests_on_weak_track)");
+    }
     if (!s.uncertainty) {
       s.warnings.push_back("too few noise draws (" +
                            std::to_string(motion.velocity_noise_draws.size()) + ", at least " +
@@ -617,10 +624,15 @@ EvaluationReport Evaluate(const std::vector<SkierMotion>& motions, const Evaluat
       // intervals cannot tell apart is not stated as certain.
       const ScoreUncertainty& better = uncertainty_of(ranking[i]);
       const ScoreUncertainty& worse = uncertainty_of(ranking[i + 1]);
+      const bool weak =
+          report.skiers[std::find(names.begin(), names.end(), ranking[i]) - names.begin()]
+              .weak_track ||
+          report.skiers[std::find(names.begin(), names.end(), ranking[i + 1]) - names.begin()]
+              .weak_track;
       if (const auto probability =
               OrderProbability(better.reflected_draws[p], worse.reflected_draws[p],
                                better.model_error_sd[p], worse.model_error_sd[p]))
-        orders.push_back({ranking[i], ranking[i + 1], *probability});
+        orders.push_back({ranking[i], ranking[i + 1], *probability, weak});
     }
     report.order_probability.emplace_back(std::string(kIntervalPresets[p]), orders);
   }
@@ -713,8 +725,8 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
       for (size_t p = 0; p < kIntervalPresets.size(); ++p) {
         const std::string preset(kIntervalPresets[p]);
         debiased_scores[preset] = Nullable(u.debiased_score[p]);
-        auto coverage = [p](const std::optional<std::array<double, 3>>& measured) {
-          return measured ? Json((*measured)[p]) : Json(nullptr);
+        auto coverage = [p, &s](const std::optional<std::array<double, 3>>& measured) {
+          return measured && !s.weak_track ? Json((*measured)[p]) : Json(nullptr);
         };
         // The interval to read first; the noise's alone last, named as what it is.
         intervals[preset] = {
@@ -745,7 +757,8 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
            "de-biased score|)"},
           {"model_error", model_error},
           {"measured_on",
-           report.interval_measured_coverage
+           s.weak_track ? "not measured on tracks with weak frames (measured_coverage null)"
+           : report.interval_measured_coverage
                ? "share of 70 held-out noise-free synthetic skier-runs (15, 30, 60 fps) whose "
                  "truth's score the interval covered, at these settings (results/score_intervals)"
                : "not measured at these settings (measured_coverage null)"},
@@ -777,8 +790,10 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
     for (const auto& [preset, pairs] : report.order_probability) {
       Json list = Json::array();
       for (const auto& pair : pairs) {
-        list.push_back(
-            {{"better", pair.better}, {"worse", pair.worse}, {"probability", pair.probability}});
+        list.push_back({{"better", pair.better},
+                        {"worse", pair.worse},
+                        {"probability", pair.probability},
+                        {"rests_on_weak_track", pair.rests_on_weak_track}});
       }
       orders[preset] = list;
     }

@@ -27,6 +27,11 @@ struct SkierMotion {
   // drawn by whoever knows the tracker's noise. When present, the scores gain de-biased values,
   // intervals and order probabilities (SkierScores::uncertainty).
   std::vector<Eigen::MatrixXd> velocity_noise_draws;
+  // The track behind it had weak frames (the silhouette disagreed with the pose, docs/tracker.md):
+  // its error can be far larger than the noise draws and the model error allow for, so its
+  // intervals and the order probabilities it enters are not calibrated ones (they were measured
+  // on tracks without weak frames) and are reported as such.
+  bool weak_track = false;
   double fps() const;
 };
 
@@ -109,6 +114,7 @@ struct ScoreUncertainty {
 
 struct SkierScores {
   std::string name;
+  bool weak_track = false;  // SkierMotion::weak_track: its intervals' coverage is not measured
   double period_s = 0;
   bool period_estimated = false;
   // How sure the estimate is: the autocorrelation at the period's lag (<= 1); nullopt when given.
@@ -188,6 +194,8 @@ struct EvaluationReport {
   struct NeighbourOrder {
     std::string better, worse;
     double probability = 0;
+    // Either skier's track was weak (SkierMotion::weak_track): the probability is not calibrated.
+    bool rests_on_weak_track = false;
   };
   std::vector<std::pair<std::string, std::vector<NeighbourOrder>>> order_probability;
   double interval_level = 0.95;                     // EvaluationOptions::uncertainty.level

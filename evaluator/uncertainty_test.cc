@@ -264,3 +264,46 @@ TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluato
   CHECK(other["scores"]["smoothness"]["noise_only"]["measured_coverage"].is_null());
   CHECK(other["measured_on"].get<std::string>().find("not measured") != std::string::npos);
 }
+
+TEST_CASE("evaluator/a_weak_track_claims_no_coverage_and_its_orders_say_so", "[evaluator]") {
+  // Three skiers with noise draws; the middle one's track had weak frames. Its intervals claim no
+  // measured coverage, and every neighbour order it enters is marked rests_on_weak_track; the
+  // order between the other two is not.
+  std::mt19937_64 random(5);
+  std::vector<SkierMotion> motions;
+  const std::array<double, 3> jerks = {0.0, 0.15, 0.4};
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::MatrixXd clean = SkierVelocity(jerks[k]);
+    const int n = static_cast<int>(clean.rows());
+    auto noise = [&] {
+      Eigen::MatrixXd e(n, kNumDofs);
+      for (int d = 0; d < kNumDofs; ++d) e.col(d) = WhiteNoise(n, 0.02, &random);
+      return e;
+    };
+    SkierMotion motion = MotionOf(clean + noise());
+    motion.name = std::string(1, static_cast<char>('a' + k));
+    for (int b = 0; b < 60; ++b) motion.velocity_noise_draws.push_back(noise());
+    motion.weak_track = k == 1;
+    motions.push_back(motion);
+  }
+  const EvaluationReport report = Evaluate(motions, EvaluationOptions(), {}, std::nullopt);
+  const nlohmann::ordered_json json = ReportToJson(report);
+  for (const auto& skier : json["skiers"]) {
+    const bool weak = skier["name"] == "b";
+    INFO(skier["name"]);
+    CHECK(skier["intervals"]["scores"]["combined"]["measured_coverage"].is_null() == weak);
+    const std::string warnings = skier["warnings"].dump();
+    CHECK((warnings.find("weak frames") != std::string::npos) == weak);
+  }
+  REQUIRE(json.contains("order_probability"));
+  int marked = 0, unmarked = 0;
+  for (const auto& [preset, orders] : json["order_probability"].items()) {
+    for (const auto& order : orders) {
+      const bool involves_b = order["better"] == "b" || order["worse"] == "b";
+      CHECK(order["rests_on_weak_track"] == involves_b);
+      (involves_b ? marked : unmarked) += 1;
+    }
+  }
+  CHECK(marked > 0);
+  CHECK(marked + unmarked == 6);  // 3 presets, 2 neighbour pairs each
+}

@@ -58,6 +58,8 @@ EvaluationReport RunEvaluate(const EvaluateRequest& request) {
                              (motion.velocity - velocity).cwiseAbs().maxCoeff() >
                                  kSmootherTolerance * (1 + velocity.cwiseAbs().maxCoeff()));
       }
+      // A track with weak frames: its intervals and orders are not calibrated ones.
+      motion.weak_track = CountFramesNotOk((folder / "diagnostics.csv").string()) > 0;
       NoiseDrawOptions draws = request.noise;
       draws.seed = NoiseSeed(name);
       motion.velocity_noise_draws = DrawNoiseOfTrack(raw, standard_errors, request.smoother, draws);

@@ -93,16 +93,3 @@ TEST_CASE("pipeline/ladder_tracker_block_reaches_the_tracker_and_a_sweep_factor_
   CHECK_THAT(FrameZeroMessage(dir / "overridden/skiers/smooth"),
              !Catch::Contains("refinement") && Catch::Contains("hand-fitted pose"));
 }
-
-TEST_CASE("pipeline/an_order_that_compares_a_weak_track_is_marked_as_not_calibrated", "[ladder]") {
-  RunReport report;
-  report.weak = {"b"};
-  report.tracked.order_probability = {{"combined", {{"a", "b", 0.99}, {"c", "d", 0.97}}}};
-  CHECK(OrderRestsOnWeakTrack(report, {"a", "b", 0.99}));
-  CHECK(OrderRestsOnWeakTrack(report, {"b", "c", 0.5}));
-  CHECK_FALSE(OrderRestsOnWeakTrack(report, {"c", "d", 0.97}));
-  const nlohmann::ordered_json json = RunReportToJson(report);
-  CHECK(json["order_probability"]["combined"][0]["rests_on_weak_track"] == true);
-  CHECK(json["order_probability"]["combined"][1]["rests_on_weak_track"] == false);
-  CHECK(json["order_probability"]["combined"][1]["probability"] == 0.97);
-}

@@ -136,6 +136,7 @@ SkierOutcome RunSkier(const SkierInput& input, const BodyModel& model, const Run
   outcome.tracked.t_s = result.position.t_s;
   outcome.tracked.velocity = result.velocity.values;
   outcome.tracked.position = result.position.values;
+  outcome.tracked.weak_track = outcome.run.status == "weak";
   // Draws of the tracking noise in the smoothed velocity: the scores' de-biased values, intervals
   // and order probabilities (evaluator/README.md), reproducible per skier name.
   if (!result.lost && options.smooth) {
@@ -285,20 +286,9 @@ RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
   return report;
 }
 
-bool OrderRestsOnWeakTrack(const RunReport& report, const EvaluationReport::NeighbourOrder& order) {
-  return std::find(report.weak.begin(), report.weak.end(), order.better) != report.weak.end() ||
-         std::find(report.weak.begin(), report.weak.end(), order.worse) != report.weak.end();
-}
-
 nlohmann::ordered_json RunReportToJson(const RunReport& report) {
   using Json = nlohmann::ordered_json;
   Json json = ReportToJson(report.tracked);
-  for (const auto& [preset, orders] : report.tracked.order_probability) {
-    for (size_t i = 0; i < orders.size(); ++i) {
-      json["order_probability"][preset][i]["rests_on_weak_track"] =
-          OrderRestsOnWeakTrack(report, orders[i]);
-    }
-  }
   json["source"] = "tracked";
   json["check_presets"] = report.check_presets;
   json["agrees_with_expected_order"] = report.agrees;

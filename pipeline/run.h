@@ -78,12 +78,6 @@ struct RunReport {
 // and the others are ranked; the CLI then exits 1.
 RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress);
 
-// Whether `order` compares a skier ranked on a track with weak frames (report.weak). Order
-// probabilities and intervals were calibrated on tracks without any (evaluator/README.md): on a
-// weak track the error of the pose can be far larger than the noise and model error allow for, so
-// the stated probability is not a measured one there (report.json: `rests_on_weak_track`).
-bool OrderRestsOnWeakTrack(const RunReport& report, const EvaluationReport::NeighbourOrder& order);
-
 // report.json: docs/contracts.md's shape from the tracked data, with the truth's scores and
 // rankings, per-skier tracking accuracy and the time each stage took.
 nlohmann::ordered_json RunReportToJson(const RunReport& report);

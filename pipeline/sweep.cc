@@ -233,7 +233,7 @@ Json RunCell(const Sweep& sweep, const SweepCell& cell, const fs::path& cell_dir
             {{"better", order.better},
              {"worse", order.worse},
              {"probability", order.probability},
-             {"rests_on_weak_track", OrderRestsOnWeakTrack(report, order)},
+             {"rests_on_weak_track", order.rests_on_weak_track},
              {"right_in_truth", std::isfinite(better) && std::isfinite(worse) ? Json(better > worse)
                                                                               : Json(nullptr)}});
       }

@@ -81,7 +81,7 @@ std::function<int()> DefineRunCommand(CLI::App* app) {
     std::string doubtful;
     for (const auto& [preset, orders] : report.tracked.order_probability) {
       for (const EvaluationReport::NeighbourOrder& order : orders) {
-        const bool weak = OrderRestsOnWeakTrack(report, order);
+        const bool weak = order.rests_on_weak_track;
         if (order.probability >= kConfidentOrder && !weak) continue;
         char probability[16];
         std::snprintf(probability, sizeof probability, "%.2f", order.probability);

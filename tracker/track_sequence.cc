@@ -153,6 +153,36 @@ Eigen::MatrixXd ReadStandardErrors(const std::string& path, int frames) {
   return errors;
 }
 
+int CountFramesNotOk(const std::string& path) {
+  std::istringstream in(ReadFileOrThrow(path));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  {
+    std::stringstream stream(line);
+    std::string cell;
+    while (std::getline(stream, cell, ',')) header.push_back(cell);
+  }
+  const auto it = std::find(header.begin(), header.end(), "status");
+  if (it == header.end()) throw InputError(path, "line 1", "no column status");
+  const size_t column = it - header.begin();
+  int not_ok = 0, row = 1;
+  while (std::getline(in, line)) {
+    ++row;
+    if (line.empty()) continue;
+    std::stringstream stream(line);
+    std::string cell;
+    for (size_t c = 0; c <= column && std::getline(stream, cell, ','); ++c) {
+    }
+    if (cell != "ok" && cell != "weak" && cell != "lost") {
+      throw InputError(path, "line " + std::to_string(row),
+                       "status '" + cell + "' is not ok, weak or lost");
+    }
+    not_ok += cell != "ok";
+  }
+  return not_ok;
+}
+
 Eigen::MatrixXd StandardErrors(const std::vector<FrameSummary>& summaries, int frames) {
   Eigen::MatrixXd errors(frames, kNumDofs);
   for (int i = 0; i < frames; ++i) {

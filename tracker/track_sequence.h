@@ -37,6 +37,9 @@ std::string DiagnosticsCsv(const std::vector<FrameSummary>& frames);
 // `frames` rows (the frames tracked: a lost frame's row is last). Throws InputError naming the file
 // and line for a missing column, a short file or a value that is not a finite number >= 0.
 Eigen::MatrixXd ReadStandardErrors(const std::string& path, int frames);
+// How many rows of a diagnostics.csv have a status other than "ok" (weak or lost). Throws
+// InputError naming the file for a missing status column or an unknown status.
+int CountFramesNotOk(const std::string& path);
 // The same from the frames' summaries (the first `frames`).
 Eigen::MatrixXd StandardErrors(const std::vector<FrameSummary>& summaries, int frames);
 

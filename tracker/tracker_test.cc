@@ -471,3 +471,20 @@ TEST_CASE("tracker/a_refined_hand_fit_that_too_few_angles_check_is_weak", "[trac
   CHECK(refined.after.message.find("cannot be told, so nothing vouches for it") !=
         std::string::npos);
 }
+
+TEST_CASE("tracker/frames_not_ok_are_counted_from_diagnostics_csv_and_a_bad_status_is_refused",
+          "[tracker]") {
+  const fs::path dir = fs::temp_directory_path() / ("skiskill_not_ok_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const fs::path good = dir / "diagnostics.csv", bad = dir / "bad.csv", none = dir / "none.csv";
+  std::ofstream(good) << "frame,t,status,message\n0,0,ok,x\n1,0.03,weak,y\n2,0.07,ok,\n"
+                      << "3,0.1,lost,z\n";
+  std::ofstream(bad) << "frame,t,status,message\n0,0,ok,x\n1,0.03,fine,y\n";
+  std::ofstream(none) << "frame,t,message\n0,0,x\n";
+  CHECK(CountFramesNotOk(good.string()) == 2);
+  CHECK_THROWS_WITH(CountFramesNotOk(bad.string()), Catch::Contains(bad.string()) &&
+                                                        Catch::Contains("line 3") &&
+                                                        Catch::Contains("'fine'"));
+  CHECK_THROWS_WITH(CountFramesNotOk(none.string()), Catch::Contains("no column status"));
+  fs::remove_all(dir);
+}
