@@ -6,7 +6,10 @@ and the neighbour orders stated at 0.9 or more that the truth orders the other w
 how many were not marked as resting on a weak track: a confidence that lied).
 
   ./build/skiskill sweep results/sensitivity/real_camera.yaml --out DIR
-  /usr/bin/python3 tools/real_camera_study.py DIR > table.md
+  /usr/bin/python3 tools/real_camera_study.py DIR [DIR...] [--figure PNG] > table.md
+
+With --figure, each skier's smoothness from pixels against the truth's, per draw, for every folder
+given: how far the real camera moves the scores, and in which direction.
 """
 import argparse
 import glob
@@ -18,19 +21,48 @@ from study_common import confident_wrong_orders
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
-    parser.add_argument('folder')
+    parser.add_argument('folders', nargs='+')
+    parser.add_argument('--figure', help='PNG to write (matplotlib)')
     args = parser.parse_args()
+    points = {}
+    for folder in args.folders:
+        print(f'\n{folder}:\n')
+        points[folder] = table(folder)
+    if args.figure:
+        import matplotlib
+        matplotlib.use('Agg')
+        import matplotlib.pyplot as plt
+        fig, ax = plt.subplots(figsize=(6, 6))
+        for (folder, pairs), marker in zip(points.items(), 'os^d'):
+            ax.plot([p[0] for p in pairs], [p[1] for p in pairs], marker, alpha=0.7,
+                    label=os.path.basename(os.path.normpath(folder)))
+        ax.plot([0, 1], [0, 1], color='grey', lw=0.8)
+        ax.set_xlabel('smoothness (eq. 11), from the truth')
+        ax.set_ylabel('smoothness (eq. 11), from pixels')
+        ax.set_xlim(0, 1.02)
+        ax.set_ylim(0, 1.02)
+        ax.legend(loc='upper left')
+        ax.set_title('Real camera: each skier, each draw (tracks reaching the end)')
+        fig.tight_layout()
+        os.makedirs(os.path.dirname(os.path.abspath(args.figure)), exist_ok=True)
+        fig.savefig(args.figure, dpi=90)
+
+
+def table(folder):
+    """Prints one folder's table; returns (true, tracked) smoothness of every tracked skier."""
+    points = []
     print('| hand-fit seed / noise seed | checked rankings right | tracks lost / weak | worst velocity '
           'corr. | mean joint RMSE, worst skier (deg) | pelvis RMSE, worst (cm) | smoothness error, '
           'worst (tracked − true) | wrong orders stated ≥ 0.9 (not marked weak) |')
     print('| --- | --- | --- | --- | --- | --- | --- | --- |')
-    for path in sorted(glob.glob(os.path.join(args.folder, 'cells', '*', 'cell.json'))):
+    for path in sorted(glob.glob(os.path.join(folder, 'cells', '*', 'cell.json'))):
         cell = json.load(open(path))
         seeds = '%d / %d' % (cell['values']['init_error_seed'], cell['values']['degrade_seed'])
         if cell.get('failed'):
             print(f'| {seeds} | failed: {cell.get("message", "?")} | | | | | | |')
             continue
         tracked = [s for s in cell['skiers'] if not s.get('lost')]
+        points += [(s['smoothness_truth'], s['smoothness_tracked']) for s in tracked]
         # Both ladders check smoothness and combined (their ladder.yaml).
         right = all(a['agrees'] and a['matches_truth'] for p, a in cell['agreement'].items()
                     if p in ('smoothness', 'combined'))
@@ -46,6 +78,7 @@ def main():
         print(f'| {seeds} | {"yes" if right and not lost else "no"} | {lost} / {weak} | '
               f'{worst_corr:.3f} | {joint:.1f} | {pelvis:.1f} | {smooth:+.3f} | '
               f'{wrong} ({unmarked}) |')
+    return points
 
 
 if __name__ == '__main__':
