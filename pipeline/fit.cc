@@ -201,6 +201,7 @@ nlohmann::ordered_json RefinementJson(const PoseRefinement& refinement) {
           ? nlohmann::ordered_json(after.hand_fit_error_rms_rad * 180 / M_PI)
           : nlohmann::ordered_json(nullptr);
   json["unchecked_likely_off"] = after.hand_fit_error_measured && after.status != TrackStatus::kOk;
+  json["hand_fit_unverified"] = after.hand_fit_unverified;
   return json;
 }
 

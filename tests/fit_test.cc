@@ -109,6 +109,10 @@ TEST_CASE("fit: headless refinement pulls a rough start onto the skier", "[fit]"
   CHECK_FALSE(named("trunk.tz"));
   CHECK(fit["refinement"]["silhouette_standard_error"]["trunk.tz"].get<double>() < 0.0333);
   CHECK(r.out.find("not determined by the silhouette") != std::string::npos);
+  // Whether anything vouches for the fit is said either way (a boolean), and on stdout when not.
+  REQUIRE(fit["refinement"]["hand_fit_unverified"].is_boolean());
+  CHECK((r.out.find("nothing vouches for this fit") != std::string::npos) ==
+        fit["refinement"]["hand_fit_unverified"].get<bool>());
 
   // No blob near the start (4 m off to the side): refused, nothing written.
   const ProcessResult far = RunSkiskill(

@@ -148,6 +148,11 @@ int RunFit(const FitRequest& request, std::ostream& log) {
           << " deg RMS, so the start was at least that far off: those it cannot check are likely "
              "off as far or further (fit.json: hand_fit_error_rms_deg)\n";
     }
+    if (refined.after.hand_fit_unverified) {
+      log << "the silhouette checks too few joint angles to tell how far off the start was: "
+             "nothing vouches for this fit; check it by eye with --serve (fit.json: "
+             "hand_fit_unverified)\n";
+    }
     log << "wrote " << SaveFit(request, start, refined.pose, &refined) << "\n";
     return 0;
   }

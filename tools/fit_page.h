@@ -192,6 +192,10 @@ document.getElementById("refine").addEventListener("click", async () => {
              ? ". The checked angles moved " + reply.hand_fit_error_rms_deg.toFixed(1) +
                    "\u00b0 RMS: the start was at least that far off, and the unchecked ones " +
                    "likely are too"
+             : "") +
+        (reply.hand_fit_unverified
+             ? ". The silhouette checks too few joint angles to tell how far off the start " +
+                   "was: check the fit by eye"
              : ""));
   } catch (e) { say(e.message, true); }
 });

@@ -701,6 +701,7 @@ DofVector Tracker::RefineToSilhouette(const cv::Mat& grey) {
 
 void Tracker::JudgeHandFit(const DofVector& moved, FrameSummary* summary) const {
   summary->hand_fit_error_measured = false;
+  summary->hand_fit_unverified = false;
   if (!summary->silhouette_se_measured) return;
   const std::vector<int>& undetermined = summary->undetermined_dofs;
   double sum = 0;
@@ -720,6 +721,7 @@ void Tracker::JudgeHandFit(const DofVector& moved, FrameSummary* summary) const 
   // that the robust scales leave nearly every DOF undetermined: one or two checked angles, barely
   // moved). Then nothing vouches for the hand fit, and the track must not read as checked: weak.
   if (!far_off && count < kMinCheckedAngles) {
+    summary->hand_fit_unverified = true;
     if (summary->status == TrackStatus::kOk) summary->status = TrackStatus::kWeak;
     summary->message += separator + "only " + std::to_string(count) +
                         " joint angle(s) checked by the silhouette: how far off the hand fit is "

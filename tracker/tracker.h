@@ -131,6 +131,9 @@ struct FrameSummary {
   // frame 0 is weak.
   bool hand_fit_error_measured = false;
   double hand_fit_error_rms_rad = 0;
+  // Refined, but the silhouette checked fewer than 3 joint angles and they barely moved: how far
+  // off the hand fit is cannot be told, and nothing vouches for it (frame 0 weak).
+  bool hand_fit_unverified = false;
   // The track was lost at this frame and re-acquired against its silhouette (status weak).
   bool reacquired = false;
   TrackStatus status = TrackStatus::kOk;
