@@ -614,21 +614,16 @@ EvaluationReport Evaluate(const std::vector<SkierMotion>& motions, const Evaluat
                                             [](const SkierScores& s) { return s.uncertainty; });
   for (size_t p = 0; p < kIntervalPresets.size() && all_uncertain; ++p) {
     const std::vector<std::string>& ranking = *FindRanking(report, kIntervalPresets[p]);
-    auto uncertainty_of = [&](const std::string& name) -> const ScoreUncertainty& {
-      const auto it = std::find(names.begin(), names.end(), name);
-      return *report.skiers[it - names.begin()].uncertainty;
+    auto skier_of = [&](const std::string& name) -> const SkierScores& {
+      return report.skiers[std::find(names.begin(), names.end(), name) - names.begin()];
     };
     std::vector<EvaluationReport::NeighbourOrder> orders;
     for (size_t i = 0; i + 1 < ranking.size(); ++i) {
       // The noise draws and each skier's model error (the interval's), so that an order the
       // intervals cannot tell apart is not stated as certain.
-      const ScoreUncertainty& better = uncertainty_of(ranking[i]);
-      const ScoreUncertainty& worse = uncertainty_of(ranking[i + 1]);
-      const bool weak =
-          report.skiers[std::find(names.begin(), names.end(), ranking[i]) - names.begin()]
-              .weak_track ||
-          report.skiers[std::find(names.begin(), names.end(), ranking[i + 1]) - names.begin()]
-              .weak_track;
+      const ScoreUncertainty& better = *skier_of(ranking[i]).uncertainty;
+      const ScoreUncertainty& worse = *skier_of(ranking[i + 1]).uncertainty;
+      const bool weak = skier_of(ranking[i]).weak_track || skier_of(ranking[i + 1]).weak_track;
       if (const auto probability =
               OrderProbability(better.reflected_draws[p], worse.reflected_draws[p],
                                better.model_error_sd[p], worse.model_error_sd[p]))

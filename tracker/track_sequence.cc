@@ -114,18 +114,24 @@ std::string DiagnosticsCsv(const std::vector<FrameSummary>& frames) {
   return out.str();
 }
 
+namespace {
+
+// One line of a diagnostics.csv, split at its commas (its messages have none: DiagnosticsCsv).
+std::vector<std::string> SplitCsvLine(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream stream(line);
+  std::string cell;
+  while (std::getline(stream, cell, ',')) cells.push_back(cell);
+  return cells;
+}
+
+}  // namespace
+
 Eigen::MatrixXd ReadStandardErrors(const std::string& path, int frames) {
   std::istringstream in(ReadFileOrThrow(path));
-  auto split = [](const std::string& line) {
-    std::vector<std::string> cells;
-    std::stringstream stream(line);
-    std::string cell;
-    while (std::getline(stream, cell, ',')) cells.push_back(cell);
-    return cells;
-  };
   std::string line;
   std::getline(in, line);
-  const std::vector<std::string> header = split(line);
+  const std::vector<std::string> header = SplitCsvLine(line);
   std::vector<size_t> columns;
   for (std::string_view name : kDofNames) {
     const auto it = std::find(header.begin(), header.end(), "se." + std::string(name));
@@ -137,7 +143,7 @@ Eigen::MatrixXd ReadStandardErrors(const std::string& path, int frames) {
     const std::string where = "line " + std::to_string(i + 2);
     if (!std::getline(in, line))
       throw InputError(path, where, "fewer rows than the " + std::to_string(frames) + " frames");
-    const std::vector<std::string> cells = split(line);
+    const std::vector<std::string> cells = SplitCsvLine(line);
     for (int d = 0; d < kNumDofs; ++d) {
       const size_t column = columns[d];
       char* end = nullptr;
@@ -157,28 +163,20 @@ int CountFramesNotOk(const std::string& path) {
   std::istringstream in(ReadFileOrThrow(path));
   std::string line;
   std::getline(in, line);
-  std::vector<std::string> header;
-  {
-    std::stringstream stream(line);
-    std::string cell;
-    while (std::getline(stream, cell, ',')) header.push_back(cell);
-  }
+  const std::vector<std::string> header = SplitCsvLine(line);
   const auto it = std::find(header.begin(), header.end(), "status");
   if (it == header.end()) throw InputError(path, "line 1", "no column status");
   const size_t column = it - header.begin();
-  int not_ok = 0, row = 1;
-  while (std::getline(in, line)) {
-    ++row;
+  int not_ok = 0;
+  for (int row = 2; std::getline(in, line); ++row) {
     if (line.empty()) continue;
-    std::stringstream stream(line);
-    std::string cell;
-    for (size_t c = 0; c <= column && std::getline(stream, cell, ','); ++c) {
-    }
-    if (cell != "ok" && cell != "weak" && cell != "lost") {
+    const std::vector<std::string> cells = SplitCsvLine(line);
+    const std::string status = column < cells.size() ? cells[column] : "";
+    if (status != "ok" && status != "weak" && status != "lost") {
       throw InputError(path, "line " + std::to_string(row),
-                       "status '" + cell + "' is not ok, weak or lost");
+                       "status '" + status + "' is not ok, weak or lost");
     }
-    not_ok += cell != "ok";
+    not_ok += status != "ok";
   }
   return not_ok;
 }
