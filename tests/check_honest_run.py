@@ -7,7 +7,8 @@ says where it may be wrong, whatever its ranking:
 - no track whose status is `ok` has a joint more than 10 deg off the truth for more than 10 frames
   (`tracking[].joints_off_10deg_over_10_frames`, report.json);
 - every neighbour order stated at 0.9 or more that the truth's scores order the other way is marked
-  `rests_on_weak_track` (its probability was not calibrated there);
+  `rests_on_weak_track` (its probability was not calibrated there), and `run`'s summary says that
+  each order stated as likely on a weak track may be wrong;
 - with exit 0, the checked rankings also equal the truth's (`matches_truth_ranking`).
 
 It prints whether the checked rankings came out right, which is measured, not required (under these
@@ -29,7 +30,9 @@ def truth_scores(report):
 def main():
     skiskill, ladder, out = sys.argv[1:4]
     shutil.rmtree(out, ignore_errors=True)
-    rc = subprocess.run([skiskill, 'run', ladder, '--out', out, '--no-figures', '--quiet']).returncode
+    run = subprocess.run([skiskill, 'run', ladder, '--out', out, '--no-figures'],
+                         stderr=subprocess.PIPE, text=True)
+    rc, said = run.returncode, run.stderr
     problems = []
     if rc not in (0, 1, 3):
         print(f'skiskill run {ladder} exited with {rc} (0, 1 or 3 expected)')
@@ -48,6 +51,14 @@ def main():
                 problems.append(f'{preset}: {order["better"]} before {order["worse"]} stated at '
                                 f'{order["probability"]:.2f} on tracks all ok, and the truth has '
                                 'them the other way')
+            # run's summary names an order stated as likely on a weak track, or says that they
+            # all are.
+            named = f'{preset}: {order["better"]} before {order["worse"]} ('
+            if (order['probability'] >= 0.9 and order['rests_on_weak_track'] and named not in said
+                    and 'every order rests on weak tracks' not in said):
+                problems.append(f'{preset}: {order["better"]} before {order["worse"]} stated at '
+                                f'{order["probability"]:.2f} on a weak track, and run\'s summary '
+                                'does not say it may be wrong')
     if rc == 0 and not report['matches_truth_ranking']:
         problems.append('exit 0, but the checked rankings differ from the truth\'s')
     right = rc == 0 and report['matches_truth_ranking']

@@ -77,19 +77,34 @@ std::function<int()> DefineRunCommand(CLI::App* app) {
                  " (tracking.frames_weak in report.json)";
     }
     // Neighbours whose order the tracking noise and model error leave in doubt, and those whose
-    // probability is not a calibrated one (a weak track).
+    // probability is not a calibrated one (a weak track). When every order rests on a weak track,
+    // one line says so instead of naming each.
+    bool all_weak = true, any_order = false;
+    for (const auto& [preset, orders] : report.tracked.order_probability) {
+      for (const EvaluationReport::NeighbourOrder& order : orders) {
+        all_weak = all_weak && order.rests_on_weak_track;
+        any_order = true;
+      }
+    }
     std::string doubtful;
     for (const auto& [preset, orders] : report.tracked.order_probability) {
       for (const EvaluationReport::NeighbourOrder& order : orders) {
         const bool weak = order.rests_on_weak_track;
-        if (order.probability >= kConfidentOrder && !weak) continue;
+        if (order.probability >= kConfidentOrder && (!weak || all_weak)) continue;
         char probability[16];
         std::snprintf(probability, sizeof probability, "%.2f", order.probability);
         doubtful += "\n    " + preset + ": " + order.better + " before " + order.worse + " (" +
                     probability +
-                    (weak ? "; on a weak track, where this probability is not calibrated" : "") +
+                    (weak && !all_weak ? "; on a weak track, where this probability is not "
+                                         "calibrated"
+                                       : "") +
                     ")";
       }
+    }
+    if (any_order && all_weak) {
+      summary +=
+          "\n  every order rests on weak tracks, where its probability is not calibrated: any of "
+          "them may be wrong, however likely it is stated (order_probability in report.json)";
     }
     if (!doubtful.empty()) {
       summary +=
