@@ -8,6 +8,9 @@ namespace skiskill {
 namespace {
 
 constexpr int kTrimRounds = 2;  // CompensateBrightness: trim-and-fit rounds
+// The pelvis's horizontal position: trunk.tx, then trunk.ty.
+constexpr int kTrunkX = 0;
+static_assert(kDofNames[kTrunkX] == "trunk.tx" && kDofNames[kTrunkX + 1] == "trunk.ty");
 
 // Huber's IRLS weight and cost at u = |r| / scale.
 double HuberWeight(double u, double k) { return u <= k ? 1.0 : k / u; }
@@ -192,8 +195,13 @@ void BuildNormalEquations(const std::vector<Row>& rows, const std::array<double,
 
 bool DampedStep(const DofMatrix& A, const DofVector& gradient, double lambda,
                 const std::array<bool, kNumDofs>& frozen, DofVector* step) {
-  DofMatrix damped = A;
-  damped.diagonal() += lambda * A.diagonal();
+  // Marquardt's scaling is diag(A), but for the pelvis's horizontal position, whose 2x2 block of
+  // A is its own scaling: diag(A) alone would damp trunk.tx and trunk.ty each by its own curvature,
+  // and those trade places as the world frame turns about its vertical, so the step would depend
+  // on which way the world's x axis was chosen. With the block, turning the world turns the step.
+  DofMatrix scaling = A.diagonal().asDiagonal();
+  scaling.block<2, 2>(kTrunkX, kTrunkX) = A.block<2, 2>(kTrunkX, kTrunkX);
+  DofMatrix damped = A + lambda * scaling;
   DofVector rhs = gradient;
   for (int d = 0; d < kNumDofs; ++d) {
     if (!frozen[d]) continue;

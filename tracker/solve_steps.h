@@ -88,9 +88,11 @@ void BuildNormalEquations(const std::vector<Row>& rows, const std::array<double,
                           const std::array<std::vector<int>, kNumParts>& part_dofs, double huber_k,
                           NormalEquations* equations);
 
-// The Levenberg-Marquardt step of (A + lambda diag(A)) step = -gradient, with the frozen DOFs
-// held at zero. False when the step is not finite (a singular or non-finite system): *step is
-// then unusable and the caller must not move.
+// The Levenberg-Marquardt step of (A + lambda D) step = -gradient, with the frozen DOFs held at
+// zero. D is Marquardt's diag(A), except that the pelvis's horizontal position (trunk.tx,
+// trunk.ty) is scaled by its whole 2x2 block of A, so that the step does not depend on which way
+// the world's horizontal axes point (it turns with them). False when the step is not finite (a
+// singular or non-finite system): *step is then unusable and the caller must not move.
 bool DampedStep(const DofMatrix& A, const DofVector& gradient, double lambda,
                 const std::array<bool, kNumDofs>& frozen, DofVector* step);
 

@@ -332,3 +332,30 @@ TEST_CASE("tracker/brightness_compensated_jacobian_equals_finite_differences",
     }
   }
 }
+
+TEST_CASE("tracker/damped_step_turns_with_the_world_about_its_vertical", "[tracker][solve]") {
+  // Turning the world frame by theta about its vertical turns the pelvis's horizontal position
+  // (trunk.tx, trunk.ty) by theta and adds theta to the heading, whose Jacobian column is
+  // unchanged: the normal equations become T A T^T and T g, and the step must become T step.
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0, 1);
+  Eigen::Matrix<double, 60, kNumDofs> M;
+  for (int i = 0; i < M.rows(); ++i)
+    for (int j = 0; j < M.cols(); ++j) M(i, j) = n(rng);
+  // Depth poorly determined beside the lateral position, as from a camera looking along x.
+  M.col(0) *= 0.02;
+  const DofMatrix A = M.transpose() * M + 1e-3 * DofMatrix::Identity();
+  DofVector gradient;
+  for (int d = 0; d < kNumDofs; ++d) gradient[d] = n(rng);
+  const double theta = 0.7;
+  DofMatrix turn = DofMatrix::Identity();
+  turn.block<2, 2>(0, 0) << std::cos(theta), -std::sin(theta), std::sin(theta), std::cos(theta);
+  const std::array<bool, kNumDofs> frozen{};
+  for (const double lambda : {1e-3, 1.0, 100.0}) {
+    INFO("lambda " << lambda);
+    DofVector step, turned_step;
+    REQUIRE(DampedStep(A, gradient, lambda, frozen, &step));
+    REQUIRE(DampedStep(turn * A * turn.transpose(), turn * gradient, lambda, frozen, &turned_step));
+    CHECK((turned_step - turn * step).cwiseAbs().maxCoeff() <= 1e-9 * step.cwiseAbs().maxCoeff());
+  }
+}

@@ -488,3 +488,50 @@ TEST_CASE("tracker/frames_not_ok_are_counted_from_diagnostics_csv_and_a_bad_stat
   CHECK_THROWS_WITH(CountFramesNotOk(none.string()), Catch::Contains("no column status"));
   fs::remove_all(dir);
 }
+
+TEST_CASE("tracker/a_track_does_not_depend_on_which_way_the_world_x_axis_points",
+          "[tracker][solve]") {
+  // The same frames, described in a world frame turned by theta about its vertical: camera.json
+  // and the first pose turned with it. The track must be the same track, turned.
+  const Short s = RenderShort("turned_world", 30);
+  const double theta = 0.5;  // radians; the default skier's heading stays within its limit
+  const Eigen::Isometry3d turned_from_world(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()));
+  const fs::path turned_dir = s.dir.string() + "_turned";
+  fs::remove_all(turned_dir);
+  fs::copy(s.dir, turned_dir, fs::copy_options::recursive);
+  Camera camera = ReadCameraJson((s.dir / "camera.json").string());
+  camera.cam_from_world = camera.cam_from_world * turned_from_world.inverse();
+  WriteFileAtomically(turned_dir / "camera.json", CameraToJson(camera));
+  auto turn_pose = [&](const DofVector& q) {
+    DofVector turned = q;
+    const Eigen::Vector3d position = turned_from_world * Eigen::Vector3d(q[0], q[1], q[2]);
+    for (int c = 0; c < 3; ++c) turned[c] = position[c];
+    turned[DofIndexOrDie("trunk.rz")] += theta;
+    return turned;
+  };
+
+  auto source = OpenFramesFolder(s.dir.string());
+  const TrackResult track =
+      TrackFrames(DefaultModelForTests(), source.get(), s.motion.initial_pose, TrackerOptions());
+  auto turned_source = OpenFramesFolder(turned_dir.string());
+  const TrackResult turned_track = TrackFrames(DefaultModelForTests(), turned_source.get(),
+                                               turn_pose(s.motion.initial_pose), TrackerOptions());
+  REQUIRE_FALSE(track.lost);
+  REQUIRE_FALSE(turned_track.lost);
+  REQUIRE(turned_track.raw.num_frames() == track.raw.num_frames());
+  double worst_rad = 0, worst_m = 0;
+  for (int f = 0; f < track.raw.num_frames(); ++f) {
+    const DofVector q = track.raw.values.row(f).transpose();
+    const DofVector turned = turned_track.raw.values.row(f).transpose();
+    const DofVector expected = turn_pose(q);
+    for (int d = 0; d < kNumDofs; ++d) {
+      double& worst = IsTranslationDof(d) ? worst_m : worst_rad;
+      worst = std::max(worst, std::abs(turned[d] - expected[d]));
+    }
+  }
+  // Measured: 1.7e-5 rad and 1.1e-5 m (the renderer's rounding); with diag(A) damping of
+  // trunk.tx and trunk.ty, 4.0e-3 rad and 1.6 cm.
+  CHECK(worst_rad <= 2e-4);
+  CHECK(worst_m <= 2e-4);
+  fs::remove_all(turned_dir);
+}
