@@ -57,12 +57,36 @@ def track_one(skiskill, frames, out, pose):
     truth = load(os.path.join(frames, 'truth.csv'))
     track = load(os.path.join(out, 'track', 'track.csv'))
     n = len(track['t'])
-    off = [name for name in pose if name not in TRANSLATIONS and
-           (np.degrees(np.abs(track[name] - truth[name][:n])) > 10).sum() > 10]
-    return {'statuses': [r['status'] for r in rows],
+    joints = [name for name in pose if name not in TRANSLATIONS]
+    off = [name for name in joints
+           if (np.degrees(np.abs(track[name] - truth[name][:n])) > 10).sum() > 10]
+    # The refined first pose's error (track_raw.csv's frame 0) and the whole track's, per joint
+    # RMS over every rotation, in degrees.
+    raw = load(os.path.join(out, 'track', 'track_raw.csv'))
+    fit_deg = math.degrees(math.sqrt(np.mean([(pose[j] - truth[j][0]) ** 2 for j in joints])))
+    start_deg = math.degrees(math.sqrt(np.mean([(raw[j][0] - truth[j][0]) ** 2 for j in joints])))
+    track_deg = math.degrees(math.sqrt(np.mean([np.mean((track[j] - truth[j][:n]) ** 2)
+                                                for j in joints])))
+    # The same split by what frame 0 says the silhouette determines ('±' marks an undetermined
+    # DOF), and the pelvis across the line of sight (ty, tz) and along it (tx), in cm.
+    undetermined = set(re.findall(r'([a-z_]+\.(?:r[xyz]|t[xyz])) ±', rows[0]['message']))
+    def rms_deg(names, value):
+        return (math.degrees(math.sqrt(np.mean([(value(j) - truth[j][0]) ** 2 for j in names])))
+                if names else float('nan'))
+    split = {}
+    for label, names in (('determined', [j for j in joints if j not in undetermined]),
+                         ('undetermined', [j for j in joints if j in undetermined])):
+        split[label] = (rms_deg(names, lambda j: pose[j]), rms_deg(names, lambda j: raw[j][0]))
+    split['across_cm'] = tuple(100 * math.hypot(q['trunk.ty'] - truth['trunk.ty'][0],
+                                                q['trunk.tz'] - truth['trunk.tz'][0])
+                               for q in (pose, {k: raw[k][0] for k in TRANSLATIONS}))
+    split['depth_cm'] = (100 * abs(pose['trunk.tx'] - truth['trunk.tx'][0]),
+                         100 * abs(raw['trunk.tx'][0] - truth['trunk.tx'][0]))
+    return {'split': split,
+            'statuses': [r['status'] for r in rows],
             'reacquired': sum('re-acquired:' in r['message'] for r in rows),
             'estimate_deg': float(found.group(1)) if found else None,
-            'off': off}
+            'off': off, 'fit_deg': fit_deg, 'start_deg': start_deg, 'track_deg': track_deg}
 
 
 def main():
@@ -76,7 +100,7 @@ def main():
     folder, names = args.skiers.split(':')
     sigmas = [float(s) for s in args.sigmas.split(',')]
     seeds = [int(s) for s in args.seeds.split(',')]
-    table = []
+    table, splits = [], []
     for name in names.split(','):
         frames = os.path.join(args.out, 'frames', name)
         if not os.path.exists(os.path.join(frames, 'truth.csv')):
@@ -101,22 +125,40 @@ def main():
                 r['hidden'] = r['all_ok'] and bool(r['off'])
                 counts = {s: st.count(s) for s in sorted(set(st))}
                 print('sigma %4.1f seed %d %-12s frame 0 %-4s moved %-5s %s re-acquired %d; '
+                      'joint error RMS: hand fit %.1f deg, refined %.1f deg, track %.1f deg; '
                       'joints > 10 deg off > 10 frames: %d%s' % (
                           sigma, seed, name, st[0], r['estimate_deg'], counts, r['reacquired'],
-                          len(r['off']), '  HIDDEN' if r['hidden'] else ''), flush=True)
+                          r['fit_deg'], r['start_deg'], r['track_deg'], len(r['off']),
+                          '  HIDDEN' if r['hidden'] else ''), flush=True)
                 rows.append(r)
         done = [r for r in rows if 'refused' not in r]
+        splits.append((sigma, {key: tuple(np.nanmean([r['split'][key][i] for r in done])
+                                          for i in (0, 1)) for key in done[0]['split']}
+                       if done else None))
         estimates = [r['estimate_deg'] for r in done if r['estimate_deg'] is not None]
         table.append((sigma, len(rows), len(rows) - len(done), sum(r['lost'] for r in done),
                       sum(r['reacquired'] > 0 for r in done), sum(r['statuses'][0] == 'weak' for r in done),
                       sum(bool(r['off']) for r in done), sum(r['hidden'] for r in done),
-                      '%.1f-%.1f' % (min(estimates), max(estimates)) if estimates else '-'))
+                      '%.1f-%.1f' % (min(estimates), max(estimates)) if estimates else '-',
+                      np.mean([r['fit_deg'] for r in done]) if done else float('nan'),
+                      np.mean([r['start_deg'] for r in done]) if done else float('nan'),
+                      np.mean([r['track_deg'] for r in done]) if done else float('nan')))
     print('\n| hand-fit error sigma (deg) | tracks | refused | lost | re-acquired | frame 0 weak '
           '(hand fit off) | a joint > 10 deg off > 10 frames | of them all "ok" (hidden) | '
-          'refinement moved the checked angles (deg RMS) |')
-    print('| --- | --- | --- | --- | --- | --- | --- | --- | --- |')
+          'refinement moved the checked angles (deg RMS) | joint error, deg RMS (mean): hand fit '
+          '| refined start | track |')
+    print('| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |')
     for row in table:
-        print('| %g | %d | %d | %d | %d | %d | %d | %d | %s |' % row)
+        print('| %g | %d | %d | %d | %d | %d | %d | %d | %s | %.2f | %.2f | %.2f |' % row)
+    print('\nWhere the refinement moved the first pose: error against the truth, hand fit -> refined '
+          '(mean over the tracks):\n')
+    print('| hand-fit error sigma (deg) | joints the silhouette determines (deg RMS) | joints it does '
+          'not (deg RMS) | pelvis across the line of sight (cm) | pelvis depth (cm) |')
+    print('| --- | --- | --- | --- | --- |')
+    for sigma, split in splits:
+        if split:
+            print('| %g | %s |' % (sigma, ' | '.join('%.2f -> %.2f' % split[key] for key in (
+                'determined', 'undetermined', 'across_cm', 'depth_cm'))))
 
 
 if __name__ == '__main__':
