@@ -219,9 +219,12 @@ Json RunCell(const Sweep& sweep, const SweepCell& cell, const fs::path& cell_dir
     // scores order the two skiers the same way: a wrong order stated as likely, on tracks that
     // were all "ok", is a confidence that lied (tools/realism_study.py counts them).
     Json orders = Json::object();
-    for (const auto& [preset, pairs] : report.tracked.order_probability) {
+    for (const auto& preset_orders : report.tracked.order_probability) {
+      // Named, not a structured binding: the lambda below uses the preset, and clang 14 does not
+      // let a lambda capture a structured binding.
+      const std::string& preset = preset_orders.first;
       Json list = Json::array();
-      for (const EvaluationReport::NeighbourOrder& order : pairs) {
+      for (const EvaluationReport::NeighbourOrder& order : preset_orders.second) {
         const auto truth_score = [&](const std::string& name) {
           for (const SkierScores& s : report.truth.skiers) {
             if (s.name == name) return PresetScore(s, preset);
