@@ -621,9 +621,11 @@ EvaluationReport Evaluate(const std::vector<SkierMotion>& motions, const Evaluat
     for (size_t i = 0; i + 1 < ranking.size(); ++i) {
       // The noise draws and each skier's model error (the interval's), so that an order the
       // intervals cannot tell apart is not stated as certain.
-      const ScoreUncertainty& better = *skier_of(ranking[i]).uncertainty;
-      const ScoreUncertainty& worse = *skier_of(ranking[i + 1]).uncertainty;
-      const bool weak = skier_of(ranking[i]).weak_track || skier_of(ranking[i + 1]).weak_track;
+      const SkierScores& better_skier = skier_of(ranking[i]);
+      const SkierScores& worse_skier = skier_of(ranking[i + 1]);
+      const ScoreUncertainty& better = *better_skier.uncertainty;
+      const ScoreUncertainty& worse = *worse_skier.uncertainty;
+      const bool weak = better_skier.weak_track || worse_skier.weak_track;
       if (const auto probability =
               OrderProbability(better.reflected_draws[p], worse.reflected_draws[p],
                                better.model_error_sd[p], worse.model_error_sd[p]))

@@ -60,19 +60,19 @@ def track_one(skiskill, frames, out, pose):
     joints = [name for name in pose if name not in TRANSLATIONS]
     off = [name for name in joints
            if (np.degrees(np.abs(track[name] - truth[name][:n])) > 10).sum() > 10]
-    # The refined first pose's error (track_raw.csv's frame 0) and the whole track's, per joint
-    # RMS over every rotation, in degrees.
+    # The first pose's error, as hand-fitted and as refined (track_raw.csv's frame 0), and the
+    # whole track's, per joint RMS over every rotation, in degrees.
     raw = load(os.path.join(out, 'track', 'track_raw.csv'))
-    fit_deg = math.degrees(math.sqrt(np.mean([(pose[j] - truth[j][0]) ** 2 for j in joints])))
-    start_deg = math.degrees(math.sqrt(np.mean([(raw[j][0] - truth[j][0]) ** 2 for j in joints])))
+    def rms_deg(names, value):
+        return (math.degrees(math.sqrt(np.mean([(value(j) - truth[j][0]) ** 2 for j in names])))
+                if names else float('nan'))
+    fit_deg = rms_deg(joints, lambda j: pose[j])
+    start_deg = rms_deg(joints, lambda j: raw[j][0])
     track_deg = math.degrees(math.sqrt(np.mean([np.mean((track[j] - truth[j][:n]) ** 2)
                                                 for j in joints])))
     # The same split by what frame 0 says the silhouette determines ('±' marks an undetermined
     # DOF), and the pelvis across the line of sight (ty, tz) and along it (tx), in cm.
     undetermined = set(re.findall(r'([a-z_]+\.(?:r[xyz]|t[xyz])) ±', rows[0]['message']))
-    def rms_deg(names, value):
-        return (math.degrees(math.sqrt(np.mean([(value(j) - truth[j][0]) ** 2 for j in names])))
-                if names else float('nan'))
     split = {}
     for label, names in (('determined', [j for j in joints if j not in undetermined]),
                          ('undetermined', [j for j in joints if j in undetermined])):
