@@ -22,14 +22,19 @@ asan_unit='^(common|body|render|scenarios|evaluator|tracker|cli|bad_input|camera
 # Reduced end-to-end set: two scenario files rendered by the program, and the sweep test case that
 # runs a cell end to end.
 asan_e2e='^scenario_file: (paper/expert_a|knobs/smoothness/jerk4) '
-# Left out: the plain-suit ladder (4 skiers rendered and tracked, 100 s under ASan); the other
-# cli:run cases run the same pipeline, and what it adds (run's summary) is string formatting.
-asan_skip='^cli:run names the neighbours whose order may be wrong'
+# Left out, to keep CI within its time: two cli:run cases that render and track a whole ladder
+# (a plain-suit one of 4 skiers, 100 s under ASan; a two-skier one run twice, 88 s). The other
+# cli:run cases run the same pipeline under ASan (a lost skier's path among them), and what the
+# two add (run's summary, its exit status) is string formatting, tested in the main job.
+asan_skip='^cli:run (names the neighbours whose order may be wrong|exits 0 for a ladder that only ranks)'
 
 asan() {
   header "sanitizer job: AddressSanitizer + UndefinedBehaviorSanitizer (build-asan)"
   local start=$SECONDS
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSKISKILL_SANITIZE=address,undefined
+  # -g1: line tables for the reports (file:line in every frame), and 1.6 x less to compile than
+  # -g (tracker.cc: 52 s against 84 s under ASan); the tests run as fast (the same -O2).
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" \
+        -DSKISKILL_SANITIZE=address,undefined
   # Only what the selection below runs (not the pipeline/ tests): less to build.
   cmake --build build-asan -j2 --target skiskill test_common test_body test_render test_scenarios \
     test_evaluator test_tracker test_cli test_bad_input test_camera_cli test_fit

@@ -1,13 +1,12 @@
 #include "common/trajectory.h"
 
-#include <unistd.h>
-
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 
 #include "common/error.h"
+#include "tests/temp_folder.h"
 
 namespace fs = std::filesystem;
 using namespace skiskill;
@@ -32,13 +31,8 @@ std::string Row(double t, int fields = kNumDofs, const std::string& value = "0.5
 }
 
 // A fresh folder for one test (named after it, and the process: tests run in parallel).
-fs::path FreshDir(const std::string& test) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("skiskill_" + test + "_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+// In the test process's own folder (tests/temp_folder.h), removed when the process exits.
+fs::path FreshDir(const std::string& test) { return FreshTestDir(test); }
 
 std::string WriteTemp(const fs::path& dir, const std::string& text) {
   const fs::path path = dir / "trajectory.csv";

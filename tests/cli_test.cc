@@ -1,7 +1,5 @@
 // The CLI end to end: exit statuses, messages that name the file, whole-or-nothing output, and the
 // evaluator on the scenario library's ground truth.
-#include <unistd.h>
-
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdlib>
@@ -16,6 +14,7 @@
 #include "pipeline/evaluate.h"
 #include "pipeline/ladder.h"
 #include "tests/skiskill_process.h"
+#include "tests/temp_folder.h"
 
 namespace fs = std::filesystem;
 using namespace skiskill;
@@ -24,11 +23,8 @@ namespace {
 
 // This process's own scratch folder: ctest runs test cases as parallel processes, so every one
 // writes under a name no other can have.
-fs::path ScratchRoot() {
-  static const fs::path dir =
-      fs::temp_directory_path() / ("skiskill_cli_" + std::to_string(getpid()));
-  return dir;
-}
+// The test process's own folder (tests/temp_folder.h), removed when the process exits.
+fs::path ScratchRoot() { return TestTemp() / "cli"; }
 
 // Runs the skiskill binary with `arguments` (a shell fragment) in the test's working folder.
 ProcessResult Skiskill(const std::string& arguments, const std::string& environment = "") {

@@ -1,7 +1,5 @@
 #include "tracker/tracker.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
@@ -12,6 +10,7 @@
 #include "common/files.h"
 #include "render/sequence.h"
 #include "scenarios/generator.h"
+#include "tests/temp_folder.h"
 #include "tests/test_support.h"
 #include "tracker/frame_source.h"
 #include "tracker/track_sequence.h"
@@ -30,11 +29,8 @@ struct Short {
 Short RenderShort(const std::string& name, int frames) {
   Scenario scenario = DefaultScenario();
   scenario.duration_s = (frames - 1) / scenario.fps;
-  // Named after the test and the process: tests run in parallel, from several checkouts.
-  Short s{fs::temp_directory_path() / ("skiskill_tracker_" + name + "_" + std::to_string(getpid())),
-          Generate(scenario, DefaultModelForTests())};
-  fs::remove_all(s.dir);
-  fs::create_directories(s.dir);
+  // In the test process's own folder (tests/temp_folder.h), removed when the process exits.
+  Short s{FreshTestDir("tracker_" + name), Generate(scenario, DefaultModelForTests())};
   Camera camera = DefaultCamera();
   camera.fps = scenario.fps;
   RenderSequence(DefaultModelForTests(), camera, RenderOptions(), s.motion.position, {},
@@ -284,8 +280,7 @@ TEST_CASE("tracker/standard_errors_read_back_from_diagnostics_csv", "[tracker]")
     frames[i].message = i == 1 ? "a message, with a comma" : "";
     for (int d = 0; d < kNumDofs; ++d) frames[i].standard_error[d] = 0.001 * (i + 1) + 1e-5 * d;
   }
-  const fs::path file =
-      fs::temp_directory_path() / ("skiskill_se_" + std::to_string(getpid()) + ".csv");
+  const fs::path file = FreshTestDir("standard_errors") / "diagnostics.csv";
   WriteFileAtomically(file, DiagnosticsCsv(frames));
   const Eigen::MatrixXd read = ReadStandardErrors(file.string(), 3);
   CHECK((read - StandardErrors(frames, 3)).cwiseAbs().maxCoeff() < 1e-10);
@@ -474,8 +469,7 @@ TEST_CASE("tracker/a_refined_hand_fit_that_too_few_angles_check_is_weak", "[trac
 
 TEST_CASE("tracker/frames_not_ok_are_counted_from_diagnostics_csv_and_a_bad_status_is_refused",
           "[tracker]") {
-  const fs::path dir = fs::temp_directory_path() / ("skiskill_not_ok_" + std::to_string(getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = FreshTestDir("frames_not_ok");
   const fs::path good = dir / "diagnostics.csv", bad = dir / "bad.csv", none = dir / "none.csv";
   std::ofstream(good) << "frame,t,status,message\n0,0,ok,x\n1,0.03,weak,y\n2,0.07,ok,\n"
                       << "3,0.1,lost,z\n";
