@@ -345,3 +345,27 @@ TEST_CASE("run names the neighbours whose order may be wrong, and a wrong one is
   CHECK(wrong >= 1);
   CHECK(r.status == 3);  // the ranking disagreed with the expected order
 }
+
+TEST_CASE("track says when the suit is too plain to track and makes frame 0 weak", "[cli]") {
+  // Expert A for half a second in a plain suit (texture contrast 5 grey): on it the knees drift
+  // with every frame "ok" (docs/tracker.md, "A suit too plain to track").
+  std::string text =
+      ReadFileOrThrow(fs::path(SKISKILL_SOURCE_DIR) / "scenarios/paper" / "expert_a.yaml");
+  const std::string duration = "duration_s: 2.9";
+  REQUIRE(text.find(duration) != std::string::npos);
+  text.replace(text.find(duration), duration.size(), "duration_s: 0.5");
+  const std::string scenario =
+      Write("plain_suit/expert_a.yaml", text + "\nrender: {texture: {contrast_grey: 5}}\n");
+  const fs::path frames = Scratch("plain_suit_frames"), track = Scratch("plain_suit_track");
+  const ProcessResult rendered =
+      Skiskill("render " + scenario + " --out " + frames.string() + " --quiet");
+  INFO(rendered.err);
+  REQUIRE(rendered.status == 0);
+  const ProcessResult r = Skiskill("track " + frames.string() + " --init " +
+                                   (frames / "init.csv").string() + " --out " + track.string());
+  INFO(r.err);
+  CHECK(r.status == 0);  // weak, not lost: the track is written, and says what it is worth
+  CHECK_THAT(r.err, Catch::Contains("the suit is too plain (its texture 4."));
+  const std::string diagnostics = ReadFileOrThrow(track / "diagnostics.csv");
+  CHECK_THAT(diagnostics, Catch::Contains("\n0,0,weak,"));
+}

@@ -1,6 +1,7 @@
 #include "tools/commands.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -342,6 +343,14 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
           "not determined by frame 0's silhouette (± its standard error), so no check can see an "
           "error of the first pose in them (diagnostics.csv, frame 0):" +
           UndeterminedDofsText(result.frames.front()));
+    }
+    if (!result.frames.empty() && result.frames.front().texture_plain) {
+      const double tenths = std::round(10 * result.frames.front().texture_std_grey);
+      progress.Message("the suit is too plain (its texture " +
+                       std::to_string(static_cast<int>(tenths) / 10) + "." +
+                       std::to_string(static_cast<int>(tenths) % 10) +
+                       " grey SD at frame 0): what the silhouette does not determine may drift "
+                       "with every frame ok, so frame 0 is weak (docs/tracker.md)");
     }
     return 0;
   };

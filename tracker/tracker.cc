@@ -16,6 +16,7 @@ namespace {
 
 constexpr int kMaxLevels = 7;
 constexpr double kDepthToleranceM = 0.02;  // an anchor is visible where the render's depth agrees
+constexpr int kMinTextureAnchors = 40;  // a part with fewer anchors does not enter the texture SD
 constexpr size_t kNoiseFloorFrames = 5;    // first frames whose residual sets the noise floor
 constexpr double kFirstStepPriorScale =
     0.01;  // on the pelvis translation, first step (no velocity yet)
@@ -132,6 +133,7 @@ bool TrackerOptions::Check(std::string* why) const {
   if (!(cost_tolerance >= 0 && cost_tolerance <= 1))
     return *why = "cost_tolerance must be in [0, 1]", false;
   if (!(anchor_weight >= 0)) return *why = "anchor_weight must be >= 0", false;
+  if (!(plain_texture_std_grey >= 0)) return *why = "plain_texture_std_grey must be >= 0", false;
   if (!(lost_residual_grey > 0)) return *why = "lost_residual_grey must be positive", false;
   if (!(lost_residual_factor > 1)) return *why = "lost_residual_factor must exceed 1", false;
   if (min_points < 10) return *why = "min_points must be >= 10", false;
@@ -739,6 +741,34 @@ void Tracker::JudgeHandFit(const DofVector& moved, FrameSummary* summary) const 
   summary->message += ": those it cannot check are likely off as far or further; set them by eye";
 }
 
+void Tracker::JudgeTexture(FrameSummary* summary) const {
+  std::array<double, kNumParts> n{}, sum{}, square_sum{};
+  for (const SurfacePoint& point : anchors_) {
+    const double grey = point.template_grey[0];
+    n[point.part] += 1;
+    sum[point.part] += grey;
+    square_sum[point.part] += grey * grey;
+  }
+  std::vector<double> part_std;
+  for (int part = 0; part < kNumParts; ++part) {
+    if (n[part] < kMinTextureAnchors) continue;
+    const double mean = sum[part] / n[part];
+    part_std.push_back(std::sqrt(std::max(0.0, square_sum[part] / n[part] - mean * mean)));
+  }
+  summary->texture_measured = !part_std.empty();
+  summary->texture_plain = false;
+  if (!summary->texture_measured) return;
+  summary->texture_std_grey = Median(&part_std);
+  if (!(summary->texture_std_grey < options_.plain_texture_std_grey)) return;
+  summary->texture_plain = true;
+  if (summary->status == TrackStatus::kOk) summary->status = TrackStatus::kWeak;
+  summary->message += (summary->message.empty() ? "" : "; ") +
+                      std::string("the suit is too plain to track unseen motion (texture ") +
+                      OneDecimal(summary->texture_std_grey, "grey") + " SD, below " +
+                      OneDecimal(options_.plain_texture_std_grey, "grey") +
+                      "): what the silhouette does not determine may drift with every frame ok";
+}
+
 void Tracker::Reacquire(const cv::Mat& grey, FrameSummary* summary) {
   if (!background_ || reacquisitions_ >= options_.max_reacquisitions || visibility_->empty) return;
   ++reacquisitions_;
@@ -865,6 +895,7 @@ FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_p
   }
   anchors_ = frame_points_;
   SelectVisibleAnchors(*visibility_);
+  JudgeTexture(&summary);
   summary.frame = 0;
   summary.t_s = 0;
   summary.points_used = static_cast<int>(frame_points_.size());

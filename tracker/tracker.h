@@ -69,6 +69,13 @@ struct TrackerOptions {
   // out where the DOF is determined. docs/tracker.md has the measurement.
   double undetermined_se_rad = 0.0582;  // rad (10/3 deg)
   double undetermined_se_m = 0.0333;    // m (10/3 cm)
+  // A suit plainer than this makes frame 0 weak: the median over the parts of the standard
+  // deviation of their first-frame templates, grey levels (FrameSummary::texture_std_grey). On
+  // the paper ladder from a perfect first pose, suits measured at 4 grey (texture contrast 5) drift
+  // in the knees by up to 39 deg and at 8 grey (contrast 10) rank wrong, with every frame "ok" and
+  // standard errors of 0.1 deg; at 15 grey and above (contrast 12, 20, and 40 with lighting,
+  // noise, JPEG or a smaller image) they track within 2 deg. docs/tracker.md. 0: never.
+  double plain_texture_std_grey = 10;
   // Region term: weight of each outline point's foreground-probability residual (target one half,
   // in probability x 255, robustly scaled like the brightness rows) beside a brightness row's
   // weight of 1. 0: the silhouette only judges, it does not pull.
@@ -134,6 +141,13 @@ struct FrameSummary {
   // Refined, but the silhouette checked fewer than 3 joint angles and they barely moved: how far
   // off the hand fit is cannot be told, and nothing vouches for it (frame 0 weak).
   bool hand_fit_unverified = false;
+  // Frame 0: the suit's texture, the median over the parts (with at least 40 anchors) of the
+  // standard deviation of their first-frame templates at level 0, grey levels; below
+  // TrackerOptions::plain_texture_std_grey the suit is too plain to hold the DOFs the silhouette
+  // does not determine, and frame 0 is weak.
+  bool texture_measured = false;
+  double texture_std_grey = 0;
+  bool texture_plain = false;
   // The track was lost at this frame and re-acquired against its silhouette (status weak).
   bool reacquired = false;
   TrackStatus status = TrackStatus::kOk;
@@ -234,6 +248,8 @@ class Tracker {
   // Fills summary's hand_fit_error_* from `moved` (refined minus hand fit) and its
   // undetermined_dofs; a hand fit off by more than undetermined_se_rad there makes it weak.
   void JudgeHandFit(const DofVector& moved, FrameSummary* summary) const;
+  // FrameSummary's texture fields from the anchors (frame 0); weak when the suit is plain.
+  void JudgeTexture(FrameSummary* summary) const;
   // The background model's part in `window` (an image rectangle; needs background_).
   BackgroundModel BackgroundIn(const cv::Rect& window) const;
   // Fills summary's silhouette agreement at the current visibility against grey's foreground.

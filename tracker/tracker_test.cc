@@ -26,14 +26,15 @@ struct Short {
   GeneratedMotion motion;
 };
 
-Short RenderShort(const std::string& name, int frames) {
+Short RenderShort(const std::string& name, int frames,
+                  const RenderOptions& render_options = RenderOptions()) {
   Scenario scenario = DefaultScenario();
   scenario.duration_s = (frames - 1) / scenario.fps;
   // In the test process's own folder (tests/temp_folder.h), removed when the process exits.
   Short s{FreshTestDir("tracker_" + name), Generate(scenario, DefaultModelForTests())};
   Camera camera = DefaultCamera();
   camera.fps = scenario.fps;
-  RenderSequence(DefaultModelForTests(), camera, RenderOptions(), s.motion.position, {},
+  RenderSequence(DefaultModelForTests(), camera, render_options, s.motion.position, {},
                  SequenceOptions(), {}, s.dir);
   return s;
 }
@@ -528,4 +529,50 @@ TEST_CASE("tracker/a_track_does_not_depend_on_which_way_the_world_x_axis_points"
   CHECK(worst_rad <= 2e-4);
   CHECK(worst_m <= 2e-4);
   fs::remove_all(turned_dir);
+}
+
+TEST_CASE("tracker/a_suit_too_plain_to_hold_the_unseen_dofs_makes_frame_0_weak", "[tracker]") {
+  // The default skier's suit (texture SD 40 grey) and the same skier in a plain one (5 grey), from
+  // the true first pose. The texture is measured on the first-frame templates, whatever the
+  // background: TrackerOptions::plain_texture_std_grey (10) sits between the plain suits that
+  // drift unseen (4 and 8 grey measured at contrast 5 and 10) and those that hold (12 and more).
+  RenderOptions plain;
+  plain.body_texture.contrast_grey = 5;
+  for (const bool is_plain : {false, true}) {
+    INFO("plain: " << is_plain);
+    const Short s = RenderShort(is_plain ? "plain_suit" : "textured_suit", 12,
+                                is_plain ? plain : RenderOptions());
+    auto source = OpenFramesFolder(s.dir.string());
+    const TrackResult result =
+        TrackFrames(DefaultModelForTests(), source.get(), s.motion.initial_pose, TrackerOptions());
+    REQUIRE_FALSE(result.lost);
+    const FrameSummary& first = result.frames[0];
+    INFO(first.message);
+    REQUIRE(first.texture_measured);
+    CHECK(first.texture_plain == is_plain);
+    if (is_plain) {
+      CHECK(first.texture_std_grey < 6);  // the suit's 5 grey, a little less after rendering
+      CHECK(first.status == TrackStatus::kWeak);
+      CHECK(first.message.find("the suit is too plain") != std::string::npos);
+    } else {
+      CHECK(first.texture_std_grey > 20);
+      CHECK(first.status == TrackStatus::kOk);
+    }
+    // Only frame 0 says so: the later frames are judged as before.
+    CHECK(result.frames[1].message.find("too plain") == std::string::npos);
+  }
+  // Turned off, the plain suit's frame 0 is judged as before.
+  TrackerOptions never;
+  never.plain_texture_std_grey = 0;
+  const Short s = RenderShort("plain_suit_unjudged", 12, plain);
+  auto source = OpenFramesFolder(s.dir.string());
+  const TrackResult result =
+      TrackFrames(DefaultModelForTests(), source.get(), s.motion.initial_pose, never);
+  REQUIRE_FALSE(result.lost);
+  CHECK_FALSE(result.frames[0].texture_plain);
+  CHECK(result.frames[0].status == TrackStatus::kOk);
+  std::string why;
+  never.plain_texture_std_grey = -1;
+  CHECK_FALSE(never.Check(&why));
+  CHECK(why.find("plain_texture_std_grey") != std::string::npos);
 }
