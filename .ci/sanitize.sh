@@ -31,9 +31,11 @@ asan_skip='^cli:run (names the neighbours whose order may be wrong|exits 0 for a
 asan() {
   header "sanitizer job: AddressSanitizer + UndefinedBehaviorSanitizer (build-asan)"
   local start=$SECONDS
-  # -g1: line tables for the reports (file:line in every frame), and 1.6 x less to compile than
-  # -g (tracker.cc: 52 s against 84 s under ASan); the tests run as fast (the same -O2).
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" \
+  # -O1 -g1: line tables for the reports (file:line in every frame), and less to compile: under
+  # ASan tracker.cc took 84 s at -O2 -g, 52 s at -O2 -g1, 30 s at -O1 -g1; the build went from
+  # 964 s (-O2 -g) to 803 s (-O2 -g1). The tests run 9-42 % slower at -O1 than at -O2 (two
+  # tracker tests: 33.5 -> 36.7 s, 38.6 -> 54.9 s), less than the build saves.
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
         -DSKISKILL_SANITIZE=address,undefined
   # Only what the selection below runs (not the pipeline/ tests): less to build.
   cmake --build build-asan -j2 --target skiskill test_common test_body test_render test_scenarios \

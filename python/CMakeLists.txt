@@ -1,6 +1,10 @@
 # The Python module `skiskill` (docs/python.md): python/skiskill/__init__.py beside the C++ half,
 # _skiskill, built into ${PROJECT_BINARY_DIR}/python/skiskill/ (PYTHONPATH=build/python imports
 # it from the build tree) and installed into SKISKILL_PYTHON_INSTALL_DIR.
+# No link-time optimisation (pybind11 turns it on unless this is defined): the module is a thin
+# binding over the static libraries, which are not LTO objects, and its LTO link ran serially
+# (4 LTRANS jobs) in every build.
+set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 pybind11_add_module(skiskill_python MODULE skiskill_module.cc)
 set_target_properties(skiskill_python PROPERTIES
   OUTPUT_NAME _skiskill
