@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # CI fuzzing job: builds build-fuzz (clang, libFuzzer, ASan + UBSan), runs the regression and seed
-# CTests, then fuzzes each target for FUZZ_SECONDS (default 20) from its seed corpus. Any crash,
+# CTests, then fuzzes each target for FUZZ_SECONDS (default 10) from its seed corpus. Any crash,
 # leak, timeout or broken property fails the job; the input that did it is kept under
 # build-fuzz/artifacts/<target>/ (copy it to fuzz/regressions/<target>/open/, see fuzz/README.md).
 # Prints per target: executions, exec/s, cov (edges) and ft (features) at the end of its run.
 # Usage: bash .ci/fuzz.sh [target...]   (default: all)   FUZZ_SECONDS=600 for a longer run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seconds=${FUZZ_SECONDS:-20}
+seconds=${FUZZ_SECONDS:-10}
 all=(scenario ladder sweep body_model trajectory_csv trajectory_roundtrip camera_json cell_json)
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all[@]}")

@@ -22,11 +22,15 @@ asan_unit='^(common|body|render|scenarios|evaluator|tracker|cli|bad_input|camera
 # Reduced end-to-end set: two scenario files rendered by the program, and the sweep test case that
 # runs a cell end to end.
 asan_e2e='^scenario_file: (paper/expert_a|knobs/smoothness/jerk4) '
-# Left out, to keep CI within its time: two cli:run cases that render and track a whole ladder
-# (a plain-suit one of 4 skiers, 100 s under ASan; a two-skier one run twice, 88 s). The other
-# cli:run cases run the same pipeline under ASan (a lost skier's path among them), and what the
-# two add (run's summary, its exit status) is string formatting, tested in the main job.
-asan_skip='^cli:run (names the neighbours whose order may be wrong|exits 0 for a ladder that only ranks)'
+# Left out, to keep CI within its time (each still runs in the main job):
+# - two cli:run cases that render and track a whole ladder (a plain-suit one of 4 skiers, 100 s
+#   under ASan; a two-skier one run twice, 88 s). The lost-skier cli:run case runs the same
+#   pipeline under ASan, and what the two add (run's summary, its exit status) is string
+#   formatting;
+# - bad_input (89 s: every subcommand on malformed files): the readers it reaches are fuzzed
+#   under ASan + UBSan by .ci/fuzz.sh, and their unit tests run here;
+# - cli:evaluate's command-line-order case (32 s): the evaluator's unit tests run here.
+asan_skip='^(cli:run (names the neighbours whose order may be wrong|exits 0 for a ladder that only ranks)|bad_input:|cli:evaluate takes skiers in command-line order)'
 
 asan() {
   header "sanitizer job: AddressSanitizer + UndefinedBehaviorSanitizer (build-asan)"
