@@ -1,7 +1,6 @@
 #include "tools/commands.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -345,10 +344,9 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
           UndeterminedDofsText(result.frames.front()));
     }
     if (!result.frames.empty() && result.frames.front().texture_plain) {
-      const double tenths = std::round(10 * result.frames.front().texture_std_grey);
-      progress.Message("the suit is too plain (its texture " +
-                       std::to_string(static_cast<int>(tenths) / 10) + "." +
-                       std::to_string(static_cast<int>(tenths) % 10) +
+      char texture[32];
+      std::snprintf(texture, sizeof texture, "%.1f", result.frames.front().texture_std_grey);
+      progress.Message("the suit is too plain (its texture " + std::string(texture) +
                        " grey SD at frame 0): what the silhouette does not determine may drift "
                        "with every frame ok, so frame 0 is weak (docs/tracker.md)");
     }
