@@ -200,8 +200,13 @@ nlohmann::ordered_json RefinementJson(const PoseRefinement& refinement) {
       after.hand_fit_error_measured
           ? nlohmann::ordered_json(after.hand_fit_error_rms_rad * 180 / M_PI)
           : nlohmann::ordered_json(nullptr);
-  json["unchecked_likely_off"] = after.hand_fit_error_measured && after.status != TrackStatus::kOk;
+  json["unchecked_likely_off"] = after.hand_fit_far_off;
   json["hand_fit_unverified"] = after.hand_fit_unverified;
+  // The suit's texture at the refined pose (Tracker's JudgeTexture): too plain, and `track`
+  // makes frame 0 weak.
+  json["texture_std_grey"] = after.texture_measured ? nlohmann::ordered_json(after.texture_std_grey)
+                                                    : nlohmann::ordered_json(nullptr);
+  json["texture_plain"] = after.texture_plain;
   return json;
 }
 

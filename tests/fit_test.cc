@@ -20,11 +20,14 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// A frames folder rendered from a scenario of `duration_s` (its truth beside it).
-fs::path RenderClip(const std::string& name, double duration_s, int seed) {
+// A frames folder rendered from a scenario of `duration_s` (its truth beside it); `extra` is more
+// of the scenario's YAML.
+fs::path RenderClip(const std::string& name, double duration_s, int seed,
+                    const std::string& extra = "") {
   const fs::path root = FreshTestDir(name);
-  WriteTestFile(root / "clip.yaml", "name: " + name + "\nduration_s: " + std::to_string(duration_s) +
-                                        "\nfps: 30\nseed: " + std::to_string(seed) + "\n");
+  WriteTestFile(root / "clip.yaml", "name: " + name +
+                                        "\nduration_s: " + std::to_string(duration_s) +
+                                        "\nfps: 30\nseed: " + std::to_string(seed) + "\n" + extra);
   const ProcessResult r = RunSkiskill("render clip.yaml --out clip --quiet", root);
   INFO(r.err);
   REQUIRE(r.status == 0);
@@ -131,6 +134,38 @@ TEST_CASE("fit: headless refinement pulls a rough start onto the skier", "[fit]"
   CHECK(short_clip.err.find("too few for a background") != std::string::npos);
   CHECK(short_clip.err.find("--no-refine") != std::string::npos);
   CHECK_FALSE(fs::exists(dir / "short"));
+}
+
+TEST_CASE("fit: a suit too plain to track is said at fit time, and fit.json says so", "[fit]") {
+  // Texture contrast 5 grey: the suit measures about 4 grey SD, under the tracker's 10, and
+  // `track` would make frame 0 weak (docs/tracker.md, "A suit too plain to track"). The coach
+  // learns it when fitting, not after tracking.
+  const fs::path plain =
+      RenderClip("fit_plain_clip", 1.0, 6, "render: {texture: {contrast_grey: 5}}\n");
+  const fs::path dir = FreshTestDir("fit_plain");
+  const ProcessResult r = RunSkiskill(
+      "fit '" + plain.string() + "' --out fitted --init '" + (plain / "init.csv").string() + "'",
+      dir);
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);  // a fit is written: the pose may be right, the track is what is doubtful
+  CHECK(r.out.find("the suit is too plain to track (its texture 4.") != std::string::npos);
+  std::ifstream in(dir / "fitted" / "fit.json");
+  const nlohmann::json fit = nlohmann::json::parse(in);
+  CHECK(fit["refinement"]["texture_plain"].get<bool>());
+  CHECK(fit["refinement"]["texture_std_grey"].get<double>() == Approx(4.2).margin(1.0));
+
+  // The default suit (contrast 40, about 33 grey SD) is not plain: nothing said.
+  const fs::path textured = FreshTestDir("fit_textured");
+  const ProcessResult ok = RunSkiskill("fit '" + LongClip().string() + "' --out fitted --init '" +
+                                           (LongClip() / "init.csv").string() + "'",
+                                       textured);
+  INFO(ok.out << ok.err);
+  REQUIRE(ok.status == 0);
+  CHECK(ok.out.find("too plain") == std::string::npos);
+  std::ifstream in_ok(textured / "fitted" / "fit.json");
+  const nlohmann::json fit_ok = nlohmann::json::parse(in_ok);
+  CHECK_FALSE(fit_ok["refinement"]["texture_plain"].get<bool>());
+  CHECK(fit_ok["refinement"]["texture_std_grey"].get<double>() > 20);
 }
 
 TEST_CASE("fit: the rough pose stands on the snow, facing its heading", "[fit]") {

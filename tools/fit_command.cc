@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <condition_variable>
+#include <cstdio>
 #include <deque>
 #include <functional>
 #include <future>
@@ -142,7 +143,7 @@ int RunFit(const FitRequest& request, std::ostream& log) {
              "--serve where the clip shows them):"
           << UndeterminedDofsText(refined.after) << "\n";
     }
-    if (refined.after.hand_fit_error_measured && refined.after.status != TrackStatus::kOk) {
+    if (refined.after.hand_fit_far_off) {
       log << "the refinement moved the joint angles the silhouette checks by "
           << refined.after.hand_fit_error_rms_rad * 180 / M_PI
           << " deg RMS, so the start was at least that far off: those it cannot check are likely "
@@ -152,6 +153,14 @@ int RunFit(const FitRequest& request, std::ostream& log) {
       log << "the silhouette checks too few joint angles to tell how far off the start was: "
              "nothing vouches for this fit; check it by eye with --serve (fit.json: "
              "hand_fit_unverified)\n";
+    }
+    if (refined.after.texture_plain) {
+      char texture[32];
+      std::snprintf(texture, sizeof texture, "%.1f", refined.after.texture_std_grey);
+      log << "the suit is too plain to track (its texture " << texture << " grey SD, under "
+          << TrackerOptions().plain_texture_std_grey
+          << "): what the silhouette does not determine may drift with every frame ok, so `track` "
+             "will make frame 0 weak (fit.json: texture_plain; docs/tracker.md)\n";
     }
     log << "wrote " << SaveFit(request, start, refined.pose, &refined) << "\n";
     return 0;

@@ -196,6 +196,11 @@ document.getElementById("refine").addEventListener("click", async () => {
         (reply.hand_fit_unverified
              ? ". The silhouette checks too few joint angles to tell how far off the start " +
                    "was: check the fit by eye"
+             : "") +
+        (reply.texture_plain
+             ? ". The suit is too plain to track (texture " + reply.texture_std_grey.toFixed(1) +
+                   " grey SD): what the silhouette does not determine may drift, and the " +
+                   "track will be weak"
              : ""));
   } catch (e) { say(e.message, true); }
 });

@@ -737,6 +737,7 @@ void Tracker::JudgeHandFit(const DofVector& moved, FrameSummary* summary) const 
                       OneDecimal(rms * 180 / M_PI, "deg") +
                       " RMS (at most the hand fit's error there: its prior holds it back)";
   if (!far_off) return;
+  summary->hand_fit_far_off = true;
   if (summary->status == TrackStatus::kOk) summary->status = TrackStatus::kWeak;
   summary->message += ": those it cannot check are likely off as far or further; set them by eye";
 }
@@ -839,6 +840,13 @@ PoseRefinement Tracker::RefinePose(const cv::Mat& grey, const DofVector& pose) {
   if (const std::unique_ptr<Pyramid> region = RegionPyramid(grey, /*measure_only=*/true)) {
     MeasureSilhouetteInformation(*region, &result.after);
     JudgeHandFit(refinement_, &result.after);
+  }
+  // The suit's texture as Initialize will judge it from this pose: a fit is the first place a
+  // plain suit can be told.
+  if (!visibility_->empty) {
+    CollectPoints(*visibility_, *current_, &frame_points_);
+    anchors_ = frame_points_;
+    JudgeTexture(&result.after);
   }
   result.pose = pose_;
   result.moved = refinement_;

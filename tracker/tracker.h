@@ -138,11 +138,15 @@ struct FrameSummary {
   // frame 0 is weak.
   bool hand_fit_error_measured = false;
   double hand_fit_error_rms_rad = 0;
+  // hand_fit_error_rms_rad above undetermined_se_rad, with DOFs the silhouette cannot check: those
+  // are likely off as far or further (frame 0 weak).
+  bool hand_fit_far_off = false;
   // Refined, but the silhouette checked fewer than 3 joint angles and they barely moved: how far
   // off the hand fit is cannot be told, and nothing vouches for it (frame 0 weak).
   bool hand_fit_unverified = false;
-  // Frame 0: the suit's texture, the median over the parts (with at least 40 anchors) of the
-  // standard deviation of their first-frame templates at level 0, grey levels; below
+  // Frame 0 (and RefinePose's refined pose): the suit's texture, the median over the parts (with
+  // at least 40 anchors) of the standard deviation of their first-frame templates at level 0,
+  // grey levels; below
   // TrackerOptions::plain_texture_std_grey the suit is too plain to hold the DOFs the silhouette
   // does not determine, and frame 0 is weak.
   bool texture_measured = false;
