@@ -742,9 +742,9 @@ void Tracker::JudgeHandFit(const DofVector& moved, FrameSummary* summary) const 
   summary->message += ": those it cannot check are likely off as far or further; set them by eye";
 }
 
-void Tracker::JudgeTexture(FrameSummary* summary) const {
+void Tracker::JudgeTexture(const std::vector<SurfacePoint>& points, FrameSummary* summary) const {
   std::array<double, kNumParts> n{}, sum{}, square_sum{};
-  for (const SurfacePoint& point : anchors_) {
+  for (const SurfacePoint& point : points) {
     const double grey = point.template_grey[0];
     n[point.part] += 1;
     sum[point.part] += grey;
@@ -845,8 +845,7 @@ PoseRefinement Tracker::RefinePose(const cv::Mat& grey, const DofVector& pose) {
   // plain suit can be told.
   if (!visibility_->empty) {
     CollectPoints(*visibility_, *current_, &frame_points_);
-    anchors_ = frame_points_;
-    JudgeTexture(&result.after);
+    JudgeTexture(frame_points_, &result.after);
   }
   result.pose = pose_;
   result.moved = refinement_;
@@ -903,7 +902,7 @@ FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_p
   }
   anchors_ = frame_points_;
   SelectVisibleAnchors(*visibility_);
-  JudgeTexture(&summary);
+  JudgeTexture(anchors_, &summary);
   summary.frame = 0;
   summary.t_s = 0;
   summary.points_used = static_cast<int>(frame_points_.size());

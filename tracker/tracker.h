@@ -146,9 +146,8 @@ struct FrameSummary {
   bool hand_fit_unverified = false;
   // Frame 0 (and RefinePose's refined pose): the suit's texture, the median over the parts (with
   // at least 40 anchors) of the standard deviation of their first-frame templates at level 0,
-  // grey levels; below
-  // TrackerOptions::plain_texture_std_grey the suit is too plain to hold the DOFs the silhouette
-  // does not determine, and frame 0 is weak.
+  // grey levels; below TrackerOptions::plain_texture_std_grey the suit is too plain to hold the
+  // DOFs the silhouette does not determine, and frame 0 is weak.
   bool texture_measured = false;
   double texture_std_grey = 0;
   bool texture_plain = false;
@@ -252,8 +251,9 @@ class Tracker {
   // Fills summary's hand_fit_error_* from `moved` (refined minus hand fit) and its
   // undetermined_dofs; a hand fit off by more than undetermined_se_rad there makes it weak.
   void JudgeHandFit(const DofVector& moved, FrameSummary* summary) const;
-  // FrameSummary's texture fields from the anchors (frame 0); weak when the suit is plain.
-  void JudgeTexture(FrameSummary* summary) const;
+  // FrameSummary's texture fields from a pose's surface points (frame 0's anchors, or the
+  // refined pose's points); weak when the suit is plain.
+  void JudgeTexture(const std::vector<SurfacePoint>& points, FrameSummary* summary) const;
   // The background model's part in `window` (an image rectangle; needs background_).
   BackgroundModel BackgroundIn(const cv::Rect& window) const;
   // Fills summary's silhouette agreement at the current visibility against grey's foreground.
