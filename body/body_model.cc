@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 
 #include "common/data_dir.h"
 #include "common/error.h"
@@ -199,6 +200,15 @@ void PointJacobian(const BodyModel& model, const BodyData& data, int part,
       jacobian->col(d) = data.axis_in_world[d].cross(point_in_world - data.origin_in_world[d]);
     }
   }
+}
+
+double LowestSurfaceHeight(const BodyModel& model, const BodyData& data) {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int part = 0; part < kNumParts; ++part) {
+    for (const Eigen::Vector3f& v : model.meshes[part].positions_in_part)
+      lowest = std::min(lowest, (data.world_from_part[part] * v.cast<double>()).z());
+  }
+  return lowest;
 }
 
 int FirstDofOutsideLimits(const BodyModel& model, const DofVector& q, double tolerance) {

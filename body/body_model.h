@@ -79,6 +79,10 @@ void ForwardKinematics(const BodyModel& model, const DofVector& q, BodyData* dat
 void PointJacobian(const BodyModel& model, const BodyData& data, int part,
                    const Eigen::Vector3d& point_in_world, PointJacobianMatrix* jacobian);
 
+// The lowest z in W of any mesh vertex at the pose last given to ForwardKinematics (metres): how
+// far the body reaches above (positive) or below (negative) the snow plane z = 0.
+double LowestSurfaceHeight(const BodyModel& model, const BodyData& data);
+
 // Index of a part name in kPartNames, or -1.
 int PartIndex(std::string_view name);
 

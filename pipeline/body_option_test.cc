@@ -5,6 +5,7 @@
 #include "common/data_dir.h"
 #include "common/error.h"
 #include "common/files.h"
+#include "common/trajectory.h"
 #include "pipeline/ladder.h"
 #include "pipeline/run.h"
 #include "pipeline/sweep.h"
@@ -135,9 +136,21 @@ TEST_CASE("a ladder runs skiers of two sizes, each rendered and tracked with its
     CHECK(run.accuracy.min_evaluated_correlation > 0.9);
   }
   const fs::path skiers = dir / "out/skiers";
-  // One motion, two bodies: the same truth, different pixels.
-  CHECK(ReadFileOrThrow(skiers / "average/truth.csv") ==
-        ReadFileOrThrow(skiers / "long/truth.csv"));
+  // One motion, two bodies: the same truth but for the lift that puts each on the snow (thighs 4 cm
+  // longer, bent: the pelvis up to 4 cm higher), and different pixels.
+  const Trajectory average = ReadTrajectoryCsv((skiers / "average/truth.csv").string());
+  const Trajectory long_legs = ReadTrajectoryCsv((skiers / "long/truth.csv").string());
+  REQUIRE(average.values.rows() == long_legs.values.rows());
+  const int tz = DofIndexOrDie("trunk.tz");
+  const Eigen::VectorXd lift_difference = long_legs.values.col(tz) - average.values.col(tz);
+  CHECK(lift_difference.mean() > 0.025);
+  CHECK(lift_difference.mean() < 0.04 + 1e-9);
+  CHECK(lift_difference.maxCoeff() - lift_difference.minCoeff() < 1e-6);  // one constant
+  for (int d = 0; d < kNumDofs; ++d) {
+    if (d == tz) continue;
+    INFO(kDofNames[d]);
+    CHECK((long_legs.values.col(d) - average.values.col(d)).cwiseAbs().maxCoeff() == 0);
+  }
   CHECK(ReadFileOrThrow(skiers / "average/frames_folder/frames/000000.png") !=
         ReadFileOrThrow(skiers / "long/frames_folder/frames/000000.png"));
 }

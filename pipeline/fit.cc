@@ -142,14 +142,9 @@ DofVector RoughPose(const BodyModel& model, double x_m, double y_m, double headi
   q[5] = heading_rad;
   BodyData data;
   ForwardKinematics(model, q, &data);
-  double lowest = 0;
-  for (int part = 0; part < kNumParts; ++part) {
-    for (const Eigen::Vector3f& v : model.meshes[part].positions_in_part)
-      lowest = std::min(lowest, (data.world_from_part[part] * v.cast<double>()).z());
-  }
   q[0] = x_m;
   q[1] = y_m;
-  q[2] = -lowest;  // the lowest point of the standing model on the snow
+  q[2] = -LowestSurfaceHeight(model, data);  // the lowest point of the standing model on the snow
   return ClampToLimits(model, q);
 }
 

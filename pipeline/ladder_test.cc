@@ -79,8 +79,9 @@ TEST_CASE("pipeline/ladder_tracker_block_reaches_the_tracker_and_a_sweep_factor_
   const nlohmann::json report = nlohmann::json::parse(ReadFileOrThrow(dir / "refined/report.json"));
   CHECK(report["tracker"]["refine_hand_fit"] == true);
   CHECK(report["tracker"]["brightness"] == false);
-  // The refinement judged the hand fit in frame 0's message; without it there is no such word.
-  CHECK_THAT(FrameZeroMessage(dir / "refined/skiers/smooth"), Catch::Contains("refinement"));
+  // Frame 0's message says what the refinement moved; without it there is no such line.
+  CHECK_THAT(FrameZeroMessage(dir / "refined/skiers/smooth"),
+             Catch::Contains("refined against the silhouette"));
 
   request.out_dir = (dir / "overridden").string();
   request.adjust_tracker = [](TrackerOptions* tracker) {
@@ -91,5 +92,5 @@ TEST_CASE("pipeline/ladder_tracker_block_reaches_the_tracker_and_a_sweep_factor_
   CHECK_FALSE(overridden.hand_fit_refined);
   CHECK(overridden.brightness);
   CHECK_THAT(FrameZeroMessage(dir / "overridden/skiers/smooth"),
-             !Catch::Contains("refinement") && Catch::Contains("hand-fitted pose"));
+             !Catch::Contains("refine") && Catch::Contains("hand-fitted pose"));
 }

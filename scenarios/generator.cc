@@ -1,6 +1,8 @@
 #include "scenarios/generator.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -198,19 +200,36 @@ GeneratedMotion Generate(const Scenario& scenario, const BodyModel& model) {
     const double t = i / fps;
     DofVector q, q_dot;
     motion.Evaluate(t, &q, &q_dot);
+    out.position.t_s[i] = out.velocity.t_s[i] = t;
+    out.position.values.row(i) = q.transpose();
+    out.velocity.values.row(i) = q_dot.transpose();
+  }
+  // On the snow: trunk.tz is the scenario's without regard to the legs, so lift (or lower) the
+  // whole clip by one constant that puts its lowest surface point over all frames on z = 0. A
+  // constant changes no velocity, so no score.
+  if (n > 0) {
+    BodyData data;
+    double lowest = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+      ForwardKinematics(model, out.position.values.row(i).transpose(), &data);
+      lowest = std::min(lowest, LowestSurfaceHeight(model, data));
+    }
+    out.position.values.col(DofIndexOrDie("trunk.tz")).array() -= lowest;
+    out.ground_lift_m = -lowest;
+  }
+  for (int i = 0; i < n; ++i) {
+    const DofVector q = out.position.values.row(i).transpose();
     const int outside = FirstDofOutsideLimits(model, q);
     if (outside >= 0) {
       std::ostringstream message;
       message << kDofNames[outside] << " = " << q[outside]
               << " is outside the body model's limits [" << model.limits[outside].lower << ", "
               << model.limits[outside].upper << "]; reduce that DOF's mean, harmonics or noise";
-      throw InputError(scenario.path.empty() ? scenario.name : scenario.path,
-                       "frame " + std::to_string(i) + " (t = " + std::to_string(t) + " s)",
-                       message.str());
+      throw InputError(
+          scenario.path.empty() ? scenario.name : scenario.path,
+          "frame " + std::to_string(i) + " (t = " + std::to_string(out.position.t_s[i]) + " s)",
+          message.str());
     }
-    out.position.t_s[i] = out.velocity.t_s[i] = t;
-    out.position.values.row(i) = q.transpose();
-    out.velocity.values.row(i) = q_dot.transpose();
   }
   // The tracker's first pose: the truth, off by the scenario's init_error.
   DofVector initial = out.position.values.row(0).transpose();

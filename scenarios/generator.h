@@ -15,6 +15,9 @@ struct GeneratedMotion {
   Trajectory velocity;  // velocity.csv: m/s, rad/s
   DofVector
       initial_pose;  // the first pose with the scenario's init_error: what the tracker is handed
+  // Metres added to every frame's trunk.tz so that the clip's lowest surface point (a boot) just
+  // touches the snow plane z = 0: the skier stands on the snow, not in it.
+  double ground_lift_m = 0;
 };
 
 // A scenario's motion as a function of time (seconds).
@@ -42,9 +45,10 @@ class MotionModel {
   std::vector<HesitationWindow> windows_;
 };
 
-// Generates every frame of a scenario (t = i / EffectiveFps()) and checks each pose against the
-// body model's joint limits: a scenario that would exceed them throws InputError naming the file,
-// the frame and the DOF (never a silent clamp). The initial pose is clamped into the limits.
+// Generates every frame of a scenario (t = i / EffectiveFps()), lifts the clip onto the snow
+// (ground_lift_m) and checks each pose against the body model's joint limits: a scenario that would
+// exceed them throws InputError naming the file, the frame and the DOF (never a silent clamp). The
+// initial pose is clamped into the limits.
 GeneratedMotion Generate(const Scenario& scenario, const BodyModel& model);
 
 }  // namespace skiskill

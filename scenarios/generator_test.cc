@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 #include <complex>
+#include <limits>
 #include <opencv2/core.hpp>
 
 #include "common/error.h"
@@ -113,6 +114,39 @@ TEST_CASE("a scenario that exceeds a joint limit is an error, not a clamp", "[sc
     INFO(e.what());
     CHECK(std::string(e.what()).find("l_lower_leg.ry") != std::string::npos);
     CHECK(e.file() == "too_straight.yaml");
+  }
+}
+
+TEST_CASE(
+    "the skier stands on the snow: the clip's lowest point touches z = 0, no velocity changes",
+    "[scenarios]") {
+  const BodyModel& model = DefaultModelForTests();
+  for (const Scenario& s : {DefaultScenario(), Busy()}) {
+    const GeneratedMotion motion = Generate(s, model);
+    // The scenario's trunk.tz (0.78 m mean) leaves the boots 5-10 cm in the snow: lifted out.
+    CHECK(motion.ground_lift_m > 0.02);
+    CHECK(motion.ground_lift_m < 0.2);
+    BodyData data;
+    double lowest = std::numeric_limits<double>::infinity(), highest_lowest = -lowest;
+    for (int i = 0; i < motion.position.values.rows(); ++i) {
+      ForwardKinematics(model, motion.position.values.row(i).transpose(), &data);
+      const double frame_lowest = LowestSurfaceHeight(model, data);
+      lowest = std::min(lowest, frame_lowest);
+      highest_lowest = std::max(highest_lowest, frame_lowest);
+    }
+    CHECK(lowest == Approx(0).margin(1e-9));  // touches, at the deepest frame
+    // The lift is one constant, so the lowest point still moves with the scenario's own trunk.tz
+    // and knees (the busy skier's by 6.9 cm), but never far above the snow.
+    CHECK(highest_lowest < 0.08);
+    // The lift is one constant: the motion's own trunk.tz plus it, and the same velocities.
+    const MotionModel motion_model(s);
+    for (int i : {0, 17, static_cast<int>(motion.position.values.rows()) - 1}) {
+      DofVector q, q_dot;
+      motion_model.Evaluate(motion.position.t_s[i], &q, &q_dot);
+      q[DofIndexOrDie("trunk.tz")] += motion.ground_lift_m;
+      CHECK((motion.position.values.row(i).transpose() - q).norm() < 1e-12);
+      CHECK((motion.velocity.values.row(i).transpose() - q_dot).norm() == 0);
+    }
   }
 }
 

@@ -311,15 +311,18 @@ TEST_CASE("a sweep cell that makes a scenario invalid fails naming the key, and 
 
 TEST_CASE("run names the neighbours whose order may be wrong, and a wrong one is among them",
           "[cli]") {
-  // The paper ladder in a plain suit (texture contrast 10 grey): today the combined ranking from
-  // pixels swaps the intermediate and the beginner (results/sensitivity/realism). Whatever the
-  // tracker gets wrong, a wrong neighbour order must not be stated as near-certain.
+  // The paper ladder small (320 x 240) in a plain suit (texture contrast 5 grey): today the
+  // combined ranking from pixels puts the intermediate before expert B (the plain suit at 640 x 480
+  // alone ranks right since the synthetic skiers stand on the snow). Whatever the tracker gets
+  // wrong, a wrong neighbour order must not be stated as near-certain, unless the run says that the
+  // order rests on weak tracks, whose probabilities are not calibrated.
   std::string skiers;
   for (const char* name : {"expert_a", "expert_b", "intermediate", "beginner"}) {
     const std::string text = ReadFileOrThrow(fs::path(SKISKILL_SOURCE_DIR) / "scenarios/paper" /
                                              (std::string(name) + ".yaml"));
-    Write(std::string("plain/") + name + ".yaml",
-          text + "\nrender: {texture: {contrast_grey: 10}}\n");
+    Write(
+        std::string("plain/") + name + ".yaml",
+        text + "\nrender: {width: 320, height: 240, focal_px: 800, texture: {contrast_grey: 5}}\n");
     skiers += "  - {name: " + std::string(name) + ", scenario: " + name + ".yaml}\n";
   }
   const std::string ladder =
@@ -337,9 +340,16 @@ TEST_CASE("run names the neighbours whose order may be wrong, and a wrong one is
     if (better < worse) continue;  // right in the truth
     ++wrong;
     INFO(order.dump());
-    CHECK(order["probability"].get<double>() < 0.9);
-    CHECK(r.err.find("combined: " + order["better"].get<std::string>() + " before " +
-                     order["worse"].get<std::string>()) != std::string::npos);
+    const std::string named = "combined: " + order["better"].get<std::string>() + " before " +
+                              order["worse"].get<std::string>();
+    if (order["probability"].get<double>() < 0.9) {
+      CHECK(r.err.find(named) != std::string::npos);  // listed among those that may be wrong
+    } else {
+      // Stated as likely: only on weak tracks, and the run says that any such order may be wrong.
+      CHECK(order["rests_on_weak_track"].get<bool>());
+      CHECK(r.err.find("every order rests on weak tracks, where its probability is not "
+                       "calibrated: any of them may be wrong") != std::string::npos);
+    }
   }
   // The condition ranks wrong today; if the tracker learns to rank it right, pick a harder one.
   CHECK(wrong >= 1);

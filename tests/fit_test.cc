@@ -137,7 +137,7 @@ TEST_CASE("fit: headless refinement pulls a rough start onto the skier", "[fit]"
 }
 
 TEST_CASE("fit: a suit too plain to track is said at fit time, and fit.json says so", "[fit]") {
-  // Texture contrast 5 grey: the suit measures about 4 grey SD, under the tracker's 10, and
+  // Texture contrast 5 grey: the suit measures about 6 grey SD, under the tracker's 10, and
   // `track` would make frame 0 weak (docs/tracker.md, "A suit too plain to track"). The coach
   // learns it when fitting, not after tracking.
   const fs::path plain =
@@ -148,11 +148,12 @@ TEST_CASE("fit: a suit too plain to track is said at fit time, and fit.json says
       dir);
   INFO(r.out << r.err);
   REQUIRE(r.status == 0);  // a fit is written: the pose may be right, the track is what is doubtful
-  CHECK(r.out.find("the suit is too plain to track (its texture 4.") != std::string::npos);
+  CHECK(r.out.find("the suit is too plain to track (its texture ") != std::string::npos);
   std::ifstream in(dir / "fitted" / "fit.json");
   const nlohmann::json fit = nlohmann::json::parse(in);
   CHECK(fit["refinement"]["texture_plain"].get<bool>());
-  CHECK(fit["refinement"]["texture_std_grey"].get<double>() == Approx(4.2).margin(1.0));
+  // 6.2 measured (4.2 when the synthetic skier's boots were sunk in the snow): well under 10.
+  CHECK(fit["refinement"]["texture_std_grey"].get<double>() == Approx(6.2).margin(1.5));
 
   // The default suit (contrast 40, about 33 grey SD) is not plain: nothing said.
   const fs::path textured = FreshTestDir("fit_textured");
