@@ -26,23 +26,23 @@ struct UncertaintyOptions {
   // smoothness, combined), added in quadrature to each side of the noise's interval. Measured on
   // the tuning set only (the smoothness knob ladder, 30 fps, committed seeds): the RMS error of
   // the de-biased score against the truth's (results/score_intervals). Zeros: the noise alone.
-  std::array<double, 3> model_error_sd = {0.015, 0.023, 0.020};
+  std::array<double, 3> model_error_sd = {0.0138, 0.0244, 0.0204};
   // ... and at least this x the size of the de-biasing correction, |paper's score − de-biased
   // score| (unitless, kIntervalPresets order): the model error's standard deviation is
   // max(model_error_sd, model_error_per_correction x correction). Measured on the same tuning set:
   // sqrt(Σ error² / Σ correction²) over its 5 skier-runs. The correction is what the track knows
   // of its own error's size: it is largest where the error above the 3rd harmonic is (60 fps, the
   // smoothest skiers). Zeros: the constant alone.
-  std::array<double, 3> model_error_per_correction = {5.008, 0.396, 0.461};
+  std::array<double, 3> model_error_per_correction = {6.514, 0.510, 0.575};
   // The share of held-out skier-runs whose truth's score each interval covered, measured with
-  // these defaults (level, noise_gate, model error; the tracker's se_scale 1.3 and fixed
+  // these defaults (level, noise_gate, model error; the tracker's se_scale 1.09 and fixed
   // smoother) on 70 noise-free synthetic skier-runs at 15, 30 and 60 fps (results/
   // score_intervals), kIntervalPresets order, in [0, 1]: reported beside each interval so that
   // none is read as covering `level` of the time when it does not. nullopt: not measured (the
   // evaluator reports null when its own settings are not these; callers reset it for theirs).
-  std::optional<std::array<double, 3>> measured_coverage = {{0.943, 0.843, 0.857}};
+  std::optional<std::array<double, 3>> measured_coverage = {{0.957, 0.871, 0.900}};
   // The same for the noise draws' interval alone (without the model error): far from `level`.
-  std::optional<std::array<double, 3>> noise_only_measured_coverage = {{0.386, 0.100, 0.086}};
+  std::optional<std::array<double, 3>> noise_only_measured_coverage = {{0.543, 0.157, 0.143}};
 
   // Whether level, noise_gate, model_error_sd and model_error_per_correction are the defaults the
   // coverages were measured at.

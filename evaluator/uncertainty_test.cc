@@ -228,10 +228,10 @@ TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluato
   const nlohmann::ordered_json& intervals = json["skiers"][0]["intervals"];
   CHECK_FALSE(intervals.contains("level"));
   CHECK(intervals["nominal_level"].get<double>() == 0.95);
-  const std::array<double, 3> with_model = {0.943, 0.843, 0.857},
-                              noise_only = {0.386, 0.100, 0.086};
-  const std::array<double, 3> floor_sd = {0.015, 0.023, 0.020},
-                              per_correction = {5.008, 0.396, 0.461};
+  const std::array<double, 3> with_model = {0.957, 0.871, 0.900},
+                              noise_only = {0.543, 0.157, 0.143};
+  const std::array<double, 3> floor_sd = {0.0138, 0.0244, 0.0204},
+                              per_correction = {6.514, 0.510, 0.575};
   for (size_t p = 0; p < kIntervalPresets.size(); ++p) {
     const nlohmann::ordered_json& i = intervals["scores"][std::string(kIntervalPresets[p])];
     INFO(kIntervalPresets[p] << ": " << i.dump());
@@ -244,7 +244,7 @@ TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluato
     CHECK(noise_lower <= i["estimate"].get<double>());
     CHECK(i["estimate"].get<double>() <= noise_upper);
     CHECK(noise_upper <= upper);
-    // The model error's half-width alone is 1.96 x model_error_sd (0.015, 0.023, 0.020).
+    // The model error's half-width alone is 1.96 x model_error_sd (0.0138, 0.0244, 0.0204).
     CHECK(i["estimate"].get<double>() - lower >= 1.96 * floor_sd[p] - 1e-9);
     // The model error's sd: the floor, or the share of the de-biasing correction when larger.
     const double paper = json["skiers"][0]["scores"][std::string(kIntervalPresets[p])];

@@ -82,13 +82,15 @@ void SmoothTrajectoryWith(double dt_s, const Eigen::MatrixXd& q, const Eigen::Ma
 // small (results/error_budget); se_scale was measured on the smoothness knob ladder (seed as
 // committed, 30 fps) against the truth: the median over its 5 skiers and 11 evaluated DOFs of the
 // raw track's frame-to-frame error, std(diff(q_raw - q_true)) / sqrt(2), over the RMS standard
-// error (per DOF 1.0-2.7; results/score_intervals). The raw track's residual around its smoothing
-// cannot give the level: the smoother passes nearly all of the noise (knee: residual 0.0005 rad
-// against a frame-to-frame error of 0.0028), and what it does remove is as much true tremor.
+// error (tools/noise_scale.py: 1.09, per skier and DOF 0.83-1.41, on the tracker since the
+// synthetic skiers stand on the snow; 1.3 on the tracker of d8ffc2e). The raw track's residual
+// around its smoothing cannot give the level: the smoother passes nearly all of the noise (knee:
+// residual 0.0005 rad against a frame-to-frame error of 0.0028), and what it does remove is as much
+// true tremor.
 struct NoiseDrawOptions {
   int draws = 200;         // noise draws per track
   std::uint64_t seed = 1;  // of the draws (NoiseSeed of the skier's name, for a reproducible run)
-  double se_scale = 1.3;   // noise standard deviation / the solve's standard error, unitless
+  double se_scale = 1.09;  // noise standard deviation / the solve's standard error, unitless
 
   bool Check(std::string* why) const;
 };
