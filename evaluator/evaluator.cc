@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 #include "common/body_geometry.h"
@@ -100,6 +101,13 @@ nlohmann::ordered_json Nullable(const std::optional<double>& value) {
 std::string Percent(double share) {
   std::ostringstream out;
   out << share * 100 << "%";
+  return out.str();
+}
+
+// A frame rate as people write it: "15", "29.97".
+std::string FpsText(double fps) {
+  std::ostringstream out;
+  out << std::setprecision(4) << fps;
   return out.str();
 }
 
@@ -281,6 +289,7 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
   if (!options.Check(&why)) throw InputError("", "evaluation options", why);
   SkierScores s;
   s.name = motion.name;
+  s.fps = motion.fps();
   s.weak_track = motion.weak_track;
   const int n = static_cast<int>(motion.t_s.size());
   const double fps = motion.fps();
@@ -580,10 +589,8 @@ EvaluationReport Evaluate(const std::vector<SkierMotion>& motions, const Evaluat
   report.interval_level = options.uncertainty.level;
   report.interval_model_error_sd = options.uncertainty.model_error_sd;
   report.interval_model_error_per_correction = options.uncertainty.model_error_per_correction;
-  if (options.uncertainty.MeasuredSettings()) {
+  if (options.uncertainty.MeasuredSettings())
     report.interval_measured_coverage = options.uncertainty.measured_coverage;
-    report.noise_only_measured_coverage = options.uncertainty.noise_only_measured_coverage;
-  }
   std::vector<std::string> presets(kPresetNames.begin(), kPresetNames.end());
   if (custom_weights) presets.push_back("custom");
   for (const std::string& preset : presets) {
@@ -713,6 +720,23 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
     if (s.uncertainty) {
       const ScoreUncertainty& u = *s.uncertainty;
       Json debiased_similarity, debiased_smoothness, debiased_scores, intervals, model_error;
+      // The coverage measured at the frame rate nearest this clip's, when one is near enough.
+      const MeasuredCoverage* measured =
+          MeasuredCoverageAt(report.interval_measured_coverage, s.fps);
+      std::string measured_on;
+      if (s.weak_track) {
+        measured_on = "not measured on tracks with weak frames (measured_coverage null)";
+      } else if (report.interval_measured_coverage.empty()) {
+        measured_on = "not measured at these settings (measured_coverage null)";
+      } else if (!measured) {
+        measured_on = "not measured at " + FpsText(s.fps) +
+                      " fps, nor within a factor of 1.41 of it (measured_coverage null)";
+      } else {
+        measured_on = "share of " + std::to_string(measured->skier_runs) +
+                      " held-out noise-free synthetic skier-runs at " + FpsText(measured->fps) +
+                      " fps, the measured frame rate nearest this clip's, whose truth's score the "
+                      "interval covered, at these settings (results/score_intervals)";
+      }
       for (int i = 0; i < 4; ++i)
         debiased_similarity[std::string(kLegPairs[i].motion)] = Nullable(u.debiased.similarity[i]);
       for (int m = 0; m < 11; ++m) {
@@ -722,20 +746,20 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
       for (size_t p = 0; p < kIntervalPresets.size(); ++p) {
         const std::string preset(kIntervalPresets[p]);
         debiased_scores[preset] = Nullable(u.debiased_score[p]);
-        auto coverage = [p, &s](const std::optional<std::array<double, 3>>& measured) {
-          return measured && !s.weak_track ? Json((*measured)[p]) : Json(nullptr);
+        auto coverage = [p, &s, measured](const std::array<double, 3> MeasuredCoverage::*which) {
+          return measured && !s.weak_track ? Json((measured->*which)[p]) : Json(nullptr);
         };
         // The interval to read first; the noise's alone last, named as what it is.
         intervals[preset] = {
             {"estimate", Nullable(u.interval[p].estimate)},
             {"lower", Nullable(u.interval[p].lower)},
             {"upper", Nullable(u.interval[p].upper)},
-            {"measured_coverage", coverage(report.interval_measured_coverage)},
+            {"measured_coverage", coverage(&MeasuredCoverage::with_model_error)},
             {"model_error_sd", u.model_error_sd[p]},
             {"noise_only",
              {{"lower", Nullable(u.noise_only_interval[p].lower)},
               {"upper", Nullable(u.noise_only_interval[p].upper)},
-              {"measured_coverage", coverage(report.noise_only_measured_coverage)},
+              {"measured_coverage", coverage(&MeasuredCoverage::noise_only)},
               {"note", "the tracking noise's draws alone, without the model error: not a " +
                            Percent(report.interval_level) +
                            " interval of the true score (see measured_coverage)"}}}};
@@ -753,12 +777,7 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
            "quadrature by z x the model error's sd: max(floor, per_correction x |paper's score - "
            "de-biased score|)"},
           {"model_error", model_error},
-          {"measured_on",
-           s.weak_track ? "not measured on tracks with weak frames (measured_coverage null)"
-           : report.interval_measured_coverage
-               ? "share of 70 held-out noise-free synthetic skier-runs (15, 30, 60 fps) whose "
-                 "truth's score the interval covered, at these settings (results/score_intervals)"
-               : "not measured at these settings (measured_coverage null)"},
+          {"measured_on", measured_on},
           {"scores", intervals}};
     }
     skier["warnings"] = s.warnings;

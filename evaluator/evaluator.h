@@ -106,7 +106,7 @@ struct ScoreUncertainty {
   // The interval to read: the noise's widened by UncertaintyOptions::model_error_sd.
   std::array<ScoreInterval, 3> interval;
   // The noise draws alone: NOT an interval of the true score at the nominal level (it covered
-  // 39% / 10% / 9% of held-out truths; UncertaintyOptions::noise_only_measured_coverage).
+  // 0-64% of held-out truths; UncertaintyOptions::MeasuredCoverage::noise_only).
   std::array<ScoreInterval, 3> noise_only_interval;
   std::array<double, 3> model_error_sd{};  // the model error's sd `interval` was widened by
   std::array<std::vector<double>, 3> reflected_draws;  // ReflectedDraws, for order probabilities
@@ -115,6 +115,7 @@ struct ScoreUncertainty {
 struct SkierScores {
   std::string name;
   bool weak_track = false;  // SkierMotion::weak_track: its intervals' coverage is not measured
+  double fps = 0;           // SkierMotion::fps(): which measured coverage its intervals report
   double period_s = 0;
   bool period_estimated = false;
   // How sure the estimate is: the autocorrelation at the period's lag (<= 1); nullopt when given.
@@ -201,10 +202,9 @@ struct EvaluationReport {
   double interval_level = 0.95;                     // EvaluationOptions::uncertainty.level
   std::array<double, 3> interval_model_error_sd{};  // EvaluationOptions::uncertainty's
   std::array<double, 3> interval_model_error_per_correction{};  // the same
-  // EvaluationOptions::uncertainty's measured coverages, nullopt when its settings are not those
-  // they were measured at (UncertaintyOptions::MeasuredSettings).
-  std::optional<std::array<double, 3>> interval_measured_coverage;
-  std::optional<std::array<double, 3>> noise_only_measured_coverage;
+  // EvaluationOptions::uncertainty's measured coverages (per frame rate), empty when its settings
+  // are not those they were measured at (UncertaintyOptions::MeasuredSettings).
+  std::vector<MeasuredCoverage> interval_measured_coverage;
 };
 
 // Scores every skier, ranks by each preset (and custom weights; RankByScore: a non-finite score

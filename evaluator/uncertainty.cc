@@ -104,6 +104,27 @@ bool UncertaintyOptions::MeasuredSettings() const {
          model_error_per_correction == defaults.model_error_per_correction;
 }
 
+std::vector<MeasuredCoverage> DefaultMeasuredCoverage() {
+  // fps, skier-runs, {with the model error}, {the noise alone}; similarity, smoothness, combined.
+  return {{15, 26, {0.923, 0.769, 0.769}, {0.538, 0.462, 0.423}},
+          {30, 37, {1.000, 0.946, 1.000}, {0.541, 0.000, 0.000}},
+          {60, 33, {1.000, 0.909, 0.939}, {0.636, 0.121, 0.121}}};
+}
+
+const MeasuredCoverage* MeasuredCoverageAt(const std::vector<MeasuredCoverage>& rows, double fps) {
+  const MeasuredCoverage* nearest = nullptr;
+  double nearest_log_ratio = std::log(std::sqrt(2.0)) + 1e-12;
+  if (!(fps > 0 && std::isfinite(fps))) return nullptr;
+  for (const MeasuredCoverage& row : rows) {
+    const double log_ratio = std::abs(std::log(fps / row.fps));
+    if (log_ratio <= nearest_log_ratio) {
+      nearest = &row;
+      nearest_log_ratio = log_ratio;
+    }
+  }
+  return nearest;
+}
+
 bool UncertaintyOptions::Check(std::string* why) const {
   if (!(level > 0 && level < 1)) return *why = "interval level must lie in (0, 1)", false;
   if (min_draws < 2) return *why = "at least 2 draws are needed", false;
@@ -115,10 +136,13 @@ bool UncertaintyOptions::Check(std::string* why) const {
     if (!(c >= 0 && std::isfinite(c)))
       return *why = "model_error_per_correction must be finite and >= 0", false;
   }
-  for (const auto& coverage : {measured_coverage, noise_only_measured_coverage}) {
-    if (!coverage) continue;
-    for (double c : *coverage) {
-      if (!(c >= 0 && c <= 1)) return *why = "a measured coverage must lie in [0, 1]", false;
+  for (const MeasuredCoverage& row : measured_coverage) {
+    if (!(row.fps > 0 && std::isfinite(row.fps)) || row.skier_runs < 1)
+      return *why = "a measured coverage needs a positive frame rate and skier-run count", false;
+    for (const auto& coverage : {row.with_model_error, row.noise_only}) {
+      for (double c : coverage) {
+        if (!(c >= 0 && c <= 1)) return *why = "a measured coverage must lie in [0, 1]", false;
+      }
     }
   }
   return true;

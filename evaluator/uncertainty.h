@@ -13,6 +13,23 @@
 
 namespace skiskill {
 
+// The share of held-out skier-runs at one frame rate whose truth's score an interval covered
+// (UncertaintyOptions::measured_coverage), kIntervalPresets order, in [0, 1].
+struct MeasuredCoverage {
+  double fps = 0;      // the frame rate the skier-runs were tracked at, frames/s
+  int skier_runs = 0;  // how many held-out skier-runs it was measured on
+  std::array<double, 3> with_model_error{};  // the interval to read
+  std::array<double, 3> noise_only{};        // the noise draws' interval alone: far from `level`
+};
+
+// The coverages measured with UncertaintyOptions' defaults (results/score_intervals): at 15, 30
+// and 60 fps, on 26, 37 and 33 held-out skier-runs.
+std::vector<MeasuredCoverage> DefaultMeasuredCoverage();
+
+// The row of `rows` for a clip at `fps`: the nearest frame rate in ratio, when within a factor of
+// sqrt(2) of it (10.6-84.9 fps for the defaults); nullptr otherwise (not measured there).
+const MeasuredCoverage* MeasuredCoverageAt(const std::vector<MeasuredCoverage>& rows, double fps);
+
 struct UncertaintyOptions {
   double level = 0.95;  // the intervals' nominal coverage, in (0, 1)
   int min_draws = 20;   // fewer noise draws than this: no de-biased scores, no intervals
@@ -36,13 +53,13 @@ struct UncertaintyOptions {
   std::array<double, 3> model_error_per_correction = {6.514, 0.510, 0.575};
   // The share of held-out skier-runs whose truth's score each interval covered, measured with
   // these defaults (level, noise_gate, model error; the tracker's se_scale 1.09 and fixed
-  // smoother) on 70 noise-free synthetic skier-runs at 15, 30 and 60 fps (results/
-  // score_intervals), kIntervalPresets order, in [0, 1]: reported beside each interval so that
-  // none is read as covering `level` of the time when it does not. nullopt: not measured (the
-  // evaluator reports null when its own settings are not these; callers reset it for theirs).
-  std::optional<std::array<double, 3>> measured_coverage = {{0.957, 0.871, 0.900}};
-  // The same for the noise draws' interval alone (without the model error): far from `level`.
-  std::optional<std::array<double, 3>> noise_only_measured_coverage = {{0.543, 0.157, 0.143}};
+  // smoother) on noise-free synthetic skier-runs without weak frames, per frame rate
+  // (results/score_intervals: 96 skier-runs), kIntervalPresets order, in [0, 1]. Each skier's
+  // intervals report the row of the frame rate nearest its clip's (MeasuredCoverageAt), so that
+  // none is read as covering `level` of the time when it does not: at 15 fps the smoothness
+  // interval covered 77%, at 30 fps 95%. Empty: not measured (the evaluator reports null when its
+  // own settings are not these; callers clear it for theirs).
+  std::vector<MeasuredCoverage> measured_coverage = DefaultMeasuredCoverage();
 
   // Whether level, noise_gate, model_error_sd and model_error_per_correction are the defaults the
   // coverages were measured at.

@@ -51,6 +51,24 @@ SkierMotion MotionOf(const Eigen::MatrixXd& velocity) {
   return MotionFromVelocity(t, velocity, "skier", "test");
 }
 
+// SkierVelocity(0.15) at `fps`, with white noise of sd 0.05 on every DOF, and 100 draws of that
+// noise.
+SkierMotion NoisySkier(double fps) {
+  const Eigen::MatrixXd clean = SkierVelocity(0.15);
+  const int n = static_cast<int>(clean.rows());
+  std::mt19937_64 random(3);
+  auto noise = [&] {
+    Eigen::MatrixXd e(n, kNumDofs);
+    for (int d = 0; d < kNumDofs; ++d) e.col(d) = WhiteNoise(n, 0.05, &random);
+    return e;
+  };
+  std::vector<double> t;
+  for (int i = 0; i < n; ++i) t.push_back(i / fps);
+  SkierMotion motion = MotionFromVelocity(t, clean + noise(), "skier", "test");
+  for (int b = 0; b < 100; ++b) motion.velocity_noise_draws.push_back(noise());
+  return motion;
+}
+
 }  // namespace
 
 TEST_CASE("evaluator/debiased_ratio_without_noise_is_the_papers", "[evaluator]") {
@@ -213,23 +231,15 @@ TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluato
   // The interval a reader finds first (lower, upper) is the one with the model error, and it
   // holds the noise's alone, which is named noise_only and carries its measured coverage; with
   // settings other than those the coverage was measured at, the coverage is null.
-  const Eigen::MatrixXd clean = SkierVelocity(0.15);
-  const int n = static_cast<int>(clean.rows());
-  std::mt19937_64 random(3);
-  auto noise = [&] {
-    Eigen::MatrixXd e(n, kNumDofs);
-    for (int d = 0; d < kNumDofs; ++d) e.col(d) = WhiteNoise(n, 0.05, &random);
-    return e;
-  };
-  SkierMotion motion = MotionOf(clean + noise());
-  for (int b = 0; b < 100; ++b) motion.velocity_noise_draws.push_back(noise());
+  const SkierMotion motion = NoisySkier(30);
   EvaluationOptions options;
   const nlohmann::ordered_json json = ReportToJson(Evaluate({motion}, options, {}, std::nullopt));
   const nlohmann::ordered_json& intervals = json["skiers"][0]["intervals"];
   CHECK_FALSE(intervals.contains("level"));
   CHECK(intervals["nominal_level"].get<double>() == 0.95);
-  const std::array<double, 3> with_model = {0.957, 0.871, 0.900},
-                              noise_only = {0.543, 0.157, 0.143};
+  // The clip is at 30 fps: the coverage measured on the held-out skier-runs at 30 fps.
+  const std::array<double, 3> with_model = {1.000, 0.946, 1.000},
+                              noise_only = {0.541, 0.000, 0.000};
   const std::array<double, 3> floor_sd = {0.0138, 0.0244, 0.0204},
                               per_correction = {6.514, 0.510, 0.575};
   for (size_t p = 0; p < kIntervalPresets.size(); ++p) {
@@ -263,6 +273,52 @@ TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluato
   CHECK(other["scores"]["smoothness"]["measured_coverage"].is_null());
   CHECK(other["scores"]["smoothness"]["noise_only"]["measured_coverage"].is_null());
   CHECK(other["measured_on"].get<std::string>().find("not measured") != std::string::npos);
+}
+
+TEST_CASE("evaluator/measured_coverage_is_the_one_measured_nearest_the_clips_frame_rate",
+          "[evaluator]") {
+  // The intervals' coverage differs with the frame rate (at 15 fps the smoothness interval covered
+  // 77% of held-out truths, at 30 fps 95%): each clip reports the row measured nearest its own
+  // frame rate, within a factor of sqrt(2), and null where none was measured.
+  const UncertaintyOptions defaults;
+  const std::vector<MeasuredCoverage>& rows = defaults.measured_coverage;
+  REQUIRE(rows.size() == 3);
+  auto fps_at = [&](double fps) {
+    const MeasuredCoverage* row = MeasuredCoverageAt(rows, fps);
+    return row ? row->fps : 0.0;
+  };
+  CHECK(fps_at(15) == 15);
+  CHECK(fps_at(12.5) == 15);
+  CHECK(fps_at(20) == 15);
+  CHECK(fps_at(25) == 30);
+  CHECK(fps_at(29.97) == 30);
+  CHECK(fps_at(50) == 60);
+  CHECK(fps_at(84) == 60);
+  CHECK(fps_at(10) == 0);  // 1.5 x below 15
+  CHECK(fps_at(120) == 0);
+  CHECK(fps_at(0) == 0);
+  CHECK(fps_at(std::nan("")) == 0);
+  CHECK(MeasuredCoverageAt({}, 30) == nullptr);
+  CHECK(rows[0].with_model_error[1] < 0.8);  // 15 fps, smoothness: far below the nominal 95%
+  // In the report: a clip at 15 fps gets the 15-fps row and says so; one at 10 fps gets none.
+  for (const double fps : {15.0, 10.0}) {
+    const SkierMotion motion = NoisySkier(fps);
+    const nlohmann::ordered_json intervals = ReportToJson(
+        Evaluate({motion}, EvaluationOptions(), {}, std::nullopt))["skiers"][0]["intervals"];
+    INFO(fps << " fps: " << intervals.dump().substr(0, 1500));
+    const nlohmann::ordered_json& smoothness = intervals["scores"]["smoothness"];
+    const std::string measured_on = intervals["measured_on"];
+    if (fps == 15) {
+      CHECK(smoothness["measured_coverage"].get<double>() == rows[0].with_model_error[1]);
+      CHECK(smoothness["noise_only"]["measured_coverage"].get<double>() == rows[0].noise_only[1]);
+      CHECK(measured_on.find("26 held-out") != std::string::npos);
+      CHECK(measured_on.find("at 15 fps") != std::string::npos);
+    } else {
+      CHECK(smoothness["measured_coverage"].is_null());
+      CHECK(smoothness["noise_only"]["measured_coverage"].is_null());
+      CHECK(measured_on.find("not measured at 10 fps") != std::string::npos);
+    }
+  }
 }
 
 TEST_CASE("evaluator/a_weak_track_claims_no_coverage_and_its_orders_say_so", "[evaluator]") {

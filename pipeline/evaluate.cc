@@ -83,13 +83,11 @@ EvaluationReport RunEvaluate(const EvaluateRequest& request) {
       request.smoother.accel_sigma_m != default_smoother.accel_sigma_m ||
       request.smoother.strength != default_smoother.strength) {
     // The intervals' coverage was measured at the default noise level and smoother only.
-    options.uncertainty.measured_coverage.reset();
-    options.uncertainty.noise_only_measured_coverage.reset();
+    options.uncertainty.measured_coverage.clear();
   }
   if (std::find(mismatched.begin(), mismatched.end(), true) != mismatched.end()) {
     // The draws would not be smoothed as the velocity scored was: no coverage holds.
-    options.uncertainty.measured_coverage.reset();
-    options.uncertainty.noise_only_measured_coverage.reset();
+    options.uncertainty.measured_coverage.clear();
   }
   EvaluationReport report = Evaluate(motions, options, expected, weights);
   {

@@ -30,7 +30,15 @@ DEFAULT_SETS = [
     # Added after the model error's form was chosen on the sets above: a fresh held-out set that
     # nothing was chosen or tuned on (results/score_intervals/README.md).
     "paper:4000:60", "trunk:2000:15", "symmetry:2000:60", "smoothness:2000:15", "stance:1000:60",
+    # Fresh again: added after the skiers stood on the snow and the model error was recalibrated,
+    # to measure that calibration on runs it had never seen.
+    "paper:5000:15", "stance:2000:15", "symmetry:3000:30", "trunk:3000:60", "smoothness:3000:60",
+    "paper:6000:30",
 ]
+# Not in the default sets: the smoothness knob ladder at seed offset 0 and 15 and 60 fps, the
+# tuning set's twins at the other frame rates, for a model error calibrated per frame rate
+# (score_intervals.py --tuning ... --model-error-per-fps; results/score_intervals/README.md).
+PER_FPS_TUNING_SETS = ["smoothness:0:15", "smoothness:0:60"]
 
 
 def make_ladder(ladder, offset, fps, folder):

@@ -8,10 +8,13 @@ standard errors: evaluator/README.md) and compares with the truth's scores in th
 report.json. Writes OUT/skier_runs.csv (one row per skier-run and preset: truth, paper's tracked
 score, de-biased, interval, covered), OUT/coverage.csv (per preset and set: n, coverage),
 OUT/summary.txt and OUT/score_intervals.png. The tuning set (smoothness_s0_f30, the only one the
-noise scale was measured on) is reported apart from the held-out sets.
+noise scale was measured on) is reported apart from the held-out sets. A skier whose track had weak
+frames claims no coverage (the program reports measured_coverage null for it): such rows are kept
+in skier_runs.csv (column `weak`) and left out of every coverage and error table.
 
 usage: score_intervals.py SKISKILL RUNS OUT [--gate G] [--se-scale S]
-       [--smoother-noise fixed|likelihood [--smoother-estimate-scale]] [--recalibrate-model-error]
+       [--smoother-noise fixed|likelihood [--smoother-estimate-scale]] [--recalibrate-model-error
+       [--tuning RUN ...] [--model-error-per-fps]]
 
 With --smoother-noise every track_raw.csv is smoothed again with that smoother
 (`evaluate --resmooth`) and scored: the same raw tracks, another smoother (tracker/smoother.h).
@@ -29,6 +32,10 @@ TUNING = {"smoothness_s0_f30"}
 # Held out and fresh: added after the model error's form was chosen on the other held-out runs.
 FRESH = {"paper_s4000_f60", "trunk_s2000_f15", "symmetry_s2000_f60", "smoothness_s2000_f15",
          "stance_s1000_f60"}
+# Held out and fresh again: added after the skiers stood on the snow and the model error was
+# recalibrated, to measure that calibration on runs it had never seen.
+FRESH3 = {"paper_s5000_f15", "stance_s2000_f15", "symmetry_s3000_f30", "trunk_s3000_f60",
+          "smoothness_s3000_f60", "paper_s6000_f30"}
 
 
 def fps_of(tag):
@@ -64,7 +71,14 @@ def main():
                         "correction: sqrt(sum error^2 / sum correction^2)), as evaluator/"
                         "uncertainty.h does, in place of the reported ones (for a smoother other "
                         "than the one the defaults were measured with)")
+    parser.add_argument("--tuning", nargs="+", metavar="RUN",
+                        help="with --recalibrate-model-error: these run folders are the tuning set "
+                        "(default: %s)" % " ".join(sorted(TUNING)))
+    parser.add_argument("--model-error-per-fps", action="store_true",
+                        help="with --recalibrate-model-error: calibrate each frame rate on the "
+                        "tuning runs at that frame rate only")
     args = parser.parse_args()
+    tuning_runs = set(args.tuning) if args.tuning else TUNING
     extra = []
     if args.smoother_noise is not None:
         extra += ["--resmooth", "--smoother-noise", args.smoother_noise]
@@ -82,14 +96,16 @@ def main():
         report = json.load(open(report_path))
         truth = {s["name"]: s for s in report["truth"]["skiers"]}
         names = [s["name"] for s in report["skiers"]]
+        weak = set(report.get("rests_on_weak_tracks", []))
         scored = evaluate(args.skiskill, os.path.join(args.runs, tag), names, extra)
         for s in scored["skiers"]:
             for preset in PRESETS:
                 interval = s["intervals"]["scores"][preset]
                 true = truth[s["name"]]["scores"][preset]
                 rows.append({
-                    "set": "tuning" if tag in TUNING else "held_out", "run": tag,
-                    "skier": s["name"], "preset": preset, "truth": true,
+                    "set": "tuning" if tag in tuning_runs else "held_out", "run": tag,
+                    "skier": s["name"], "weak": int(s["name"] in weak), "preset": preset,
+                    "truth": true,
                     "tracked": s["scores"][preset], "debiased": interval["estimate"],
                     "lower": interval["noise_only"]["lower"],
                     "upper": interval["noise_only"]["upper"],
@@ -109,21 +125,31 @@ def main():
                 right = order.index(pair["better"]) < order.index(pair["worse"])
                 orders.append({"run": tag, "preset": preset, "better": pair["better"],
                                "worse": pair["worse"], "probability": pair["probability"],
+                               "rests_on_weak_track": int(pair["rests_on_weak_track"]),
                                "right_in_truth": int(right)})
     recalibrated = {}
     if args.recalibrate_model_error:
         # evaluator/uncertainty.cc's WithModelError on the noise's interval, with the sd measured
         # on this run's tuning set only; upper at most 1 as the program clamps it.
-        for preset in PRESETS:
-            tuning = [r for r in rows if r["set"] == "tuning" and r["preset"] == preset]
+        # Per frame rate (--model-error-per-fps): each row's from the tuning runs at its frame rate.
+        def calibration(preset, fps):
+            tuning = [r for r in rows if r["set"] == "tuning" and r["preset"] == preset and
+                      not r["weak"] and (not args.model_error_per_fps or
+                                         fps_of(r["run"]) == fps)]
             errors = sum((r["debiased"] - r["truth"]) ** 2 for r in tuning)
             corrections = sum((r["tracked"] - r["debiased"]) ** 2 for r in tuning)
             floor = (errors / len(tuning)) ** 0.5
             per_correction = (errors / corrections) ** 0.5 if corrections > 0 else 0.0
-            recalibrated[preset] = (floor, per_correction)
+            return floor, per_correction
+        for preset in PRESETS:
+            fps_list = sorted({fps_of(r["run"]) for r in rows if r["set"] == "tuning"})
+            for fps in fps_list if args.model_error_per_fps else [None]:
+                recalibrated["%s%s" % (preset, " at %d fps" % fps if fps else "")] = \
+                    calibration(preset, fps)
             for r in rows:
                 if r["preset"] != preset:
                     continue
+                floor, per_correction = calibration(preset, fps_of(r["run"]))
                 sd = max(floor, per_correction * abs(r["tracked"] - r["debiased"]))
                 z = 1.959964 * sd
                 r["lower_m"] = r["debiased"] - math.hypot(r["debiased"] - r["lower"], z)
@@ -145,7 +171,7 @@ def main():
               " with measurement scale" if args.smoother_estimate_scale else "")]
     if recalibrated:
         lines.append("model error recalibrated on the tuning set (floor sd, per correction): " +
-                     ", ".join("%s %.4f, %.3f" % (p, *recalibrated[p]) for p in PRESETS))
+                     ", ".join("%s %.4f, %.3f" % (p, *c) for p, c in recalibrated.items()))
     lines.append("")
     lines.append("| set | preset | skier-runs | coverage, noise | coverage, with model error | "
                  "mean abs error tracked | mean abs error de-biased | max abs error de-biased | "
@@ -154,10 +180,11 @@ def main():
     coverage_rows = []
     groups = [("tuning", lambda r: r["set"] == "tuning"),
               ("held_out", lambda r: r["set"] == "held_out"),
-              ("of which fresh", lambda r: r["run"] in FRESH)]
+              ("of which fresh", lambda r: r["run"] in FRESH),
+              ("of which fresh (3rd)", lambda r: r["run"] in FRESH3)]
     for group, member in groups:
         for preset in PRESETS:
-            sel = [r for r in rows if member(r) and r["preset"] == preset]
+            sel = [r for r in rows if member(r) and r["preset"] == preset and not r["weak"]]
             if not sel:
                 continue
             n = len(sel)
@@ -181,6 +208,10 @@ def main():
         writer.writeheader()
         writer.writerows(coverage_rows)
     lines.append("")
+    weak_runs = sorted({(r["run"], r["skier"]) for r in rows if r["weak"]})
+    lines.append("Left out, tracks with weak frames (no coverage claimed): %s" %
+                 (", ".join("%s/%s" % w for w in weak_runs) or "none"))
+    lines.append("")
     lines.append("Held out by frame rate:")
     lines.append("")
     lines.append("| fps | preset | skier-runs | coverage, noise | coverage, with model error | "
@@ -189,7 +220,7 @@ def main():
     for fps in sorted({fps_of(r["run"]) for r in rows}):
         for preset in PRESETS:
             sel = [r for r in rows if r["set"] == "held_out" and r["preset"] == preset and
-                   fps_of(r["run"]) == fps]
+                   fps_of(r["run"]) == fps and not r["weak"]]
             if not sel:
                 continue
             n = len(sel)
@@ -220,7 +251,8 @@ def main():
         lines.append("| preset | score | mean error before | mean error now | better | worse |")
         lines.append("| --- | --- | --- | --- | --- | --- |")
         for preset in PRESETS:
-            sel = [r for r in rows if r["set"] == "held_out" and r["preset"] == preset]
+            sel = [r for r in rows if r["set"] == "held_out" and r["preset"] == preset and
+                   not r["weak"]]
             for key in ["tracked", "debiased"]:
                 now = [abs(r[key] - r["truth"]) for r in sel]
                 was = [abs(float(before[(r["run"], r["skier"], preset)][key]) - r["truth"])
@@ -229,11 +261,11 @@ def main():
                     preset, "paper's" if key == "tracked" else "de-biased", sum(was) / len(was),
                     sum(now) / len(now), sum(n < w - 1e-9 for n, w in zip(now, was)),
                     sum(n > w + 1e-9 for n, w in zip(now, was))))
-    held = [o for o in orders if o["run"] not in TUNING]
+    held = [o for o in orders if o["run"] not in tuning_runs and not o["rests_on_weak_track"]]
     if held:
         right = [o for o in held if o["right_in_truth"]]
         lines.append("")
-        lines.append("neighbour orders (held out): %d pairs, %d right in the truth; mean stated "
+        lines.append("neighbour orders (held out, not resting on a weak track): %d pairs, %d right in the truth; mean stated "
                      "probability %.3f, share right %.3f" %
                      (len(held), len(right), sum(o["probability"] for o in held) / len(held),
                       len(right) / len(held)))

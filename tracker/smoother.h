@@ -25,8 +25,8 @@ struct SmootherOptions {
   // kFixed: the accel sigmas above (the behaviour before issue #14's item 2, and the default).
   // kLikelihood: per DOF, the accel sigma (and, with estimate_measurement_scale, a scale on the
   // measurement variance) that maximise the Kalman filter's innovation likelihood of that DOF's
-  // raw track. Measured on 70 held-out skier-runs (results/score_intervals/README.md): it lowers
-  // the paper's eq. 11 error from pixels by a third but raises the de-biased score's (0.043
+  // raw track. Measured on 96 held-out skier-runs (results/score_intervals/README.md): it lowers
+  // the paper's eq. 11 error from pixels by a third but raises the de-biased score's (0.039
   // against 0.037 smoothness); with the scale, better on some held-out runs and worse on fresh
   // ones. Hence not the default.
   SmootherNoise noise = SmootherNoise::kFixed;
