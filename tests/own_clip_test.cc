@@ -131,6 +131,15 @@ TEST_CASE("own_clip: the README's commands calibrate, fit, track and score a fil
       CHECK(coverage["measured_coverage"].is_null());
     }
   }
+  // Smoothed again with another process noise than the track's: other scores, and no coverage.
+  const ProcessResult looser = RunSkiskill(
+      "evaluate --track track --name you --resmooth --accel-sigma 30 --accel-sigma-m 10", dir);
+  INFO(looser.err);
+  REQUIRE(looser.status == 0);
+  const nlohmann::json loosened = nlohmann::json::parse(looser.out)["skiers"][0];
+  CHECK(std::abs(loosened["scores"]["smoothness"].get<double>() -
+                 scores["skiers"][0]["scores"]["smoothness"].get<double>()) > 1e-4);
+  CHECK(loosened["intervals"]["scores"]["smoothness"]["measured_coverage"].is_null());
   // Told another smoother than the track was made with, without --resmooth: the draws would not
   // match velocity.csv, which it says, and it claims no coverage.
   const ProcessResult other =
