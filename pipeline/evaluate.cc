@@ -22,6 +22,9 @@ constexpr double kSmootherTolerance = 1e-4;
 }  // namespace
 
 EvaluationReport RunEvaluate(const EvaluateRequest& request) {
+  std::string why;
+  if (!request.smoother.Check(&why)) throw InputError("", "smoother options", why);
+  if (!request.noise.Check(&why)) throw InputError("", "noise draw options", why);
   std::vector<SkierMotion> motions;
   std::vector<bool> mismatched;  // per --track input without resmooth, in order
   std::vector<std::string> expected = request.expected_order;

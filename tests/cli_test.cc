@@ -172,6 +172,16 @@ TEST_CASE("evaluate takes skiers in command-line order and prints docs/contracts
   CHECK(csv.out.substr(0, 4) == "name");
   CHECK(Skiskill("evaluate --velocity /nonexistent.csv").status == 2);
   CHECK(Skiskill("evaluate --bogus").status == 2);
+  // Smoother and noise-draw settings that no smoother can use are refused by name, not used.
+  for (const std::string bad :
+       {"--accel-sigma 0", "--accel-sigma-m -1", "--accel-sigma nan", "--noise-se-scale 0"}) {
+    const ProcessResult refused = Skiskill(arguments + " " + bad);
+    INFO(bad << ": " << refused.err);
+    CHECK(refused.status == 2);
+    CHECK(refused.out.empty());
+    CHECK((refused.err.find("smoother options") != std::string::npos ||
+           refused.err.find("noise draw options") != std::string::npos));
+  }
 }
 
 TEST_CASE("a ladder with a missing file, duplicate names or an unknown expected skier is refused",

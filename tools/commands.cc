@@ -392,11 +392,11 @@ std::function<int()> DefineEvaluateCommand(CLI::App* app) {
                 "--track, with --smoother-noise likelihood: the scale on the measurement variance "
                 "was estimated too");
   app->add_option("--accel-sigma", request->smoother.accel_sigma_rad,
-                  "--track, with --smoother-noise fixed: the Kalman process noise on rotations the "
-                  "track was made with, rad/s^2/sqrt(Hz)")
+                  "--track: the Kalman process noise on rotations the track was made with "
+                  "(with --smoother-noise likelihood, the centre of its search), rad/s^2/sqrt(Hz)")
       ->capture_default_str();
   app->add_option("--accel-sigma-m", request->smoother.accel_sigma_m,
-                  "--track, with --smoother-noise fixed: the same on translations, m/s^2/sqrt(Hz)")
+                  "--track: the same on translations, m/s^2/sqrt(Hz)")
       ->capture_default_str();
   app->add_flag("--resmooth", request->resmooth,
                 "--track: score track_raw.csv smoothed again with --smoother-noise instead of "

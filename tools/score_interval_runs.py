@@ -35,10 +35,10 @@ DEFAULT_SETS = [
     "paper:5000:15", "stance:2000:15", "symmetry:3000:30", "trunk:3000:60", "smoothness:3000:60",
     "paper:6000:30",
 ]
-# Not in the default sets: the smoothness knob ladder at seed offset 0 and 15 and 60 fps, the
-# tuning set's twins at the other frame rates, for a model error calibrated per frame rate
-# (score_intervals.py --tuning ... --model-error-per-fps; results/score_intervals/README.md).
-PER_FPS_TUNING_SETS = ["smoothness:0:15", "smoothness:0:60"]
+# Not in the default sets: "smoothness:0:15" and "smoothness:0:60", the tuning set's twins at the
+# other frame rates, for a model error calibrated per frame rate (score_intervals.py --tuning ...
+# --model-error-per-fps; results/score_intervals/README.md). Track them into a folder of their own
+# with the default sets: score_intervals.py counts every run it finds outside --tuning as held out.
 
 
 def make_ladder(ladder, offset, fps, folder):

@@ -136,6 +136,11 @@ def main():
             tuning = [r for r in rows if r["set"] == "tuning" and r["preset"] == preset and
                       not r["weak"] and (not args.model_error_per_fps or
                                          fps_of(r["run"]) == fps)]
+            if not tuning:
+                sys.exit("score_intervals: no tuning skier-run without weak frames for %s%s: give "
+                         "--tuning runs that exist in RUNS%s" %
+                         (preset, " at %d fps" % fps if args.model_error_per_fps else "",
+                          ", at every frame rate" if args.model_error_per_fps else ""))
             errors = sum((r["debiased"] - r["truth"]) ** 2 for r in tuning)
             corrections = sum((r["tracked"] - r["debiased"]) ** 2 for r in tuning)
             floor = (errors / len(tuning)) ** 0.5
@@ -172,6 +177,8 @@ def main():
     if recalibrated:
         lines.append("model error recalibrated on the tuning set (floor sd, per correction): " +
                      ", ".join("%s %.4f, %.3f" % (p, *c) for p, c in recalibrated.items()))
+        lines.append("(the intervals and their coverage only: the neighbour-order probabilities "
+                     "below are the program's, with its default model error)")
     lines.append("")
     lines.append("| set | preset | skier-runs | coverage, noise | coverage, with model error | "
                  "mean abs error tracked | mean abs error de-biased | max abs error de-biased | "

@@ -72,8 +72,9 @@ std::pair<double, double> BestLogAccel(const F& likelihood, double low, double h
 }  // namespace
 
 bool SmootherOptions::Check(std::string* why) const {
-  if (!(accel_sigma_rad > 0 && accel_sigma_m > 0))
-    return *why = "accel sigmas must be positive", false;
+  if (!(accel_sigma_rad > 0 && accel_sigma_m > 0 && std::isfinite(accel_sigma_rad) &&
+        std::isfinite(accel_sigma_m)))
+    return *why = "accel sigmas must be positive and finite", false;
   if (!(strength > 0)) return *why = "smoothing strength must be positive", false;
   if (!(min_sigma_rad > 0 && min_sigma_m > 0))
     return *why = "minimum sigmas must be positive", false;
@@ -220,7 +221,8 @@ void SmoothTrajectoryWith(double dt, const Eigen::MatrixXd& q, const Eigen::Matr
 
 bool NoiseDrawOptions::Check(std::string* why) const {
   if (draws < 2) return *why = "at least 2 noise draws are needed", false;
-  if (!(se_scale > 0)) return *why = "se_scale must be positive", false;
+  if (!(se_scale > 0 && std::isfinite(se_scale)))
+    return *why = "se_scale must be positive and finite", false;
   return true;
 }
 
