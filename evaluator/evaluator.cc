@@ -292,7 +292,7 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
   s.fps = motion.fps();
   s.weak_track = motion.weak_track;
   const int n = static_cast<int>(motion.t_s.size());
-  const double fps = motion.fps();
+  const double fps = s.fps;
   if (n < 4 || fps <= 0)
     throw InputError(motion.source, "", "too few frames to score (" + std::to_string(n) + ")");
   auto velocity = [&](std::string_view dof) {
@@ -729,8 +729,8 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
       } else if (report.interval_measured_coverage.empty()) {
         measured_on = "not measured at these settings (measured_coverage null)";
       } else if (!measured) {
-        measured_on = "not measured at " + FpsText(s.fps) +
-                      " fps, nor within a factor of 1.41 of it (measured_coverage null)";
+        measured_on = "not measured at " + FpsText(s.fps) + " fps, nor within a factor of " +
+                      FpsText(kMeasuredCoverageFpsFactor) + " of it (measured_coverage null)";
       } else {
         measured_on = "share of " + std::to_string(measured->skier_runs) +
                       " held-out noise-free synthetic skier-runs at " + FpsText(measured->fps) +

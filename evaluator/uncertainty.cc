@@ -112,9 +112,9 @@ std::vector<MeasuredCoverage> DefaultMeasuredCoverage() {
 }
 
 const MeasuredCoverage* MeasuredCoverageAt(const std::vector<MeasuredCoverage>& rows, double fps) {
-  const MeasuredCoverage* nearest = nullptr;
-  double nearest_log_ratio = std::log(std::sqrt(2.0)) + 1e-12;
   if (!(fps > 0 && std::isfinite(fps))) return nullptr;
+  const MeasuredCoverage* nearest = nullptr;
+  double nearest_log_ratio = std::log(kMeasuredCoverageFpsFactor) + 1e-12;
   for (const MeasuredCoverage& row : rows) {
     const double log_ratio = std::abs(std::log(fps / row.fps));
     if (log_ratio <= nearest_log_ratio) {

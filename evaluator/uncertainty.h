@@ -26,8 +26,13 @@ struct MeasuredCoverage {
 // and 60 fps, on 26, 37 and 33 held-out skier-runs.
 std::vector<MeasuredCoverage> DefaultMeasuredCoverage();
 
-// The row of `rows` for a clip at `fps`: the nearest frame rate in ratio, when within a factor of
-// sqrt(2) of it (10.6-84.9 fps for the defaults); nullptr otherwise (not measured there).
+// How far a clip's frame rate may lie from a measured one for that row's coverage to be reported:
+// a factor of sqrt(2) either way, so that rows an octave apart (15, 30, 60 fps) tile the range.
+inline constexpr double kMeasuredCoverageFpsFactor = 1.4142135623730951;
+
+// The row of `rows` for a clip at `fps`: the nearest frame rate in ratio, when within
+// kMeasuredCoverageFpsFactor of it (10.6-84.9 fps for the defaults); nullptr otherwise (not
+// measured there).
 const MeasuredCoverage* MeasuredCoverageAt(const std::vector<MeasuredCoverage>& rows, double fps);
 
 struct UncertaintyOptions {

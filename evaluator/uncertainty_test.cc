@@ -45,9 +45,9 @@ Eigen::MatrixXd SkierVelocity(double jerk) {
   return v;
 }
 
-SkierMotion MotionOf(const Eigen::MatrixXd& velocity) {
+SkierMotion MotionOf(const Eigen::MatrixXd& velocity, double fps = 30) {
   std::vector<double> t;
-  for (int i = 0; i < velocity.rows(); ++i) t.push_back(i / 30.0);
+  for (int i = 0; i < velocity.rows(); ++i) t.push_back(i / fps);
   return MotionFromVelocity(t, velocity, "skier", "test");
 }
 
@@ -62,9 +62,7 @@ SkierMotion NoisySkier(double fps) {
     for (int d = 0; d < kNumDofs; ++d) e.col(d) = WhiteNoise(n, 0.05, &random);
     return e;
   };
-  std::vector<double> t;
-  for (int i = 0; i < n; ++i) t.push_back(i / fps);
-  SkierMotion motion = MotionFromVelocity(t, clean + noise(), "skier", "test");
+  SkierMotion motion = MotionOf(clean + noise(), fps);
   for (int b = 0; b < 100; ++b) motion.velocity_noise_draws.push_back(noise());
   return motion;
 }

@@ -146,15 +146,21 @@ def main():
             floor = (errors / len(tuning)) ** 0.5
             per_correction = (errors / corrections) ** 0.5 if corrections > 0 else 0.0
             return floor, per_correction
+        all_fps = sorted({fps_of(r["run"]) for r in rows})
         for preset in PRESETS:
-            fps_list = sorted({fps_of(r["run"]) for r in rows if r["set"] == "tuning"})
-            for fps in fps_list if args.model_error_per_fps else [None]:
-                recalibrated["%s%s" % (preset, " at %d fps" % fps if fps else "")] = \
-                    calibration(preset, fps)
+            # One calibration per frame rate, or one for all (the same for every frame rate).
+            if args.model_error_per_fps:
+                by_fps = {fps: calibration(preset, fps) for fps in all_fps}
+                for fps in sorted({fps_of(r["run"]) for r in rows if r["set"] == "tuning"}):
+                    recalibrated["%s at %d fps" % (preset, fps)] = by_fps[fps]
+            else:
+                pooled = calibration(preset, None)
+                by_fps = {fps: pooled for fps in all_fps}
+                recalibrated[preset] = pooled
             for r in rows:
                 if r["preset"] != preset:
                     continue
-                floor, per_correction = calibration(preset, fps_of(r["run"]))
+                floor, per_correction = by_fps[fps_of(r["run"])]
                 sd = max(floor, per_correction * abs(r["tracked"] - r["debiased"]))
                 z = 1.959964 * sd
                 r["lower_m"] = r["debiased"] - math.hypot(r["debiased"] - r["lower"], z)
@@ -272,8 +278,8 @@ def main():
     if held:
         right = [o for o in held if o["right_in_truth"]]
         lines.append("")
-        lines.append("neighbour orders (held out, not resting on a weak track): %d pairs, %d right in the truth; mean stated "
-                     "probability %.3f, share right %.3f" %
+        lines.append("neighbour orders (held out, not resting on a weak track): %d pairs, %d right "
+                     "in the truth; mean stated probability %.3f, share right %.3f" %
                      (len(held), len(right), sum(o["probability"] for o in held) / len(held),
                       len(right) / len(held)))
     lines.append("")
