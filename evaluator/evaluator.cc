@@ -119,7 +119,7 @@ std::optional<ScoreUncertainty> UncertaintyOf(const SkierMotion& motion,
                                               const EvaluationOptions& options) {
   const std::optional<DebiasedComponents> components =
       DebiasComponents(motion.velocity, motion.velocity_noise_draws, periods,
-                       options.harmonic_threshold, options.uncertainty);
+                       options.harmonic_threshold, options.uncertainty, motion.velocity_gain);
   if (!components) return std::nullopt;
   auto total = [](const ComponentScores& c, std::string_view preset) {
     SkierScores scores;
@@ -559,7 +559,8 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
       s.warnings.push_back("too few noise draws (" +
                            std::to_string(motion.velocity_noise_draws.size()) + ", at least " +
                            std::to_string(options.uncertainty.min_draws) +
-                           ") or none of the velocity's shape: no de-biased scores or intervals");
+                           ") or none of the velocity's shape, or a velocity gain of the wrong "
+                           "shape: no de-biased scores or intervals");
     }
   }
   return s;

@@ -27,6 +27,9 @@ struct SkierMotion {
   // drawn by whoever knows the tracker's noise. When present, the scores gain de-biased values,
   // intervals and order probabilities (SkierScores::uncertainty).
   std::vector<Eigen::MatrixXd> velocity_noise_draws;
+  // Optional, with the draws: what `velocity` keeps of a motion at each frequency (its smoother's
+  // attenuation), undone in the de-biased eq. 11. Empty: nothing lost.
+  VelocityGain velocity_gain;
   // The track behind it had weak frames (the silhouette disagreed with the pose, docs/tracker.md):
   // its error can be far larger than the noise draws and the model error allow for, so its
   // intervals and the order probabilities it enters are not calibrated ones (they were measured

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
+#include <string>
 
 #include "common/dof.h"
 #include "evaluator/signal.h"
@@ -95,20 +97,65 @@ void TakeOffMedianError(std::optional<double>* value, const std::vector<Componen
   if (*value && !picked.empty()) *value = std::clamp(**value - MedianOf(picked), lowest, 1.0);
 }
 
+// Undoes `gain` in the noise's eq. 11 inputs: each harmonic k >= 1 of motion m's period of
+// length L divided by max(gain.At(column, k / L), min_gain), its power by the square.
+std::vector<Eigen::VectorXd> DeAttenuate(const VelocityGain& gain, double min_gain,
+                                         const std::vector<FramePeriod>& periods, int column,
+                                         std::vector<Eigen::VectorXd>* power,
+                                         std::vector<std::vector<Eigen::VectorXcd>>* spectra) {
+  std::vector<Eigen::VectorXd> inverse_gains;
+  for (size_t p = 0; p < periods.size(); ++p) {
+    Eigen::VectorXd inverse = Eigen::VectorXd::Ones(periods[p].length / 2 + 1);
+    for (Eigen::Index k = 1; k < inverse.size(); ++k) {
+      inverse[k] =
+          1 / std::max(gain.At(column, static_cast<double>(k) / periods[p].length), min_gain);
+    }
+    (*power)[p].array() *= inverse.array().square();
+    for (Eigen::VectorXcd& spectrum : (*spectra)[p]) spectrum.array() *= inverse.array();
+    inverse_gains.push_back(std::move(inverse));
+  }
+  return inverse_gains;
+}
+
 }  // namespace
+
+double VelocityGain::At(int dof, double f) const {
+  if (cycles_per_frame.empty()) return 1;
+  if (f <= cycles_per_frame.front()) return f < cycles_per_frame.front() ? 1 : gain(0, dof);
+  const auto above = std::lower_bound(cycles_per_frame.begin(), cycles_per_frame.end(), f);
+  if (above == cycles_per_frame.end()) return gain(gain.rows() - 1, dof);
+  const Eigen::Index j = above - cycles_per_frame.begin();
+  const double f0 = cycles_per_frame[j - 1], f1 = cycles_per_frame[j];
+  return gain(j - 1, dof) + (f - f0) / (f1 - f0) * (gain(j, dof) - gain(j - 1, dof));
+}
+
+bool VelocityGain::Check(std::string* why) const {
+  if (static_cast<Eigen::Index>(cycles_per_frame.size()) != gain.rows())
+    return *why = "the velocity gain needs one row per frequency", false;
+  for (size_t j = 0; j < cycles_per_frame.size(); ++j) {
+    const double f = cycles_per_frame[j];
+    if (!(f > 0 && f <= 0.5) || (j > 0 && !(f > cycles_per_frame[j - 1])))
+      return *why = "the velocity gain's frequencies must increase within (0, 0.5] cycles/frame",
+             false;
+  }
+  if (gain.size() > 0 && !(gain.array().isFinite().all() && (gain.array() >= 0).all()))
+    return *why = "the velocity gain must be finite and >= 0", false;
+  return true;
+}
 
 bool UncertaintyOptions::MeasuredSettings() const {
   const UncertaintyOptions defaults;
   return level == defaults.level && noise_gate == defaults.noise_gate &&
+         min_velocity_gain == defaults.min_velocity_gain &&
          model_error_sd == defaults.model_error_sd &&
          model_error_per_correction == defaults.model_error_per_correction;
 }
 
 std::vector<MeasuredCoverage> DefaultMeasuredCoverage() {
   // fps, skier-runs, {with the model error}, {the noise alone}; similarity, smoothness, combined.
-  return {{15, 26, {0.923, 0.769, 0.769}, {0.538, 0.462, 0.423}},
-          {30, 37, {1.000, 0.946, 1.000}, {0.541, 0.000, 0.000}},
-          {60, 33, {1.000, 0.909, 0.939}, {0.636, 0.121, 0.121}}};
+  return {{15, 26, {0.923, 0.962, 0.923}, {0.538, 0.538, 0.462}},
+          {30, 37, {1.000, 0.919, 0.919}, {0.568, 0.189, 0.135}},
+          {60, 33, {1.000, 0.939, 0.939}, {0.727, 0.606, 0.545}}};
 }
 
 const MeasuredCoverage* MeasuredCoverageAt(const std::vector<MeasuredCoverage>& rows, double fps) {
@@ -129,6 +176,8 @@ bool UncertaintyOptions::Check(std::string* why) const {
   if (!(level > 0 && level < 1)) return *why = "interval level must lie in (0, 1)", false;
   if (min_draws < 2) return *why = "at least 2 draws are needed", false;
   if (!(noise_gate >= 1)) return *why = "noise_gate must be >= 1", false;
+  if (!(min_velocity_gain > 0 && min_velocity_gain <= 1))
+    return *why = "min_velocity_gain must lie in (0, 1]", false;
   for (double sd : model_error_sd) {
     if (!(sd >= 0)) return *why = "model_error_sd must be >= 0", false;
   }
@@ -178,14 +227,24 @@ std::optional<DebiasedComponents> DebiasComponents(const Eigen::MatrixXd& veloci
                                                    const std::vector<Eigen::MatrixXd>& noise_draws,
                                                    const std::vector<FramePeriod>& periods,
                                                    int harmonic_threshold,
-                                                   const UncertaintyOptions& options) {
+                                                   const UncertaintyOptions& options,
+                                                   const VelocityGain& gain) {
   if (static_cast<int>(noise_draws.size()) < options.min_draws || periods.empty())
+    return std::nullopt;
+  if (std::string why; !gain.Check(&why) || (!gain.empty() && gain.gain.cols() != velocity.cols()))
     return std::nullopt;
   for (const Eigen::MatrixXd& draw : noise_draws) {
     if (draw.rows() != velocity.rows() || draw.cols() != velocity.cols()) return std::nullopt;
   }
   const int draws = static_cast<int>(noise_draws.size());
-  const NoisePower noise = MeasureNoise(noise_draws, periods);
+  NoisePower noise = MeasureNoise(noise_draws, periods);
+  // Eq. 11's inputs with the velocity's gain undone, per motion and period (1 at k = 0).
+  std::array<std::vector<Eigen::VectorXd>, 11> inverse_gains;
+  for (int m = 0; m < 11; ++m) {
+    inverse_gains[m] =
+        DeAttenuate(gain, options.min_velocity_gain, periods, DofIndexOrDie(kSmoothnessMotions[m]),
+                    &noise.power[m], &noise.spectra[m]);
+  }
   DebiasedComponents result;
   result.errors.resize(draws);
   for (int i = 0; i < 4; ++i) {
@@ -204,8 +263,10 @@ std::optional<DebiasedComponents> DebiasComponents(const Eigen::MatrixXd& veloci
     Eigen::VectorXd drawn = Eigen::VectorXd::Zero(draws);
     int counted = 0;
     for (size_t p = 0; p < periods.size(); ++p) {
-      const Eigen::VectorXcd spectrum = HalfComplexSpectrum(
-          velocity.col(column).segment(periods[p].start, periods[p].length), periods[p].length / 2);
+      const Eigen::VectorXcd spectrum =
+          HalfComplexSpectrum(velocity.col(column).segment(periods[p].start, periods[p].length),
+                              periods[p].length / 2)
+              .cwiseProduct(inverse_gains[m][p].cast<std::complex<double>>());
       const Eigen::VectorXd& power = noise.power[m][p];
       const std::optional<double> ratio = DebiasedMainComponentRatio(
           spectrum.cwiseAbs(), power, harmonic_threshold, options.noise_gate);

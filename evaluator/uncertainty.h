@@ -43,32 +43,54 @@ struct UncertaintyOptions {
   // 37% of its amplitude on average; with 3, 9% (a noise-only harmonic passes 5% of the time),
   // and it drops true harmonics weaker than about the noise (evaluator/README.md).
   double noise_gate = 3;
-  // What the noise draws cannot show: the de-biased score's own error (non-white tracking error,
-  // attenuation of true motion), a standard deviation per kIntervalPresets entry (similarity,
-  // smoothness, combined), added in quadrature to each side of the noise's interval. Measured on
-  // the tuning set only (the smoothness knob ladder, 30 fps, committed seeds): the RMS error of
-  // the de-biased score against the truth's (results/score_intervals). Zeros: the noise alone.
-  std::array<double, 3> model_error_sd = {0.0138, 0.0244, 0.0204};
+  // The de-biased eq. 11 divides each harmonic by the velocity's gain there (VelocityGain), but by
+  // no less than this (in (0, 1], unitless): near the Nyquist frequency the smoother keeps almost
+  // nothing, and dividing by almost nothing would make the noise there the score. 1: nothing is
+  // undone.
+  double min_velocity_gain = 0.5;
+  // What the noise draws cannot show: the de-biased score's own error (tracking error that is not
+  // additive noise, true tremor below the gate), a standard deviation per kIntervalPresets entry
+  // (similarity, smoothness, combined), added in quadrature to each side of the noise's interval.
+  // Measured on the tuning set only (the smoothness knob ladder, 30 fps, committed seeds): the RMS
+  // error of the de-biased score against the truth's (results/score_intervals). Zeros: the noise
+  // alone.
+  std::array<double, 3> model_error_sd = {0.0142, 0.0122, 0.0099};
   // ... and at least this x the size of the de-biasing correction, |paper's score − de-biased
   // score| (unitless, kIntervalPresets order): the model error's standard deviation is
   // max(model_error_sd, model_error_per_correction x correction). Measured on the same tuning set:
   // sqrt(Σ error² / Σ correction²) over its 5 skier-runs. The correction is what the track knows
   // of its own error's size: it is largest where the error above the 3rd harmonic is (60 fps, the
   // smoothest skiers). Zeros: the constant alone.
-  std::array<double, 3> model_error_per_correction = {6.514, 0.510, 0.575};
+  std::array<double, 3> model_error_per_correction = {5.243, 0.245, 0.269};
   // The share of held-out skier-runs whose truth's score each interval covered, measured with
-  // these defaults (level, noise_gate, model error; the tracker's se_scale 1.09 and fixed
-  // smoother) on noise-free synthetic skier-runs without weak frames, per frame rate
-  // (results/score_intervals: 96 skier-runs), kIntervalPresets order, in [0, 1]. Each skier's
-  // intervals report the row of the frame rate nearest its clip's (MeasuredCoverageAt), so that
-  // none is read as covering `level` of the time when it does not: at 15 fps the smoothness
-  // interval covered 77%, at 30 fps 95%. Empty: not measured (the evaluator reports null when its
-  // own settings are not these; callers clear it for theirs).
+  // these defaults (level, noise_gate, min_velocity_gain, model error; the tracker's se_scale 1.09,
+  // error_correlation 0.575 and fixed smoother) on noise-free synthetic skier-runs without weak
+  // frames, per frame rate (results/score_intervals: 96 skier-runs), kIntervalPresets order, in [0,
+  // 1]. Each skier's intervals report the row of the frame rate nearest its clip's
+  // (MeasuredCoverageAt), so that none is read as covering `level` of the time when it does not:
+  // the smoothness interval covered 96% at 15 fps, 92% at 30 fps, 94% at 60 fps. Empty: not
+  // measured (the evaluator reports null when its own settings are not these; callers clear it for
+  // theirs).
   std::vector<MeasuredCoverage> measured_coverage = DefaultMeasuredCoverage();
 
-  // Whether level, noise_gate, model_error_sd and model_error_per_correction are the defaults the
-  // coverages were measured at.
+  // Whether level, noise_gate, min_velocity_gain, model_error_sd and model_error_per_correction
+  // are the defaults the coverages were measured at.
   bool MeasuredSettings() const;
+  bool Check(std::string* why) const;
+};
+
+// What the velocity scored keeps of a motion at each frequency, |H(f)| per DOF: a smoother's
+// attenuation (the tracker's: tracker/smoother.h SmoothedVelocityGain), 1 where nothing is lost.
+// The de-biased eq. 11 divides each harmonic (and the noise's) by it. Empty: 1 everywhere.
+struct VelocityGain {
+  std::vector<double> cycles_per_frame;  // increasing, in (0, 0.5]: frequency / frame rate
+  Eigen::MatrixXd gain;                  // cycles_per_frame.size() x kNumDofs, unitless, >= 0
+
+  bool empty() const { return cycles_per_frame.empty(); }
+  // The gain of DOF column `dof` at f cycles per frame: linear between rows, 1 below the first
+  // (the gain of a slow motion), the last row's above the last; 1 when empty.
+  double At(int dof, double f) const;
+  // Sizes that agree, increasing frequencies in (0, 0.5], finite gains >= 0.
   bool Check(std::string* why) const;
 };
 
@@ -117,12 +139,17 @@ struct DebiasedComponents {
 
 // `velocity` (frames x kNumDofs) and `noise_draws` (each the same shape: a sample of the error of
 // `velocity`, zero-mean). The noise's power per harmonic, motion and period (and its variances for
-// eq. 7) is the mean over the draws. Fewer than options.min_draws draws: nullopt.
+// eq. 7) is the mean over the draws. Eq. 11 first undoes `gain`: harmonic k >= 1 of a period of L
+// frames, its noise power and each draw's are divided by G_k = max(gain.At(k / L),
+// options.min_velocity_gain) (G_k²); eq. 7 is a correlation, which a gain common to both legs
+// hardly moves, and is left. Fewer than options.min_draws draws, or a gain whose Check fails or
+// without kNumDofs columns: nullopt.
 std::optional<DebiasedComponents> DebiasComponents(const Eigen::MatrixXd& velocity,
                                                    const std::vector<Eigen::MatrixXd>& noise_draws,
                                                    const std::vector<FramePeriod>& periods,
                                                    int harmonic_threshold,
-                                                   const UncertaintyOptions& options);
+                                                   const UncertaintyOptions& options,
+                                                   const VelocityGain& gain = {});
 
 // An interval for the noise-free value of a score from draws of its estimate's error (the
 // bootstrap's errors, DebiasedComponents::errors combined by the score's weights): `estimate` less

@@ -31,15 +31,16 @@ Eigen::VectorXd WhiteNoise(int n, double sigma, std::mt19937_64* random) {
 }
 
 // A periodic skier: every DOF a few harmonics of a 48-sample period (trunk.ty the lateral sway
-// the period is found in), 4 periods at 30 fps; `jerk` the share of 5th and 7th harmonics.
-Eigen::MatrixXd SkierVelocity(double jerk) {
+// the period is found in), 4 periods at 30 fps; `jerk` the share of 5th and 7th harmonics, and
+// `gain5`, `gain7` what a smoother kept of them.
+Eigen::MatrixXd SkierVelocity(double jerk, double gain5 = 1, double gain7 = 1) {
   const int n = 192;
   Eigen::MatrixXd v(n, kNumDofs);
   for (int d = 0; d < kNumDofs; ++d) {
     for (int j = 0; j < n; ++j) {
       const double t = 2 * M_PI * j / 48;
       v(j, d) = std::sin(t + 0.3 * d) + 0.3 * std::cos(2 * t + d) +
-                jerk * (std::sin(5 * t + 0.7 * d) + 0.5 * std::cos(7 * t));
+                jerk * (gain5 * std::sin(5 * t + 0.7 * d) + gain7 * 0.5 * std::cos(7 * t));
     }
   }
   return v;
@@ -225,6 +226,79 @@ TEST_CASE("evaluator/noise_draws_cover_similarity_and_shrink_the_smoothness_erro
   }
 }
 
+TEST_CASE("evaluator/velocity_gain_interpolates_and_is_checked", "[evaluator]") {
+  VelocityGain gain;
+  gain.cycles_per_frame = {0.05, 0.1, 0.2, 0.5};
+  gain.gain = Eigen::MatrixXd(4, 2);
+  gain.gain << 1, 0.9, 0.8, 0.7, 0.5, 0.4, 0, 0;
+  CHECK(gain.At(0, 0.01) == 1);  // below the first: a slow motion loses nothing
+  CHECK(gain.At(1, 0.05) == Approx(0.9).margin(1e-12));
+  CHECK(gain.At(0, 0.15) == Approx(0.65).margin(1e-12));
+  CHECK(gain.At(1, 0.35) == Approx(0.2).margin(1e-12));
+  CHECK(gain.At(0, 0.5) == Approx(0).margin(1e-12));
+  CHECK(VelocityGain().At(3, 0.3) == 1);
+  std::string why;
+  CHECK(gain.Check(&why));
+  VelocityGain bad = gain;
+  bad.cycles_per_frame = {0.05, 0.2, 0.1, 0.5};
+  CHECK_FALSE(bad.Check(&why));
+  bad = gain;
+  bad.gain(2, 1) = std::nan("");
+  CHECK_FALSE(bad.Check(&why));
+  bad.cycles_per_frame.pop_back();
+  CHECK_FALSE(bad.Check(&why));
+  UncertaintyOptions options;
+  options.min_velocity_gain = 0;
+  CHECK_FALSE(options.Check(&why));
+  CHECK(why.find("min_velocity_gain") != std::string::npos);
+}
+
+TEST_CASE("evaluator/debiased_ratio_undoes_the_velocity_gain", "[evaluator]") {
+  // A skier whose 5th and 7th harmonics (5/48 and 7/48 cycles per frame) a smoother kept 0.7875
+  // and 0.6625 of, and a little white noise with its draws: told the gain, the de-biased
+  // smoothness is the unattenuated skier's within 0.01; not told, it is the attenuated one's (and
+  // 0.03 or more too smooth).
+  VelocityGain gain;
+  gain.cycles_per_frame = {0.05, 0.1, 0.2, 0.5};
+  gain.gain = Eigen::MatrixXd(4, kNumDofs);
+  for (int d = 0; d < kNumDofs; ++d) gain.gain.col(d) << 1, 0.8, 0.5, 0;
+  const double g5 = gain.At(0, 5 / 48.0), g7 = gain.At(0, 7 / 48.0);
+  REQUIRE(g5 == Approx(0.7875));
+  REQUIRE(g7 == Approx(0.6625));
+  const double jerk = 0.3;
+  const Eigen::MatrixXd attenuated = SkierVelocity(jerk, g5, g7);
+  const int n = static_cast<int>(attenuated.rows());
+  const double truth = PresetScore(ScoreSkier(MotionOf(SkierVelocity(jerk)), {}), "smoothness");
+  const double attenuated_truth = PresetScore(ScoreSkier(MotionOf(attenuated), {}), "smoothness");
+  REQUIRE(attenuated_truth > truth + 0.03);
+  std::mt19937_64 random(5);
+  auto noise = [&] {
+    Eigen::MatrixXd e(n, kNumDofs);
+    for (int d = 0; d < kNumDofs; ++d) e.col(d) = WhiteNoise(n, 0.005, &random);
+    return e;
+  };
+  SkierMotion motion = MotionOf(attenuated + noise());
+  for (int b = 0; b < 50; ++b) motion.velocity_noise_draws.push_back(noise());
+  const SkierScores without_gain = ScoreSkier(motion, {});
+  motion.velocity_gain = gain;
+  const SkierScores with_gain = ScoreSkier(motion, {});
+  REQUIRE(without_gain.uncertainty);
+  REQUIRE(with_gain.uncertainty);
+  INFO("truth " << truth << ", attenuated " << attenuated_truth << "; de-biased without the gain "
+                << without_gain.uncertainty->debiased_score[1] << ", with it "
+                << with_gain.uncertainty->debiased_score[1]);
+  CHECK(with_gain.uncertainty->debiased_score[1] == Approx(truth).margin(0.01));
+  CHECK(without_gain.uncertainty->debiased_score[1] == Approx(attenuated_truth).margin(0.01));
+  // min_velocity_gain 1 undoes nothing.
+  EvaluationOptions not_undone;
+  not_undone.uncertainty.min_velocity_gain = 1;
+  CHECK(ScoreSkier(motion, not_undone).uncertainty->debiased_score[1] ==
+        Approx(without_gain.uncertainty->debiased_score[1]).margin(1e-12));
+  // A gain of the wrong shape gives no de-biased scores rather than wrong ones.
+  motion.velocity_gain.gain.conservativeResize(4, 3);
+  CHECK_FALSE(ScoreSkier(motion, {}).uncertainty);
+}
+
 TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluator]") {
   // The interval a reader finds first (lower, upper) is the one with the model error, and it
   // holds the noise's alone, which is named noise_only and carries its measured coverage; with
@@ -236,10 +310,10 @@ TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluato
   CHECK_FALSE(intervals.contains("level"));
   CHECK(intervals["nominal_level"].get<double>() == 0.95);
   // The clip is at 30 fps: the coverage measured on the held-out skier-runs at 30 fps.
-  const std::array<double, 3> with_model = {1.000, 0.946, 1.000},
-                              noise_only = {0.541, 0.000, 0.000};
-  const std::array<double, 3> floor_sd = {0.0138, 0.0244, 0.0204},
-                              per_correction = {6.514, 0.510, 0.575};
+  const std::array<double, 3> with_model = {1.000, 0.919, 0.919},
+                              noise_only = {0.568, 0.189, 0.135};
+  const std::array<double, 3> floor_sd = {0.0142, 0.0122, 0.0099},
+                              per_correction = {5.243, 0.245, 0.269};
   for (size_t p = 0; p < kIntervalPresets.size(); ++p) {
     const nlohmann::ordered_json& i = intervals["scores"][std::string(kIntervalPresets[p])];
     INFO(kIntervalPresets[p] << ": " << i.dump());
@@ -252,7 +326,7 @@ TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluato
     CHECK(noise_lower <= i["estimate"].get<double>());
     CHECK(i["estimate"].get<double>() <= noise_upper);
     CHECK(noise_upper <= upper);
-    // The model error's half-width alone is 1.96 x model_error_sd (0.0138, 0.0244, 0.0204).
+    // The model error's half-width alone is 1.96 x model_error_sd (0.0142, 0.0122, 0.0099).
     CHECK(i["estimate"].get<double>() - lower >= 1.96 * floor_sd[p] - 1e-9);
     // The model error's sd: the floor, or the share of the de-biasing correction when larger.
     const double paper = json["skiers"][0]["scores"][std::string(kIntervalPresets[p])];
@@ -275,9 +349,9 @@ TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluato
 
 TEST_CASE("evaluator/measured_coverage_is_the_one_measured_nearest_the_clips_frame_rate",
           "[evaluator]") {
-  // The intervals' coverage differs with the frame rate (at 15 fps the smoothness interval covered
-  // 77% of held-out truths, at 30 fps 95%): each clip reports the row measured nearest its own
-  // frame rate, within a factor of sqrt(2), and null where none was measured.
+  // The intervals' coverage differs with the frame rate (the noise's smoothness interval alone
+  // covered 54% of held-out truths at 15 fps, 19% at 30 fps): each clip reports the row measured
+  // nearest its own frame rate, within a factor of sqrt(2), and null where none was measured.
   const UncertaintyOptions defaults;
   const std::vector<MeasuredCoverage>& rows = defaults.measured_coverage;
   REQUIRE(rows.size() == 3);
@@ -297,7 +371,7 @@ TEST_CASE("evaluator/measured_coverage_is_the_one_measured_nearest_the_clips_fra
   CHECK(fps_at(0) == 0);
   CHECK(fps_at(std::nan("")) == 0);
   CHECK(MeasuredCoverageAt({}, 30) == nullptr);
-  CHECK(rows[0].with_model_error[1] < 0.8);  // 15 fps, smoothness: far below the nominal 95%
+  CHECK(rows[0].noise_only[1] > 2 * rows[1].noise_only[1]);  // smoothness: 15 fps against 30
   // In the report: a clip at 15 fps gets the 15-fps row and says so; one at 10 fps gets none.
   for (const double fps : {15.0, 10.0}) {
     const SkierMotion motion = NoisySkier(fps);

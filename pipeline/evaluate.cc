@@ -6,6 +6,7 @@
 #include "common/error.h"
 #include "evaluator/weights_file.h"
 #include "pipeline/ladder.h"
+#include "pipeline/track.h"
 #include "tracker/track_sequence.h"
 
 namespace fs = std::filesystem;
@@ -63,9 +64,7 @@ EvaluationReport RunEvaluate(const EvaluateRequest& request) {
       }
       // A track with weak frames: its intervals and orders are not calibrated ones.
       motion.weak_track = CountFramesNotOk((folder / "diagnostics.csv").string()) > 0;
-      NoiseDrawOptions draws = request.noise;
-      draws.seed = NoiseSeed(name);
-      motion.velocity_noise_draws = DrawNoiseOfTrack(raw, standard_errors, request.smoother, draws);
+      AttachTrackingNoise(raw, standard_errors, request.smoother, request.noise, &motion);
       motions.push_back(std::move(motion));
       continue;
     }
@@ -80,6 +79,7 @@ EvaluationReport RunEvaluate(const EvaluateRequest& request) {
   EvaluationOptions options = request.options;
   const SmootherOptions default_smoother;
   if (request.noise.se_scale != NoiseDrawOptions().se_scale ||
+      request.noise.error_correlation != NoiseDrawOptions().error_correlation ||
       request.smoother.noise != default_smoother.noise ||
       request.smoother.estimate_measurement_scale != default_smoother.estimate_measurement_scale ||
       request.smoother.accel_sigma_rad != default_smoother.accel_sigma_rad ||

@@ -140,11 +140,8 @@ SkierOutcome RunSkier(const SkierInput& input, const BodyModel& model, const Run
   // Draws of the tracking noise in the smoothed velocity: the scores' de-biased values, intervals
   // and order probabilities (evaluator/README.md), reproducible per skier name.
   if (!result.lost && options.smooth) {
-    NoiseDrawOptions draws;
-    draws.seed = NoiseSeed(skier.name);
-    outcome.tracked.velocity_noise_draws =
-        DrawNoiseOfTrack(result.raw, StandardErrors(result.frames, result.raw.num_frames()),
-                         options.smoother, draws);
+    AttachTrackingNoise(result.raw, StandardErrors(result.frames, result.raw.num_frames()),
+                        options.smoother, NoiseDrawOptions(), &outcome.tracked);
   }
   outcome.truth.t_s = truth_position.t_s;
   outcome.truth.velocity = truth_velocity.values;

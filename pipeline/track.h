@@ -6,6 +6,7 @@
 #include <functional>
 #include <string>
 
+#include "evaluator/evaluator.h"
 #include "pipeline/progress.h"
 #include "tracker/track_sequence.h"
 
@@ -46,5 +47,17 @@ TrackResult TrackIntoFolder(const BodyModel& model, FrameSource* source, const D
                             const TrackerOptions& options, const std::filesystem::path& dir,
                             const std::function<bool(int frame)>& overlay_at,
                             const std::string& label, ProgressReporter* progress);
+
+// How many frequencies AttachTrackingNoise measures the smoother's gain at, uniformly in
+// (0, 0.5] cycles per frame.
+inline constexpr int kVelocityGainFrequencies = 32;
+
+// What the evaluator needs to know of a track's noise (evaluator/README.md): `motion`'s velocity
+// noise draws (DrawNoiseOfTrack, seeded by NoiseSeed(motion->name)) and its smoother's velocity
+// gain (VelocityGainOfTrack). `raw` is the track's raw solves, `standard_errors` theirs (frames x
+// kNumDofs), `smoother` what its velocity was smoothed with.
+void AttachTrackingNoise(const Trajectory& raw, const Eigen::MatrixXd& standard_errors,
+                         const SmootherOptions& smoother, NoiseDrawOptions draws,
+                         SkierMotion* motion);
 
 }  // namespace skiskill

@@ -12,7 +12,8 @@ noise scale was measured on) is reported apart from the held-out sets. A skier w
 frames claims no coverage (the program reports measured_coverage null for it): such rows are kept
 in skier_runs.csv (column `weak`) and left out of every coverage and error table.
 
-usage: score_intervals.py SKISKILL RUNS OUT [--gate G] [--se-scale S]
+usage: score_intervals.py SKISKILL RUNS OUT [--gate G] [--se-scale S] [--correlation PHI]
+       [--min-velocity-gain G]
        [--smoother-noise fixed|likelihood [--smoother-estimate-scale]] [--recalibrate-model-error
        [--tuning RUN ...] [--model-error-per-fps]]
 
@@ -58,6 +59,10 @@ def main():
     parser.add_argument("out")
     parser.add_argument("--gate", type=float)
     parser.add_argument("--se-scale", type=float)
+    parser.add_argument("--correlation", type=float,
+                        help="the noise draws' frame-to-frame correlation (0: white)")
+    parser.add_argument("--min-velocity-gain", type=float,
+                        help="the smoother's attenuation undone down to this gain (1: not undone)")
     parser.add_argument("--no-figure", action="store_true")
     parser.add_argument("--smoother-noise", choices=["fixed", "likelihood"],
                         help="re-smooth each track_raw.csv with this smoother (evaluate --resmooth)")
@@ -88,6 +93,10 @@ def main():
         extra += ["--noise-gate", str(args.gate)]
     if args.se_scale is not None:
         extra += ["--noise-se-scale", str(args.se_scale)]
+    if args.correlation is not None:
+        extra += ["--noise-correlation", str(args.correlation)]
+    if args.min_velocity_gain is not None:
+        extra += ["--min-velocity-gain", str(args.min_velocity_gain)]
     rows, orders, rankings = [], [], []
     for tag in sorted(os.listdir(args.runs)):
         report_path = os.path.join(args.runs, tag, "report.json")
@@ -175,9 +184,12 @@ def main():
         writer = csv.DictWriter(f, fieldnames=list(orders[0].keys()))
         writer.writeheader()
         writer.writerows(orders)
-    lines = ["noise gate %s, se scale %s, smoother %s%s (defaults when '-')" %
+    lines = ["noise gate %s, se scale %s, correlation %s, min velocity gain %s, smoother %s%s "
+             "(defaults when '-')" %
              (args.gate if args.gate is not None else "-",
               args.se_scale if args.se_scale is not None else "-",
+              args.correlation if args.correlation is not None else "-",
+              args.min_velocity_gain if args.min_velocity_gain is not None else "-",
               args.smoother_noise or "- (velocity.csv as tracked)",
               " with measurement scale" if args.smoother_estimate_scale else "")]
     if recalibrated:

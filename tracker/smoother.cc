@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <complex>
 #include <random>
 #include <string>
 #include <utility>
@@ -223,7 +224,42 @@ bool NoiseDrawOptions::Check(std::string* why) const {
   if (draws < 2) return *why = "at least 2 noise draws are needed", false;
   if (!(se_scale > 0 && std::isfinite(se_scale)))
     return *why = "se_scale must be positive and finite", false;
+  if (!(error_correlation >= 0 && error_correlation < 1))
+    return *why = "error_correlation must be in [0, 1)", false;
   return true;
+}
+
+Eigen::MatrixXd SmoothedVelocityGain(double dt_s, const Eigen::MatrixXd& sigma,
+                                     const std::vector<bool>& translation,
+                                     const SmootherOptions& options,
+                                     const std::vector<DofNoise>& noise,
+                                     const std::vector<double>& frequencies_hz) {
+  const int n = static_cast<int>(sigma.rows()), dofs = static_cast<int>(sigma.cols());
+  if (n < 8) return {};
+  Eigen::MatrixXd gain(static_cast<Eigen::Index>(frequencies_hz.size()), dofs);
+  const int first = n / 4, last = n - n / 4;  // the middle half, [first, last)
+  for (size_t j = 0; j < frequencies_hz.size(); ++j) {
+    const double omega = 2 * M_PI * frequencies_hz[j];
+    Eigen::MatrixXd q_cos(n, dofs), q_sin(n, dofs), smooth, v_cos, v_sin;
+    for (int i = 0; i < n; ++i) {
+      q_cos.row(i).setConstant(std::cos(omega * i * dt_s));
+      q_sin.row(i).setConstant(std::sin(omega * i * dt_s));
+    }
+    SmoothTrajectoryWith(dt_s, q_cos, sigma, translation, options, noise, &smooth, &v_cos);
+    SmoothTrajectoryWith(dt_s, q_sin, sigma, translation, options, noise, &smooth, &v_sin);
+    for (int d = 0; d < dofs; ++d) {
+      // The true derivative of cos + i sin is i omega (cos + i sin) = omega (-sin + i cos).
+      std::complex<double> projection = 0;
+      double norm = 0;
+      for (int i = first; i < last; ++i) {
+        const std::complex<double> truth(-omega * q_sin(i, d), omega * q_cos(i, d));
+        projection += std::conj(truth) * std::complex<double>(v_cos(i, d), v_sin(i, d));
+        norm += std::norm(truth);
+      }
+      gain(static_cast<Eigen::Index>(j), d) = norm > 0 ? std::abs(projection) / norm : 1.0;
+    }
+  }
+  return gain;
 }
 
 std::uint64_t NoiseSeed(const std::string& name) {
@@ -249,10 +285,19 @@ std::vector<Eigen::MatrixXd> DrawVelocityNoise(double dt_s, const Eigen::MatrixX
   auto normal = [&] {
     return std::sqrt(-2 * std::log(uniform())) * std::cos(2 * M_PI * uniform());
   };
+  // A stationary unit-variance AR(1) per DOF, c_i = phi c_(i-1) + sqrt(1 - phi^2) xi_i, scaled by
+  // se_scale x sigma / sqrt(1 - phi): its frame-to-frame change then has the standard deviation
+  // se_scale x sigma x sqrt(2) whatever phi is. phi = 0 is white noise, draw for draw.
+  const double phi = draw_options.error_correlation;
+  const double innovation = std::sqrt(1 - phi * phi), level = 1 / std::sqrt(1 - phi);
   for (int b = 0; b < draw_options.draws; ++b) {
     Eigen::MatrixXd e = Eigen::MatrixXd::Zero(n, dofs), e_smooth, e_dot;
+    Eigen::VectorXd c = Eigen::VectorXd::Zero(dofs);
     for (int i = 1; i < n; ++i) {
-      for (int d = 0; d < dofs; ++d) e(i, d) = normal() * draw_options.se_scale * sigma(i, d);
+      for (int d = 0; d < dofs; ++d) {
+        c[d] = i == 1 ? normal() : phi * c[d] + innovation * normal();
+        e(i, d) = c[d] * level * draw_options.se_scale * sigma(i, d);
+      }
     }
     SmoothTrajectoryWith(dt_s, e, sigma, translation, options, noise, &e_smooth, &e_dot);
     draws.push_back(std::move(e_dot));

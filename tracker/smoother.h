@@ -77,20 +77,29 @@ void SmoothTrajectoryWith(double dt_s, const Eigen::MatrixXd& q, const Eigen::Ma
                           const std::vector<DofNoise>& noise, Eigen::MatrixXd* q_smooth,
                           Eigen::MatrixXd* q_dot_smooth);
 
-// The tracking noise of one track, as the evaluator's intervals need it (issue #14): white noise
-// of se_scale x the solve's standard error per frame and DOF. The solve's standard errors are too
-// small (results/error_budget); se_scale was measured on the smoothness knob ladder (seed as
-// committed, 30 fps) against the truth: the median over its 5 skiers and 11 evaluated DOFs of the
-// raw track's frame-to-frame error, std(diff(q_raw - q_true)) / sqrt(2), over the RMS standard
-// error (tools/noise_scale.py: 1.09, per skier and DOF 0.83-1.41, on the tracker since the
-// synthetic skiers stand on the snow; 1.3 on the tracker of d8ffc2e). The raw track's residual
+// The tracking noise of one track, as the evaluator's intervals need it (issue #14): per DOF an
+// AR(1) sequence in frames, e_i = phi e_(i-1) + w_i, whose frame-to-frame change has the standard
+// deviation se_scale x sqrt(2) x the solve's standard error of the frame (its own standard
+// deviation is se_scale x that standard error / sqrt(1 - phi)). Both were measured on the
+// smoothness knob ladder (seed as committed, 30 fps) against the truth (tools/noise_scale.py: the
+// medians over its 5 skiers and 11 evaluated DOFs):
+// - se_scale: the raw track's frame-to-frame error, std(diff(q_raw - q_true)) / sqrt(2), over the
+//   RMS standard error: 1.09, per skier and DOF 0.83-1.41 (on the tracker since the synthetic
+//   skiers stand on the snow; 1.3 on the tracker of d8ffc2e).
+// - error_correlation phi: 1 + 2 x the lag-1 autocorrelation of diff(q_raw - q_true) (an AR(1)'s),
+//   0.575. The error is not white: a frame's pose error carries into the next through the
+//   frame-to-frame rows and the constant-velocity prior, and white draws leave 2-18 times too
+//   little of its power at the harmonics just above eq. 11's threshold (results/score_intervals).
+// The solve's standard errors alone are too small (results/error_budget). The raw track's residual
 // around its smoothing cannot give the level: the smoother passes nearly all of the noise (knee:
 // residual 0.0005 rad against a frame-to-frame error of 0.0028), and what it does remove is as much
 // true tremor.
 struct NoiseDrawOptions {
   int draws = 200;         // noise draws per track
   std::uint64_t seed = 1;  // of the draws (NoiseSeed of the skier's name, for a reproducible run)
-  double se_scale = 1.09;  // noise standard deviation / the solve's standard error, unitless
+  double se_scale = 1.09;  // the noise's frame-to-frame change / (sqrt(2) x the solve's standard
+                           // error), unitless
+  double error_correlation = 0.575;  // phi, the AR(1) coefficient per frame, in [0, 1) (0: white)
 
   bool Check(std::string* why) const;
 };
@@ -105,6 +114,19 @@ std::vector<Eigen::MatrixXd> DrawVelocityNoise(double dt_s, const Eigen::MatrixX
                                                const SmootherOptions& options,
                                                const std::vector<DofNoise>& noise,
                                                const NoiseDrawOptions& draw_options);
+
+// What the smoothed velocity keeps of a motion at each frequency: per DOF (columns) and frequency
+// (rows, frequencies_hz), |H(f)|, the amplitude of the smoothed velocity of a sinusoid of
+// frequency f over that of its true derivative (1: nothing lost). Measured by smoothing cos and sin
+// of 2 pi f t with the track's sigma, options and noise (as SmoothTrajectoryWith; the smoother is
+// linear), as the least-squares complex gain against i 2 pi f e^(i 2 pi f t) over the middle half
+// of the frames (away from the ends, where the smoother has one side only). A sampled sinusoid at
+// the Nyquist frequency has no derivative to find: its gain is 0. Fewer than 8 frames: empty.
+Eigen::MatrixXd SmoothedVelocityGain(double dt_s, const Eigen::MatrixXd& sigma,
+                                     const std::vector<bool>& translation,
+                                     const SmootherOptions& options,
+                                     const std::vector<DofNoise>& noise,
+                                     const std::vector<double>& frequencies_hz);
 
 // A seed from a name (FNV-1a): each skier's draws differ, and repeat from run to run.
 std::uint64_t NoiseSeed(const std::string& name);

@@ -1,5 +1,6 @@
 #include "tracker/smoother.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <random>
@@ -62,6 +63,7 @@ TEST_CASE("tracker/noise_draws_carry_the_noise_through_the_smoother", "[tracker]
   SmootherOptions options;
   NoiseDrawOptions draws;
   draws.se_scale = 3;
+  draws.error_correlation = 0;  // white, as the noise here
   const std::vector<DofNoise> fixed = {{options.accel_sigma_rad, 1}};
   const std::vector<Eigen::MatrixXd> found =
       DrawVelocityNoise(dt, sigma, {false}, options, fixed, draws);
@@ -84,6 +86,93 @@ TEST_CASE("tracker/noise_draws_carry_the_noise_through_the_smoother", "[tracker]
   draws.seed = NoiseSeed("expert_a");
   CHECK(DrawVelocityNoise(dt, sigma, {false}, options, fixed, draws)[17] != found[17]);
   CHECK(NoiseSeed("expert_a") != NoiseSeed("expert_b"));
+}
+
+TEST_CASE("tracker/noise_draws_follow_an_error_correlated_from_frame_to_frame", "[tracker]") {
+  // An AR(1) error, e_i = 0.6 e_(i-1) + w_i, of frame-to-frame change sd 0.003 x sqrt(2) (its own
+  // sd 0.003 / sqrt(0.4)), with a claimed standard error of 0.001: draws with se_scale 3 and
+  // error_correlation 0.6 have the smoothed velocity's real error variance within 10%; white draws
+  // of the same frame-to-frame change do not: they lack the error's power at low frequencies,
+  // which the smoother passes whole (0.74 x the real variance here).
+  const int n = 180;
+  const double dt = 1 / 30.0, phi = 0.6;
+  const Eigen::MatrixXd sigma = Eigen::MatrixXd::Constant(n, 1, 0.001);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> normal(0, 1);
+  SmootherOptions options;
+  const std::vector<DofNoise> fixed = {{options.accel_sigma_rad, 1}};
+  double real_variance = 0, frame_to_frame = 0;
+  for (int r = 0; r < 400; ++r) {
+    Eigen::MatrixXd e = Eigen::MatrixXd::Zero(n, 1), smooth, velocity;
+    double c = normal(rng);
+    for (int i = 1; i < n; ++i) {
+      c = phi * c + std::sqrt(1 - phi * phi) * normal(rng);
+      e(i, 0) = 0.003 / std::sqrt(1 - phi) * c;
+      if (i > 1) frame_to_frame += std::pow(e(i, 0) - e(i - 1, 0), 2) / (n - 2) / 400;
+    }
+    SmoothTrajectory(dt, e, sigma, {false}, options, &smooth, &velocity);
+    real_variance += velocity.squaredNorm() / n / 400;
+  }
+  REQUIRE(std::sqrt(frame_to_frame / 2) == Approx(0.003).epsilon(0.03));
+  NoiseDrawOptions draws;
+  draws.se_scale = 3;
+  draws.error_correlation = phi;
+  auto variance_of = [&](const NoiseDrawOptions& o) {
+    double v = 0;
+    const std::vector<Eigen::MatrixXd> found =
+        DrawVelocityNoise(dt, sigma, {false}, options, fixed, o);
+    for (const Eigen::MatrixXd& draw : found) v += draw.squaredNorm() / n / found.size();
+    return v;
+  };
+  CHECK(variance_of(draws) == Approx(real_variance).epsilon(0.1));
+  draws.error_correlation = 0;
+  CHECK(variance_of(draws) < 0.85 * real_variance);
+  std::string why;
+  draws.error_correlation = 1;
+  CHECK_FALSE(draws.Check(&why));
+  CHECK(why.find("error_correlation") != std::string::npos);
+  draws.error_correlation = -0.1;
+  CHECK_FALSE(draws.Check(&why));
+}
+
+TEST_CASE("tracker/smoothed_velocity_gain_is_what_the_smoother_keeps_of_a_sinusoid", "[tracker]") {
+  // 240 frames at 30 fps, a standard error of 0.001: the gain is 1 for a slow motion, 0 at the
+  // Nyquist frequency and falls between; and a sum of sinusoids at 2 and 11 Hz comes out of the
+  // smoother with each velocity amplitude its true one x its gain (the smoother is linear and, away
+  // from the ends, the same at every frame), within 2%.
+  const int n = 240;
+  const double dt = 1 / 30.0;
+  const Eigen::MatrixXd sigma = Eigen::MatrixXd::Constant(n, 1, 0.001);
+  SmootherOptions options;
+  const std::vector<DofNoise> fixed = {{options.accel_sigma_rad, 1}};
+  const std::vector<double> frequencies_hz = {0.5, 2, 11, 15};
+  const Eigen::MatrixXd gain =
+      SmoothedVelocityGain(dt, sigma, {false}, options, fixed, frequencies_hz);
+  REQUIRE(gain.rows() == 4);
+  REQUIRE(gain.cols() == 1);
+  INFO("gains " << gain.transpose());
+  CHECK(gain(0, 0) == Approx(1).margin(0.02));
+  CHECK(gain(3, 0) == Approx(0).margin(1e-3));
+  CHECK(gain(2, 0) < gain(1, 0));
+  CHECK(gain(2, 0) > 0.05);
+  const double w2 = 2 * M_PI * 2, w11 = 2 * M_PI * 11;
+  Eigen::MatrixXd q(n, 1), smooth, velocity;
+  for (int i = 0; i < n; ++i)
+    q(i, 0) = 0.1 * std::sin(w2 * i * dt + 0.3) + 0.02 * std::cos(w11 * i * dt);
+  SmoothTrajectoryWith(dt, q, sigma, {false}, options, fixed, &smooth, &velocity);
+  const int first = n / 4, rows = n / 2;
+  Eigen::MatrixXd basis(rows, 4);
+  for (int i = 0; i < rows; ++i) {
+    const double t = (first + i) * dt;
+    basis.row(i) << std::cos(w2 * t), std::sin(w2 * t), std::cos(w11 * t), std::sin(w11 * t);
+  }
+  const Eigen::VectorXd fit =
+      basis.colPivHouseholderQr().solve(velocity.col(0).segment(first, rows));
+  CHECK(std::hypot(fit[0], fit[1]) == Approx(0.1 * w2 * gain(1, 0)).epsilon(0.02));
+  CHECK(std::hypot(fit[2], fit[3]) == Approx(0.02 * w11 * gain(2, 0)).epsilon(0.02));
+  CHECK(
+      SmoothedVelocityGain(dt, sigma.topRows(7), {false}, options, fixed, frequencies_hz).size() ==
+      0);
 }
 
 namespace {

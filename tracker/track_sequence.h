@@ -50,4 +50,11 @@ std::vector<Eigen::MatrixXd> DrawNoiseOfTrack(const Trajectory& raw,
                                               const SmootherOptions& smoother,
                                               const NoiseDrawOptions& options);
 
+// SmoothedVelocityGain of a track (the same inputs as DrawNoiseOfTrack): what its smoothed velocity
+// keeps of a motion at each of `cycles_per_frame` (frequencies / the frame rate, in (0, 0.5]),
+// rows, per DOF, columns. Empty under 8 frames.
+Eigen::MatrixXd VelocityGainOfTrack(const Trajectory& raw, const Eigen::MatrixXd& standard_errors,
+                                    const SmootherOptions& smoother,
+                                    const std::vector<double>& cycles_per_frame);
+
 }  // namespace skiskill
