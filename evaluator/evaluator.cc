@@ -129,6 +129,7 @@ std::optional<ScoreUncertainty> UncertaintyOf(const SkierMotion& motion,
   };
   ScoreUncertainty u;
   u.draws = static_cast<int>(components->errors.size());
+  u.velocity_gain_undone = !motion.velocity_gain.empty();
   u.debiased = components->observed;
   for (size_t p = 0; p < kIntervalPresets.size(); ++p) {
     std::vector<double> errors;
@@ -729,6 +730,8 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
         measured_on = "not measured on tracks with weak frames (measured_coverage null)";
       } else if (report.interval_measured_coverage.empty()) {
         measured_on = "not measured at these settings (measured_coverage null)";
+      } else if (!u.velocity_gain_undone) {
+        measured_on = "not measured without the velocity's smoother gain (measured_coverage null)";
       } else if (!measured) {
         measured_on = "not measured at " + FpsText(s.fps) + " fps, nor within a factor of " +
                       FpsText(kMeasuredCoverageFpsFactor) + " of it (measured_coverage null)";
@@ -747,8 +750,10 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
       for (size_t p = 0; p < kIntervalPresets.size(); ++p) {
         const std::string preset(kIntervalPresets[p]);
         debiased_scores[preset] = Nullable(u.debiased_score[p]);
-        auto coverage = [p, &s, measured](const std::array<double, 3> MeasuredCoverage::*which) {
-          return measured && !s.weak_track ? Json((measured->*which)[p]) : Json(nullptr);
+        auto coverage = [p, &s, &u,
+                         measured](const std::array<double, 3> MeasuredCoverage::*which) {
+          return measured && !s.weak_track && u.velocity_gain_undone ? Json((measured->*which)[p])
+                                                                     : Json(nullptr);
         };
         // The interval to read first; the noise's alone last, named as what it is.
         intervals[preset] = {

@@ -27,8 +27,9 @@ struct SkierMotion {
   // drawn by whoever knows the tracker's noise. When present, the scores gain de-biased values,
   // intervals and order probabilities (SkierScores::uncertainty).
   std::vector<Eigen::MatrixXd> velocity_noise_draws;
-  // Optional, with the draws: what `velocity` keeps of a motion at each frequency (its smoother's
-  // attenuation), undone in the de-biased eq. 11. Empty: nothing lost.
+  // With the draws: what `velocity` keeps of a motion at each frequency (its smoother's
+  // attenuation), undone in the de-biased eq. 11. Empty: not known, taken as 1 (nothing lost);
+  // the intervals then claim no measured coverage, which was measured with the gain undone.
   VelocityGain velocity_gain;
   // The track behind it had weak frames (the silhouette disagreed with the pose, docs/tracker.md):
   // its error can be far larger than the noise draws and the model error allow for, so its
@@ -109,10 +110,11 @@ struct ScoreUncertainty {
   // The interval to read: the noise's widened by UncertaintyOptions::model_error_sd.
   std::array<ScoreInterval, 3> interval;
   // The noise draws alone: NOT an interval of the true score at the nominal level (it covered
-  // 0-64% of held-out truths; UncertaintyOptions::MeasuredCoverage::noise_only).
+  // 13-73% of held-out truths; UncertaintyOptions::MeasuredCoverage::noise_only).
   std::array<ScoreInterval, 3> noise_only_interval;
   std::array<double, 3> model_error_sd{};  // the model error's sd `interval` was widened by
   std::array<std::vector<double>, 3> reflected_draws;  // ReflectedDraws, for order probabilities
+  bool velocity_gain_undone = false;  // SkierMotion::velocity_gain was given (and undone)
 };
 
 struct SkierScores {

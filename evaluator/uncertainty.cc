@@ -97,8 +97,10 @@ void TakeOffMedianError(std::optional<double>* value, const std::vector<Componen
   if (*value && !picked.empty()) *value = std::clamp(**value - MedianOf(picked), lowest, 1.0);
 }
 
-// Undoes `gain` in the noise's eq. 11 inputs: each harmonic k >= 1 of motion m's period of
-// length L divided by max(gain.At(column, k / L), min_gain), its power by the square.
+// Undoes `gain` in the noise's eq. 11 inputs of one motion (velocity column `column`): for each
+// period, of length L, each harmonic k >= 1 of each draw's spectrum is divided by
+// max(gain.At(column, k / L), min_gain) and the mean power by its square. Returns those
+// reciprocal gains per period (1 at k = 0), for the velocity's own spectrum.
 std::vector<Eigen::VectorXd> DeAttenuate(const VelocityGain& gain, double min_gain,
                                          const std::vector<FramePeriod>& periods, int column,
                                          std::vector<Eigen::VectorXd>* power,
@@ -121,7 +123,10 @@ std::vector<Eigen::VectorXd> DeAttenuate(const VelocityGain& gain, double min_ga
 
 double VelocityGain::At(int dof, double f) const {
   if (cycles_per_frame.empty()) return 1;
-  if (f <= cycles_per_frame.front()) return f < cycles_per_frame.front() ? 1 : gain(0, dof);
+  if (f <= cycles_per_frame.front()) {  // linear from (0, 1): a slow motion loses nothing
+    const double share = std::max(f, 0.0) / cycles_per_frame.front();
+    return 1 + share * (gain(0, dof) - 1);
+  }
   const auto above = std::lower_bound(cycles_per_frame.begin(), cycles_per_frame.end(), f);
   if (above == cycles_per_frame.end()) return gain(gain.rows() - 1, dof);
   const Eigen::Index j = above - cycles_per_frame.begin();
@@ -138,6 +143,8 @@ bool VelocityGain::Check(std::string* why) const {
       return *why = "the velocity gain's frequencies must increase within (0, 0.5] cycles/frame",
              false;
   }
+  if (!cycles_per_frame.empty() && gain.cols() != kNumDofs)
+    return *why = "the velocity gain needs one column per DOF", false;
   if (gain.size() > 0 && !(gain.array().isFinite().all() && (gain.array() >= 0).all()))
     return *why = "the velocity gain must be finite and >= 0", false;
   return true;
@@ -231,19 +238,20 @@ std::optional<DebiasedComponents> DebiasComponents(const Eigen::MatrixXd& veloci
                                                    const VelocityGain& gain) {
   if (static_cast<int>(noise_draws.size()) < options.min_draws || periods.empty())
     return std::nullopt;
-  if (std::string why; !gain.Check(&why) || (!gain.empty() && gain.gain.cols() != velocity.cols()))
-    return std::nullopt;
+  if (std::string why; !gain.Check(&why)) return std::nullopt;
   for (const Eigen::MatrixXd& draw : noise_draws) {
     if (draw.rows() != velocity.rows() || draw.cols() != velocity.cols()) return std::nullopt;
   }
   const int draws = static_cast<int>(noise_draws.size());
   NoisePower noise = MeasureNoise(noise_draws, periods);
-  // Eq. 11's inputs with the velocity's gain undone, per motion and period (1 at k = 0).
+  // Eq. 11's inputs with the velocity's gain undone, per motion and period (1 at k = 0);
+  // min_velocity_gain 1 undoes nothing, whatever the gain.
+  const VelocityGain& undone = options.min_velocity_gain < 1 ? gain : VelocityGain();
   std::array<std::vector<Eigen::VectorXd>, 11> inverse_gains;
   for (int m = 0; m < 11; ++m) {
     inverse_gains[m] =
-        DeAttenuate(gain, options.min_velocity_gain, periods, DofIndexOrDie(kSmoothnessMotions[m]),
-                    &noise.power[m], &noise.spectra[m]);
+        DeAttenuate(undone, options.min_velocity_gain, periods,
+                    DofIndexOrDie(kSmoothnessMotions[m]), &noise.power[m], &noise.spectra[m]);
   }
   DebiasedComponents result;
   result.errors.resize(draws);

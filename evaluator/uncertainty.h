@@ -46,7 +46,7 @@ struct UncertaintyOptions {
   // The de-biased eq. 11 divides each harmonic by the velocity's gain there (VelocityGain), but by
   // no less than this (in (0, 1], unitless): near the Nyquist frequency the smoother keeps almost
   // nothing, and dividing by almost nothing would make the noise there the score. 1: nothing is
-  // undone.
+  // undone (not even a gain above 1).
   double min_velocity_gain = 0.5;
   // What the noise draws cannot show: the de-biased score's own error (tracking error that is not
   // additive noise, true tremor below the gate), a standard deviation per kIntervalPresets entry
@@ -87,10 +87,10 @@ struct VelocityGain {
   Eigen::MatrixXd gain;                  // cycles_per_frame.size() x kNumDofs, unitless, >= 0
 
   bool empty() const { return cycles_per_frame.empty(); }
-  // The gain of DOF column `dof` at f cycles per frame: linear between rows, 1 below the first
-  // (the gain of a slow motion), the last row's above the last; 1 when empty.
+  // The gain of DOF column `dof` at f cycles per frame: linear between rows, and from (0, 1)
+  // (a slow motion loses nothing) to the first row; the last row's above the last; 1 when empty.
   double At(int dof, double f) const;
-  // Sizes that agree, increasing frequencies in (0, 0.5], finite gains >= 0.
+  // Sizes that agree (kNumDofs columns), increasing frequencies in (0, 0.5], finite gains >= 0.
   bool Check(std::string* why) const;
 };
 
@@ -142,8 +142,8 @@ struct DebiasedComponents {
 // eq. 7) is the mean over the draws. Eq. 11 first undoes `gain`: harmonic k >= 1 of a period of L
 // frames, its noise power and each draw's are divided by G_k = max(gain.At(k / L),
 // options.min_velocity_gain) (G_k²); eq. 7 is a correlation, which a gain common to both legs
-// hardly moves, and is left. Fewer than options.min_draws draws, or a gain whose Check fails or
-// without kNumDofs columns: nullopt.
+// hardly moves, and is left; options.min_velocity_gain >= 1 undoes nothing. Fewer than
+// options.min_draws draws, or a gain whose Check fails: nullopt.
 std::optional<DebiasedComponents> DebiasComponents(const Eigen::MatrixXd& velocity,
                                                    const std::vector<Eigen::MatrixXd>& noise_draws,
                                                    const std::vector<FramePeriod>& periods,

@@ -52,8 +52,15 @@ SkierMotion MotionOf(const Eigen::MatrixXd& velocity, double fps = 30) {
   return MotionFromVelocity(t, velocity, "skier", "test");
 }
 
-// SkierVelocity(0.15) at `fps`, with white noise of sd 0.05 on every DOF, and 100 draws of that
-// noise.
+// The noise is added after any smoothing: the velocity keeps every frequency (a gain of 1, given,
+// as the coverage was measured with a gain).
+void KeepsEverything(SkierMotion* motion) {
+  motion->velocity_gain.cycles_per_frame = {0.5};
+  motion->velocity_gain.gain = Eigen::MatrixXd::Ones(1, kNumDofs);
+}
+
+// SkierVelocity(0.15) at `fps`, with white noise of sd 0.05 on every DOF, 100 draws of that
+// noise, and a velocity gain of 1.
 SkierMotion NoisySkier(double fps) {
   const Eigen::MatrixXd clean = SkierVelocity(0.15);
   const int n = static_cast<int>(clean.rows());
@@ -65,6 +72,7 @@ SkierMotion NoisySkier(double fps) {
   };
   SkierMotion motion = MotionOf(clean + noise(), fps);
   for (int b = 0; b < 100; ++b) motion.velocity_noise_draws.push_back(noise());
+  KeepsEverything(&motion);
   return motion;
 }
 
@@ -229,9 +237,12 @@ TEST_CASE("evaluator/noise_draws_cover_similarity_and_shrink_the_smoothness_erro
 TEST_CASE("evaluator/velocity_gain_interpolates_and_is_checked", "[evaluator]") {
   VelocityGain gain;
   gain.cycles_per_frame = {0.05, 0.1, 0.2, 0.5};
-  gain.gain = Eigen::MatrixXd(4, 2);
-  gain.gain << 1, 0.9, 0.8, 0.7, 0.5, 0.4, 0, 0;
-  CHECK(gain.At(0, 0.01) == 1);  // below the first: a slow motion loses nothing
+  gain.gain = Eigen::MatrixXd::Ones(4, kNumDofs);
+  gain.gain.col(0) << 1, 0.8, 0.5, 0;
+  gain.gain.col(1) << 0.9, 0.7, 0.4, 0;
+  CHECK(gain.At(0, 0.01) == Approx(1).margin(1e-12));      // a slow motion loses nothing
+  CHECK(gain.At(1, 0.025) == Approx(0.95).margin(1e-12));  // from (0, 1) to the first row
+  CHECK(gain.At(1, 0) == Approx(1).margin(1e-12));
   CHECK(gain.At(1, 0.05) == Approx(0.9).margin(1e-12));
   CHECK(gain.At(0, 0.15) == Approx(0.65).margin(1e-12));
   CHECK(gain.At(1, 0.35) == Approx(0.2).margin(1e-12));
@@ -239,14 +250,31 @@ TEST_CASE("evaluator/velocity_gain_interpolates_and_is_checked", "[evaluator]") 
   CHECK(VelocityGain().At(3, 0.3) == 1);
   std::string why;
   CHECK(gain.Check(&why));
+  CHECK(VelocityGain().Check(&why));
+  auto refused = [&](const VelocityGain& bad, const std::string& fragment) {
+    std::string reason;
+    CHECK_FALSE(bad.Check(&reason));
+    CHECK(reason.find(fragment) != std::string::npos);
+  };
   VelocityGain bad = gain;
   bad.cycles_per_frame = {0.05, 0.2, 0.1, 0.5};
-  CHECK_FALSE(bad.Check(&why));
+  refused(bad, "increase");
+  bad.cycles_per_frame = {0, 0.1, 0.2, 0.5};
+  refused(bad, "increase");
+  bad.cycles_per_frame = {0.05, 0.1, 0.2, 0.6};
+  refused(bad, "increase");
   bad = gain;
   bad.gain(2, 1) = std::nan("");
-  CHECK_FALSE(bad.Check(&why));
+  refused(bad, "finite");
+  bad = gain;
+  bad.gain(2, 1) = -0.1;
+  refused(bad, ">= 0");
+  bad = gain;
   bad.cycles_per_frame.pop_back();
-  CHECK_FALSE(bad.Check(&why));
+  refused(bad, "one row per frequency");
+  bad = gain;
+  bad.gain.conservativeResize(4, 3);
+  refused(bad, "one column per DOF");
   UncertaintyOptions options;
   options.min_velocity_gain = 0;
   CHECK_FALSE(options.Check(&why));
@@ -289,10 +317,14 @@ TEST_CASE("evaluator/debiased_ratio_undoes_the_velocity_gain", "[evaluator]") {
                 << with_gain.uncertainty->debiased_score[1]);
   CHECK(with_gain.uncertainty->debiased_score[1] == Approx(truth).margin(0.01));
   CHECK(without_gain.uncertainty->debiased_score[1] == Approx(attenuated_truth).margin(0.01));
-  // min_velocity_gain 1 undoes nothing.
+  // min_velocity_gain 1 undoes nothing, even a gain above 1.
   EvaluationOptions not_undone;
   not_undone.uncertainty.min_velocity_gain = 1;
   CHECK(ScoreSkier(motion, not_undone).uncertainty->debiased_score[1] ==
+        Approx(without_gain.uncertainty->debiased_score[1]).margin(1e-12));
+  SkierMotion overshooting = motion;
+  overshooting.velocity_gain.gain.setConstant(1.2);
+  CHECK(ScoreSkier(overshooting, not_undone).uncertainty->debiased_score[1] ==
         Approx(without_gain.uncertainty->debiased_score[1]).margin(1e-12));
   // A gain of the wrong shape gives no de-biased scores rather than wrong ones.
   motion.velocity_gain.gain.conservativeResize(4, 3);
@@ -345,6 +377,16 @@ TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluato
   CHECK(other["scores"]["smoothness"]["measured_coverage"].is_null());
   CHECK(other["scores"]["smoothness"]["noise_only"]["measured_coverage"].is_null());
   CHECK(other["measured_on"].get<std::string>().find("not measured") != std::string::npos);
+  // Without the velocity's gain the intervals were not measured either: the coverage was measured
+  // with the smoother's gain undone.
+  SkierMotion without_gain = motion;
+  without_gain.velocity_gain = VelocityGain();
+  const nlohmann::ordered_json unknown = ReportToJson(
+      Evaluate({without_gain}, EvaluationOptions(), {}, std::nullopt))["skiers"][0]["intervals"];
+  CHECK(unknown["scores"]["smoothness"]["measured_coverage"].is_null());
+  CHECK(unknown["scores"]["similarity"]["noise_only"]["measured_coverage"].is_null());
+  CHECK(unknown["measured_on"].get<std::string>().find("without the velocity's smoother gain") !=
+        std::string::npos);
 }
 
 TEST_CASE("evaluator/measured_coverage_is_the_one_measured_nearest_the_clips_frame_rate",
@@ -411,6 +453,7 @@ TEST_CASE("evaluator/a_weak_track_claims_no_coverage_and_its_orders_say_so", "[e
     SkierMotion motion = MotionOf(clean + noise());
     motion.name = std::string(1, static_cast<char>('a' + k));
     for (int b = 0; b < 60; ++b) motion.velocity_noise_draws.push_back(noise());
+    KeepsEverything(&motion);
     motion.weak_track = k == 1;
     motions.push_back(motion);
   }

@@ -17,7 +17,8 @@ struct EvaluateInput {
   std::string name;            // default: the file's stem
   // A track folder (velocity.csv, track_raw.csv, diagnostics.csv): its velocity.csv (or, with
   // EvaluateRequest::resmooth, its raw track smoothed again), with draws of its tracking noise
-  // (DrawNoiseOfTrack with EvaluateRequest::smoother) for intervals; name: the folder's.
+  // (AttachTrackingNoise with EvaluateRequest::smoother: draws and the smoother's gain) for
+  // intervals; name: the folder's.
   bool is_track_folder = false;
 };
 

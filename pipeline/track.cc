@@ -83,11 +83,12 @@ void AttachTrackingNoise(const Trajectory& raw, const Eigen::MatrixXd& standard_
                          const SmootherOptions& smoother, NoiseDrawOptions draws,
                          SkierMotion* motion) {
   draws.seed = NoiseSeed(motion->name);
-  motion->velocity_noise_draws = DrawNoiseOfTrack(raw, standard_errors, smoother, draws);
   VelocityGain gain;
   for (int j = 1; j <= kVelocityGainFrequencies; ++j)
     gain.cycles_per_frame.push_back(0.5 * j / kVelocityGainFrequencies);
-  gain.gain = VelocityGainOfTrack(raw, standard_errors, smoother, gain.cycles_per_frame);
+  TrackNoise noise = NoiseOfTrack(raw, standard_errors, smoother, draws, gain.cycles_per_frame);
+  motion->velocity_noise_draws = std::move(noise.velocity_draws);
+  gain.gain = std::move(noise.velocity_gain);
   if (gain.gain.size() == 0) gain.cycles_per_frame.clear();
   motion->velocity_gain = std::move(gain);
 }

@@ -53,9 +53,9 @@ TrackResult TrackIntoFolder(const BodyModel& model, FrameSource* source, const D
 inline constexpr int kVelocityGainFrequencies = 32;
 
 // What the evaluator needs to know of a track's noise (evaluator/README.md): `motion`'s velocity
-// noise draws (DrawNoiseOfTrack, seeded by NoiseSeed(motion->name)) and its smoother's velocity
-// gain (VelocityGainOfTrack). `raw` is the track's raw solves, `standard_errors` theirs (frames x
-// kNumDofs), `smoother` what its velocity was smoothed with.
+// noise draws (seeded by NoiseSeed(motion->name)) and its smoother's velocity gain at
+// kVelocityGainFrequencies frequencies (NoiseOfTrack). `raw` is the track's raw solves,
+// `standard_errors` theirs (frames x kNumDofs), `smoother` what its velocity was smoothed with.
 void AttachTrackingNoise(const Trajectory& raw, const Eigen::MatrixXd& standard_errors,
                          const SmootherOptions& smoother, NoiseDrawOptions draws,
                          SkierMotion* motion);

@@ -100,6 +100,38 @@ TEST_CASE(
   }
 }
 
+TEST_CASE("pipeline/a_tracks_noise_comes_with_its_smoothers_gain", "[tracking]") {
+  // A 120-frame track at 30 fps: 200 noise draws of its shape, and the smoother's gain at 32
+  // frequencies up to Nyquist, 1 for a slow motion and 0 at Nyquist on every DOF (so the
+  // frequencies are in cycles per frame, not Hz).
+  Trajectory raw;
+  for (int i = 0; i < 120; ++i) raw.t_s.push_back(i / 30.0);
+  raw.values = Eigen::MatrixXd::Zero(120, kNumDofs);
+  const Eigen::MatrixXd standard_errors = Eigen::MatrixXd::Constant(120, kNumDofs, 0.001);
+  SkierMotion motion;
+  motion.name = "skier";
+  AttachTrackingNoise(raw, standard_errors, SmootherOptions(), NoiseDrawOptions(), &motion);
+  REQUIRE(motion.velocity_noise_draws.size() == 200);
+  CHECK(motion.velocity_noise_draws[0].rows() == 120);
+  const VelocityGain& gain = motion.velocity_gain;
+  std::string why;
+  REQUIRE(gain.Check(&why));
+  REQUIRE(gain.cycles_per_frame.size() == kVelocityGainFrequencies);
+  CHECK(gain.cycles_per_frame.front() == Approx(1.0 / 64));
+  CHECK(gain.cycles_per_frame.back() == 0.5);
+  CHECK(gain.gain.row(0).minCoeff() > 0.98);
+  CHECK(gain.gain.row(kVelocityGainFrequencies - 1).cwiseAbs().maxCoeff() < 0.01);
+  // Too short a track for a gain: none, and no draws under 2 frames.
+  SkierMotion short_motion;
+  short_motion.name = "short";
+  Trajectory short_raw;
+  short_raw.t_s = {0, 1 / 30.0, 2 / 30.0};
+  short_raw.values = Eigen::MatrixXd::Zero(3, kNumDofs);
+  AttachTrackingNoise(short_raw, standard_errors.topRows(3), SmootherOptions(), NoiseDrawOptions(),
+                      &short_motion);
+  CHECK(short_motion.velocity_gain.empty());
+}
+
 TEST_CASE("accuracy/frames_off_counts_the_frames_a_joint_is_more_than_10_deg_off", "[tracking]") {
   Trajectory truth;
   for (int i = 0; i < 30; ++i) truth.t_s.push_back(i / 30.0);

@@ -383,14 +383,12 @@ std::function<int()> DefineEvaluateCommand(CLI::App* app) {
   app->add_option("--min-velocity-gain", request->options.uncertainty.min_velocity_gain,
                   "de-biased eq. 11 (--track): the smoother's attenuation is undone down to this "
                   "gain, in (0, 1] (1: not undone; evaluator/README.md)");
-  app->add_option(
-      "--noise-se-scale", request->noise.se_scale,
-      "--track: the tracking noise's frame-to-frame change / (sqrt 2 x the solve's standard "
-      "error) "
-      "(tracker/smoother.h)");
+  app->add_option("--noise-se-scale", request->noise.se_scale,
+                  "--track: the tracking noise's frame-to-frame change / (sqrt 2 x the solve's "
+                  "standard error) (tracker/smoother.h)");
   app->add_option("--noise-correlation", request->noise.error_correlation,
-                  "--track: the tracking noise's correlation from one frame to the next, in [0, 1) "
-                  "(0: white; tracker/smoother.h)");
+                  "--track: phi, the tracking noise's AR(1) coefficient per frame, fitted to its "
+                  "frame-to-frame changes, in [0, 1) (0: white; tracker/smoother.h)");
   app->add_option("--smoother-noise", request->smoother.noise,
                   std::string("--track: the smoother the track was made with, for its noise "
                               "draws. ") +

@@ -289,14 +289,14 @@ std::vector<Eigen::MatrixXd> DrawVelocityNoise(double dt_s, const Eigen::MatrixX
   // se_scale x sigma / sqrt(1 - phi): its frame-to-frame change then has the standard deviation
   // se_scale x sigma x sqrt(2) whatever phi is. phi = 0 is white noise, draw for draw.
   const double phi = draw_options.error_correlation;
-  const double innovation = std::sqrt(1 - phi * phi), level = 1 / std::sqrt(1 - phi);
+  const double innovation = std::sqrt(1 - phi * phi), stationary_scale = 1 / std::sqrt(1 - phi);
   for (int b = 0; b < draw_options.draws; ++b) {
     Eigen::MatrixXd e = Eigen::MatrixXd::Zero(n, dofs), e_smooth, e_dot;
-    Eigen::VectorXd c = Eigen::VectorXd::Zero(dofs);
+    Eigen::VectorXd ar_state = Eigen::VectorXd::Zero(dofs);
     for (int i = 1; i < n; ++i) {
       for (int d = 0; d < dofs; ++d) {
-        c[d] = i == 1 ? normal() : phi * c[d] + innovation * normal();
-        e(i, d) = c[d] * level * draw_options.se_scale * sigma(i, d);
+        ar_state[d] = i == 1 ? normal() : phi * ar_state[d] + innovation * normal();
+        e(i, d) = ar_state[d] * stationary_scale * draw_options.se_scale * sigma(i, d);
       }
     }
     SmoothTrajectoryWith(dt_s, e, sigma, translation, options, noise, &e_smooth, &e_dot);

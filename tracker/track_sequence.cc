@@ -189,48 +189,24 @@ Eigen::MatrixXd StandardErrors(const std::vector<FrameSummary>& summaries, int f
   return errors;
 }
 
-namespace {
-
-// How a track was smoothed, as its noise draws and gain need it: its frame interval, which DOFs are
-// translations, and the smoother's noise per DOF (estimated from its raw solves when the smoother
-// estimates it), so that a draw or a sinusoid is smoothed as the track was. n >= 2 frames.
-struct TrackSmoothing {
-  double dt_s = 0;
-  std::vector<bool> translation;
-  std::vector<DofNoise> noise;
-};
-
-TrackSmoothing SmoothingOfTrack(const Trajectory& raw, const Eigen::MatrixXd& standard_errors,
-                                const SmootherOptions& smoother) {
-  TrackSmoothing smoothing;
-  smoothing.translation.resize(kNumDofs);
-  for (int d = 0; d < kNumDofs; ++d) smoothing.translation[d] = IsTranslationDof(d);
-  smoothing.dt_s = (raw.t_s.back() - raw.t_s.front()) / (raw.num_frames() - 1);
-  smoothing.noise = EstimateSmootherNoise(smoothing.dt_s, raw.values, standard_errors,
-                                          smoothing.translation, smoother);
-  return smoothing;
-}
-
-}  // namespace
-
-std::vector<Eigen::MatrixXd> DrawNoiseOfTrack(const Trajectory& raw,
-                                              const Eigen::MatrixXd& standard_errors,
-                                              const SmootherOptions& smoother,
-                                              const NoiseDrawOptions& options) {
-  if (raw.num_frames() < 2) return {};
-  const TrackSmoothing s = SmoothingOfTrack(raw, standard_errors, smoother);
-  return DrawVelocityNoise(s.dt_s, standard_errors, s.translation, smoother, s.noise, options);
-}
-
-Eigen::MatrixXd VelocityGainOfTrack(const Trajectory& raw, const Eigen::MatrixXd& standard_errors,
-                                    const SmootherOptions& smoother,
-                                    const std::vector<double>& cycles_per_frame) {
-  if (raw.num_frames() < 8) return {};
-  const TrackSmoothing s = SmoothingOfTrack(raw, standard_errors, smoother);
+TrackNoise NoiseOfTrack(const Trajectory& raw, const Eigen::MatrixXd& standard_errors,
+                        const SmootherOptions& smoother, const NoiseDrawOptions& options,
+                        const std::vector<double>& cycles_per_frame) {
+  const int n = raw.num_frames();
+  TrackNoise result;
+  if (n < 2) return result;
+  std::vector<bool> translation(kNumDofs);
+  for (int d = 0; d < kNumDofs; ++d) translation[d] = IsTranslationDof(d);
+  const double dt = (raw.t_s.back() - raw.t_s.front()) / (n - 1);
+  const std::vector<DofNoise> noise =
+      EstimateSmootherNoise(dt, raw.values, standard_errors, translation, smoother);
+  result.velocity_draws =
+      DrawVelocityNoise(dt, standard_errors, translation, smoother, noise, options);
   std::vector<double> frequencies_hz;
-  for (double f : cycles_per_frame) frequencies_hz.push_back(f / s.dt_s);
-  return SmoothedVelocityGain(s.dt_s, standard_errors, s.translation, smoother, s.noise,
-                              frequencies_hz);
+  for (double f : cycles_per_frame) frequencies_hz.push_back(f / dt);
+  result.velocity_gain =
+      SmoothedVelocityGain(dt, standard_errors, translation, smoother, noise, frequencies_hz);
+  return result;
 }
 
 }  // namespace skiskill

@@ -43,18 +43,20 @@ int CountFramesNotOk(const std::string& path);
 // The same from the frames' summaries (the first `frames`).
 Eigen::MatrixXd StandardErrors(const std::vector<FrameSummary>& summaries, int frames);
 
-// DrawVelocityNoise of a track: its raw solves' times (uniform), the solve's standard errors
-// (frames x kNumDofs) and the smoother options it was smoothed with. None under 2 frames.
-std::vector<Eigen::MatrixXd> DrawNoiseOfTrack(const Trajectory& raw,
-                                              const Eigen::MatrixXd& standard_errors,
-                                              const SmootherOptions& smoother,
-                                              const NoiseDrawOptions& options);
-
-// SmoothedVelocityGain of a track (the same inputs as DrawNoiseOfTrack): what its smoothed velocity
-// keeps of a motion at each of `cycles_per_frame` (frequencies / the frame rate, in (0, 0.5]),
-// rows, per DOF, columns. Empty under 8 frames.
-Eigen::MatrixXd VelocityGainOfTrack(const Trajectory& raw, const Eigen::MatrixXd& standard_errors,
-                                    const SmootherOptions& smoother,
-                                    const std::vector<double>& cycles_per_frame);
+// What the evaluator needs of a track's noise, from its raw solves' times (uniform), the solve's
+// standard errors (frames x kNumDofs) and the smoother options it was smoothed with; the smoother's
+// noise is estimated from the raw solves once (when the smoother estimates it), so that each draw
+// and each sinusoid is smoothed as the track was.
+struct TrackNoise {
+  // DrawVelocityNoise: none under 2 frames.
+  std::vector<Eigen::MatrixXd> velocity_draws;
+  // SmoothedVelocityGain at each of `cycles_per_frame` (frequency / the frame rate, in (0, 0.5]),
+  // rows, per DOF, columns: what the smoothed velocity keeps of a motion there. Empty under 8
+  // frames.
+  Eigen::MatrixXd velocity_gain;
+};
+TrackNoise NoiseOfTrack(const Trajectory& raw, const Eigen::MatrixXd& standard_errors,
+                        const SmootherOptions& smoother, const NoiseDrawOptions& options,
+                        const std::vector<double>& cycles_per_frame);
 
 }  // namespace skiskill
