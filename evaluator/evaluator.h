@@ -110,7 +110,7 @@ struct ScoreUncertainty {
   // The interval to read: the noise's widened by UncertaintyOptions::model_error_sd.
   std::array<ScoreInterval, 3> interval;
   // The noise draws alone: NOT an interval of the true score at the nominal level (it covered
-  // 13-73% of held-out truths; UncertaintyOptions::MeasuredCoverage::noise_only).
+  // 32-74% of held-out truths; UncertaintyOptions::MeasuredCoverage::noise_only).
   std::array<ScoreInterval, 3> noise_only_interval;
   std::array<double, 3> model_error_sd{};  // the model error's sd `interval` was widened by
   std::array<std::vector<double>, 3> reflected_draws;  // ReflectedDraws, for order probabilities

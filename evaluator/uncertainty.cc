@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 #include <string>
+#include <unsupported/Eigen/FFT>
 
 #include "common/dof.h"
 #include "evaluator/signal.h"
@@ -34,6 +35,21 @@ struct NoisePower {
   std::array<std::array<double, 3>, 4> legs{};
 };
 
+// NoisePower::legs: the mean over the draws of each leg pair's (co)variances.
+void MeasureLegNoise(const std::vector<Eigen::MatrixXd>& draws, NoisePower* noise) {
+  const double share = 1.0 / static_cast<double>(draws.size());
+  for (int i = 0; i < 4; ++i) {
+    const int right = DofIndexOrDie(kLegPairs[i].right), left = DofIndexOrDie(kLegPairs[i].left);
+    noise->legs[i] = {};
+    for (const Eigen::MatrixXd& draw : draws) {
+      const Eigen::VectorXd r = draw.col(right), l = draw.col(left);
+      noise->legs[i][0] += share * Covariance(r, r);
+      noise->legs[i][1] += share * Covariance(l, l);
+      noise->legs[i][2] += share * Covariance(r, l);
+    }
+  }
+}
+
 NoisePower MeasureNoise(const std::vector<Eigen::MatrixXd>& draws,
                         const std::vector<FramePeriod>& periods) {
   NoisePower noise;
@@ -52,15 +68,7 @@ NoisePower MeasureNoise(const std::vector<Eigen::MatrixXd>& draws,
       noise.spectra[m].push_back(std::move(spectra));
     }
   }
-  for (int i = 0; i < 4; ++i) {
-    const int right = DofIndexOrDie(kLegPairs[i].right), left = DofIndexOrDie(kLegPairs[i].left);
-    for (const Eigen::MatrixXd& draw : draws) {
-      const Eigen::VectorXd r = draw.col(right), l = draw.col(left);
-      noise.legs[i][0] += share * Covariance(r, r);
-      noise.legs[i][1] += share * Covariance(l, l);
-      noise.legs[i][2] += share * Covariance(r, l);
-    }
-  }
+  MeasureLegNoise(draws, &noise);
   return noise;
 }
 
@@ -119,6 +127,35 @@ std::vector<Eigen::VectorXd> DeAttenuate(const VelocityGain& gain, double min_ga
   return inverse_gains;
 }
 
+// The leg columns of `velocity` with `gain` undone over the whole clip, for eq. 7: each column,
+// mirrored to 2n frames so that its ends meet without a jump, has DFT bin k >= 1 divided by
+// max(gain.At(column, f_k), min_gain) (f_k = min(k, 2n − k) / 2n cycles per frame), and keeps its
+// first n frames. The other columns are left as they are.
+Eigen::MatrixXd LegsWithGainUndone(const Eigen::MatrixXd& velocity, const VelocityGain& gain,
+                                   double min_gain) {
+  Eigen::MatrixXd undone = velocity;
+  const Eigen::Index n = velocity.rows();
+  if (n < 2) return undone;
+  const Eigen::Index n2 = 2 * n;
+  Eigen::FFT<double> fft;
+  std::vector<double> mirrored(n2), filtered;
+  std::vector<std::complex<double>> spectrum;
+  for (const LegPair& pair : kLegPairs) {
+    for (const std::string_view dof : {pair.right, pair.left}) {
+      const int column = DofIndexOrDie(dof);
+      for (Eigen::Index t = 0; t < n; ++t) mirrored[t] = mirrored[n2 - 1 - t] = velocity(t, column);
+      fft.fwd(spectrum, mirrored);
+      for (Eigen::Index k = 1; k < n2; ++k) {
+        const double f = static_cast<double>(std::min(k, n2 - k)) / n2;
+        spectrum[k] /= std::max(gain.At(column, f), min_gain);
+      }
+      fft.inv(filtered, spectrum);
+      for (Eigen::Index t = 0; t < n; ++t) undone(t, column) = filtered[t];
+    }
+  }
+  return undone;
+}
+
 }  // namespace
 
 double VelocityGain::At(int dof, double f) const {
@@ -160,9 +197,9 @@ bool UncertaintyOptions::MeasuredSettings() const {
 
 std::vector<MeasuredCoverage> DefaultMeasuredCoverage() {
   // fps, skier-runs, {with the model error}, {the noise alone}; similarity, smoothness, combined.
-  return {{15, 26, {0.923, 0.962, 0.923}, {0.538, 0.538, 0.462}},
-          {30, 37, {1.000, 0.919, 0.919}, {0.568, 0.189, 0.135}},
-          {60, 33, {1.000, 0.939, 0.939}, {0.727, 0.606, 0.545}}};
+  return {{15, 35, {0.857, 0.943, 0.943}, {0.714, 0.543, 0.457}},
+          {30, 38, {1.000, 1.000, 1.000}, {0.737, 0.316, 0.368}},
+          {60, 37, {0.946, 0.946, 0.946}, {0.703, 0.514, 0.486}}};
 }
 
 const MeasuredCoverage* MeasuredCoverageAt(const std::vector<MeasuredCoverage>& rows, double fps) {
@@ -253,15 +290,29 @@ std::optional<DebiasedComponents> DebiasComponents(const Eigen::MatrixXd& veloci
         DeAttenuate(undone, options.min_velocity_gain, periods,
                     DofIndexOrDie(kSmoothnessMotions[m]), &noise.power[m], &noise.spectra[m]);
   }
+  // Eq. 7 with the gain undone too, in the velocity and in each draw: a correlation is blind to a
+  // gain common to both legs, but not to one that takes more from the leg whose motion holds more
+  // high frequencies (a jerky leg), which makes the legs look more alike than they move.
+  const bool undo_legs = options.min_velocity_gain < 1 && !gain.empty();
+  std::vector<Eigen::MatrixXd> undone_draws;
+  if (undo_legs) {
+    undone_draws.reserve(draws);
+    for (const Eigen::MatrixXd& draw : noise_draws)
+      undone_draws.push_back(LegsWithGainUndone(draw, gain, options.min_velocity_gain));
+    MeasureLegNoise(undone_draws, &noise);
+  }
+  const Eigen::MatrixXd leg_velocity =
+      undo_legs ? LegsWithGainUndone(velocity, gain, options.min_velocity_gain) : velocity;
+  const std::vector<Eigen::MatrixXd>& leg_draws = undo_legs ? undone_draws : noise_draws;
   DebiasedComponents result;
   result.errors.resize(draws);
   for (int i = 0; i < 4; ++i) {
-    const std::optional<double> observed = DebiasedLegs(velocity, noise, i, 1);
+    const std::optional<double> observed = DebiasedLegs(leg_velocity, noise, i, 1);
     result.observed.similarity[i] = observed;
     if (!observed) continue;
     for (int b = 0; b < draws; ++b) {
       // Each draw holds the observed noise and a draw's more: twice the power to remove.
-      if (const auto drawn = DebiasedLegs(velocity + noise_draws[b], noise, i, 2))
+      if (const auto drawn = DebiasedLegs(leg_velocity + leg_draws[b], noise, i, 2))
         result.errors[b].similarity[i] = *drawn - *observed;
     }
   }

@@ -51,24 +51,25 @@ struct UncertaintyOptions {
   // What the noise draws cannot show: the de-biased score's own error (tracking error that is not
   // additive noise, true tremor below the gate), a standard deviation per kIntervalPresets entry
   // (similarity, smoothness, combined), added in quadrature to each side of the noise's interval.
-  // Measured on the tuning set only (the smoothness knob ladder, 30 fps, committed seeds): the RMS
-  // error of the de-biased score against the truth's (results/score_intervals). Zeros: the noise
-  // alone.
-  std::array<double, 3> model_error_sd = {0.0142, 0.0122, 0.0099};
+  // Measured on the tuning set only (the smoothness and the symmetry knob ladders, 30 fps,
+  // committed seeds: 10 skier-runs): the RMS error of the de-biased score against the truth's
+  // (results/score_intervals). Zeros: the noise alone.
+  std::array<double, 3> model_error_sd = {0.0039, 0.0242, 0.0180};
   // ... and at least this x the size of the de-biasing correction, |paper's score − de-biased
   // score| (unitless, kIntervalPresets order): the model error's standard deviation is
   // max(model_error_sd, model_error_per_correction x correction). Measured on the same tuning set:
-  // sqrt(Σ error² / Σ correction²) over its 5 skier-runs. The correction is what the track knows
+  // sqrt(Σ error² / Σ correction²) over its 10 skier-runs. The correction is what the track knows
   // of its own error's size: it is largest where the error above the 3rd harmonic is (60 fps, the
   // smoothest skiers). Zeros: the constant alone.
-  std::array<double, 3> model_error_per_correction = {5.243, 0.245, 0.269};
+  std::array<double, 3> model_error_per_correction = {0.503, 0.304, 0.305};
   // The share of held-out skier-runs whose truth's score each interval covered, measured with
   // these defaults (level, noise_gate, min_velocity_gain, model error; the tracker's se_scale 1.09,
   // error_correlation 0.575 and fixed smoother) on noise-free synthetic skier-runs without weak
-  // frames, per frame rate (results/score_intervals: 96 skier-runs), kIntervalPresets order, in [0,
-  // 1]. Each skier's intervals report the row of the frame rate nearest its clip's
-  // (MeasuredCoverageAt), so that none is read as covering `level` of the time when it does not:
-  // the smoothness interval covered 96% at 15 fps, 92% at 30 fps, 94% at 60 fps. Empty: not
+  // frames, per frame rate (results/score_intervals: 110 distinct skier-runs; runs at 20 and 45 fps
+  // in the 15 and 60 fps rows), kIntervalPresets order, in [0, 1]. Each skier's intervals report
+  // the row of the frame rate nearest its clip's (MeasuredCoverageAt), so that none is read as
+  // covering `level` of the time when it does not: the similarity interval covered 86% at 15 fps,
+  // 100% at 30 fps, 95% at 60 fps. Empty: not
   // measured (the evaluator reports null when its own settings are not these; callers clear it for
   // theirs).
   std::vector<MeasuredCoverage> measured_coverage = DefaultMeasuredCoverage();
@@ -141,9 +142,12 @@ struct DebiasedComponents {
 // `velocity`, zero-mean). The noise's power per harmonic, motion and period (and its variances for
 // eq. 7) is the mean over the draws. Eq. 11 first undoes `gain`: harmonic k >= 1 of a period of L
 // frames, its noise power and each draw's are divided by G_k = max(gain.At(k / L),
-// options.min_velocity_gain) (G_k²); eq. 7 is a correlation, which a gain common to both legs
-// hardly moves, and is left; options.min_velocity_gain >= 1 undoes nothing. Fewer than
-// options.min_draws draws, or a gain whose Check fails: nullopt.
+// options.min_velocity_gain) (G_k²); eq. 7 undoes it over the whole clip, in each leg column of
+// the velocity and of every draw (mirrored to twice its length, each DFT bin divided by G at its
+// frequency), before the noise's (co)variances are measured and removed: a correlation is blind
+// to a gain common to both legs, but a jerky leg loses more to the smoother than a smooth one, so
+// the legs look more alike than they move. options.min_velocity_gain >= 1 undoes nothing. Fewer
+// than options.min_draws draws, or a gain whose Check fails: nullopt.
 std::optional<DebiasedComponents> DebiasComponents(const Eigen::MatrixXd& velocity,
                                                    const std::vector<Eigen::MatrixXd>& noise_draws,
                                                    const std::vector<FramePeriod>& periods,

@@ -76,6 +76,40 @@ SkierMotion NoisySkier(double fps) {
   return motion;
 }
 
+// A smoother's gain, the same for every DOF: 1 at 0.05 cycles per frame, 0.8 at 0.1, 0.5 at 0.2,
+// 0 at Nyquist (5/48 and 7/48 cycles per frame keep 0.7875 and 0.6625).
+VelocityGain FallingGain() {
+  VelocityGain gain;
+  gain.cycles_per_frame = {0.05, 0.1, 0.2, 0.5};
+  gain.gain = Eigen::MatrixXd(4, kNumDofs);
+  for (int d = 0; d < kNumDofs; ++d) gain.gain.col(d) << 1, 0.8, 0.5, 0;
+  return gain;
+}
+
+// `velocity` with white noise of sd 0.005 (seeded) and 50 draws of it, scored without and then
+// with `gain`: the motion (with the gain) and both scores.
+struct ScoredBothWays {
+  SkierMotion motion;
+  SkierScores without_gain, with_gain;
+};
+ScoredBothWays ScoreWithAndWithoutGain(const Eigen::MatrixXd& velocity, const VelocityGain& gain,
+                                       std::uint64_t seed) {
+  const int n = static_cast<int>(velocity.rows());
+  std::mt19937_64 random(seed);
+  auto noise = [&] {
+    Eigen::MatrixXd e(n, kNumDofs);
+    for (int d = 0; d < kNumDofs; ++d) e.col(d) = WhiteNoise(n, 0.005, &random);
+    return e;
+  };
+  ScoredBothWays scored;
+  scored.motion = MotionOf(velocity + noise());
+  for (int b = 0; b < 50; ++b) scored.motion.velocity_noise_draws.push_back(noise());
+  scored.without_gain = ScoreSkier(scored.motion, {});
+  scored.motion.velocity_gain = gain;
+  scored.with_gain = ScoreSkier(scored.motion, {});
+  return scored;
+}
+
 }  // namespace
 
 TEST_CASE("evaluator/debiased_ratio_without_noise_is_the_papers", "[evaluator]") {
@@ -286,30 +320,19 @@ TEST_CASE("evaluator/debiased_ratio_undoes_the_velocity_gain", "[evaluator]") {
   // and 0.6625 of, and a little white noise with its draws: told the gain, the de-biased
   // smoothness is the unattenuated skier's within 0.01; not told, it is the attenuated one's (and
   // 0.03 or more too smooth).
-  VelocityGain gain;
-  gain.cycles_per_frame = {0.05, 0.1, 0.2, 0.5};
-  gain.gain = Eigen::MatrixXd(4, kNumDofs);
-  for (int d = 0; d < kNumDofs; ++d) gain.gain.col(d) << 1, 0.8, 0.5, 0;
+  const VelocityGain gain = FallingGain();
   const double g5 = gain.At(0, 5 / 48.0), g7 = gain.At(0, 7 / 48.0);
   REQUIRE(g5 == Approx(0.7875));
   REQUIRE(g7 == Approx(0.6625));
   const double jerk = 0.3;
   const Eigen::MatrixXd attenuated = SkierVelocity(jerk, g5, g7);
-  const int n = static_cast<int>(attenuated.rows());
   const double truth = PresetScore(ScoreSkier(MotionOf(SkierVelocity(jerk)), {}), "smoothness");
   const double attenuated_truth = PresetScore(ScoreSkier(MotionOf(attenuated), {}), "smoothness");
   REQUIRE(attenuated_truth > truth + 0.03);
-  std::mt19937_64 random(5);
-  auto noise = [&] {
-    Eigen::MatrixXd e(n, kNumDofs);
-    for (int d = 0; d < kNumDofs; ++d) e.col(d) = WhiteNoise(n, 0.005, &random);
-    return e;
-  };
-  SkierMotion motion = MotionOf(attenuated + noise());
-  for (int b = 0; b < 50; ++b) motion.velocity_noise_draws.push_back(noise());
-  const SkierScores without_gain = ScoreSkier(motion, {});
-  motion.velocity_gain = gain;
-  const SkierScores with_gain = ScoreSkier(motion, {});
+  ScoredBothWays scored = ScoreWithAndWithoutGain(attenuated, gain, 5);
+  SkierMotion& motion = scored.motion;
+  const SkierScores& without_gain = scored.without_gain;
+  const SkierScores& with_gain = scored.with_gain;
   REQUIRE(without_gain.uncertainty);
   REQUIRE(with_gain.uncertainty);
   INFO("truth " << truth << ", attenuated " << attenuated_truth << "; de-biased without the gain "
@@ -331,6 +354,47 @@ TEST_CASE("evaluator/debiased_ratio_undoes_the_velocity_gain", "[evaluator]") {
   CHECK_FALSE(ScoreSkier(motion, {}).uncertainty);
 }
 
+TEST_CASE("evaluator/debiased_similarity_undoes_the_velocity_gain_of_a_jerky_leg", "[evaluator]") {
+  // The right leg jerks (5th and 7th harmonics), the left does not; a smoother that keeps 0.7875
+  // and 0.6625 of those harmonics takes more from the right leg, so the legs look more alike
+  // (eq. 7 up by 0.03 or more). Told the gain, the de-biased similarity is the unattenuated
+  // skier's within 0.005; not told, the attenuated one's.
+  const VelocityGain gain = FallingGain();
+  const double g5 = gain.At(0, 5 / 48.0), g7 = gain.At(0, 7 / 48.0);
+  const double jerk = 0.6;
+  auto legs = [&](double gain5, double gain7) {
+    Eigen::MatrixXd v = SkierVelocity(0);
+    for (const LegPair& pair : kLegPairs) {
+      const int right = DofIndexOrDie(pair.right);
+      v.col(DofIndexOrDie(pair.left)) = v.col(right);  // alike but for the jerk
+      for (int j = 0; j < v.rows(); ++j) {
+        const double t = 2 * M_PI * j / 48;
+        v(j, right) += jerk * (gain5 * std::sin(5 * t) + gain7 * 0.5 * std::cos(7 * t));
+      }
+    }
+    return v;
+  };
+  const Eigen::MatrixXd attenuated = legs(g5, g7);
+  const double truth = PresetScore(ScoreSkier(MotionOf(legs(1, 1)), {}), "similarity");
+  const double attenuated_truth = PresetScore(ScoreSkier(MotionOf(attenuated), {}), "similarity");
+  REQUIRE(attenuated_truth > truth + 0.03);
+  const ScoredBothWays scored = ScoreWithAndWithoutGain(attenuated, gain, 7);
+  const SkierScores& without_gain = scored.without_gain;
+  const SkierScores& with_gain = scored.with_gain;
+  REQUIRE(without_gain.uncertainty);
+  REQUIRE(with_gain.uncertainty);
+  INFO("truth " << truth << ", attenuated " << attenuated_truth << "; de-biased without the gain "
+                << without_gain.uncertainty->debiased_score[0] << ", with it "
+                << with_gain.uncertainty->debiased_score[0]);
+  CHECK(with_gain.uncertainty->debiased_score[0] == Approx(truth).margin(0.005));
+  CHECK(without_gain.uncertainty->debiased_score[0] == Approx(attenuated_truth).margin(0.005));
+  // A gain of 1 everywhere changes nothing (the mirrored filter is the identity).
+  SkierMotion kept = scored.motion;
+  KeepsEverything(&kept);
+  CHECK(ScoreSkier(kept, {}).uncertainty->debiased_score[0] ==
+        Approx(without_gain.uncertainty->debiased_score[0]).margin(1e-9));
+}
+
 TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluator]") {
   // The interval a reader finds first (lower, upper) is the one with the model error, and it
   // holds the noise's alone, which is named noise_only and carries its measured coverage; with
@@ -342,10 +406,10 @@ TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluato
   CHECK_FALSE(intervals.contains("level"));
   CHECK(intervals["nominal_level"].get<double>() == 0.95);
   // The clip is at 30 fps: the coverage measured on the held-out skier-runs at 30 fps.
-  const std::array<double, 3> with_model = {1.000, 0.919, 0.919},
-                              noise_only = {0.568, 0.189, 0.135};
-  const std::array<double, 3> floor_sd = {0.0142, 0.0122, 0.0099},
-                              per_correction = {5.243, 0.245, 0.269};
+  const std::array<double, 3> with_model = {1.000, 1.000, 1.000},
+                              noise_only = {0.737, 0.316, 0.368};
+  const std::array<double, 3> floor_sd = {0.0039, 0.0242, 0.0180},
+                              per_correction = {0.503, 0.304, 0.305};
   for (size_t p = 0; p < kIntervalPresets.size(); ++p) {
     const nlohmann::ordered_json& i = intervals["scores"][std::string(kIntervalPresets[p])];
     INFO(kIntervalPresets[p] << ": " << i.dump());
@@ -358,7 +422,7 @@ TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluato
     CHECK(noise_lower <= i["estimate"].get<double>());
     CHECK(i["estimate"].get<double>() <= noise_upper);
     CHECK(noise_upper <= upper);
-    // The model error's half-width alone is 1.96 x model_error_sd (0.0142, 0.0122, 0.0099).
+    // The model error's half-width alone is 1.96 x model_error_sd (0.0039, 0.0242, 0.0180).
     CHECK(i["estimate"].get<double>() - lower >= 1.96 * floor_sd[p] - 1e-9);
     // The model error's sd: the floor, or the share of the de-biasing correction when larger.
     const double paper = json["skiers"][0]["scores"][std::string(kIntervalPresets[p])];
@@ -392,7 +456,7 @@ TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluato
 TEST_CASE("evaluator/measured_coverage_is_the_one_measured_nearest_the_clips_frame_rate",
           "[evaluator]") {
   // The intervals' coverage differs with the frame rate (the noise's smoothness interval alone
-  // covered 54% of held-out truths at 15 fps, 19% at 30 fps): each clip reports the row measured
+  // covered 54% of held-out truths at 15 fps, 32% at 30 fps): each clip reports the row measured
   // nearest its own frame rate, within a factor of sqrt(2), and null where none was measured.
   const UncertaintyOptions defaults;
   const std::vector<MeasuredCoverage>& rows = defaults.measured_coverage;
@@ -413,7 +477,7 @@ TEST_CASE("evaluator/measured_coverage_is_the_one_measured_nearest_the_clips_fra
   CHECK(fps_at(0) == 0);
   CHECK(fps_at(std::nan("")) == 0);
   CHECK(MeasuredCoverageAt({}, 30) == nullptr);
-  CHECK(rows[0].noise_only[1] > 2 * rows[1].noise_only[1]);  // smoothness: 15 fps against 30
+  CHECK(rows[0].noise_only[1] > 1.5 * rows[1].noise_only[1]);  // smoothness: 15 fps against 30
   // In the report: a clip at 15 fps gets the 15-fps row and says so; one at 10 fps gets none.
   for (const double fps : {15.0, 10.0}) {
     const SkierMotion motion = NoisySkier(fps);
@@ -425,7 +489,7 @@ TEST_CASE("evaluator/measured_coverage_is_the_one_measured_nearest_the_clips_fra
     if (fps == 15) {
       CHECK(smoothness["measured_coverage"].get<double>() == rows[0].with_model_error[1]);
       CHECK(smoothness["noise_only"]["measured_coverage"].get<double>() == rows[0].noise_only[1]);
-      CHECK(measured_on.find("26 held-out") != std::string::npos);
+      CHECK(measured_on.find("35 held-out") != std::string::npos);
       CHECK(measured_on.find("at 15 fps") != std::string::npos);
     } else {
       CHECK(smoothness["measured_coverage"].is_null());

@@ -58,6 +58,16 @@ void WriteResultsOfOneCell(const Json& cell) {
     for (const char* metric : {"smoothness_tracked", "smoothness_truth",
                                "smoothness_resampled_tracked", "smoothness_resampled_truth"})
       tidy << Number(Field(skier, metric).get<double>()) << "\n";
+    if (skier.contains("weak_track")) tidy << Field(skier, "weak_track").get<bool>() << "\n";
+    if (skier.contains("scores")) {
+      for (std::string_view preset : kIntervalPresets) {
+        const Json& entry = Field(Field(skier, "scores"), std::string(preset).c_str());
+        for (const char* key : kCellScoreKeys) {
+          const Json& value = Field(entry, key);
+          tidy << (value.is_null() ? "" : Number(value.get<double>())) << "\n";
+        }
+      }
+    }
   }
   // The summary: the cell's factor values against the levels, and every preset's agreement.
   const bool baseline = Field(Field(cell, "values"), "noise_sigma_grey").get<double>() == 0;

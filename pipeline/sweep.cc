@@ -272,6 +272,28 @@ Json RunCell(const Sweep& sweep, const SweepCell& cell, const fs::path& cell_dir
         }
         return count ? sum / count : 0.0;
       };
+      // Each interval preset's score from pixels, the truth's, and (with noise draws) the
+      // de-biased score and its interval: how far the scores are off, and whether the intervals
+      // cover the truth, under the cell's conditions (tools/real_camera_study.py).
+      Json scores = Json::object();
+      for (size_t p = 0; p < kIntervalPresets.size(); ++p) {
+        const std::string preset(kIntervalPresets[p]);
+        Json entry = {{"tracked", PresetScore(tracked, preset)},
+                      {"truth", PresetScore(truth, preset)},
+                      {"debiased", nullptr},
+                      {"lower", nullptr},
+                      {"upper", nullptr}};
+        if (tracked.uncertainty) {
+          entry["debiased"] = tracked.uncertainty->debiased_score[p];
+          entry["lower"] = tracked.uncertainty->interval[p].lower;
+          entry["upper"] = tracked.uncertainty->interval[p].upper;
+        }
+        // Non-finite values (an undefined score) are written as null, never as a number.
+        for (auto& [key, value] : entry.items()) {
+          if (value.is_number() && !std::isfinite(value.get<double>())) value = nullptr;
+        }
+        scores[preset] = entry;
+      }
       skiers.push_back(
           {{"name", run.name},
            {"status", run.status},
@@ -289,7 +311,9 @@ Json RunCell(const Sweep& sweep, const SweepCell& cell, const fs::path& cell_dir
            {"smoothness_tracked", PresetScore(tracked, "smoothness")},
            {"smoothness_truth", PresetScore(truth, "smoothness")},
            {"smoothness_resampled_tracked", mean(tracked.smoothness_resampled)},
-           {"smoothness_resampled_truth", mean(truth.smoothness_resampled)}});
+           {"smoothness_resampled_truth", mean(truth.smoothness_resampled)},
+           {"weak_track", tracked.weak_track},
+           {"scores", scores}});
     }
     json["skiers"] = skiers;
   } catch (const std::exception& e) {  // a lost track, or a degradation the pipeline cannot take
@@ -373,6 +397,23 @@ Json ParseCellJson(const std::string& text, const std::string& path,
     for (const char* metric : {"smoothness_tracked", "smoothness_truth",
                                "smoothness_resampled_tracked", "smoothness_resampled_truth"})
       need(skier, "skiers[]", metric, &Json::is_number, "a number");
+    // Cells written before the scores were recorded lack these two; when present they are checked.
+    if (skier.contains("weak_track"))
+      need(skier, "skiers[]", "weak_track", &Json::is_boolean, "true or false");
+    if (skier.contains("scores")) {
+      const Json& scores = need(skier, "skiers[]", "scores", &Json::is_object, "an object");
+      for (std::string_view preset : kIntervalPresets) {
+        const std::string where = "skiers[].scores." + std::string(preset);
+        const Json& entry = need(scores, "skiers[].scores", std::string(preset).c_str(),
+                                 &Json::is_object, "an object");
+        for (const char* key : kCellScoreKeys) {
+          const auto it = entry.find(key);
+          if (it == entry.end()) fail(where + "." + key, "missing (expected a number or null)");
+          if (!it->is_null() && !(it->is_number() && std::isfinite(it->get<double>())))
+            fail(where + "." + key, "expected a finite number or null");
+        }
+      }
+    }
   }
   return json;
 }
@@ -449,6 +490,19 @@ void WriteResults(const Sweep& sweep, const std::vector<Json>& cells, const fs::
                                  "smoothness_resampled_tracked", "smoothness_resampled_truth"}) {
         tidy << prefix << "," << name << "," << metric << "," << Number(skier[metric].get<double>())
              << "\n";
+      }
+      if (skier.contains("weak_track"))
+        tidy << prefix << "," << name << ",weak_track," << (skier["weak_track"].get<bool>() ? 1 : 0)
+             << "\n";
+      if (skier.contains("scores")) {
+        for (std::string_view preset : kIntervalPresets) {
+          const Json& entry = skier["scores"][std::string(preset)];
+          for (const char* key : kCellScoreKeys) {
+            const Json& value = entry[key];
+            tidy << prefix << "," << name << ",score_" << key << "." << preset << ","
+                 << (value.is_null() ? "" : Number(value.get<double>())) << "\n";
+          }
+        }
       }
     }
   }

@@ -74,6 +74,11 @@ struct SweepSummary {
   double wall_s = 0;
 };
 
+// The fields of each skier's `scores.PRESET` in a cell.json (PRESET one of kIntervalPresets): the
+// score from pixels, the truth's, and, when the track came with noise draws, the de-biased score
+// and its interval (ScoreUncertainty); each a number or null.
+inline constexpr const char* kCellScoreKeys[] = {"tracked", "truth", "debiased", "lower", "upper"};
+
 // A sweep's cells/ID/cell.json from `text`, with every field the results are made of checked
 // (types, finite numbers, every preset, each of `factors`). Throws InputError naming `path` and
 // the field.

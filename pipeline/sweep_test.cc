@@ -3,12 +3,14 @@
 #include "pipeline/sweep.h"
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "common/error.h"
 #include "common/files.h"
+#include "evaluator/evaluator.h"
 #include "tests/temp_folder.h"
 
 namespace fs = std::filesystem;
@@ -53,6 +55,28 @@ TEST_CASE("a small sweep: the noise-free cell agrees and a rerun is identical", 
     CHECK(skier["joints_off_10deg_over_10_frames"].empty());
     CHECK(skier["mean_joint_rmse_deg"].get<double>() < 2);
     CHECK_FALSE(skier["undetermined_by_silhouette"].empty());
+    // Each interval preset's scores, from pixels and from the truth, with the de-biased score and
+    // its interval. Noise-free from a perfect start (measured: de-biased within 0.023 of the
+    // truth, the worst the smooth skier's smoothness, 0.022 under it, over issue #14's 0.02, where
+    // the paper's is 0.129 under), the de-biased smoothness is nearer the truth than the paper's,
+    // and every interval holds the truth.
+    CHECK(skier["weak_track"] == false);
+    for (const char* preset : {"similarity", "smoothness", "combined"}) {
+      INFO(skier["name"] << " " << preset);
+      const auto& scores = skier["scores"][preset];
+      REQUIRE(scores["tracked"].is_number());
+      REQUIRE(scores["truth"].is_number());
+      REQUIRE(scores["debiased"].is_number());
+      const double truth = scores["truth"].get<double>();
+      const double debiased = scores["debiased"].get<double>();
+      CHECK(debiased == Approx(truth).margin(0.03));
+      if (std::string(preset) == "smoothness")
+        CHECK(std::abs(debiased - truth) < std::abs(scores["tracked"].get<double>() - truth));
+      CHECK(scores["lower"].get<double>() <= scores["debiased"].get<double>());
+      CHECK(scores["upper"].get<double>() >= scores["debiased"].get<double>());
+      CHECK(scores["lower"].get<double>() <= truth);
+      CHECK(scores["upper"].get<double>() >= truth);
+    }
   }
   // Each neighbour order's stated probability beside the truth's order: noise-free, on "ok"
   // tracks, an order stated as likely is right.
@@ -107,6 +131,68 @@ TEST_CASE("a small sweep: the noise-free cell agrees and a rerun is identical", 
   CHECK(changed.cells_run == 1);      // noise 6 became 5: run again
   const nlohmann::json c001 = nlohmann::json::parse(ReadFileOrThrow(a / "cells/c001/cell.json"));
   CHECK(c001["values"]["noise_sigma_grey"] == 5.0);
+}
+
+TEST_CASE("a cell.json's scores are checked field by field, and may be absent in older cells",
+          "[sweep]") {
+  const nlohmann::ordered_json cell = {
+      {"id", "c000"},
+      {"key", "k"},
+      {"index", 0},
+      {"failed", false},
+      {"wall_s", 1.0},
+      {"values", {{"noise_sigma_grey", 0.0}}},
+      {"tracks_lost", nlohmann::json::array()},
+      {"agreement",
+       [] {
+         nlohmann::ordered_json a;
+         for (std::string_view preset : kPresetNames)
+           a[std::string(preset)] = {{"agrees", true}, {"matches_truth", true}};
+         return a;
+       }()},
+      {"skiers",
+       {{{"name", "a"},
+         {"velocity_correlation", {{"trunk.ty", 0.99}}},
+         {"velocity_rmse", {{"trunk.ty", 0.01}}},
+         {"smoothness_tracked", 0.8},
+         {"smoothness_truth", 0.81},
+         {"smoothness_resampled_tracked", 0.8},
+         {"smoothness_resampled_truth", 0.81}}}}};
+  const std::vector<std::string> factors = {"noise_sigma_grey"};
+  // Written before the scores were recorded: still read.
+  CHECK_NOTHROW(ParseCellJson(cell.dump(), "old/cell.json", factors));
+  nlohmann::ordered_json with = cell;
+  nlohmann::ordered_json scores;
+  for (const char* preset : {"similarity", "smoothness", "combined"})
+    scores[preset] = {
+        {"tracked", 0.8}, {"truth", 0.81}, {"debiased", 0.805}, {"lower", 0.79}, {"upper", 0.82}};
+  with["skiers"][0]["weak_track"] = false;
+  with["skiers"][0]["scores"] = scores;
+  CHECK_NOTHROW(ParseCellJson(with.dump(), "new/cell.json", factors));
+  // Without noise draws the de-biased score and its interval are null.
+  nlohmann::ordered_json no_draws = with;
+  no_draws["skiers"][0]["scores"]["smoothness"]["debiased"] = nullptr;
+  CHECK_NOTHROW(ParseCellJson(no_draws.dump(), "new/cell.json", factors));
+  nlohmann::ordered_json text = with;
+  text["skiers"][0]["scores"]["combined"]["upper"] = "high";
+  CHECK_THROWS_AS(ParseCellJson(text.dump(), "bad/cell.json", factors), InputError);
+  CHECK_THROWS_WITH(ParseCellJson(text.dump(), "bad/cell.json", factors),
+                    Catch::Contains("bad/cell.json") &&
+                        Catch::Contains("skiers[].scores.combined.upper") &&
+                        Catch::Contains("finite number or null"));
+  nlohmann::ordered_json missing = with;
+  missing["skiers"][0]["scores"].erase("similarity");
+  CHECK_THROWS_WITH(ParseCellJson(missing.dump(), "bad/cell.json", factors),
+                    Catch::Contains("skiers[].scores.similarity"));
+  nlohmann::ordered_json no_key = with;
+  no_key["skiers"][0]["scores"]["smoothness"].erase("truth");
+  CHECK_THROWS_WITH(
+      ParseCellJson(no_key.dump(), "bad/cell.json", factors),
+      Catch::Contains("skiers[].scores.smoothness.truth") && Catch::Contains("missing"));
+  nlohmann::ordered_json weak = with;
+  weak["skiers"][0]["weak_track"] = 1;
+  CHECK_THROWS_WITH(ParseCellJson(weak.dump(), "bad/cell.json", factors),
+                    Catch::Contains("skiers[].weak_track"));
 }
 
 TEST_CASE("a failed cell is reported, never cached, and retried", "[sweep]") {

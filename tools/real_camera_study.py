@@ -3,7 +3,9 @@
 real_camera_smoothness.yaml): per draw of the hand-fit error and the noise, whether the ladder's
 checked rankings came out right, how its tracks did against the truth, what they said of themselves,
 and the neighbour orders stated at 0.9 or more that the truth orders the other way (and of those,
-how many were not marked as resting on a weak track: a confidence that lied).
+how many were not marked as resting on a weak track: a confidence that lied). A second table
+gives the scores themselves: the paper's and the de-biased against the truth's, and how many 95%
+intervals hold the truth.
 
   ./build/skiskill sweep results/sensitivity/real_camera.yaml --out DIR
   /usr/bin/python3 tools/real_camera_study.py DIR [DIR...] [--figure PNG] > table.md
@@ -16,7 +18,7 @@ import glob
 import json
 import os
 
-from study_common import confident_wrong_orders
+from study_common import confident_wrong_orders, format_score_summary, score_rows, score_summary
 
 
 def main():
@@ -51,6 +53,7 @@ def main():
 def table(folder):
     """Prints one folder's table; returns (true, tracked) smoothness of every tracked skier."""
     points = []
+    scores = []
     print('| hand-fit seed / noise seed | checked rankings right | tracks lost / weak | worst velocity '
           'corr. | mean joint RMSE, worst skier (deg) | pelvis RMSE, worst (cm) | smoothness error, '
           'worst (tracked − true) | wrong orders stated ≥ 0.9 (not marked weak) |')
@@ -78,6 +81,21 @@ def table(folder):
         print(f'| {seeds} | {"yes" if right and not lost else "no"} | {lost} / {weak} | '
               f'{worst_corr:.3f} | {joint:.1f} | {pelvis:.1f} | {smooth:+.3f} | '
               f'{wrong} ({unmarked}) |')
+        scores.append((seeds, score_rows(cell)))
+    # The scores themselves (issue #14's 0.05 under the real camera): the paper's and the de-biased
+    # against the truth's, over the tracked skiers and the three interval presets.
+    print('\n| hand-fit seed / noise seed | paper score − truth, worst | de-biased − truth, worst | '
+          'de-biased within 0.02 / 0.05 of the truth | intervals holding the truth, tracks '
+          'without weak frames | the same, weak tracks (no coverage claimed) |')
+    print('| --- | --- | --- | --- | --- | --- |')
+    every = []
+    for seeds, rows in scores:
+        every += rows
+        print(f'| {seeds} | {format_score_summary(score_summary(rows))} |')
+    print(f'| all | {format_score_summary(score_summary(every))} |')
+    for preset in ('similarity', 'smoothness', 'combined'):
+        some = [r for r in every if r['preset'] == preset]
+        print(f'| all, {preset} | {format_score_summary(score_summary(some))} |')
     return points
 
 

@@ -5,7 +5,8 @@ correlation, joint and pelvis errors, lost and weak tracks) and whether any trac
 more than 10 deg off for more than 10 frames behind statuses that were all "ok" (and, if so,
 whether the frame-0 silhouette had said it could not check that joint), and the neighbour orders
 stated at 0.9 or more that the truth orders the other way (of them, how many were not marked as
-resting on a weak track: a confidence that lied).
+resting on a weak track: a confidence that lied). A second table gives the scores themselves: the
+paper's and the de-biased against the truth's, and how many 95% intervals hold the truth.
 
   ./build/skiskill sweep results/sensitivity/realism.yaml --out DIR
   /usr/bin/python3 tools/realism_study.py DIR [--figure DIR/figures/realism.png] > table.md
@@ -15,7 +16,7 @@ import glob
 import json
 import os
 
-from study_common import confident_wrong_orders
+from study_common import confident_wrong_orders, format_score_summary, score_rows, score_summary
 
 FACTORS = [('init_error_rad', 'hand-fit error σ (deg)', lambda v: round(v * 180 / 3.14159265)),
            ('texture_contrast_grey', 'texture contrast (grey)', lambda v: round(v)),
@@ -71,7 +72,22 @@ def summarise(cell):
                 row['hidden_said'] += 1
     orders = confident_wrong_orders(cell)
     row['wrong_orders'] = '%d (%d)' % orders if orders else '–'
+    row['scores'] = score_summary(score_rows(cell))
     return row
+
+
+def in_order(groups):
+    """(condition name, tracker variant, row) of every group: the ideal case, then each factor's
+    levels in FACTORS order; within a level the region term on before off."""
+    order = [('baseline', 0)] + [(f, v) for f, _, _ in FACTORS
+                                 for (g, v) in sorted(k for k in groups if k[0] == f)]
+    labels = {f: (name, show) for f, name, show in FACTORS}
+    for key in order:
+        if key not in groups:
+            continue
+        name = 'ideal' if key[0] == 'baseline' else f'{labels[key[0]][0]} {labels[key[0]][1](key[1])}'
+        for how in sorted(groups[key], key=lambda h: (h.startswith('off'), len(h))):
+            yield name, how, groups[key][how]
 
 
 def fmt(row, key, spec):
@@ -94,24 +110,26 @@ def main():
           'frames (of them, named undetermined at frame 0) | wrong orders stated ≥ 0.9 (of them, '
           'not marked as on a weak track) |')
     print('| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |')
-    order = [('baseline', 0)] + [(f, v) for f, _, _ in FACTORS
-                                 for (g, v) in sorted(k for k in groups if k[0] == f)]
-    labels = {f: (name, show) for f, name, show in FACTORS}
-    for key in order:
-        if key not in groups:
+    for name, how, r in in_order(groups):
+        if 'failed' in r:
+            print(f'| {name} | {how} | refused: {r["failed"]} | | | | | | | |')
             continue
-        name = 'ideal' if key[0] == 'baseline' else f'{labels[key[0]][0]} {labels[key[0]][1](key[1])}'
-        for how in sorted(groups[key], key=lambda h: (h.startswith('off'), len(h))):
-            r = groups[key][how]
-            if 'failed' in r:
-                print(f'| {name} | {how} | refused: {r["failed"]} | | | | | | | |')
-                continue
-            print(f'| {name} | {how} | '
-                  f'{"yes" if r["combined"] else "no"} / {"yes" if r["smoothness"] else "no"} | '
-                  f'{r["lost"]} / {r["weak"]} | {fmt(r, "min_corr", ".3f")} | '
-                  f'{fmt(r, "mean_joint", ".2f")} | {fmt(r, "max_joint", ".1f")} | '
-                  f'{fmt(r, "pelvis_cm", ".1f")} | {r["hidden"]} ({r["hidden_said"]}) | '
-                  f'{r["wrong_orders"]} |')
+        print(f'| {name} | {how} | '
+              f'{"yes" if r["combined"] else "no"} / {"yes" if r["smoothness"] else "no"} | '
+              f'{r["lost"]} / {r["weak"]} | {fmt(r, "min_corr", ".3f")} | '
+              f'{fmt(r, "mean_joint", ".2f")} | {fmt(r, "max_joint", ".1f")} | '
+              f'{fmt(r, "pelvis_cm", ".1f")} | {r["hidden"]} ({r["hidden_said"]}) | '
+              f'{r["wrong_orders"]} |')
+    # The scores themselves (issue #14): the paper's and the de-biased against the truth's, over
+    # the four skiers and the three interval presets, and the 95% intervals' coverage.
+    print('\nScores (similarity, smoothness, combined; four skiers):\n')
+    print('| condition | region term | paper score − truth, worst | de-biased − truth, worst | '
+          'de-biased within 0.02 / 0.05 of the truth | intervals holding the truth, tracks '
+          'without weak frames | the same, weak tracks (no coverage claimed) |')
+    print('| --- | --- | --- | --- | --- | --- | --- |')
+    for name, how, r in in_order(groups):
+        if 'failed' not in r:
+            print(f'| {name} | {how} | {format_score_summary(r["scores"])} |')
     if args.figure:
         import matplotlib
         matplotlib.use('Agg')

@@ -23,9 +23,10 @@ LADDERS = {
     "trunk": "scenarios/knobs/trunk",
 }
 DEFAULT_SETS = [
-    "smoothness:0:30",  # the tuning set (the only one the method was looked at on)
+    "smoothness:0:30",  # the tuning set (the only one the method was looked at on) ...
+    "symmetry:0:30",    # ... and, for the model error only, this one (results/score_intervals)
     "paper:0:30", "paper:1000:30", "paper:2000:15", "paper:3000:60",
-    "stance:0:30", "symmetry:0:30", "trunk:0:30",
+    "stance:0:30", "trunk:0:30",
     "smoothness:1000:30", "symmetry:1000:15", "trunk:1000:60",
     # Added after the model error's form was chosen on the sets above: a fresh held-out set that
     # nothing was chosen or tuned on (results/score_intervals/README.md).
@@ -34,6 +35,12 @@ DEFAULT_SETS = [
     # to measure that calibration on runs it had never seen.
     "paper:5000:15", "stance:2000:15", "symmetry:3000:30", "trunk:3000:60", "smoothness:3000:60",
     "paper:6000:30",
+    # Fresh a 4th time: added after eq. 7 undid the smoother's gain and the model error was
+    # calibrated on a tuning set with an asymmetry ladder beside the smoothness one.
+    # The symmetry ladder's skiers are the same at every seed (no random motion): fresh only at
+    # frame rates not tracked before.
+    "paper:7000:30", "symmetry:0:20", "stance:3000:30", "trunk:4000:15", "smoothness:4000:30",
+    "symmetry:0:45",
 ]
 # Not in the default sets: "smoothness:0:15" and "smoothness:0:60", the tuning set's twins at the
 # other frame rates, for a model error calibrated per frame rate (score_intervals.py --tuning ...

@@ -8,7 +8,8 @@ standard errors: evaluator/README.md) and compares with the truth's scores in th
 report.json. Writes OUT/skier_runs.csv (one row per skier-run and preset: truth, paper's tracked
 score, de-biased, interval, covered), OUT/coverage.csv (per preset and set: n, coverage),
 OUT/summary.txt and OUT/score_intervals.png. The tuning set (smoothness_s0_f30, the only one the
-noise scale was measured on) is reported apart from the held-out sets. A skier whose track had weak
+noise scale was measured on, and symmetry_s0_f30, which with it is the only data the model error
+is measured on) is reported apart from the held-out sets. A skier whose track had weak
 frames claims no coverage (the program reports measured_coverage null for it): such rows are kept
 in skier_runs.csv (column `weak`) and left out of every coverage and error table.
 
@@ -29,7 +30,11 @@ import subprocess
 import sys
 
 PRESETS = ["similarity", "smoothness", "combined"]
-TUNING = {"smoothness_s0_f30"}
+# The model error is measured on both; the noise scale and its correlation (tools/noise_scale.py)
+# on the first only. The second, an asymmetry ladder, was added when eq. 7 undid the smoother's
+# gain: the smoothness ladder's legs move alike, so it cannot show eq. 7's error on a skier whose
+# legs do not (results/score_intervals/README.md).
+TUNING = {"smoothness_s0_f30", "symmetry_s0_f30"}
 # Held out and fresh: added after the model error's form was chosen on the other held-out runs.
 FRESH = {"paper_s4000_f60", "trunk_s2000_f15", "symmetry_s2000_f60", "smoothness_s2000_f15",
          "stance_s1000_f60"}
@@ -37,11 +42,49 @@ FRESH = {"paper_s4000_f60", "trunk_s2000_f15", "symmetry_s2000_f60", "smoothness
 # recalibrated, to measure that calibration on runs it had never seen.
 FRESH3 = {"paper_s5000_f15", "stance_s2000_f15", "symmetry_s3000_f30", "trunk_s3000_f60",
           "smoothness_s3000_f60", "paper_s6000_f30"}
+# Fresh a 4th time: added after eq. 7 undid the smoother's gain and the tuning set took the
+# symmetry ladder, to measure that calibration on runs it had never seen.
+# (The symmetry ladder's skiers are the same at every seed; it is fresh only at new frame rates, 20
+# and 45 fps, which the 15 and 60 fps rows of the program's measured coverage stand for.)
+FRESH4 = {"paper_s7000_f30", "symmetry_s0_f20", "stance_s3000_f30", "trunk_s4000_f15",
+          "smoothness_s4000_f30", "symmetry_s0_f45"}
+# The frame rates the program reports a measured coverage for (UncertaintyOptions::
+# measured_coverage): each run counts in the row nearest its frame rate in ratio.
+COVERAGE_FPS = [15, 30, 60]
+
+
+def mark_duplicates(rows, tuning_runs):
+    """Marks the rows of every (run, skier) whose ladder, frame rate, skier and scores (truth and
+    tracked, every preset) equal those of one seen before, tuning runs first: set "duplicate",
+    duplicate_of that run. Returns [(run, skier, duplicate_of)]."""
+    by_skier = {}
+    for r in rows:
+        by_skier.setdefault((r["run"], r["skier"]), []).append(r)
+    seen, duplicates = {}, []
+    for (run, skier), skier_rows in sorted(by_skier.items(),
+                                           key=lambda item: (item[0][0] not in tuning_runs,
+                                                             item[0])):
+        key = (run.rsplit("_s", 1)[0], fps_of(run), skier,
+               tuple((r["preset"], r["truth"], r["tracked"]) for r in skier_rows))
+        for r in skier_rows:
+            r["duplicate_of"] = seen.get(key, "")
+        if key in seen:
+            for r in skier_rows:
+                r["set"] = "duplicate"
+            duplicates.append((run, skier, seen[key]))
+        else:
+            seen[key] = run
+    return duplicates
 
 
 def fps_of(tag):
     """The frame rate of a run folder named LADDER_sOFFSET_fFPS."""
     return int(tag.rsplit("_f", 1)[1])
+
+
+def coverage_fps(tag):
+    """The measured-coverage row (COVERAGE_FPS) a run counts in: the nearest in ratio."""
+    return min(COVERAGE_FPS, key=lambda f: abs(math.log(fps_of(tag) / f)))
 
 
 def evaluate(skiskill, run_dir, names, extra):
@@ -136,6 +179,15 @@ def main():
                                "worse": pair["worse"], "probability": pair["probability"],
                                "rests_on_weak_track": int(pair["rests_on_weak_track"]),
                                "right_in_truth": int(right)})
+    # A skier-run identical to one already counted (a skier whose motion the seed does not reach:
+    # every symmetry knob skier, and jerk0, stance0, wobble0, at the same frame rate) is the same
+    # data twice, not another measurement: its rows are marked "duplicate" and left out of every
+    # table (tuning runs first, so that no held-out row repeats a tuning one).
+    duplicates = mark_duplicates(rows, tuning_runs)
+    duplicate_runs = {run for run in {r["run"] for r in rows}
+                      if all(r["set"] == "duplicate" for r in rows if r["run"] == run)}
+    orders = [o for o in orders if o["run"] not in duplicate_runs]
+    rankings = [r for r in rankings if r["run"] not in duplicate_runs]
     recalibrated = {}
     if args.recalibrate_model_error:
         # evaluator/uncertainty.cc's WithModelError on the noise's interval, with the sd measured
@@ -205,8 +257,9 @@ def main():
     coverage_rows = []
     groups = [("tuning", lambda r: r["set"] == "tuning"),
               ("held_out", lambda r: r["set"] == "held_out"),
-              ("of which fresh", lambda r: r["run"] in FRESH),
-              ("of which fresh (3rd)", lambda r: r["run"] in FRESH3)]
+              ("of which fresh", lambda r: r["set"] == "held_out" and r["run"] in FRESH),
+              ("of which fresh (3rd)", lambda r: r["set"] == "held_out" and r["run"] in FRESH3),
+              ("of which fresh (4th)", lambda r: r["set"] == "held_out" and r["run"] in FRESH4)]
     for group, member in groups:
         for preset in PRESETS:
             sel = [r for r in rows if member(r) and r["preset"] == preset and not r["weak"]]
@@ -233,19 +286,22 @@ def main():
         writer.writeheader()
         writer.writerows(coverage_rows)
     lines.append("")
+    lines.append("Left out, identical to a skier-run counted already (%d): %s" % (
+        len(duplicates), ", ".join("%s/%s = %s" % d for d in duplicates) or "none"))
     weak_runs = sorted({(r["run"], r["skier"]) for r in rows if r["weak"]})
     lines.append("Left out, tracks with weak frames (no coverage claimed): %s" %
                  (", ".join("%s/%s" % w for w in weak_runs) or "none"))
     lines.append("")
-    lines.append("Held out by frame rate:")
+    lines.append("Held out by frame rate (each run in the row of COVERAGE_FPS nearest its own: "
+                 "20 fps in 15's, 45 in 60's):")
     lines.append("")
     lines.append("| fps | preset | skier-runs | coverage, noise | coverage, with model error | "
                  "mean abs error tracked | mean abs error de-biased | max abs error de-biased |")
     lines.append("| --- | --- | --- | --- | --- | --- | --- | --- |")
-    for fps in sorted({fps_of(r["run"]) for r in rows}):
+    for fps in sorted({coverage_fps(r["run"]) for r in rows}):
         for preset in PRESETS:
             sel = [r for r in rows if r["set"] == "held_out" and r["preset"] == preset and
-                   fps_of(r["run"]) == fps and not r["weak"]]
+                   coverage_fps(r["run"]) == fps and not r["weak"]]
             if not sel:
                 continue
             n = len(sel)
@@ -313,7 +369,7 @@ def main():
         import matplotlib.pyplot as plt
         fig, axes = plt.subplots(1, 3, figsize=(12, 4))
         for ax, preset in zip(axes, PRESETS):
-            sel = [r for r in rows if r["preset"] == preset]
+            sel = [r for r in rows if r["preset"] == preset and r["set"] != "duplicate"]
             for key, color, label in [("tracked", "tab:orange", "paper's, from pixels"),
                                       ("debiased", "tab:blue", "de-biased, the noise's interval alone")]:
                 xs = [r["truth"] for r in sel]
