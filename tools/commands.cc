@@ -5,7 +5,9 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 
+#include "common/dof.h"
 #include "common/error.h"
 #include "pipeline/evaluate.h"
 #include "pipeline/ladder.h"
@@ -313,9 +315,22 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
                   "many times (0: stop at the first loss; docs/tracker.md)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  auto fix_dofs = std::make_shared<std::vector<std::string>>();
+  app->add_option("--fix-dofs", *fix_dofs,
+                  "DOF names held at the first pose's value throughout (comma-separated; for what "
+                  "the clip cannot show, e.g. arms inside a coat; docs/tracker.md)")
+      ->delimiter(',');
+  app->add_flag("--limb-search", o.search_limbs_each_frame,
+                "after each frame's solve, search a limb left off the silhouette on a grid, as the "
+                "hand-fit refinement does (off; docs/tracker.md)");
   app->add_flag("--force", request->force, kForceHelp);
   app->add_flag("--quiet", *quiet, "no progress lines");
   return [=] {
+    for (const std::string& name : *fix_dofs) {
+      const std::optional<int> dof = DofIndex(name);
+      if (!dof) throw InputError("", "--fix-dofs", "unknown DOF '" + name + "'");
+      request->options.fixed_dofs[*dof] = true;
+    }
     request->options.backend = ParseGlBackend(*backend);
     request->options.smooth = !*no_smooth;
     request->options.use_foreground = !*no_foreground;

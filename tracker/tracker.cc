@@ -485,7 +485,11 @@ bool Tracker::SearchLimbs(const cv::Mat& grey) {
       if (std::find(limb.begin(), limb.end(), model_.parts[part].parent) != limb.end())
         limb.push_back(part);
     }
-    for (int part : limb) dofs.insert(dofs.end(), own_dofs_[part].begin(), own_dofs_[part].end());
+    for (int part : limb) {
+      for (int d : own_dofs_[part]) {
+        if (!options_.fixed_dofs[d]) dofs.push_back(d);
+      }
+    }
     if (dofs.empty()) continue;
     SilhouetteCounts counts = CountSilhouette(*visibility_, window, mask, local.trusted);
     if (!misses(counts, limb)) continue;
@@ -1014,6 +1018,7 @@ bool Tracker::Solve(const Pyramid& next, const Pyramid* region, const DofVector&
     for (int part = 0; part < kNumParts; ++part) {
       for (int d : own_dofs_[part]) frozen[d] = !resolved[part];
     }
+    for (int d = 0; d < kNumDofs; ++d) frozen[d] = frozen[d] || options_.fixed_dofs[d];
 
     // 1. Rows at the current pose, 2. robust scales, 3. normal equations and cost; for the
     // brightness term and, when there is one, the region term (each with its own scales).
@@ -1125,6 +1130,16 @@ FrameSummary Tracker::Track(const cv::Mat& grey) {
   CollectContour(*visibility_, false, &contour_points_);
   SelectVisibleAnchors(*visibility_);
   summary.render_ms = MsSince(render_start);
+  const DofVector solved_pose = pose_;
+  if (solved && options_.search_limbs_each_frame && !visibility_->empty && SearchLimbs(grey)) {
+    // The search corrects where the limb is, not how fast it moves: the previous pose moves with
+    // it, so that the next prediction does not carry the correction on as a velocity.
+    previous_pose_ += pose_ - solved_pose;
+    CollectPoints(*visibility_, *current_, &frame_points_);
+    CollectContour(*visibility_, false, &contour_points_);
+    SelectVisibleAnchors(*visibility_);
+    summary.message = "a limb off the silhouette was searched back onto it";
+  }
 
   bool reacquirable = false;  // lost where the silhouette may find the skier again
   if (!solved) {

@@ -100,6 +100,17 @@ struct TrackerOptions {
   // mean brightness is then much of what places it (docs/tracker.md has the figures).
   bool compensate_brightness = false;
   BrightnessOptions brightness;
+  // DOFs held at the first pose's value in every solve, refinement and limb search (true: held).
+  // For a subject too small or too hidden for a DOF to be seen (a walker's arms inside a coat,
+  // the hips' twist of a 100-px figure): the solve then cannot use it to absorb other errors.
+  // None by default.
+  std::array<bool, kNumDofs> fixed_dofs{};
+  // After each frame's solve, search the limbs that the solve left off the silhouette (a judged
+  // part under weak_part_foreground on foreground) on the refinement's grid (SearchLimbs) before
+  // the frame is judged. For limbs that move further in a frame than the region term reaches
+  // (a walker's legs at 10 fps). Off by default: the paper's clips need no search, and each
+  // searched limb costs up to ~700 renders (fewer with fixed_dofs).
+  bool search_limbs_each_frame = false;
   GlBackend backend = DefaultGlBackend();
   SmootherOptions smoother;  // Kalman / RTS on (q, dq/dt)
   bool smooth = true;        // false: velocities by central differences of the raw track

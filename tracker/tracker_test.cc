@@ -588,3 +588,63 @@ TEST_CASE("tracker/a_suit_too_plain_to_hold_the_unseen_dofs_makes_frame_0_weak",
   CHECK_FALSE(never.Check(&why));
   CHECK(why.find("plain_texture_std_grey") != std::string::npos);
 }
+
+TEST_CASE("tracker/a_fixed_dof_stays_at_the_first_pose_and_the_rest_still_track", "[tracker]") {
+  // TrackerOptions::fixed_dofs: a DOF the clip cannot show is held at the hand fit's value by
+  // every solve (and the limb search), exactly; the others are tracked as before.
+  const Short s = RenderShort("fixed_dofs", 12);
+  const int elbow = DofIndexOrDie("r_lower_arm.ry");
+  const int knee = DofIndexOrDie("l_lower_leg.ry");
+  TrackerOptions options;
+  options.fixed_dofs[elbow] = true;
+  options.search_limbs_each_frame = true;
+  auto source = OpenFramesFolder(s.dir.string());
+  const TrackResult result =
+      TrackFrames(DefaultModelForTests(), source.get(), s.motion.initial_pose, options);
+  REQUIRE_FALSE(result.lost);
+  REQUIRE(result.raw.num_frames() == 12);
+  double knee_moved = 0, knee_error = 0;
+  for (int i = 0; i < result.raw.num_frames(); ++i) {
+    CHECK(result.raw.values(i, elbow) == s.motion.initial_pose[elbow]);
+    knee_moved = std::max(knee_moved, std::abs(result.raw.values(i, knee) - result.raw.values(0, knee)));
+    knee_error = std::max(knee_error, std::abs(result.raw.values(i, knee) - s.motion.position.values(i, knee)));
+  }
+  INFO("knee moved " << knee_moved << " rad, worst error " << knee_error << " rad");
+  CHECK(knee_moved > 0.01);
+  CHECK(knee_error < 2 * M_PI / 180);
+}
+
+TEST_CASE("tracker/searching_limbs_each_frame_brings_back_a_limb_the_solve_left_off",
+          "[tracker][foreground]") {
+  // The hand fit's right arm 0.5 rad out, on the snow, not refined: without the search its frames
+  // disagree with the silhouette and the 5th in a row is lost (no re-acquisition); with
+  // TrackerOptions::search_limbs_each_frame frame 1's search puts it back and the track goes on.
+  const Short s = RenderShort("limb_search_each_frame", 20);
+  const int arm = DofIndexOrDie("r_upper_arm.rx");
+  DofVector off = s.motion.initial_pose;
+  off[arm] -= 0.5;
+  auto track = [&](bool search) {
+    TrackerOptions options;
+    options.lost_after_weak_frames = 5;
+    options.max_reacquisitions = 0;
+    options.search_limbs_each_frame = search;
+    auto source = OpenFramesFolder(s.dir.string());
+    return TrackFrames(DefaultModelForTests(), source.get(), off, options);
+  };
+  CHECK(track(false).lost);
+  const TrackResult searched = track(true);
+  REQUIRE_FALSE(searched.lost);
+  REQUIRE(searched.frames.size() == 20);
+  INFO(searched.frames[1].message);
+  CHECK(searched.frames[1].message.find("searched back onto it") != std::string::npos);
+  int ok_after = 0;
+  for (size_t i = 2; i < searched.frames.size(); ++i)
+    ok_after += searched.frames[i].status == TrackStatus::kOk;
+  CHECK(ok_after == 18);
+  // The search moves the previous pose with the limb: without that the 0.5 rad correction was
+  // carried on as a velocity and the arm swung 0.6 rad into the trunk (on foreground, so "ok").
+  const int last = searched.raw.num_frames() - 1;
+  CHECK(std::abs(searched.raw.values(1, arm) - s.motion.position.values(1, arm)) < 0.15);
+  CHECK(std::abs(searched.raw.values(last, arm) - s.motion.position.values(last, arm)) <
+        10 * M_PI / 180);
+}
