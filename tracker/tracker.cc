@@ -665,7 +665,11 @@ bool Tracker::AlignToForegroundBlob(const cv::Mat& grey) {
   if (pelvis_in_cam.z() <= 0.1) return false;
   pelvis_in_cam.x() += (centroids.at<double>(best, 0) - model_x) * pelvis_in_cam.z() / camera_.fx;
   pelvis_in_cam.y() += (centroids.at<double>(best, 1) - model_y) * pelvis_in_cam.z() / camera_.fy;
+  const DofVector before = pose_;
   pose_.head<3>() = camera_.cam_from_world.inverse() * pelvis_in_cam;
+  for (int d = 0; d < 3; ++d) {
+    if (options_.fixed_dofs[d]) pose_[d] = before[d];  // a fixed translation stays
+  }
   pose_ = ClampToLimits(model_, pose_);
   RenderVisibility(pose_, visibility_.get());
   return !visibility_->empty;
