@@ -7,7 +7,8 @@ packages=(build-essential cmake pkg-config libosmesa6-dev libegl-dev libegl-mesa
           libbenchmark-dev python3-matplotlib time
           pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module and its tests
           clang libclang-rt-14-dev  # clang + libFuzzer runtime: .ci/fuzz.sh (GCC's sanitizer runtimes come with gcc)
-          libcpp-httplib-dev chromium)  # skiskill fit's page server; its headless browser test
+          libcpp-httplib-dev chromium  # skiskill fit's page server; its headless browser test
+          opencv-doc)  # its examples/data/vtest.avi: the real clip of examples/vtest
 # Node.js and npm run the browser test (tests/browser); Debian's when the machine has none.
 command -v npm >/dev/null || packages+=(nodejs npm)
 missing=()
