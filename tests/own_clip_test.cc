@@ -12,6 +12,7 @@
 #include "body/camera.h"
 #include "common/files.h"
 #include "common/trajectory.h"
+#include "evaluator/uncertainty.h"
 #include "tests/skiskill_process.h"
 #include "tests/temp_folder.h"
 
@@ -110,8 +111,13 @@ TEST_CASE("own_clip: the README's commands calibrate, fit, track and score a fil
   CHECK(smoothness["estimate"].get<double>() < smoothness["upper"].get<double>());
   CHECK(smoothness["lower"].get<double>() <= smoothness["noise_only"]["lower"].get<double>());
   CHECK(smoothness["noise_only"]["upper"].get<double>() <= smoothness["upper"].get<double>());
-  CHECK(smoothness["measured_coverage"].get<double>() < 0.95);
-  CHECK(smoothness["noise_only"]["measured_coverage"].get<double>() < 0.2);
+  // The coverages are those measured at 30 fps, the clip's (evaluator/uncertainty.h), not the
+  // nominal 0.95: the noise's alone covered far less.
+  const MeasuredCoverage* measured = MeasuredCoverageAt(UncertaintyOptions().measured_coverage, 30);
+  REQUIRE(measured != nullptr);
+  CHECK(smoothness["measured_coverage"].get<double>() == measured->with_model_error[1]);
+  CHECK(smoothness["noise_only"]["measured_coverage"].get<double>() == measured->noise_only[1]);
+  CHECK(measured->noise_only[1] < 0.5);
   // The raw track smoothed again with the smoother it was made with gives the same scores; the
   // smoother's noise estimated from the track gives others, and no coverage (none was measured).
   for (const std::string smoother : {"fixed", "likelihood"}) {
