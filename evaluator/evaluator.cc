@@ -736,13 +736,14 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
         measured_on = "not measured at " + FpsText(s.fps) + " fps, nor within a factor of " +
                       FpsText(kMeasuredCoverageFpsFactor) + " of it (measured_coverage null)";
       } else {
-        measured_on = "share of " + std::to_string(measured->skier_runs) +
-                      " held-out noise-free synthetic skier-runs at " + FpsText(measured->fps) +
-                      " fps, the measured frame rate nearest this clip's, whose truth's score the "
-                      "interval covered, at these settings (results/score_intervals); on frames "
-                      "with JPEG, shading or a smaller skier, intervals of tracks without weak "
-                      "frames held the truth less often, 8 or 9 of 12 per condition "
-                      "(results/sensitivity/realism): read it as an upper bound there";
+        measured_on =
+            "share of " + std::to_string(measured->skier_runs) +
+            " held-out noise-free synthetic skier-runs at " + FpsText(measured->fps) +
+            " fps, the measured frame rate nearest this clip's, whose truth's score the "
+            "interval covered, at these settings (results/score_intervals), on noise-free "
+            "frames; under JPEG 75, shading or a skier at 0.75 scale, intervals of "
+            "tracks without weak frames held the truth 8 or 9 times in 12 "
+            "(results/sensitivity/realism): read it as an upper bound on a real clip";
       }
       for (int i = 0; i < 4; ++i)
         debiased_similarity[std::string(kLegPairs[i].motion)] = Nullable(u.debiased.similarity[i]);
