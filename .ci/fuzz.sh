@@ -14,9 +14,12 @@ targets=("$@")
 
 printf '\n==== fuzzing job: libFuzzer, %s s per target (build-fuzz) ====\n' "$seconds"
 start=$SECONDS
-CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+# shellcheck source=.ci/ninja.sh
+source .ci/ninja.sh
+ninja_folder build-fuzz
+CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" -DSKISKILL_FUZZ=ON \
-  -DSKISKILL_SANITIZE=address,undefined -DSKISKILL_BUILD_TESTS=OFF
+  -DSKISKILL_SANITIZE=address,undefined -DSKISKILL_BUILD_TESTS=OFF -DCMAKE_UNITY_BUILD=ON
 cmake --build build-fuzz -j2 --target skiskill_fuzz
 echo "fuzz: built in $((SECONDS - start)) s"
 

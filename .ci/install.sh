@@ -14,7 +14,7 @@ step() { printf '\n==== install: %s ====\n' "$1"; step_start=$SECONDS; }
 done_step() { printf '==== install: %s: %d s ====\n' "$1" $((SECONDS - step_start)); }
 
 if [ ! -f "$build/CMakeCache.txt" ]; then
-  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DSKISKILL_WERROR=ON
+  cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD=ON -DSKISKILL_WERROR=ON
 fi
 step build
 cmake --build "$build" -j2

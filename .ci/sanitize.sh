@@ -11,6 +11,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
+# shellcheck source=.ci/ninja.sh
+source .ci/ninja.sh
 jobs=("$@")
 [ ${#jobs[@]} -eq 0 ] && jobs=(asan tsan)
 
@@ -38,9 +40,12 @@ asan() {
   # -O1 -g1: line tables for the reports (file:line in every frame), and less to compile: under
   # ASan tracker.cc took 84 s at -O2 -g, 52 s at -O2 -g1, 30 s at -O1 -g1; the build went from
   # 964 s (-O2 -g) to 803 s (-O2 -g1). The tests run 9-42 % slower at -O1 than at -O2 (two
-  # tracker tests: 33.5 -> 36.7 s, 38.6 -> 54.9 s), less than the build saves.
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
-        -DSKISKILL_SANITIZE=address,undefined
+  # tracker tests: 33.5 -> 36.7 s, 38.6 -> 54.9 s), less than the build saves. A unity build
+  # (CMAKE_UNITY_BUILD: each target's sources compiled a few to a file, their headers parsed once)
+  # with Ninja: 436 s, against 625 s without unity (Ninja) and 720 s unity with Make (.ci/ninja.sh).
+  ninja_folder build-asan
+  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
+        -DSKISKILL_SANITIZE=address,undefined -DCMAKE_UNITY_BUILD=ON
   # Only what the selection below runs (not the pipeline/ tests): less to build.
   cmake --build build-asan -j2 --target skiskill test_common test_body test_render test_scenarios \
     test_evaluator test_tracker test_cli test_bad_input test_camera_cli test_fit
@@ -107,8 +112,9 @@ tsan() {
   header "sanitizer job: ThreadSanitizer on the --jobs paths (build-tsan, skiskill only)"
   local start=$SECONDS
   # -g1: line tables for the reports, less to compile than -g.
-  cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" \
-        -DSKISKILL_SANITIZE=thread -DSKISKILL_BUILD_TESTS=OFF
+  ninja_folder build-tsan
+  cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" \
+        -DSKISKILL_SANITIZE=thread -DSKISKILL_BUILD_TESTS=OFF -DCMAKE_UNITY_BUILD=ON
   cmake --build build-tsan -j2 --target skiskill
   echo "tsan: built in $((SECONDS - start)) s"
   export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$root/.ci/tsan.supp"

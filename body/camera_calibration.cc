@@ -3,13 +3,13 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "common/error.h"
 
 namespace skiskill {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kNumUnknowns = 5;  // height, pitch, focal, distance, lateral
 using Params = Eigen::Matrix<double, kNumUnknowns, 1>;
 
@@ -31,7 +31,8 @@ Camera CameraFromParams(const Params& p, const MarkerCalibrationOptions& options
 // of the camera or the parameters leave the physical range.
 bool Residuals(const Params& p, const std::vector<Eigen::Vector2d>& observed,
                const MarkerCalibrationOptions& options, Eigen::VectorXd* residuals) {
-  if (!p.allFinite() || p[0] <= 0 || p[2] <= 0 || std::abs(p[1]) >= kPi / 2) return false;
+  if (!p.allFinite() || p[0] <= 0 || p[2] <= 0 || std::abs(p[1]) >= std::numbers::pi / 2)
+    return false;
   const Camera camera = CameraFromParams(p, options);
   residuals->resize(2 * observed.size());
   for (size_t i = 0; i < observed.size(); ++i) {
@@ -132,7 +133,7 @@ double FocalPxFromMm(double focal_mm, double sensor_width_mm, int width_px) {
 double FocalPxFromFieldOfView(double horizontal_fov_deg, int width_px) {
   if (!(std::isfinite(horizontal_fov_deg) && horizontal_fov_deg > 0 && horizontal_fov_deg < 180))
     throw InputError("", "--fov-deg", "expected a horizontal field of view in (0, 180) degrees");
-  return width_px / 2.0 / std::tan(horizontal_fov_deg * kPi / 360);
+  return width_px / 2.0 / std::tan(horizontal_fov_deg * std::numbers::pi / 360);
 }
 
 bool MarkerCalibrationOptions::Check(std::string* why) const {
@@ -196,7 +197,7 @@ MarkerCalibration CalibrateFromMarkers(const std::vector<Eigen::Vector2d>& marke
     const double f = focal_known ? options.focal_px : focal_factor * options.width;
     for (double pitch_deg : pitch_starts_deg) {
       for (double h : height_starts) {
-        const double pitch = pitch_deg * kPi / 180;
+        const double pitch = pitch_deg * std::numbers::pi / 180;
         // The first marker's depression below the horizon gives its distance for this start.
         const double depression = pitch + std::atan((markers[0].y() - cy) / f);
         if (depression <= 0.01) continue;
@@ -248,7 +249,7 @@ MarkerCalibration CalibrateFromMarkers(const std::vector<Eigen::Vector2d>& marke
       result.standard_error[index[j]] = std::sqrt(std::max(0.0, covariance(j, j)));
     const auto& se = result.standard_error;
     if (se[0] > 0.05 * result.height_m) poor.push_back("height");  // (0 when given)
-    if (se[1] > 1.0 * kPi / 180) poor.push_back("pitch");
+    if (se[1] > 1.0 * std::numbers::pi / 180) poor.push_back("pitch");
     if (se[2] > 0.05 * result.focal_px) poor.push_back("focal length");
     if (se[3] > 0.05 * result.distance_m) poor.push_back("distance");
   }

@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "common/error.h"
@@ -10,12 +11,10 @@ using namespace skiskill;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 // The paper's set-up with a known answer: markers every spacing_m from W's origin along -x, seen by
 // a camera at (distance, lateral, height) pitched down, looking along -x.
 struct Setup {
-  double height_m = 1.2, pitch_rad = 5 * kPi / 180, focal_px = 1600, distance_m = 8,
+  double height_m = 1.2, pitch_rad = 5 * std::numbers::pi / 180, focal_px = 1600, distance_m = 8,
          lateral_m = 0.5, spacing_m = 3;
   int markers = 8;
 };
@@ -55,7 +54,8 @@ MarkerCalibrationOptions OptionsFor(const Setup& s, bool with_focal = false) {
 TEST_CASE("focal lengths from millimetres and from a field of view", "[body]") {
   CHECK(FocalPxFromMm(50, 36, 640) == Approx(640 * 50 / 36.0).epsilon(1e-12));
   CHECK(FocalPxFromFieldOfView(90, 640) == Approx(320).epsilon(1e-12));
-  CHECK(FocalPxFromFieldOfView(60, 640) == Approx(320 / std::tan(kPi / 6)).epsilon(1e-12));
+  CHECK(FocalPxFromFieldOfView(60, 640) ==
+        Approx(320 / std::tan(std::numbers::pi / 6)).epsilon(1e-12));
   CHECK_THROWS_AS(FocalPxFromMm(0, 36, 640), InputError);
   CHECK_THROWS_AS(FocalPxFromMm(50, -1, 640), InputError);
   CHECK_THROWS_AS(FocalPxFromFieldOfView(180, 640), InputError);
@@ -64,8 +64,8 @@ TEST_CASE("focal lengths from millimetres and from a field of view", "[body]") {
 
 TEST_CASE("markers on the snow give the camera exactly, with its height or its focal length",
           "[body]") {
-  for (const Setup& s : {Setup{}, Setup{2.5, 12 * kPi / 180, 900, 12, -1.0, 5, 6},
-                         Setup{0.8, 2 * kPi / 180, 2400, 20, 0.2, 2, 10}})
+  for (const Setup& s : {Setup{}, Setup{2.5, 12 * std::numbers::pi / 180, 900, 12, -1.0, 5, 6},
+                         Setup{0.8, 2 * std::numbers::pi / 180, 2400, 20, 0.2, 2, 10}})
     for (bool with_focal : {false, true}) {
       const MarkerCalibration c =
           CalibrateFromMarkers(MarkerPixels(s, 0, 1), OptionsFor(s, with_focal));
@@ -124,7 +124,7 @@ TEST_CASE("with half a pixel of noise the calibration is close and its errors ar
     const MarkerCalibration c = CalibrateFromMarkers(MarkerPixels(s, 0.5, seed), OptionsFor(s));
     INFO("seed " << seed << ": " << c.message);
     CHECK(c.height_m == s.height_m);
-    CHECK(std::abs(c.pitch_rad - s.pitch_rad) < 0.5 * kPi / 180);
+    CHECK(std::abs(c.pitch_rad - s.pitch_rad) < 0.5 * std::numbers::pi / 180);
     CHECK(c.focal_px == Approx(s.focal_px).epsilon(0.05));
     CHECK(c.rms_px == Approx(0.5).epsilon(0.6));
     const double truth[] = {s.pitch_rad, s.focal_px, s.distance_m};

@@ -17,8 +17,6 @@ using namespace skiskill;
 
 namespace {
 
-fs::path FreshDir(const std::string& test) { return FreshTestDir(test); }
-
 // Writes `files` through a staged folder into `out` and commits.
 void WriteOutput(const fs::path& out, const std::vector<std::string>& files,
                  const std::string& content, bool force = false) {
@@ -59,7 +57,7 @@ long DeadPid() {
 }  // namespace
 
 TEST_CASE("a new output appears only when committed, with a marker listing its files", "[common]") {
-  const fs::path dir = FreshDir("new");
+  const fs::path dir = FreshTestDir("new");
   const fs::path out = dir / "out";
   try {
     StagedDirectory staged(out, {"render", {}, false});
@@ -82,7 +80,7 @@ TEST_CASE("a new output appears only when committed, with a marker listing its f
 }
 
 TEST_CASE("rerunning into skiskill's own output replaces it whole, with no flag", "[common]") {
-  const fs::path dir = FreshDir("rerun");
+  const fs::path dir = FreshTestDir("rerun");
   const fs::path out = dir / "out";
   WriteOutput(out, {"a.txt", "old_only.txt", "frames/000001.png"}, "old");
   WriteOutput(out, {"a.txt", "frames/000000.png"}, "new");
@@ -96,7 +94,7 @@ TEST_CASE("rerunning into skiskill's own output replaces it whole, with no flag"
 
 TEST_CASE("a folder that holds other files is refused untouched, and --force keeps them",
           "[common]") {
-  const fs::path dir = FreshDir("foreign");
+  const fs::path dir = FreshTestDir("foreign");
   const fs::path out = dir / "out";
   WriteTestFile(out / "notes.txt", "mine");
   const std::string message = InputErrorOf([&] { WriteOutput(out, {"a.txt"}, "x"); });
@@ -124,7 +122,7 @@ TEST_CASE("a folder that holds other files is refused untouched, and --force kee
 }
 
 TEST_CASE("a file added to a skiskill output is never removed", "[common]") {
-  const fs::path dir = FreshDir("added");
+  const fs::path dir = FreshTestDir("added");
   const fs::path out = dir / "out";
   WriteOutput(out, {"a.txt"}, "ours");
   WriteTestFile(out / "frames" / "my_note.txt", "mine");
@@ -136,7 +134,7 @@ TEST_CASE("a file added to a skiskill output is never removed", "[common]") {
 }
 
 TEST_CASE("paths that must never be replaced are refused", "[common]") {
-  const fs::path dir = FreshDir("refused");
+  const fs::path dir = FreshTestDir("refused");
   WriteTestFile(dir / "a_file", "precious");
   WriteTestFile(dir / "inputs" / "scenario.yaml", "name: x\n");
   fs::create_directories(dir / "work" / "sub");
@@ -193,7 +191,7 @@ TEST_CASE("paths that must never be replaced are refused", "[common]") {
 
 TEST_CASE("stale staging folders of dead processes are cleaned, and an old output restored",
           "[common]") {
-  const fs::path dir = FreshDir("stale");
+  const fs::path dir = FreshTestDir("stale");
   const long dead = DeadPid();
   // A staging folder skiskill left (its marker names this machine).
   WriteOutput(dir / "template", {"x.txt"}, "t");
@@ -228,7 +226,7 @@ TEST_CASE("stale staging folders of dead processes are cleaned, and an old outpu
 
 TEST_CASE("a store (sweep) is created whole, resumed, and not taken over by another command",
           "[common]") {
-  const fs::path dir = FreshDir("store");
+  const fs::path dir = FreshTestDir("store");
   const fs::path out = dir / "study";
   {
     OutputStore store(out, {"sweep", {}, false});
@@ -255,7 +253,7 @@ TEST_CASE("a store (sweep) is created whole, resumed, and not taken over by anot
 }
 
 TEST_CASE("a malformed marker is reported, never trusted", "[common]") {
-  const fs::path dir = FreshDir("bad_marker");
+  const fs::path dir = FreshTestDir("bad_marker");
   WriteTestFile(dir / "out" / kOutputMarkerName, "{\"command\": \"render\"}");
   CHECK(InputErrorOf([&] { ReadOutputMarker(dir / "out"); }).find("not a skiskill output marker") !=
         std::string::npos);

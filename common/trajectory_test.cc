@@ -32,7 +32,6 @@ std::string Row(double t, int fields = kNumDofs, const std::string& value = "0.5
 
 // A fresh folder for one test (named after it, and the process: tests run in parallel).
 // In the test process's own folder (tests/temp_folder.h), removed when the process exits.
-fs::path FreshDir(const std::string& test) { return FreshTestDir(test); }
 
 std::string WriteTemp(const fs::path& dir, const std::string& text) {
   const fs::path path = dir / "trajectory.csv";
@@ -58,7 +57,7 @@ TEST_CASE("a trajectory survives a write and read exactly", "[common]") {
   Trajectory trajectory;
   trajectory.t_s = {0.0, 1.0 / 30.0, 2.0 / 30.0};
   trajectory.values = Eigen::MatrixXd::Random(3, kNumDofs);
-  const std::string path = (FreshDir("trajectory_roundtrip") / "roundtrip.csv").string();
+  const std::string path = (FreshTestDir("trajectory_roundtrip") / "roundtrip.csv").string();
   WriteTrajectoryCsv(path, trajectory);
   const Trajectory read = ReadTrajectoryCsv(path);
   REQUIRE(read.t_s == trajectory.t_s);
@@ -71,12 +70,12 @@ TEST_CASE("columns are matched by name, not position", "[common]") {
   std::string row = "0";
   for (int d = kNumDofs - 1; d >= 0; --d) row += "," + std::to_string(d);
   const Trajectory read = ReadTrajectoryCsv(WriteTemp(
-      FreshDir("trajectory_by_name"), header + "\n" + row + "\n" + "1" + row.substr(1) + "\n"));
+      FreshTestDir("trajectory_by_name"), header + "\n" + row + "\n" + "1" + row.substr(1) + "\n"));
   for (int d = 0; d < kNumDofs; ++d) CHECK(read.values(0, d) == d);
 }
 
 TEST_CASE("malformed trajectories are refused with the file and the reason", "[common]") {
-  const fs::path dir = FreshDir("trajectory_malformed");
+  const fs::path dir = FreshTestDir("trajectory_malformed");
   RequireInputError(dir, "", "empty file");
   RequireInputError(dir, Header("trunk.tx") + Row(0, 21) + Row(1, 21), "missing column 'trunk.tx'");
   RequireInputError(dir, Header("", "knee") + Row(0, 23) + Row(1, 23), "unknown column 'knee'");
@@ -89,7 +88,7 @@ TEST_CASE("malformed trajectories are refused with the file and the reason", "[c
 }
 
 TEST_CASE("a byte order mark before the header is accepted", "[common]") {
-  const fs::path dir = FreshDir("trajectory_bom");
+  const fs::path dir = FreshTestDir("trajectory_bom");
   const Trajectory read =
       ReadTrajectoryCsv(WriteTemp(dir, "\xEF\xBB\xBF" + Header() + Row(0) + Row(0.5)));
   REQUIRE(read.num_frames() == 2);
@@ -101,7 +100,7 @@ TEST_CASE("a byte order mark before the header is accepted", "[common]") {
 }
 
 TEST_CASE("values beyond 1e6 in magnitude are refused naming the line and column", "[common]") {
-  const fs::path dir = FreshDir("trajectory_magnitude");
+  const fs::path dir = FreshTestDir("trajectory_magnitude");
   RequireInputError(dir, Header() + Row(0) + Row(1, kNumDofs, "1e200"),
                     "line 3, column trunk.tx: expected a finite number of magnitude at most 1e6, "
                     "found '1e200'");
@@ -119,7 +118,7 @@ TEST_CASE("values beyond 1e6 in magnitude are refused naming the line and column
 }
 
 TEST_CASE("a long trajectory reads back exactly", "[common]") {
-  const fs::path dir = FreshDir("trajectory_million");
+  const fs::path dir = FreshTestDir("trajectory_million");
   // Speed is measured by bench/, not here: 10^5 rows prove the reader exact at length.
   constexpr int kRows = 100000;
   Trajectory big;

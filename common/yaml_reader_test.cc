@@ -14,8 +14,6 @@ using namespace skiskill;
 
 namespace {
 
-fs::path FreshDir(const std::string& test) { return FreshTestDir(test); }
-
 std::string Write(const fs::path& dir, const std::string& name, const std::string& text) {
   const fs::path path = dir / name;
   std::ofstream(path, std::ios::binary) << text;
@@ -45,7 +43,7 @@ void ExpectLoadError(const fs::path& dir, const std::string& text, const std::st
 }  // namespace
 
 TEST_CASE("repeated keys are refused with the file, the line and the key", "[common]") {
-  const fs::path dir = FreshDir("yaml_duplicates");
+  const fs::path dir = FreshTestDir("yaml_duplicates");
   ExpectLoadError(dir, "fps: 30\nseed: 1\nfps: 60\n",
                   "line 3, field fps: duplicate key 'fps' (first at line 1)");
   ExpectLoadError(dir, "render:\n  width: 320\n  texture: {seed: 1, seed: 2}\n",
@@ -60,7 +58,7 @@ TEST_CASE("repeated keys are refused with the file, the line and the key", "[com
 }
 
 TEST_CASE("a file of several YAML documents is refused", "[common]") {
-  const fs::path dir = FreshDir("yaml_documents");
+  const fs::path dir = FreshTestDir("yaml_documents");
   ExpectLoadError(dir, "fps: 30\n---\nfps: 60\n", "holds 2 YAML documents");
   // One document with an explicit start marker is one document.
   const std::string path = Write(dir, "one.yaml", "---\nfps: 30\n");
@@ -69,7 +67,7 @@ TEST_CASE("a file of several YAML documents is refused", "[common]") {
 
 TEST_CASE("complex keys, deep nesting and oversized files are refused by what they are",
           "[common]") {
-  const fs::path dir = FreshDir("yaml_structure");
+  const fs::path dir = FreshTestDir("yaml_structure");
   ExpectLoadError(dir, "fps: 1\n? [a, b]\n: 1\n", "line 2: a key must be plain text, found a list");
   std::string deep_list = "a: " + std::string(40, '[') + std::string(40, ']') + "\n";
   ExpectLoadError(dir, "a: " + std::string(100, '[') + std::string(100, ']') + "\n",
@@ -113,7 +111,7 @@ TEST_CASE("complex keys, deep nesting and oversized files are refused by what th
 
 TEST_CASE("a value of the wrong shape names the file and line, never a bad conversion",
           "[common]") {
-  const fs::path dir = FreshDir("yaml_shapes");
+  const fs::path dir = FreshTestDir("yaml_shapes");
   ExpectError(dir, "a: 1\nfps: {x: 1}\n", "line 2, field fps: expected a number in [1, 100]",
               [](const YamlMap& m) { m.Number("fps", 0, 1, 100); });
   ExpectError(dir, "fps: [1, 2]\n", "expected a number in [1, 100], found a list",
@@ -143,7 +141,7 @@ TEST_CASE("a value of the wrong shape names the file and line, never a bad conve
 }
 
 TEST_CASE("a list of names is read item by item, a bad item named by its line", "[common]") {
-  const fs::path dir = FreshDir("yaml_string_list");
+  const fs::path dir = FreshTestDir("yaml_string_list");
   const std::string path = Write(dir, "ok.yaml", "order: [b, a, 3]\nempty: []\n");
   const YamlMap root(LoadYamlFile(path), path, "");
   CHECK(root.StringList("order") == std::vector<std::string>{"b", "a", "3"});
@@ -157,7 +155,7 @@ TEST_CASE("a list of names is read item by item, a bad item named by its line", 
 }
 
 TEST_CASE("a stray ',' that yaml-cpp would never return from is refused by line", "[common]") {
-  const fs::path dir = FreshDir("yaml_stray_comma");
+  const fs::path dir = FreshTestDir("yaml_stray_comma");
   // Each of these hangs yaml-cpp 0.7's parser (found by fuzzing).
   for (const char* text : {",", "  ,", "# c\n,name: x\n", "---\n,", "--- ,", "&a ,", "!!map ,",
                            "\"x\"\n,", "[1]\n,", "'x'\n,", "name: r\n adder 'x', y\n,  z: {t"}) {

@@ -3,12 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <numbers>
 #include <vector>
 
 namespace skiskill {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Correlation of a[i] with b[i + lag] over their overlap.
 std::optional<double> OverlapCorrelation(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
@@ -57,8 +56,8 @@ void Fft(std::vector<double>* re, std::vector<double>* im) {
     cos_table.resize(n / 2);
     sin_table.resize(n / 2);
     for (int k = 0; k < n / 2; ++k) {
-      cos_table[k] = std::cos(2 * kPi * k / n);
-      sin_table[k] = -std::sin(2 * kPi * k / n);
+      cos_table[k] = std::cos(2 * std::numbers::pi * k / n);
+      sin_table[k] = -std::sin(2 * std::numbers::pi * k / n);
     }
   }
   for (int length = 2; length <= n; length <<= 1) {
@@ -120,7 +119,8 @@ std::optional<double> PeriodogramPeriodSamples(const Eigen::VectorXd& x) {
   nfft *= 8;
   std::vector<double> re(nfft, 0.0), im(nfft, 0.0);
   const double mean = x.mean();
-  for (int j = 0; j < n; ++j) re[j] = (x[j] - mean) * 0.5 * (1 - std::cos(2 * kPi * j / (n - 1)));
+  for (int j = 0; j < n; ++j)
+    re[j] = (x[j] - mean) * 0.5 * (1 - std::cos(2 * std::numbers::pi * j / (n - 1)));
   Fft(&re, &im);
   const int k_min = std::max(1, static_cast<int>(std::ceil(double(nfft) / n))),
             k_max = std::min(nfft / 2 - 1, static_cast<int>(std::floor(nfft / 2.5)));
@@ -273,7 +273,8 @@ Eigen::VectorXcd HalfComplexSpectrum(const Eigen::VectorXd& x, int k_max) {
   for (int k = 0; k <= k_max; ++k) {
     // sum_j x_j exp(i 2 pi k j / n) by rotating a unit phasor: a_k its real part, b_k its
     // imaginary.
-    const double step_re = std::cos(2 * kPi * k / n), step_im = std::sin(2 * kPi * k / n);
+    const double step_re = std::cos(2 * std::numbers::pi * k / n),
+                 step_im = std::sin(2 * std::numbers::pi * k / n);
     double phasor_re = 1, phasor_im = 0, sum_re = 0, sum_im = 0;
     for (int j = 0; j < n; ++j) {
       sum_re += x[j] * phasor_re;

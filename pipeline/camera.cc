@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <opencv2/core.hpp>
 #include <sstream>
 
@@ -14,8 +15,6 @@ namespace fs = std::filesystem;
 
 namespace skiskill {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 std::string Trim(const std::string& text) {
   const size_t first = text.find_first_not_of(" \t\r");
@@ -246,8 +245,9 @@ CameraResult RunCamera(const CameraRequest& request) {
                      Fixed(solved.rms_px, 2) + " px RMS (largest " + Fixed(solved.max_px, 2) +
                      " px)\n  height " + Fixed(solved.height_m, 3) + " m" +
                      (request.height_m > 0 ? " (given)" : " +- " + Fixed(se[0], 3)) + ", pitch " +
-                     Fixed(solved.pitch_rad * 180 / kPi, 2) + " deg +- " +
-                     Fixed(se[1] * 180 / kPi, 2) + ", focal " + Fixed(solved.focal_px, 1) + " px" +
+                     Fixed(solved.pitch_rad * 180 / std::numbers::pi, 2) + " deg +- " +
+                     Fixed(se[1] * 180 / std::numbers::pi, 2) + ", focal " +
+                     Fixed(solved.focal_px, 1) + " px" +
                      (options.focal_px > 0 ? " (given)" : " +- " + Fixed(se[2], 1)) +
                      "\n  distance " + Fixed(solved.distance_m, 2) + " m +- " + Fixed(se[3], 2) +
                      " from the first marker, " + Fixed(solved.lateral_m, 2) + " m +- " +

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
@@ -21,7 +22,6 @@ namespace fs = std::filesystem;
 namespace skiskill {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kMaxCachedFrames = 2000;  // frames kept in memory (640x480 grey: 600 MB)
 
 nlohmann::ordered_json PerDof(const DofVector& q) {
@@ -232,7 +232,7 @@ DofVector FitStartPose(const FitRequest& request, const BodyModel& model) {
   if (request.rough) {
     const Eigen::Vector3d& r = *request.rough;
     if (!r.allFinite()) throw InputError("", "--rough", "expected X,Y,HEADING as finite numbers");
-    return RoughPose(model, r.x(), r.y(), r.z() * kPi / 180, request.stance);
+    return RoughPose(model, r.x(), r.y(), r.z() * std::numbers::pi / 180, request.stance);
   }
   if (!request.init_path.empty()) {
     TrackRequest track;  // the same reading of a first pose as `track --init`

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "common/elapsed.h"
 #include "common/error.h"
 #include "common/world.h"
 
@@ -62,11 +63,6 @@ void main() {
   geometry = vec4(part_id, point_in_cam.z, next_pixel - pixel);
 }
 )";
-
-double MsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
 
 void ToGl(const Eigen::Isometry3d& transform, float out[16]) {
   const Eigen::Matrix4f m = transform.matrix().cast<float>();

@@ -5,6 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/video/tracking.hpp>
 
+#include "common/elapsed.h"
 #include "common/error.h"
 #include "common/files.h"
 #include "render/overlay.h"
@@ -12,14 +13,6 @@
 namespace fs = std::filesystem;
 
 namespace skiskill {
-namespace {
-
-double MsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
-
-}  // namespace
 
 void WriteImageAtomically(const fs::path& path, const cv::Mat& image) {
   std::vector<uchar> bytes;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <sstream>
 
@@ -12,7 +13,6 @@
 namespace skiskill {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // Hip to sole, for turning foot distance into hip abduction.
 constexpr double kLegLength_m = kDefaultLegs.hip_to_sole_m();
 
@@ -40,7 +40,7 @@ void AddBandNoise(double rms, double low_hz, double high_hz, std::uint32_t seed,
   const double amplitude = rms * std::sqrt(2.0 / kCount);
   for (int k = 0; k < kCount; ++k) {
     const double f = low_hz + (high_hz - low_hz) * (k + unit(rng)) / kCount;
-    out->push_back({f, amplitude, 2 * kPi * unit(rng)});
+    out->push_back({f, amplitude, 2 * std::numbers::pi * unit(rng)});
   }
 }
 
@@ -109,8 +109,9 @@ void MotionModel::WarpedTime(double t_s, double* tau_s, double* tau_rate) const 
     if (u < d) {
       const double s = u / d;
       *tau_s = window.tau_start_s + u -
-               hesitation.depth * (u - d / (2 * kPi) * std::sin(2 * kPi * s)) / 2;
-      *tau_rate = 1 - hesitation.depth * (1 - std::cos(2 * kPi * s)) / 2;
+               hesitation.depth *
+                   (u - d / (2 * std::numbers::pi) * std::sin(2 * std::numbers::pi * s)) / 2;
+      *tau_rate = 1 - hesitation.depth * (1 - std::cos(2 * std::numbers::pi * s)) / 2;
       return;
     }
     lag += hesitation.depth * d / 2;
@@ -122,7 +123,7 @@ void MotionModel::Evaluate(double t, DofVector* q, DofVector* q_dot) const {
   const Scenario& s = scenario_;
   double tau = 0, tau_rate = 0;
   WarpedTime(t, &tau, &tau_rate);
-  const double omega = 2 * kPi / s.slalom.period_s;
+  const double omega = 2 * std::numbers::pi / s.slalom.period_s;
   const double theta = omega * tau, theta_rate = omega * tau_rate;
   DofVector value = DofVector::Zero(), rate = DofVector::Zero();
 
@@ -143,9 +144,9 @@ void MotionModel::Evaluate(double t, DofVector* q, DofVector* q_dot) const {
     }
     if (IsRightLeg(d)) add_harmonic(d, s.asymmetry.right_only, s.asymmetry.right_only.amplitude, 0);
     for (const Sinusoid& n : noise_[d]) {
-      const double angle = 2 * kPi * n.frequency_hz * t + n.phase_rad;
+      const double angle = 2 * std::numbers::pi * n.frequency_hz * t + n.phase_rad;
       value[d] += n.amplitude * std::sin(angle);
-      rate[d] += n.amplitude * 2 * kPi * n.frequency_hz * std::cos(angle);
+      rate[d] += n.amplitude * 2 * std::numbers::pi * n.frequency_hz * std::cos(angle);
     }
   }
   // The slalom itself: downhill glide (not slowed by hesitations) and the lateral swing.
@@ -156,16 +157,16 @@ void MotionModel::Evaluate(double t, DofVector* q, DofVector* q_dot) const {
   // Arms that move swing forward and back in opposition, once per turn.
   if (s.arms == "moving") {
     add_harmonic(DofIndexOrDie("r_upper_arm.ry"), Harmonic{1, 0.3, 0}, 0.3, 0);
-    add_harmonic(DofIndexOrDie("l_upper_arm.ry"), Harmonic{1, 0.3, kPi}, 0.3, 0);
+    add_harmonic(DofIndexOrDie("l_upper_arm.ry"), Harmonic{1, 0.3, std::numbers::pi}, 0.3, 0);
     add_harmonic(DofIndexOrDie("r_lower_arm.ry"), Harmonic{2, 0.2, 0}, 0.2, 0);
-    add_harmonic(DofIndexOrDie("l_lower_arm.ry"), Harmonic{2, 0.2, kPi}, 0.2, 0);
+    add_harmonic(DofIndexOrDie("l_lower_arm.ry"), Harmonic{2, 0.2, std::numbers::pi}, 0.2, 0);
   }
   // Stance: feet further apart by w(t) means each hip abducted by asin(w / 2 / leg length).
   double width = s.stance.extra_width_m, width_rate = 0;
   for (const Sinusoid& n : stance_noise_) {
-    const double angle = 2 * kPi * n.frequency_hz * t + n.phase_rad;
+    const double angle = 2 * std::numbers::pi * n.frequency_hz * t + n.phase_rad;
     width += n.amplitude * std::sin(angle);
-    width_rate += n.amplitude * 2 * kPi * n.frequency_hz * std::cos(angle);
+    width_rate += n.amplitude * 2 * std::numbers::pi * n.frequency_hz * std::cos(angle);
   }
   if (width != 0 || width_rate != 0) {
     const double u = width / 2 / kLegLength_m;

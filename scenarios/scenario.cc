@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <numbers>
 #include <sstream>
 
 #include "body/camera.h"
@@ -20,8 +21,6 @@ namespace fs = std::filesystem;
 
 namespace skiskill {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 void SetDof(Scenario* scenario, const char* name, double mean,
             std::vector<Harmonic> harmonics = {}) {
@@ -129,13 +128,13 @@ Scenario DefaultScenario() {
   Scenario s;
   s.name = "default";
   // Flexion runs at twice the turn frequency, deepest at the turn changes (theta = 0, pi).
-  const double flex_phase = kPi / 2;
+  const double flex_phase = std::numbers::pi / 2;
   SetDof(&s, "trunk.tx", 0);
   SetDof(&s, "trunk.ty", 0);
-  SetDof(&s, "trunk.tz", 0.78, {{2, 0.025, flex_phase + kPi}});
+  SetDof(&s, "trunk.tz", 0.78, {{2, 0.025, flex_phase + std::numbers::pi}});
   SetDof(&s, "trunk.rx", 0, {{1, 0.08, 0}});
   SetDof(&s, "trunk.ry", 0.25, {{2, 0.04, flex_phase}});
-  SetDof(&s, "trunk.rz", 0, {{1, 0.12, kPi / 2}});
+  SetDof(&s, "trunk.rz", 0, {{1, 0.12, std::numbers::pi / 2}});
   SetDof(&s, "r_upper_arm.rx", -0.35);
   SetDof(&s, "r_upper_arm.ry", -0.35);
   SetDof(&s, "r_lower_arm.rx", 0);
@@ -146,9 +145,10 @@ Scenario DefaultScenario() {
   SetDof(&s, "l_lower_arm.ry", -0.7);
   for (const char* side : {"r", "l"}) {
     const std::string p = side;
-    SetDof(&s, (p + "_upper_leg.rx").c_str(), 0, {{1, 0.25, kPi}});                   // edging
-    SetDof(&s, (p + "_upper_leg.ry").c_str(), -0.55, {{2, 0.10, flex_phase + kPi}});  // hip flexion
-    SetDof(&s, (p + "_upper_leg.rz").c_str(), 0, {{1, 0.15, kPi / 2}});               // hip twist
+    SetDof(&s, (p + "_upper_leg.rx").c_str(), 0, {{1, 0.25, std::numbers::pi}});  // edging
+    SetDof(&s, (p + "_upper_leg.ry").c_str(), -0.55,
+           {{2, 0.10, flex_phase + std::numbers::pi}});                               // hip flexion
+    SetDof(&s, (p + "_upper_leg.rz").c_str(), 0, {{1, 0.15, std::numbers::pi / 2}});  // hip twist
     SetDof(&s, (p + "_lower_leg.ry").c_str(), 0.75, {{2, 0.15, flex_phase}});  // knee flexion
   }
   return s;

@@ -16,8 +16,6 @@ using namespace skiskill;
 
 namespace {
 
-fs::path FreshDir(const std::string& test) { return FreshTestDir(test); }
-
 std::string WriteScenario(const fs::path& dir, const std::string& text,
                           const std::string& name = "scenario.yaml") {
   const fs::path path = dir / name;
@@ -40,7 +38,7 @@ void ExpectError(const fs::path& dir, const std::string& text, const std::string
 }  // namespace
 
 TEST_CASE("a scenario file overrides the defaults it names", "[scenarios]") {
-  const Scenario s = LoadScenario(WriteScenario(FreshDir("scenario_overrides"), R"(
+  const Scenario s = LoadScenario(WriteScenario(FreshTestDir("scenario_overrides"), R"(
 name: lagging
 fps: 25
 slalom: {period_s: 2.0}
@@ -60,7 +58,7 @@ dofs:
 
 TEST_CASE("unknown keys, wrong types and out-of-range values name file, line and what is allowed",
           "[scenarios]") {
-  const fs::path dir = FreshDir("scenario_bad_keys");
+  const fs::path dir = FreshTestDir("scenario_bad_keys");
   ExpectError(dir, "slalom:\n  period: 2\n",
               "line 2, field slalom.period: unknown key (allowed here: period_s");
   ExpectError(dir, "fps: fast\n", "line 1, field fps: expected a number in [1, 1000]");
@@ -82,13 +80,13 @@ TEST_CASE("the resolved scenario reads back to the same scenario", "[scenarios]"
   s.init_error.offsets[DofIndexOrDie("trunk.rz")] = 0.05;
   s.degrade.noise_sigma_grey = 3;
   const std::string text = ScenarioToYaml(s);
-  const Scenario read = LoadScenario(WriteScenario(FreshDir("scenario_resolved"), text));
+  const Scenario read = LoadScenario(WriteScenario(FreshTestDir("scenario_resolved"), text));
   CHECK(ScenarioToYaml(read) == text);
   CHECK(read.init_error.offsets[DofIndexOrDie("trunk.rz")] == 0.05);
 }
 
 TEST_CASE("a camera looking at itself or straight down is refused naming the key", "[scenarios]") {
-  const fs::path dir = FreshDir("scenario_camera");
+  const fs::path dir = FreshTestDir("scenario_camera");
   ExpectError(dir, "render:\n  camera_position_m: [3, 0, 1]\n  camera_look_at_m: [3, 0, 1]\n",
               "line 3, field render.camera_look_at_m: the camera looks at its own position");
   ExpectError(dir, "render:\n  camera_position_m: [0, 0, 10]\n  camera_look_at_m: [0, 0, 0.9]\n",
@@ -101,7 +99,7 @@ TEST_CASE("a camera looking at itself or straight down is refused naming the key
 }
 
 TEST_CASE("tremor at or above the Nyquist frequency of the frames is refused", "[scenarios]") {
-  const fs::path dir = FreshDir("scenario_nyquist");
+  const fs::path dir = FreshTestDir("scenario_nyquist");
   ExpectError(dir, "fps: 12\njerkiness:\n  tremor: {rms_rad: 0.01, low_hz: 3, high_hz: 8}\n",
               "line 3, field jerkiness.tremor.high_hz: tremor up to 8 Hz is above the Nyquist "
               "frequency 6 Hz");
@@ -115,7 +113,7 @@ TEST_CASE("tremor at or above the Nyquist frequency of the frames is refused", "
 }
 
 TEST_CASE("every numeric key is bounded, frame_step included", "[scenarios]") {
-  const fs::path dir = FreshDir("scenario_bounds");
+  const fs::path dir = FreshTestDir("scenario_bounds");
   ExpectError(dir, "degrade: {frame_step: 0}\n",
               "line 1, field degrade.frame_step: expected a whole number in [1, 100], found 0");
   ExpectError(dir, "degrade: {seed: -1}\n", "field degrade.seed: expected a whole number in [0, ");
@@ -138,7 +136,7 @@ TEST_CASE("every numeric key is bounded, frame_step included", "[scenarios]") {
 }
 
 TEST_CASE("a scenario past the work budget is refused unless forced", "[scenarios]") {
-  const fs::path dir = FreshDir("scenario_budget");
+  const fs::path dir = FreshTestDir("scenario_budget");
   const std::string huge = WriteScenario(
       dir, "duration_s: 600\nfps: 1000\nrender: {width: 8192, height: 8192}\n", "huge.yaml");
   try {
@@ -165,7 +163,7 @@ TEST_CASE("a scenario past the work budget is refused unless forced", "[scenario
 
 TEST_CASE("the resolved scenario writes the shortest exact numbers and reads back identical",
           "[scenarios]") {
-  const fs::path dir = FreshDir("scenario_shortest");
+  const fs::path dir = FreshTestDir("scenario_shortest");
   const std::string path = WriteScenario(dir, R"(
 duration_s: 2.9
 fps: 29.97
@@ -219,7 +217,7 @@ init_error: {sigma_rad: 0.01, offsets: {trunk.rz: 0.05}}
 
 TEST_CASE("a skier starts on the snow plane: start_x_m within common/world.h's slope",
           "[scenarios]") {
-  const fs::path dir = FreshDir("scenario_start_on_slope");
+  const fs::path dir = FreshTestDir("scenario_start_on_slope");
   for (double x : {kSlopeFarX_m, kSlopeNearX_m}) {
     const std::string text = "slalom: {start_x_m: " + std::to_string(x) + "}\n";
     CHECK(LoadScenario(WriteScenario(dir, text)).slalom.start_x_m == x);

@@ -30,18 +30,28 @@ foreach(ladder ${ladder_files})
   file(RELATIVE_PATH relative ${PROJECT_SOURCE_DIR}/scenarios ${ladder})
   string(REGEX REPLACE "\\.yaml$" "" test_name ${relative})
   string(REPLACE "/" "_" out_name ${test_name})
+  # COST: the order ctest starts tests in before it has timed them (a fresh build has no
+  # Testing/Temporary/CTestCostData.txt): the long and the realistic ladders (47-102 s each on the
+  # 2-core machine) first, so that `ctest -j2` does not end on one of them running alone.
+  if(relative MATCHES "^(long|realistic)/")
+    set(ladder_cost 100)
+  else()
+    set(ladder_cost 20)
+  endif()
   if(relative MATCHES "^realistic/")
     add_test(NAME "ladder: ${test_name} says where its results may be wrong"
              COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/check_honest_run.py
                      $<TARGET_FILE:skiskill> ${ladder} ${PROJECT_BINARY_DIR}/ladder_runs/${out_name})
-    set_tests_properties("ladder: ${test_name} says where its results may be wrong" PROPERTIES TIMEOUT 900)
+    set_tests_properties("ladder: ${test_name} says where its results may be wrong"
+                         PROPERTIES TIMEOUT 900 COST ${ladder_cost})
     continue()
   endif()
   add_test(NAME "ladder: ${test_name} ranks from pixels as expected and as the truth"
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:skiskill> -DLADDER=${ladder}
                    -DOUT=${PROJECT_BINARY_DIR}/ladder_runs/${out_name}
                    -DPYTHON=/usr/bin/python3 -P ${PROJECT_SOURCE_DIR}/tests/run_ladder.cmake)
-  set_tests_properties("ladder: ${test_name} ranks from pixels as expected and as the truth" PROPERTIES TIMEOUT 900)
+  set_tests_properties("ladder: ${test_name} ranks from pixels as expected and as the truth"
+                       PROPERTIES TIMEOUT 900 COST ${ladder_cost})
 endforeach()
 # The output contract end to end: refusals, --force, a full disk, SIGINT and SIGKILL.
 skiskill_add_test(NAME safety SRCS safety_test.cc DEPS skiskill_common_io)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <sstream>
 
 #include "body/camera.h"
@@ -15,14 +16,12 @@ using namespace skiskill;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 // Markers every 3 m from W's origin along -x, as a camera 1.2 m up, 8 m from the first, 0.5 m to
 // +y, pitched 5 degrees down with f = 1600 px sees them (through `distortion` when given).
 std::string MarkersCsv(const std::array<double, 5>& distortion = {}) {
   Camera camera;
   const Eigen::Vector3d centre(8, 0.5, 1.2);
-  const double pitch = 5 * kPi / 180;
+  const double pitch = 5 * std::numbers::pi / 180;
   camera.cam_from_world =
       CamFromWorldLookAt(centre, centre + Eigen::Vector3d(-std::cos(pitch), 0, -std::sin(pitch)));
   std::ostringstream csv;
@@ -96,7 +95,8 @@ TEST_CASE("camera: markers with a measured height give the pose and focal length
   const nlohmann::json json = nlohmann::json::parse(in);
   CHECK(json["calibration"]["method"] == "markers");
   CHECK(json["calibration"]["well_determined"] == true);
-  CHECK(json["calibration"]["pitch_rad"].get<double>() == Approx(5 * kPi / 180).epsilon(1e-6));
+  CHECK(json["calibration"]["pitch_rad"].get<double>() ==
+        Approx(5 * std::numbers::pi / 180).epsilon(1e-6));
   CHECK(json["calibration"]["rms_px"].get<double>() < 1e-6);
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <numbers>
 
 #include "common/error.h"
 #include "common/trajectory.h"
@@ -17,8 +18,6 @@ namespace fs = std::filesystem;
 using namespace skiskill;
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // A frames folder rendered from a scenario of `duration_s` (its truth beside it); `extra` is more
 // of the scenario's YAML.
@@ -79,11 +78,11 @@ TEST_CASE("fit: headless refinement pulls a rough start onto the skier", "[fit]"
   // 0.3 m sideways (about 20 px at this distance: beyond the region term's own reach) and 8 deg
   // of heading off, joints in the ski stance.
   const double start_y = truth.values(0, ty) + 0.3;
-  const ProcessResult r = RunSkiskill("fit '" + clip + "' --out fitted --rough " +
-                                          std::to_string(truth.values(0, 0)) + "," +
-                                          std::to_string(start_y) + "," +
-                                          std::to_string(truth.values(0, 5) * 180 / kPi + 8),
-                                      dir);
+  const ProcessResult r =
+      RunSkiskill("fit '" + clip + "' --out fitted --rough " + std::to_string(truth.values(0, 0)) +
+                      "," + std::to_string(start_y) + "," +
+                      std::to_string(truth.values(0, 5) * 180 / std::numbers::pi + 8),
+                  dir);
   INFO(r.out << r.err);
   REQUIRE(r.status == 0);
   CHECK(r.out.find("refined against frame 0's silhouette") != std::string::npos);
@@ -118,10 +117,10 @@ TEST_CASE("fit: headless refinement pulls a rough start onto the skier", "[fit]"
         fit["refinement"]["hand_fit_unverified"].get<bool>());
 
   // No blob near the start (4 m off to the side): refused, nothing written.
-  const ProcessResult far = RunSkiskill(
-      "fit '" + clip + "' --out far --rough " + std::to_string(truth.values(0, 0)) + "," +
-          std::to_string(truth.values(0, ty) + 4) + ",0",
-      dir);
+  const ProcessResult far =
+      RunSkiskill("fit '" + clip + "' --out far --rough " + std::to_string(truth.values(0, 0)) +
+                      "," + std::to_string(truth.values(0, ty) + 4) + ",0",
+                  dir);
   INFO(far.err);
   CHECK(far.status == 1);
   CHECK(far.err.find("does not agree") != std::string::npos);
@@ -171,10 +170,10 @@ TEST_CASE("fit: a suit too plain to track is said at fit time, and fit.json says
 
 TEST_CASE("fit: the rough pose stands on the snow, facing its heading", "[fit]") {
   const BodyModel& model = DefaultModelForTests();
-  const DofVector q = RoughPose(model, -5, 0.3, 30 * kPi / 180, "upright");
+  const DofVector q = RoughPose(model, -5, 0.3, 30 * std::numbers::pi / 180, "upright");
   CHECK(q[0] == -5);
   CHECK(q[1] == 0.3);
-  CHECK(q[5] == Approx(30 * kPi / 180).epsilon(1e-12));
+  CHECK(q[5] == Approx(30 * std::numbers::pi / 180).epsilon(1e-12));
   for (int d = 6; d < kNumDofs; ++d) CHECK(q[d] == 0);
   CHECK(std::abs(LowestPointZ(model, q)) < 1e-6);  // on the snow, not in it or above it
 }
@@ -234,7 +233,7 @@ TEST_CASE("fit: headless writes init.csv and fit.json, and bad input writes noth
   const Trajectory init = ReadTrajectoryCsv((dir / "fitted" / "init.csv").string(), 1);
   REQUIRE(init.num_frames() == 1);
   CHECK(init.values(0, 1) == 0.2);
-  CHECK(init.values(0, 5) == Approx(10 * kPi / 180).epsilon(1e-12));
+  CHECK(init.values(0, 5) == Approx(10 * std::numbers::pi / 180).epsilon(1e-12));
   std::ifstream in(dir / "fitted" / "fit.json");
   const nlohmann::json fit = nlohmann::json::parse(in);
   CHECK(fit["frame"] == 0);

@@ -24,8 +24,6 @@ using namespace skiskill;
 
 namespace {
 
-fs::path FreshDir(const std::string& test) { return FreshTestDir(test); }
-
 // Runs skiskill in `cwd` with a shell fragment of arguments, quietly.
 ProcessResult Skiskill(const fs::path& cwd, const std::string& arguments) {
   return RunSkiskill(arguments + " --quiet", cwd);
@@ -91,7 +89,7 @@ TEST_CASE(
     "no command writes into a folder that is not its own, the current folder, its input or "
     "a file",
     "[safety]") {
-  const fs::path root = FreshDir("refusals");
+  const fs::path root = FreshTestDir("refusals");
   const fs::path study = MakeStudy(root);
   REQUIRE(
       Skiskill(root, "render '" + (study / "short.yaml").string() + "' --out study/clip").status ==
@@ -130,7 +128,7 @@ TEST_CASE(
 }
 
 TEST_CASE("a skier's name is a name, never a path", "[safety]") {
-  const fs::path root = FreshDir("names");
+  const fs::path root = FreshTestDir("names");
   const fs::path study = MakeStudy(root);
   WriteTestFile(root / "victim" / "keep.txt", "keep");
   for (const std::string& name : {"/" + (root / "victim").string(), std::string("../../victim"),
@@ -150,7 +148,7 @@ TEST_CASE("a skier's name is a name, never a path", "[safety]") {
 
 TEST_CASE("rerunning into its own output is a one-liner, and --force keeps other files",
           "[safety]") {
-  const fs::path root = FreshDir("rerun");
+  const fs::path root = FreshTestDir("rerun");
   const fs::path study = MakeStudy(root);
   const std::string render = "render study/short.yaml --no-ground-truth";
   REQUIRE(Skiskill(root, render + " --out frames").status == 0);
@@ -170,7 +168,7 @@ TEST_CASE("rerunning into its own output is a one-liner, and --force keeps other
 
 TEST_CASE("a full disk fails the command naming the file and keeps the previous output",
           "[safety]") {
-  const fs::path root = FreshDir("full_disk");
+  const fs::path root = FreshTestDir("full_disk");
   const fs::path study = MakeStudy(root);
   // A 1 MiB file system of its own, in a private mount namespace (root in CI and here).
   const fs::path disk = root / "disk";
@@ -207,7 +205,7 @@ TEST_CASE("a full disk fails the command naming the file and keeps the previous 
 }
 
 TEST_CASE("an interrupt at any moment leaves the old output or the new one, whole", "[safety]") {
-  const fs::path root = FreshDir("interrupt");
+  const fs::path root = FreshTestDir("interrupt");
   const fs::path study = MakeStudy(root);
   REQUIRE(Skiskill(root, "render study/short.yaml --out study/clip").status == 0);
   const struct {

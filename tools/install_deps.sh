@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages skiskill builds and runs with, when they are missing.
 # Usage: bash tools/install_deps.sh   (as root, or with sudo available)
 set -euo pipefail
-packages=(build-essential cmake pkg-config libosmesa6-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libeigen3-dev
+packages=(build-essential cmake ninja-build pkg-config libosmesa6-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libeigen3-dev
           libopencv-dev libassimp-dev libglm-dev catch2 libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
           libbenchmark-dev python3-matplotlib time
           pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module and its tests

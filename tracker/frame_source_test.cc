@@ -20,8 +20,6 @@ using namespace skiskill;
 
 namespace {
 
-fs::path FreshDir(const std::string& test) { return FreshTestDir(test); }
-
 Camera SmallCamera() {
   Camera camera = DefaultCamera().Scaled(0.1);  // 64x48
   camera.fps = 30;
@@ -30,7 +28,7 @@ Camera SmallCamera() {
 
 // A frames folder with the given frame file names, frame k filled with grey 10 k.
 fs::path WriteFolder(const std::string& test, const std::vector<std::string>& names) {
-  const fs::path dir = FreshDir(test);
+  const fs::path dir = FreshTestDir(test);
   fs::create_directories(dir / "frames");
   WriteFileAtomically(dir / "camera.json", CameraToJson(SmallCamera()));
   for (size_t k = 0; k < names.size(); ++k) {

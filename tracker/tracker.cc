@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
+#include "common/elapsed.h"
 #include "common/error.h"
 #include "render/overlay.h"
 #include "tracker/solve_steps.h"
@@ -45,11 +46,6 @@ constexpr int kMinCheckedAngles = 3;
 constexpr float kContourTarget = 127.5f;  // the outline sits where the probability is one half
 constexpr float kInteriorTarget = 255.f;  // the inside is foreground
 constexpr int kInteriorStep = 4;  // grid step of the interior region points, px
-
-double MsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
 
 // The camera-frame point at pixel (u, w) and depth z (m).
 inline Eigen::Vector3d PointInCam(const Camera& camera, int u, int w, double z) {
