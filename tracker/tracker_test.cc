@@ -620,8 +620,9 @@ TEST_CASE("tracker/searching_limbs_each_frame_brings_back_a_limb_the_solve_left_
           "[tracker][foreground]") {
   // The hand fit's right arm 0.5 rad out, on the snow, not refined: without the search its frames
   // disagree with the silhouette and the 5th in a row is lost (no re-acquisition); with
-  // TrackerOptions::search_limbs_each_frame frame 1's search puts it back and the track goes on.
-  const Short s = RenderShort("limb_search_each_frame", 20);
+  // TrackerOptions::search_limbs_each_frame frame 1's search puts it back and the track goes on,
+  // past the frame where it was lost without (10 frames: a search costs ~2 s per frame).
+  const Short s = RenderShort("limb_search_each_frame", 10);
   const int arm = DofIndexOrDie("r_upper_arm.rx");
   DofVector off = s.motion.initial_pose;
   off[arm] -= 0.5;
@@ -636,13 +637,13 @@ TEST_CASE("tracker/searching_limbs_each_frame_brings_back_a_limb_the_solve_left_
   CHECK(track(false).lost);
   const TrackResult searched = track(true);
   REQUIRE_FALSE(searched.lost);
-  REQUIRE(searched.frames.size() == 20);
+  REQUIRE(searched.frames.size() == 10);
   INFO(searched.frames[1].message);
   CHECK(searched.frames[1].message.find("searched back onto it") != std::string::npos);
   int ok_after = 0;
   for (size_t i = 2; i < searched.frames.size(); ++i)
     ok_after += searched.frames[i].status == TrackStatus::kOk;
-  CHECK(ok_after == 18);
+  CHECK(ok_after == 8);
   // The search moves the previous pose with the limb: without that the 0.5 rad correction was
   // carried on as a velocity and the arm swung 0.6 rad into the trunk (on foreground, so "ok").
   const int last = searched.raw.num_frames() - 1;
