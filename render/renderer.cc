@@ -294,7 +294,7 @@ void Renderer::EnsureFramebuffer(int width, int height) {
 }
 
 void Renderer::Render(const Camera& camera, const BodyData& pose, const BodyData* next_pose,
-                      bool ground_truth, RenderedFrame* frame) {
+                      bool ground_truth, RenderedFrame* frame, std::uint32_t parts) {
   const auto start = std::chrono::steady_clock::now();
   context_->MakeCurrent();
   const GlFunctions& gl = context_->gl();
@@ -345,6 +345,7 @@ void Renderer::Render(const Camera& camera, const BodyData& pose, const BodyData
   };
   const BodyData& next = next_pose != nullptr ? *next_pose : pose;
   for (int i = 0; i < kNumParts; ++i) {
+    if (!(parts >> i & 1u)) continue;
     draw(part_meshes_[i], camera.cam_from_world * pose.world_from_part[i],
          camera.cam_from_world * next.world_from_part[i], float(i + 1));
   }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <string>
@@ -36,6 +37,9 @@ struct RenderOptions {
 
 // One rendered frame. Rows run from the image top; pixel (c, r) has its centre at (c, r) in
 // Camera::Project coordinates.
+// Renderer::Render's `parts` for the whole body.
+constexpr std::uint32_t kAllParts = ~std::uint32_t{0};
+
 struct RenderedFrame {
   cv::Mat grey;     // CV_8UC1, the colour frame
   cv::Mat part_id;  // CV_8UC1, 0 background, 1 + index in kPartNames
@@ -59,9 +63,11 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   // Draws `pose` as seen by `camera`. With ground_truth, also fills part_id, depth_m and flow_px,
-  // the flow toward next_pose (nullptr: the same pose, zero flow).
+  // the flow toward next_pose (nullptr: the same pose, zero flow). `parts`: which body parts to
+  // draw, bit i for part i of kPartNames (the others are left out, as if absent; the scene is
+  // drawn as always).
   void Render(const Camera& camera, const BodyData& pose, const BodyData* next_pose,
-              bool ground_truth, RenderedFrame* frame);
+              bool ground_truth, RenderedFrame* frame, std::uint32_t parts = kAllParts);
 
   const RenderTimings& last_timings() const { return timings_; }
   std::string Description() const { return context_->Description(); }

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <functional>
 #include <limits>
+#include <opencv2/imgproc.hpp>
 
 #include "common/dof.h"
 #include "common/error.h"
@@ -224,6 +225,58 @@ TEST_CASE("the same pose renders to the same bytes, and both backends agree", "[
   CHECK(cv::norm(egl_frame.grey, osmesa_frame.grey, cv::NORM_INF) == 0);
   CHECK(cv::norm(egl_frame.part_id, osmesa_frame.part_id, cv::NORM_INF) == 0);
   CHECK(cv::norm(egl_frame.depth_m, osmesa_frame.depth_m, cv::NORM_INF) == 0);
+}
+
+TEST_CASE("render/some_parts_draw_those_parts_alone_and_with_the_rest_make_the_whole_silhouette",
+          "[render]") {
+  // What the tracker's limb search relies on: the rest of the body drawn once, each candidate
+  // limb alone, and their union is the silhouette of the whole body, pixel for pixel; the limb
+  // drawn in a region of interest (the camera's principal point moved by whole pixels) covers the
+  // same pixels as in the whole frame.
+  const Camera camera = DefaultCamera();
+  BodyData pose;
+  ForwardKinematics(DefaultModelForTests(), SkiingPose(0.3), &pose);
+  Renderer renderer(DefaultModelForTests(), Options(DefaultGlBackend(), Background::kUniform));
+  const int upper = PartIndex("l_upper_leg"), lower = PartIndex("l_lower_leg");
+  const std::uint32_t leg = (1u << upper) | (1u << lower);
+  RenderedFrame whole, leg_alone, rest;
+  renderer.Render(camera, pose, nullptr, true, &whole);
+  renderer.Render(camera, pose, nullptr, true, &leg_alone, leg);
+  renderer.Render(camera, pose, nullptr, true, &rest, kAllParts & ~leg);
+  int leg_pixels = 0, other_ids = 0, union_differs = 0, leg_shown_differs = 0;
+  for (int r = 0; r < camera.height; ++r) {
+    for (int c = 0; c < camera.width; ++c) {
+      const int id = leg_alone.part_id.at<std::uint8_t>(r, c);
+      const int whole_id = whole.part_id.at<std::uint8_t>(r, c);
+      leg_pixels += id != 0;
+      other_ids += id != 0 && id != upper + 1 && id != lower + 1;
+      union_differs += (whole_id != 0) != (id != 0 || rest.part_id.at<std::uint8_t>(r, c) != 0);
+      // Where the whole body shows the leg, the leg alone shows it too.
+      leg_shown_differs += (whole_id == upper + 1 || whole_id == lower + 1) && id != whole_id;
+    }
+  }
+  INFO("leg pixels " << leg_pixels);
+  REQUIRE(leg_pixels > 200);
+  CHECK(other_ids == 0);
+  CHECK(union_differs == 0);
+  CHECK(leg_shown_differs == 0);
+
+  // The leg in a region of interest round it.
+  cv::Rect box = cv::boundingRect(leg_alone.part_id > 0);
+  box = cv::Rect(box.x - 8, box.y - 8, box.width + 16, box.height + 16) &
+        cv::Rect(0, 0, camera.width, camera.height);
+  Camera roi_camera = camera;
+  roi_camera.width = box.width;
+  roi_camera.height = box.height;
+  roi_camera.cx = camera.cx - box.x;
+  roi_camera.cy = camera.cy - box.y;
+  RenderedFrame in_roi;
+  renderer.Render(roi_camera, pose, nullptr, true, &in_roi, leg);
+  const int roi_differs = cv::countNonZero(in_roi.part_id != leg_alone.part_id(box));
+  const int outside = leg_pixels - cv::countNonZero(leg_alone.part_id(box) > 0);
+  INFO("pixels that differ in the region of interest: " << roi_differs);
+  CHECK(outside == 0);
+  CHECK(roi_differs <= 2);  // at most a pixel centre on a triangle's edge, rounded the other way
 }
 
 TEST_CASE("the body is textured: the gradient method has something to see", "[render]") {

@@ -118,3 +118,13 @@ add_test(NAME "example: vtest walker tracked 100 frames, IoU, no loss, step peri
                  $<TARGET_FILE:vtest_blob_width> ${PROJECT_BINARY_DIR}/vtest_run)
 set_tests_properties("example: vtest walker tracked 100 frames, IoU, no loss, step period as the blob's"
                      PROPERTIES TIMEOUT 300 DISABLED TRUE)
+# The same run holding the two checks that pass (36 s on the 2-core machine), so that a change that
+# loses the walker or her silhouette fails CI; the step period is still computed and reported (and
+# fails, above).
+add_test(NAME "example: vtest walker tracked 100 frames, IoU >= 0.5 on 90%, no frame lost"
+         COMMAND ${CMAKE_COMMAND} -E env
+                 VTEST_REQUIRED_CHECKS=silhouette_iou_at_least_0.5_on_90_percent,no_frame_lost
+                 bash ${PROJECT_SOURCE_DIR}/examples/vtest/run.sh $<TARGET_FILE:skiskill>
+                 $<TARGET_FILE:vtest_blob_width> ${PROJECT_BINARY_DIR}/vtest_run_checks)
+set_tests_properties("example: vtest walker tracked 100 frames, IoU >= 0.5 on 90%, no frame lost"
+                     PROPERTIES TIMEOUT 300 COST 60)

@@ -52,70 +52,79 @@ void IntensityJacobian(const Camera& camera, const BodyData& data,
   }
 }
 
-void CompensateBrightness(const BrightnessOptions& options, std::vector<Row>* rows) {
-  // Rows of each (part, set), by index.
+namespace {
+
+// The rows of each (part, set), by index.
+std::array<std::array<std::vector<int>, 2>, kNumParts> RowGroups(const std::vector<Row>& rows) {
   std::array<std::array<std::vector<int>, 2>, kNumParts> groups;
-  for (int i = 0; i < static_cast<int>(rows->size()); ++i) {
-    const Row& row = (*rows)[i];
-    groups[row.part][row.set == 0 ? 0 : 1].push_back(i);
-  }
-  std::vector<int> fitted;
+  for (int i = 0; i < static_cast<int>(rows.size()); ++i)
+    groups[rows[i].part][rows[i].set == 0 ? 0 : 1].push_back(i);
+  return groups;
+}
+
+// The robust gain and offset of one group of rows (at least min_rows_for_offset of them): a
+// median offset at gain 1 to start; then twice, keep the rows within trim_scales robust scales of
+// the current fit (what an occluded patch or a wrong match puts far out is left out) and fit again
+// by least squares, with an offset alone when the group or its templates are too small for a gain
+// or the gain would leave its range. *fitted: the rows of the last fit; returns whether it has a
+// gain.
+bool FitGroup(const BrightnessOptions& options, const std::vector<Row>& rows,
+              const std::vector<int>& group, double* gain, double* offset,
+              std::vector<int>* fitted) {
+  const bool gain_wanted = static_cast<int>(group.size()) >= options.min_rows_for_gain;
+  auto fit = [&](const std::vector<int>& members) {
+    double n = 0, st = 0, ss = 0, stt = 0, sst = 0;
+    for (int i : members) {
+      const Row& row = rows[i];
+      const double t = row.template_grey, sample = row.residual + row.template_grey;
+      n += 1, st += t, ss += sample, stt += t * t, sst += sample * t;
+    }
+    const double mean_t = st / n, mean_s = ss / n, var_t = stt / n - mean_t * mean_t;
+    *gain = 1;
+    const double std_t = std::sqrt(std::max(0.0, var_t));
+    const bool gain_seen = gain_wanted && std_t >= options.min_template_std_grey;
+    if (gain_seen) {
+      *gain = std::clamp((sst / n - mean_t * mean_s) / var_t, options.min_gain, options.max_gain);
+    }
+    *offset = mean_s - *gain * mean_t;
+    return gain_seen && *gain > options.min_gain && *gain < options.max_gain;
+  };
   std::vector<double> deviations;
-  for (auto& part_groups : groups) {
+  *gain = 1;
+  for (int i : group) deviations.push_back(rows[i].residual);
+  *offset = Median(&deviations);
+  bool has_gain = false;
+  *fitted = group;
+  for (int round = 0; round < kTrimRounds; ++round) {
+    deviations.clear();
+    auto deviation = [&](const Row& row) {
+      return std::abs(row.residual + row.template_grey - *gain * row.template_grey - *offset);
+    };
+    for (int i : group) deviations.push_back(deviation(rows[i]));
+    const double limit = options.trim_scales * std::max(1e-6, 1.4826 * Median(&deviations));
+    std::vector<int> kept;
+    for (int i : group) {
+      if (deviation(rows[i]) <= limit) kept.push_back(i);
+    }
+    if (static_cast<int>(kept.size()) < options.min_rows_for_offset) break;
+    *fitted = std::move(kept);
+    has_gain = fit(*fitted);
+  }
+  return has_gain;
+}
+
+}  // namespace
+
+void CompensateBrightness(const BrightnessOptions& options, std::vector<Row>* rows) {
+  const auto groups = RowGroups(*rows);
+  std::vector<int> fitted;
+  for (const auto& part_groups : groups) {
     for (int set = 0; set < 2; ++set) {
       const std::vector<int>& group = part_groups[set];
       if (set == 0 && !options.frame_to_frame) continue;
       if (static_cast<int>(group.size()) < options.min_rows_for_offset) continue;
-      // The least-squares gain and offset over `members`; an offset alone when asked or when
-      // the gain would leave its range.
-      auto fit = [&](const std::vector<int>& members, bool gain_allowed, double* gain,
-                     double* offset) {
-        double n = 0, st = 0, ss = 0, stt = 0, sst = 0;
-        for (int i : members) {
-          const Row& row = (*rows)[i];
-          const double t = row.template_grey, sample = row.residual + row.template_grey;
-          n += 1, st += t, ss += sample, stt += t * t, sst += sample * t;
-        }
-        const double mean_t = st / n, mean_s = ss / n, var_t = stt / n - mean_t * mean_t;
-        *gain = 1;
-        const double std_t = std::sqrt(std::max(0.0, var_t));
-        if (gain_allowed && std_t >= options.min_template_std_grey) {
-          *gain = std::clamp((sst / n - mean_t * mean_s) / var_t, options.min_gain,
-                             options.max_gain);
-        }
-        *offset = mean_s - *gain * mean_t;
-        return gain_allowed && std_t >= options.min_template_std_grey &&
-               *gain > options.min_gain && *gain < options.max_gain;
-      };
-      const bool gain_wanted = static_cast<int>(group.size()) >= options.min_rows_for_gain;
-      // A robust start, the median offset at gain 1; then twice: keep the rows within
-      // trim_scales robust scales of the current fit (what an occluded patch or a wrong match
-      // puts far out is left out) and fit again.
-      double gain = 1, offset;
-      deviations.clear();
-      for (int i : group) deviations.push_back((*rows)[i].residual);
-      offset = Median(&deviations);
-      bool has_gain = false;
-      fitted = group;
-      for (int round = 0; round < kTrimRounds; ++round) {
-        deviations.clear();
-        for (int i : group) {
-          const Row& row = (*rows)[i];
-          deviations.push_back(
-              std::abs(row.residual + row.template_grey - gain * row.template_grey - offset));
-        }
-        const double limit = options.trim_scales * std::max(1e-6, 1.4826 * Median(&deviations));
-        std::vector<int> kept;
-        for (int i : group) {
-          const Row& row = (*rows)[i];
-          if (std::abs(row.residual + row.template_grey - gain * row.template_grey - offset) <=
-              limit)
-            kept.push_back(i);
-        }
-        if (static_cast<int>(kept.size()) < options.min_rows_for_offset) break;
-        fitted = std::move(kept);
-        has_gain = fit(fitted, gain_wanted, &gain, &offset);
-      }
+      double gain, offset;
+      const bool has_gain = FitGroup(options, *rows, group, &gain, &offset, &fitted);
       // The projection onto span(T, 1) (or span(1)) over the fitted rows, applied to each
       // Jacobian column: J -= B (B^T B)^-1 B^T J.
       const int columns = kMaxPartDofs;

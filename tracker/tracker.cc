@@ -248,12 +248,14 @@ Tracker::Tracker(const BodyModel& model, const Camera& camera, const TrackerOpti
 
 Tracker::~Tracker() = default;
 
-void Tracker::RenderVisibility(const DofVector& q, Visibility* v) {
+void Tracker::RenderVisibility(const DofVector& q, Visibility* v, std::uint32_t parts,
+                               bool with_interior) {
   ForwardKinematics(model_, q, &v->pose);
   // The region of interest: the projected mesh vertices' bounding box, with a margin, rounded to
   // 32 pixels so the framebuffer is rarely reallocated.
   double x_min = 1e9, y_min = 1e9, x_max = -1e9, y_max = -1e9;
   for (int part = 0; part < kNumParts; ++part) {
+    if (!(parts >> part & 1u)) continue;
     const Eigen::Isometry3d cam_from_part = camera_.cam_from_world * v->pose.world_from_part[part];
     for (const Eigen::Vector3f& vertex : model_.meshes[part].positions_in_part) {
       const Eigen::Vector3d p = cam_from_part * vertex.cast<double>();
@@ -281,9 +283,13 @@ void Tracker::RenderVisibility(const DofVector& q, Visibility* v) {
   v->roi_camera.cx = camera_.cx - x0;
   v->roi_camera.cy = camera_.cy - y0;
   RenderedFrame frame;
-  renderer_->Render(v->roi_camera, v->pose, nullptr, true, &frame);
+  renderer_->Render(v->roi_camera, v->pose, nullptr, true, &frame, parts);
   v->part_id = frame.part_id;
   v->depth_m = frame.depth_m;
+  if (!with_interior) {
+    v->interior.release();
+    return;
+  }
   // Interior: every pixel within edge_margin_px carries the same part id.
   const int size = 2 * options_.edge_margin_px + 1;
   const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(size, size));
@@ -420,6 +426,74 @@ Tracker::SilhouetteCounts Tracker::CountSilhouette(const Visibility& v, const cv
   return counts;
 }
 
+struct Tracker::RestSilhouette {
+  cv::Rect window;
+  cv::Mat mask;  // CV_8U over the window: 1 where the rest of the body is
+  // Integral images (CV_32S, one row and column more than the window) of the trusted pixels with
+  // rest and foreground, and with rest or foreground; and their totals.
+  cv::Mat both_integral, either_integral;
+  int both = 0, either = 0;
+};
+
+Tracker::RestSilhouette Tracker::MakeRestSilhouette(const Visibility& rest_visibility,
+                                                    const cv::Rect& window, const cv::Mat& mask,
+                                                    const cv::Mat& trusted) const {
+  RestSilhouette rest;
+  rest.window = window;
+  rest.mask = cv::Mat::zeros(window.size(), CV_8U);
+  if (!rest_visibility.empty) {
+    const cv::Rect roi(rest_visibility.x0, rest_visibility.y0, rest_visibility.part_id.cols,
+                       rest_visibility.part_id.rows);
+    const cv::Rect shared = roi & window;
+    if (!shared.empty()) {
+      cv::Mat rest_shared = rest.mask(shared - window.tl());  // a view: compare writes into it
+      cv::compare(rest_visibility.part_id(shared - roi.tl()), 0, rest_shared, cv::CMP_GT);
+    }
+  }
+  const cv::Mat on_rest = rest.mask > 0, on_foreground = mask > 0, on_trusted = trusted > 0;
+  const cv::Mat both = (on_rest & on_foreground & on_trusted) / 255;  // 0 or 1
+  const cv::Mat either = ((on_rest | on_foreground) & on_trusted) / 255;
+  cv::integral(both, rest.both_integral, CV_32S);
+  cv::integral(either, rest.either_integral, CV_32S);
+  rest.both = rest.both_integral.at<int>(window.height, window.width);
+  rest.either = rest.either_integral.at<int>(window.height, window.width);
+  return rest;
+}
+
+double Tracker::UnionIou(const RestSilhouette& rest, const Visibility& moved, const cv::Mat& mask,
+                         const cv::Mat& trusted) const {
+  int intersection = rest.both, union_count = rest.either;
+  const cv::Rect& window = rest.window;
+  const cv::Rect roi =
+      moved.empty
+          ? cv::Rect()
+          : (cv::Rect(moved.x0, moved.y0, moved.part_id.cols, moved.part_id.rows) & window) -
+                window.tl();
+  if (!roi.empty()) {
+    // Inside the moved parts' region, the rest's own counts are replaced by the union's.
+    auto sum = [&](const cv::Mat& integral) {
+      return integral.at<int>(roi.y + roi.height, roi.x + roi.width) -
+             integral.at<int>(roi.y, roi.x + roi.width) -
+             integral.at<int>(roi.y + roi.height, roi.x) + integral.at<int>(roi.y, roi.x);
+    };
+    intersection -= sum(rest.both_integral);
+    union_count -= sum(rest.either_integral);
+    for (int r = roi.y; r < roi.y + roi.height; ++r) {
+      const std::uint8_t* id = moved.part_id.ptr<std::uint8_t>(window.y + r - moved.y0);
+      const std::uint8_t* still = rest.mask.ptr<std::uint8_t>(r);
+      const std::uint8_t* fg = mask.ptr<std::uint8_t>(r);
+      const std::uint8_t* trust = trusted.ptr<std::uint8_t>(r);
+      for (int c = roi.x; c < roi.x + roi.width; ++c) {
+        if (!trust[c]) continue;
+        const bool model = still[c] || id[window.x + c - moved.x0] > 0, foreground = fg[c] > 0;
+        intersection += model && foreground;
+        union_count += model || foreground;
+      }
+    }
+  }
+  return union_count ? static_cast<double>(intersection) / union_count : 0.0;
+}
+
 void Tracker::MeasureSilhouette(const cv::Mat& grey, FrameSummary* summary) const {
   summary->silhouette_measured = false;
   if (!background_ || visibility_->empty) return;
@@ -489,11 +563,23 @@ bool Tracker::SearchLimbs(const cv::Mat& grey) {
     if (dofs.empty()) continue;
     SilhouetteCounts counts = CountSilhouette(*visibility_, window, mask, local.trusted);
     if (!misses(counts, limb)) continue;
+    // The rest of the body does not move in this search: its silhouette is drawn once, and each
+    // candidate draws the limb alone. The union is the whole body's silhouette, so the IoU is the
+    // one a render of the whole body would give (occlusion changes which part a pixel shows,
+    // not whether the body covers it).
+    std::uint32_t limb_parts = 0;
+    for (int part : limb) limb_parts |= 1u << part;
+    RenderVisibility(pose_, &candidate, kAllParts & ~limb_parts, /*with_interior=*/false);
+    const RestSilhouette rest = MakeRestSilhouette(candidate, window, mask, local.trusted);
+    auto score_at = [&](const DofVector& q) {
+      RenderVisibility(q, &candidate, limb_parts, /*with_interior=*/false);
+      return UnionIou(rest, candidate, mask, local.trusted);
+    };
     // Score: IoU less kLimbMoveCost per rad^2 moved, so that where the silhouette cannot tell
     // (flexion toward the camera) the limb stays where it was.
     const DofVector start = pose_;
     DofVector best = pose_;
-    double best_score = counts.Iou();
+    double best_score = score_at(pose_);
     for (const double step : {kLimbSearchCoarseRad, kLimbSearchFineRad}) {
       const DofVector centre = best;
       const int k = static_cast<int>(dofs.size());
@@ -505,11 +591,8 @@ bool Tracker::SearchLimbs(const cv::Mat& grey) {
         for (int i = 0, rest = index; i < k; ++i, rest /= values)
           q[dofs[i]] += (rest % values - values / 2) * step;
         q = ClampToLimits(model_, q);
-        RenderVisibility(q, &candidate);
-        if (candidate.empty) continue;
         const double moved = (q - start).squaredNorm();
-        const double score =
-            CountSilhouette(candidate, window, mask, local.trusted).Iou() - kLimbMoveCost * moved;
+        const double score = score_at(q) - kLimbMoveCost * moved;
         if (score > best_score + 1e-9) best_score = score, best = q;
       }
     }

@@ -213,7 +213,10 @@ class Tracker {
   struct Pyramid;
   struct SurfacePoint;
   struct Visibility;
-  void RenderVisibility(const DofVector& q, Visibility* visibility);
+  // The model at pose q in a region of interest round it; `parts` (Renderer::Render's) only, and
+  // without the interior mask unless asked (the limb search needs only the silhouette).
+  void RenderVisibility(const DofVector& q, Visibility* visibility, std::uint32_t parts = kAllParts,
+                        bool with_interior = true);
   void CollectPoints(const Visibility& visibility, const Pyramid& pyramid,
                      std::vector<SurfacePoint>* points) const;
   void SelectVisibleAnchors(const Visibility& visibility);
@@ -272,6 +275,16 @@ class Tracker {
   // The pixels of `visibility` inside `window` (an image rectangle) against `mask` (foreground,
   // 255) where `trusted`: both of the window's size.
   struct SilhouetteCounts;
+  // The silhouette of the parts a search does not move, over a window, with what it alone
+  // counts against the foreground (integral images, so that a candidate rescans only its own
+  // region of interest).
+  struct RestSilhouette;
+  RestSilhouette MakeRestSilhouette(const Visibility& rest, const cv::Rect& window,
+                                    const cv::Mat& mask, const cv::Mat& trusted) const;
+  // The IoU of the union of `rest` and `moved`'s silhouette against the foreground mask over the
+  // trusted pixels of the window (those of MakeRestSilhouette).
+  double UnionIou(const RestSilhouette& rest, const Visibility& moved, const cv::Mat& mask,
+                  const cv::Mat& trusted) const;
   SilhouetteCounts CountSilhouette(const Visibility& visibility, const cv::Rect& window,
                                    const cv::Mat& mask, const cv::Mat& trusted) const;
   // Measures the silhouette agreement; a disagreeing frame is weak, the lost_after_weak_frames-th

@@ -195,7 +195,16 @@ def main():
     with open(os.path.join(out, "report.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))
-    return 0 if all(checks.values()) else 1
+    # VTEST_REQUIRED_CHECKS (comma-separated names of `checks`): only those decide the exit status,
+    # for the CTest that holds the checks that pass while another is known to fail (the report
+    # still says which failed). Unset: every check.
+    required = [c for c in os.environ.get("VTEST_REQUIRED_CHECKS", "").split(",") if c]
+    unknown = [c for c in required if c not in checks]
+    if unknown:
+        sys.stderr.write("check.py: VTEST_REQUIRED_CHECKS names no such check: %s (checks: %s)\n"
+                         % (", ".join(unknown), ", ".join(checks)))
+        return 2
+    return 0 if all(checks[c] for c in (required or checks)) else 1
 
 
 if __name__ == "__main__":

@@ -10,6 +10,10 @@ here="$(cd "$(dirname "$0")" && pwd)"
 skiskill="$1"; blob_width="$2"; out="$3"
 clip="${VTEST_CLIP:-/usr/share/doc/opencv-doc/examples/data/vtest.avi}"
 first=625 count=100
+if [ ! -r "$clip" ]; then
+  echo "run.sh: $clip: not found (Debian's opencv-doc has it: bash tools/install_deps.sh)" >&2
+  exit 1
+fi
 rm -rf "$out"; mkdir -p "$out"
 
 # 1. The camera (README: from the pedestrians' heights and the verticals, camera 6.64 m high).
