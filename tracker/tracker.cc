@@ -1214,7 +1214,9 @@ FrameSummary Tracker::Track(const cv::Mat& grey) {
   SelectVisibleAnchors(*visibility_);
   summary.render_ms = MsSince(render_start);
   const DofVector solved_pose = pose_;
+  bool limb_searched = false;
   if (solved && options_.search_limbs_each_frame && !visibility_->empty && SearchLimbs(grey)) {
+    limb_searched = true;
     // The search corrects where the limb is, not how fast it moves: the previous pose moves with
     // it, so that the next prediction does not carry the correction on as a velocity.
     previous_pose_ += pose_ - solved_pose;
@@ -1250,6 +1252,14 @@ FrameSummary Tracker::Track(const cv::Mat& grey) {
   if (summary.status != TrackStatus::kLost) {
     JudgeSilhouette(grey, &summary);
     reacquirable = summary.status == TrackStatus::kLost;
+  }
+  if (limb_searched && summary.status == TrackStatus::kOk) {
+    // The solve had left a limb off the silhouette, and the search placed it by its outline
+    // alone, which does not show how it bends toward the camera: agreeing with the silhouette
+    // after the search is no evidence that the limb's angles are right. (The weak run that loses
+    // a track counts frames that disagree with the silhouette, so this does not lose it.)
+    summary.status = TrackStatus::kWeak;
+    summary.message += " (weak: placed by its outline, its bend toward the camera unchecked)";
   }
   if (reacquirable) Reacquire(grey, &summary);
   return summary;

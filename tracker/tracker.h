@@ -108,8 +108,9 @@ struct TrackerOptions {
   // After each frame's solve, search the limbs that the solve left off the silhouette (a judged
   // part under weak_part_foreground on foreground) on the refinement's grid (SearchLimbs) before
   // the frame is judged. For limbs that move further in a frame than the region term reaches
-  // (a walker's legs at 10 fps). Off by default: the paper's clips need no search, and each
-  // searched limb costs up to ~700 renders (fewer with fixed_dofs).
+  // (a walker's legs at 10 fps). A frame whose limb the search moved is weak: the outline does
+  // not show a limb's bend toward the camera. Off by default: the paper's clips need no search,
+  // and each searched limb costs up to ~700 renders of the limb (fewer with fixed_dofs).
   bool search_limbs_each_frame = false;
   GlBackend backend = DefaultGlBackend();
   SmootherOptions smoother;  // Kalman / RTS on (q, dq/dt)

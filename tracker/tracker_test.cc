@@ -640,10 +640,20 @@ TEST_CASE("tracker/searching_limbs_each_frame_brings_back_a_limb_the_solve_left_
   REQUIRE(searched.frames.size() == 10);
   INFO(searched.frames[1].message);
   CHECK(searched.frames[1].message.find("searched back onto it") != std::string::npos);
-  int ok_after = 0;
-  for (size_t i = 2; i < searched.frames.size(); ++i)
-    ok_after += searched.frames[i].status == TrackStatus::kOk;
-  CHECK(ok_after == 8);
+  // Put back by its outline alone: the frame is weak, not ok.
+  CHECK(searched.frames[1].status == TrackStatus::kWeak);
+  // After it every frame agrees with the silhouette, by the solve alone ("ok") or after another
+  // search (weak, saying so); none disagrees.
+  int ok_after = 0, searched_after = 0;
+  for (size_t i = 2; i < searched.frames.size(); ++i) {
+    const FrameSummary& frame = searched.frames[i];
+    const bool by_search = frame.message.find("searched back onto it") != std::string::npos;
+    ok_after += frame.status == TrackStatus::kOk && !by_search;
+    searched_after += frame.status == TrackStatus::kWeak && by_search &&
+                      frame.message.find("disagrees") == std::string::npos;
+  }
+  INFO("frames 2-9: " << ok_after << " ok, " << searched_after << " weak after a search");
+  CHECK(ok_after + searched_after == 8);
   // The search moves the previous pose with the limb: without that the 0.5 rad correction was
   // carried on as a velocity and the arm swung 0.6 rad into the trunk (on foreground, so "ok").
   const int last = searched.raw.num_frames() - 1;
