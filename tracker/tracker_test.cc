@@ -621,7 +621,7 @@ TEST_CASE("tracker/searching_limbs_each_frame_brings_back_a_limb_the_solve_left_
   // The hand fit's right arm 0.5 rad out, on the snow, not refined: without the search its frames
   // disagree with the silhouette and the 5th in a row is lost (no re-acquisition); with
   // TrackerOptions::search_limbs_each_frame frame 1's search puts it back and the track goes on,
-  // past the frame where it was lost without (10 frames: a search costs ~2 s per frame).
+  // past the frame where it was lost without (10 frames; the search draws only the limb).
   const Short s = RenderShort("limb_search_each_frame", 10);
   const int arm = DofIndexOrDie("r_upper_arm.rx");
   DofVector off = s.motion.initial_pose;
