@@ -35,11 +35,11 @@ struct RenderOptions {
   bool Check(std::string* why) const;
 };
 
-// One rendered frame. Rows run from the image top; pixel (c, r) has its centre at (c, r) in
-// Camera::Project coordinates.
 // Renderer::Render's `parts` for the whole body.
 constexpr std::uint32_t kAllParts = ~std::uint32_t{0};
 
+// One rendered frame. Rows run from the image top; pixel (c, r) has its centre at (c, r) in
+// Camera::Project coordinates.
 struct RenderedFrame {
   cv::Mat grey;     // CV_8UC1, the colour frame
   cv::Mat part_id;  // CV_8UC1, 0 background, 1 + index in kPartNames

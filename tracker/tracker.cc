@@ -428,11 +428,10 @@ Tracker::SilhouetteCounts Tracker::CountSilhouette(const Visibility& v, const cv
 
 struct Tracker::RestSilhouette {
   cv::Rect window;
-  cv::Mat mask;  // CV_8U over the window: 1 where the rest of the body is
+  cv::Mat mask;  // CV_8U over the window: 255 where the rest of the body is
   // Integral images (CV_32S, one row and column more than the window) of the trusted pixels with
-  // rest and foreground, and with rest or foreground; and their totals.
+  // rest and foreground, and with rest or foreground.
   cv::Mat both_integral, either_integral;
-  int both = 0, either = 0;
 };
 
 Tracker::RestSilhouette Tracker::MakeRestSilhouette(const Visibility& rest_visibility,
@@ -455,15 +454,15 @@ Tracker::RestSilhouette Tracker::MakeRestSilhouette(const Visibility& rest_visib
   const cv::Mat either = ((on_rest | on_foreground) & on_trusted) / 255;
   cv::integral(both, rest.both_integral, CV_32S);
   cv::integral(either, rest.either_integral, CV_32S);
-  rest.both = rest.both_integral.at<int>(window.height, window.width);
-  rest.either = rest.either_integral.at<int>(window.height, window.width);
   return rest;
 }
 
 double Tracker::UnionIou(const RestSilhouette& rest, const Visibility& moved, const cv::Mat& mask,
                          const cv::Mat& trusted) const {
-  int intersection = rest.both, union_count = rest.either;
   const cv::Rect& window = rest.window;
+  // The rest's counts over the whole window: the integral images' last entries.
+  int intersection = rest.both_integral.at<int>(window.height, window.width);
+  int union_count = rest.either_integral.at<int>(window.height, window.width);
   const cv::Rect roi =
       moved.empty
           ? cv::Rect()
