@@ -94,23 +94,52 @@ struct Destination {
   std::vector<std::string> foreign;  // entries that are not skiskill's
 };
 
-// Every entry in `dir` that the marker does not list (a listed file's folders are listed too).
+// Every entry in `dir` that the marker does not list (a listed file's folders are listed too, and
+// whatever lies in a folder it was writing).
 std::vector<std::string> ForeignEntries(const fs::path& dir, const OutputMarker* marker) {
   std::set<std::string> own;
+  std::vector<std::string> own_folders;
   if (marker) {
-    for (const std::string& file : marker->files) {
-      own.insert(file);
-      for (size_t slash = file.find('/'); slash != std::string::npos;
-           slash = file.find('/', slash + 1)) {
-        own.insert(file.substr(0, slash + 1));
+    for (const std::vector<std::string>* list : {&marker->files, &marker->writing}) {
+      for (const std::string& file : *list) {
+        own.insert(file);
+        for (size_t slash = file.find('/'); slash != std::string::npos;
+             slash = file.find('/', slash + 1)) {
+          own.insert(file.substr(0, slash + 1));
+        }
       }
+    }
+    for (const std::string& path : marker->writing) {
+      if (path.back() == '/') own_folders.push_back(path);
     }
   }
   std::vector<std::string> foreign;
   for (const std::string& entry : ListOutputFiles(dir)) {
-    if (!own.count(entry)) foreign.push_back(entry);
+    const bool in_own_folder =
+        std::any_of(own_folders.begin(), own_folders.end(),
+                    [&](const std::string& folder) { return entry.starts_with(folder); });
+    if (!own.count(entry) && !in_own_folder) foreign.push_back(entry);
   }
   return foreign;
+}
+
+// Removes the temporaries (`.NAME.tmp-PID`, left by WriteFileAtomically) that processes on this
+// machine left anywhere under the store `dir` and that are no longer running. `writer_host` is
+// the host the store's marker names ("" when it names none).
+void RemoveStaleTemporaries(const fs::path& dir, const std::string& writer_host) {
+  if (!writer_host.empty() && writer_host != HostName()) return;
+  std::error_code error;
+  std::vector<fs::path> stale;
+  fs::recursive_directory_iterator it(dir, fs::directory_options::none, error), end;
+  for (; !error && it != end; it.increment(error)) {
+    const std::string name = it->path().filename().string();
+    const long pid = StagingPid(name, "tmp");
+    if (pid > 0 && pid != getpid() && !ProcessIsRunning(pid) &&
+        fs::is_regular_file(it->symlink_status(error))) {
+      stale.push_back(it->path());
+    }
+  }
+  for (const fs::path& path : stale) fs::remove(path, error);
 }
 
 Destination Inspect(const fs::path& dir) {
@@ -222,12 +251,15 @@ std::optional<OutputMarker> ReadOutputMarker(const fs::path& dir) {
     marker.pid = json.value("pid", 0L);
     marker.host = json.value("host", std::string());
     marker.files = json.at("files").get<std::vector<std::string>>();
+    marker.writing = json.value("writing", std::vector<std::string>());
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path.string(), "",
                      std::string("is not a skiskill output marker (") + e.what() +
                          "): remove it only if you know the folder is not in use");
   }
-  for (const std::string& file : marker.files) {
+  std::vector<std::string> paths = marker.files;
+  paths.insert(paths.end(), marker.writing.begin(), marker.writing.end());
+  for (const std::string& file : paths) {
     const fs::path relative(file);
     bool escapes = relative.is_absolute() || file.empty();
     for (const fs::path& part : relative) escapes = escapes || part == "..";
@@ -245,11 +277,12 @@ void WriteOutputMarker(const fs::path& dir, const OutputMarker& marker) {
   json["command"] = marker.command;
   json["version"] = marker.version;
   json["complete"] = marker.complete;
-  if (!marker.complete) {
+  if (!marker.complete || !marker.writing.empty()) {
     json["pid"] = marker.pid;
     json["host"] = marker.host;
   }
   json["files"] = marker.files;
+  if (!marker.writing.empty()) json["writing"] = marker.writing;
   WriteFileAtomically(dir / kOutputMarkerName, json.dump(1) + "\n");
 }
 
@@ -437,6 +470,11 @@ OutputStore::OutputStore(fs::path path, OutputPolicy policy) : policy_(std::move
   if (error)
     throw RunError("cannot create " + path_.parent_path().string() + ": " + error.message());
   CleanStaleStaging(path_.parent_path());
+  if (fs::is_directory(fs::symlink_status(path_, error))) {
+    // What a killed run of this command left in its own store.
+    const std::optional<OutputMarker> marker = ReadOutputMarker(path_);
+    if (marker && marker->command == policy_.command) RemoveStaleTemporaries(path_, marker->host);
+  }
   const Destination destination = Inspect(path_);
   CheckDestination(path_, destination, policy_);
   if (destination.marker && destination.marker->command != policy_.command) {
@@ -454,13 +492,24 @@ OutputStore::OutputStore(fs::path path, OutputPolicy policy) : policy_(std::move
   }
 }
 
+void OutputStore::BeginWriting(std::vector<std::string> paths) {
+  writing_ = std::move(paths);
+  WriteMarker();
+}
+
 void OutputStore::UpdateMarker() {
+  writing_.clear();
+  WriteMarker();
+}
+
+void OutputStore::WriteMarker() {
   OutputMarker marker = NewMarker(policy_.command, true);
   const std::set<std::string> foreign(foreign_.begin(), foreign_.end());
   for (const std::string& file : ListOutputFiles(path_)) {
     if (!foreign.count(file) && file.find("/.") == std::string::npos && file[0] != '.')
       marker.files.push_back(file);
   }
+  marker.writing = writing_;
   WriteOutputMarker(path_, marker);
 }
 

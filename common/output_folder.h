@@ -42,6 +42,10 @@ struct OutputMarker {
   long pid = 0;                    // the writing process (staging only)
   std::string host;                // the machine it ran on (staging only)
   std::vector<std::string> files;  // every file written, relative, '/'-separated, sorted
+  // A store only: what process `pid` on `host` is writing now and has not listed in `files` yet.
+  // Files, and folders ending in '/' whose whole content is skiskill's. Recorded before the
+  // writing starts, so that what a killed process leaves is known as skiskill's, not the user's.
+  std::vector<std::string> writing;
 };
 
 // skiskill's version, as written into markers ("0.1.0").
@@ -101,18 +105,29 @@ class StagedDirectory {
 // rerun resumes). Open() applies the same contract as a staged folder: the folder is created
 // (atomically, with its marker) when missing, reused when its marker says the same command wrote
 // it, and otherwise refused unless `force` is set.
+//
+// A process killed while it writes (SIGKILL, the OOM killer, a power cut) leaves files the marker
+// does not list yet. They are not taken for the user's: what it was writing is recorded first
+// (BeginWriting), and the next Open() counts everything under those paths as skiskill's and
+// removes the temporaries (`.NAME.tmp-PID`) that dead processes on this machine left.
 class OutputStore {
  public:
   OutputStore(std::filesystem::path path, OutputPolicy policy);
   const std::filesystem::path& path() const { return path_; }
+  // Records in the marker that `paths` (relative files, and folders ending in '/') are about to be
+  // written. Call before a batch of writes; UpdateMarker() after it.
+  void BeginWriting(std::vector<std::string> paths);
   // Rewrites the marker to list every file now in the folder but those that were there, not
-  // skiskill's, when it was opened. Call after each batch of writes.
+  // skiskill's, when it was opened, and clears what BeginWriting() recorded. Call after each batch
+  // of writes.
   void UpdateMarker();
 
  private:
   std::filesystem::path path_;
   OutputPolicy policy_;
   std::vector<std::string> foreign_;  // files that were there and are not skiskill's: kept
+  std::vector<std::string> writing_;  // what BeginWriting() recorded
+  void WriteMarker();
 };
 
 }  // namespace skiskill

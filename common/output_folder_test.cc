@@ -252,6 +252,53 @@ TEST_CASE("a store (sweep) is created whole, resumed, and not taken over by anot
   fs::remove_all(dir);
 }
 
+TEST_CASE("a store whose writer was killed mid-write resumes, and still refuses the user's files",
+          "[common]") {
+  const fs::path dir = FreshTestDir("store_killed");
+  const fs::path out = dir / "study";
+  { OutputStore store(out, {"sweep", {}, false}); }
+  // A child writes as a sweep does and dies before it lists what it wrote (as SIGKILL would
+  // leave it): a cell folder half written, a result file, and a temporary not yet renamed.
+  const pid_t child = fork();
+  if (child == 0) {
+    OutputStore store(out, {"sweep", {}, false});
+    store.BeginWriting({"cells/c001/", "sweep.csv"});
+    WriteTestFile(out / "cells" / "c001" / "track.csv", "t");
+    WriteTestFile(out / "sweep.csv", "s");
+    WriteTestFile(out / (".summary.json.tmp-" + std::to_string(getpid())), "{");
+    _exit(0);
+  }
+  int status = 0;
+  waitpid(child, &status, 0);
+  REQUIRE(WIFEXITED(status));
+  REQUIRE(ReadOutputMarker(out)->writing == std::vector<std::string>{"cells/c001/", "sweep.csv"});
+  {
+    OutputStore again(out, {"sweep", {}, false});  // no refusal, no --force
+    const OutputMarker marker = *ReadOutputMarker(out);
+    CHECK(marker.files == std::vector<std::string>{"cells/c001/track.csv", "sweep.csv"});
+    CHECK(marker.writing.empty());
+    CHECK_FALSE(fs::exists(out / (".summary.json.tmp-" + std::to_string(child))));
+  }
+  // A file of the user's, beside what a killed writer left, is still refused, and kept.
+  {
+    const pid_t second = fork();
+    if (second == 0) {
+      OutputStore store(out, {"sweep", {}, false});
+      store.BeginWriting({"cells/c002/"});
+      WriteTestFile(out / "cells" / "c002" / "cell.json", "{}");
+      _exit(0);
+    }
+    waitpid(second, &status, 0);
+  }
+  WriteTestFile(out / "notes.txt", "mine");
+  WriteTestFile(out / "cells" / "notes.txt", "mine");
+  const std::string refused = InputErrorOf([&] { OutputStore store(out, {"sweep", {}, false}); });
+  CHECK(refused.find("notes.txt") != std::string::npos);
+  CHECK(refused.find("c002") == std::string::npos);
+  CHECK(ReadFileOrThrow(out / "notes.txt") == "mine");
+  fs::remove_all(dir);
+}
+
 TEST_CASE("a malformed marker is reported, never trusted", "[common]") {
   const fs::path dir = FreshTestDir("bad_marker");
   WriteTestFile(dir / "out" / kOutputMarkerName, "{\"command\": \"render\"}");

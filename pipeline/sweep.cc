@@ -448,6 +448,15 @@ std::vector<Json> Present(const std::vector<Json>& cells) {
   return present;
 }
 
+// What WriteResults() writes, tools/plot_sweep.py's figures included.
+std::vector<std::string> ResultFiles(const Sweep& sweep) {
+  std::vector<std::string> files = {"sweep.csv", "timings.csv", "summary.json",
+                                    "figures/heatmaps.png"};
+  for (const std::string& factor : sweep.factors)
+    files.push_back("figures/curve_" + factor + ".png");
+  return files;
+}
+
 void WriteResults(const Sweep& sweep, const std::vector<Json>& cells, const fs::path& out,
                   bool figures, ProgressReporter* progress) {
   std::ostringstream tidy, timings;
@@ -733,6 +742,9 @@ SweepSummary RunSweep(const SweepRequest& request, ProgressReporter* progress) {
   std::atomic<int> done{0};
   std::mutex mutex;
   std::exception_ptr error;
+  std::vector<std::string> cell_folders;
+  for (const SweepCell* cell : todo) cell_folders.push_back("cells/" + cell->id + "/");
+  store.BeginWriting(std::move(cell_folders));
   try {
     ParallelFor(static_cast<int>(todo.size()), request.jobs, [&](int i) {
       const SweepCell& cell = *todo[i];
@@ -773,6 +785,7 @@ SweepSummary RunSweep(const SweepRequest& request, ProgressReporter* progress) {
             [](const FailedCell& a, const FailedCell& b) { return a.id < b.id; });
   summary.cells_run = done;
   summary.cells_failed = static_cast<int>(summary.failed.size());
+  store.BeginWriting(ResultFiles(sweep));
   WriteResults(sweep, Present(ReadCells(sweep, out)), out,
                request.figures && request.shard_count == 1, progress);
   store.UpdateMarker();

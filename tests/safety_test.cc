@@ -251,8 +251,10 @@ TEST_CASE("an interrupt at any moment leaves the old output or the new one, whol
         if (signal == SIGINT) CHECK(NoStagingLeft(root));
       }
     }
-    // The next command cleans up what SIGKILL left behind.
-    REQUIRE(Skiskill(root, command.first + " --out '" + out.string() + "'").status == 0);
+    // The next command cleans up what SIGKILL left behind, with no flag.
+    const ProcessResult rerun = Skiskill(root, command.first + " --out '" + out.string() + "'");
+    INFO(command.name << " after the interrupts: " << rerun.err);
+    REQUIRE(rerun.status == 0);
     CHECK(NoStagingLeft(root));
   }
   fs::remove_all(root);
