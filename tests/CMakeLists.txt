@@ -107,9 +107,10 @@ add_test(NAME "layers/one_way: no library includes a layer above it, and the eva
 # examples/vtest: a walker on OpenCV's vtest.avi, tracked and scored, checked against issue #13's
 # assertions (examples/vtest/README.md). Disabled: the track reaches 100 frames with no frame lost
 # and the silhouette IoU >= 0.5 on 96% of them, but its step period (0.60 s, half the stride its
-# hip flexion shows, at an autocorrelation of only 0.28) is 46% off the blob width's oscillation
-# (1.11 s, which from behind is the stride), so the period check fails; the test is here to be
-# enabled when it passes. Run by hand: bash examples/vtest/run.sh build/skiskill
+# hip flexion shows, at an autocorrelation of only 0.28) is 20% off her steps marked by eye
+# (examples/vtest/toe_offs.csv, 0.498 s) and 46% off the blob width's oscillation (1.11 s, which
+# from behind is the stride), so both period checks fail; the test is here to be enabled when
+# they pass. Run by hand: bash examples/vtest/run.sh build/skiskill
 # build/tests/vtest_blob_width /tmp/vtest_out
 add_executable(vtest_blob_width ${PROJECT_SOURCE_DIR}/examples/vtest/blob_width.cc)
 target_link_libraries(vtest_blob_width PRIVATE ${OpenCV_LIBS})

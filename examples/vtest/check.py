@@ -14,7 +14,11 @@ Periods. The track's: the gait's stride period T is the lag of the highest autoc
 between 0.6 and 2.0 s, of the difference of the two hip flexions (r_upper_leg.ry -
 l_upper_leg.ry, the anti-phase part of the legs' swing); the step period is T / 2. The blob's: the
 lag of the highest autocorrelation peak, between 0.3 and 1.6 s, of the blob's width (detrended by
-a quadratic: the walker recedes). Both with parabolic interpolation of the peak. A period counts
+a quadratic: the walker recedes). Both with parabolic interpolation of the peak. The human's: toe_offs.csv beside this script holds
+the frames, marked by eye on the clip, at which a foot leaves the ground (its sole first seen from
+behind); the step period is the least-squares slope of those of the steady walk (column `steady`)
+against their count, with its standard error. It is reported beside the others, each estimate's
+difference from it too, and checked like the blob width's (within 10%). A period counts
 as found only where the autocorrelation at its peak is at least 0.2 (about 2 standard errors of an
 autocorrelation of 100 samples of noise): a peak below that is no rhythm. Gait scores:
 the left-right similarity at the half-period lag of walking (each leg pair's velocity correlation,
@@ -106,6 +110,22 @@ def main():
                        if track_step_s and blob_period_s else None)
     agreement = (abs(track_step_s - blob_period_s) / blob_period_s
                  if track_step_s and blob_period_s else None)
+    # The human's: the toe-offs marked by eye (README), the steady walk's.
+    marks = [float(r["frame"]) for r in read_csv(os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                                              "toe_offs.csv")) if r["steady"] == "1"]
+    count = np.arange(len(marks), dtype=float)
+    slope, intercept = np.polyfit(count, marks, 1)
+    residual = np.asarray(marks) - (slope * count + intercept)
+    slope_se = math.sqrt(residual @ residual / (len(marks) - 2) / np.sum((count - count.mean()) ** 2))
+    hand_step_s, hand_step_se_s = float(slope / fps), float(slope_se / fps)
+    against_hand = lambda period_s, per_step=1: (abs(period_s / per_step - hand_step_s) / hand_step_s
+                                                 if period_s else None)
+    hand = {"step_s": hand_step_s, "step_standard_error_s": hand_step_se_s, "steps": len(marks) - 1,
+            "from_frame": marks[0], "to_frame": marks[-1],
+            "relative_difference": {"track_step": against_hand(track_step_s),
+                                    "blob_height_as_step": against_hand(blob_height_period_s),
+                                    "blob_width_as_step": against_hand(blob_period_s),
+                                    "blob_width_as_stride": against_hand(blob_period_s, 2)}}
     similarity = {}
     for name, r, l in PAIRS:
         similarity[name] = (lagged_correlation(col(velocity, r), col(velocity, l), stride_lag / 2)
@@ -141,6 +161,9 @@ def main():
         "silhouette_iou_at_least_0.5_on_90_percent": bool(share_iou >= 0.9),
         "no_frame_lost": "lost" not in statuses,
         "step_period_within_10_percent_of_blob_width": bool(agreement is not None and agreement <= 0.1),
+        "step_period_within_10_percent_of_hand_marked": bool(
+            hand["relative_difference"]["track_step"] is not None
+            and hand["relative_difference"]["track_step"] <= 0.1),
     }
     report = {
         "frames": frames, "fps": fps,
@@ -158,7 +181,8 @@ def main():
                         "relative_difference": agreement,
                         "blob_height_s": blob_height_period_s,
                         "blob_height_autocorrelation": height_ac,
-                        "track_stride_vs_blob_width_relative_difference": stride_vs_width},
+                        "track_stride_vs_blob_width_relative_difference": stride_vs_width,
+                        "hand_marked": hand},
         "similarity_at_half_stride_lag": similarity,
         "smoothness": smoothness,
         "smoothness_refused": smoothness_refusals,
@@ -180,6 +204,11 @@ def main():
              "| relative difference (the check) | %s |" % fmt(agreement),
              "| step period, blob height (tracker-free) | %s s (autocorrelation %s) |" % (fmt(blob_height_period_s), fmt(height_ac)),
              "| track stride (2 x step) against blob width, relative difference (not a check) | %s |" % fmt(stride_vs_width),
+             "| step period, hand-marked toe-offs (%d steps, frames %g-%g) | %s s (standard error %s s) |" % (
+                 hand["steps"], hand["from_frame"], hand["to_frame"], fmt(hand_step_s), fmt(hand_step_se_s)),
+             "| against the hand-marked step: track step / blob height / blob width as a step / blob width as a stride | %s |" % (
+                 " / ".join(fmt(hand["relative_difference"][k]) for k in
+                            ("track_step", "blob_height_as_step", "blob_width_as_step", "blob_width_as_stride"))),
              ] + ["| similarity at T/2 lag, %s | %s |" % (k, fmt(v)) for k, v in similarity.items()]
     if not smoothness:
         lines.append("| smoothness (eq. 11) over every step | not scored: no step period found in the track |")
