@@ -87,10 +87,11 @@ Ladder LoadLadder(const std::string& path) {
   }
   if (root.Has("tracker")) {
     const YamlMap tracker = root.Map("tracker");
-    tracker.AllowOnly({"refine_hand_fit", "brightness"});
+    tracker.AllowOnly({"refine_hand_fit", "brightness", "shading"});
     if (tracker.Has("refine_hand_fit"))
       ladder.refine_hand_fit = tracker.Boolean("refine_hand_fit", false);
     if (tracker.Has("brightness")) ladder.brightness = tracker.Boolean("brightness", false);
+    if (tracker.Has("shading")) ladder.shading = tracker.Integer("shading", 0, 0, 2);
   }
   if (root.Has("expected_order")) {
     const std::vector<std::string> order = root.StringList("expected_order");

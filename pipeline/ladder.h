@@ -33,6 +33,9 @@ struct Ladder {
   std::optional<bool>
       refine_hand_fit;             // tracker.refine_hand_fit: TrackerOptions::refine_initial_pose
   std::optional<bool> brightness;  // tracker.brightness: TrackerOptions::compensate_brightness
+  // tracker.shading: 0 off, or the shared light's order (TrackerOptions::compensate_shading and
+  // shading.order).
+  std::optional<int> shading;
 };
 
 // Reads and checks a ladder: every skier has a unique name and exactly one of scenario/trajectory,

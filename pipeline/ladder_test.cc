@@ -54,9 +54,16 @@ TEST_CASE("pipeline/ladder_tracker_block_is_read_and_a_bad_one_is_refused_by_nam
           .string());
   CHECK_FALSE(*both.refine_hand_fit);
   CHECK(*both.brightness);
+  CHECK_FALSE(both.shading.has_value());
+  const Ladder shaded =
+      LoadLadder(WriteLadder(dir / "shaded.yaml", "tracker: {shading: 2}\n").string());
+  REQUIRE(shaded.shading.has_value());
+  CHECK(*shaded.shading == 2);
   for (const auto& [block, named] : std::vector<std::pair<std::string, std::string>>{
            {"tracker: {smooth: true}\n", "smooth"},
            {"tracker: {brightness: 3}\n", "brightness"},
+           {"tracker: {shading: 3}\n", "shading"},
+           {"tracker: {shading: yes}\n", "shading"},
            {"tracker: [1, 2]\n", "tracker"}}) {
     const fs::path path = WriteLadder(dir / "bad.yaml", block);
     CHECK_THROWS_WITH(LoadLadder(path.string()),

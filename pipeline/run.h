@@ -68,6 +68,7 @@ struct RunReport {
   bool matches_truth = false;     // ... and equals the ranking from the truth
   bool hand_fit_refined = false;  // the tracker refined each first pose (the ladder's tracker:)
   bool brightness = false;        // ... and compensated brightness per part
+  int shading = 0;                // ... and the shared light's order (0: none)
   double wall_s = 0;
   double figures_s = 0;
 };

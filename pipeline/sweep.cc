@@ -99,6 +99,11 @@ const std::vector<SweepFactor>& FactorTable() {
        [](double v, Scenario*, TrackerOptions* t) { t->refine_initial_pose = v > 0.5; }},
       {"brightness", 0, 1, true, true,
        [](double v, Scenario*, TrackerOptions* t) { t->compensate_brightness = v > 0.5; }},
+      {"shading", 0, 2, true, true,
+       [](double v, Scenario*, TrackerOptions* t) {
+         t->compensate_shading = v > 0.5;
+         t->shading.order = v > 1.5 ? 2 : 1;
+       }},
       {"limb_search", 0, 1, true, true,
        [](double v, Scenario*, TrackerOptions* t) { t->search_limbs_each_frame = v > 0.5; }},
       {"max_reacquisitions", 0, 100, true, true,

@@ -306,6 +306,13 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
   app->add_flag("--brightness", o.compensate_brightness,
                 "a gain and offset per part against the first frame's appearance, for shading "
                 "(off: brightness constancy exactly, as the paper; docs/tracker.md)");
+  auto shading = std::make_shared<int>(0);
+  app->add_option("--shading", *shading,
+                  "one distant light shared by every part, fitted with the pose from the "
+                  "surface's normals: spherical harmonics of order 1 or 2 (0: off; "
+                  "docs/tracker.md)")
+      ->check(CLI::IsMember({0, 1, 2}))
+      ->capture_default_str();
   app->add_flag("--refine-hand-fit", o.refine_initial_pose,
                 "refine the first pose against frame 0's silhouette before tracking (off: it "
                 "moves a perfect fit; docs/tracker.md)");
@@ -334,6 +341,8 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
     request->options.backend = ParseGlBackend(*backend);
     request->options.smooth = !*no_smooth;
     request->options.use_foreground = !*no_foreground;
+    request->options.compensate_shading = *shading > 0;
+    if (*shading > 0) request->options.shading.order = *shading;
     ProgressReporter progress(*quiet);
     const TrackResult result = RunTrack(*request, &progress);
     if (result.lost) {

@@ -153,6 +153,191 @@ void CompensateBrightness(const BrightnessOptions& options, std::vector<Row>* ro
   }
 }
 
+int ShadingBasis(int order, const Eigen::Vector3d& n, double* y, double* gradient) {
+  const double x = n.x(), yy = n.y(), z = n.z();
+  y[0] = x, y[1] = yy, y[2] = z;
+  if (gradient) {
+    const double g[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    std::copy(g, g + 9, gradient);
+  }
+  if (order < 2) return 3;
+  y[3] = x * yy, y[4] = x * z, y[5] = yy * z, y[6] = x * x - yy * yy, y[7] = 3 * z * z - 1;
+  if (gradient) {
+    const double g[15] = {yy, x, 0, z, 0, x, 0, z, yy, 2 * x, -2 * yy, 0, 0, 0, 6 * z};
+    std::copy(g, g + 15, gradient + 9);
+  }
+  return 8;
+}
+
+namespace {
+
+constexpr int kMaxBasis = 8;
+using Basis = Eigen::Matrix<double, kMaxBasis, 1>;
+
+Eigen::Vector3d NormalOf(const std::array<float, 3>& v) {
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+// An anchor row with normals, with Y(n_now) and Y(n_seen).
+struct ShadedRow {
+  int row;
+  Basis y_now, y_seen;
+};
+
+// The rows FitShading and ApplyShading work on; *m the basis's size.
+std::vector<ShadedRow> ShadedRows(const ShadingOptions& options, const std::vector<Row>& rows,
+                                  int* m) {
+  std::vector<ShadedRow> members;
+  double y[kMaxBasis];
+  *m = ShadingBasis(options.order, Eigen::Vector3d::UnitZ(), y, nullptr);
+  for (int i = 0; i < static_cast<int>(rows.size()); ++i) {
+    const Row& row = rows[i];
+    if (row.set == 0 || NormalOf(row.normal_now_in_world).squaredNorm() < 0.25 ||
+        NormalOf(row.normal_seen_in_world).squaredNorm() < 0.25) {
+      continue;
+    }
+    ShadedRow member{i, Basis::Zero(), Basis::Zero()};
+    ShadingBasis(options.order, NormalOf(row.normal_now_in_world), member.y_now.data(), nullptr);
+    ShadingBasis(options.order, NormalOf(row.normal_seen_in_world), member.y_seen.data(), nullptr);
+    members.push_back(member);
+  }
+  return members;
+}
+
+double Shading(const ShadingOptions& options, int m, const Basis& y, const Basis& c) {
+  return std::max(options.min_shading, 1 + y.head(m).dot(c.head(m)));
+}
+
+// S - T s(n_now) / s(n_seen) of one row under light c.
+double ShadedDeviation(const ShadingOptions& options, int m, const Row& row,
+                       const ShadedRow& member, const Basis& c) {
+  const double sample = row.residual + row.template_grey;
+  return sample - row.template_grey * Shading(options, m, member.y_now, c) /
+                      Shading(options, m, member.y_seen, c);
+}
+
+}  // namespace
+
+bool FitShading(const ShadingOptions& options, const std::vector<Row>& rows,
+                const ShadingFit* prior, ShadingFit* fit) {
+  constexpr int kGaussNewtonSteps = 3;  // per trim round, from the last round's light
+  int m = 3;
+  const std::vector<ShadedRow> members = ShadedRows(options, rows, &m);
+  *fit = ShadingFit();
+  if (prior) fit->coefficients = prior->coefficients;
+  if (static_cast<int>(members.size()) < options.min_rows) return false;
+  Basis c = Basis::Zero(), centre = Basis::Zero();
+  for (int j = 0; j < m; ++j) c[j] = centre[j] = fit->coefficients[j];
+  const Eigen::MatrixXd prior_information =
+      prior ? Eigen::MatrixXd(prior->information.topLeftCorner(m, m)) : Eigen::MatrixXd::Zero(m, m);
+  auto deviation = [&](size_t k) {
+    return ShadedDeviation(options, m, rows[members[k].row], members[k], c);
+  };
+  // Least squares in c (Gauss-Newton, with the ridge and the prior), on the rows kept: a fit on
+  // all, then twice: keep the rows within trim_scales robust scales of it and fit again.
+  std::vector<char> kept(members.size(), 1);
+  std::vector<double> deviations;
+  Eigen::MatrixXd information;
+  int used = 0;
+  for (int round = 0; round <= kTrimRounds; ++round) {
+    deviations.clear();
+    for (size_t k = 0; k < members.size(); ++k) {
+      if (kept[k]) deviations.push_back(std::abs(deviation(k)));
+    }
+    used = static_cast<int>(deviations.size());
+    if (used < options.min_rows) return false;
+    const double scale = std::max(1.0, 1.4826 * Median(&deviations));
+    const double ridge = 1 / (options.coefficient_sigma * options.coefficient_sigma);
+    // Neighbouring anchors' errors are alike (a texture misfit spans a patch), so the rows count
+    // as fewer independent ones.
+    const double per_error = 1 / options.rows_per_independent_error;
+    auto cost = [&](const Basis& x) {
+      double sum = 0;
+      for (size_t k = 0; k < members.size(); ++k) {
+        if (!kept[k]) continue;
+        const double r = ShadedDeviation(options, m, rows[members[k].row], members[k], x) / scale;
+        sum += per_error * r * r;
+      }
+      const Eigen::VectorXd from_centre = (x - centre).head(m);
+      return sum + from_centre.dot(prior_information * from_centre) +
+             ridge * x.head(m).squaredNorm();
+    };
+    for (int step = 0; step < kGaussNewtonSteps; ++step) {
+      // In units of the robust scale, so that the prior's information adds to it.
+      Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(m, m);
+      Eigen::VectorXd jtr = Eigen::VectorXd::Zero(m);
+      for (size_t k = 0; k < members.size(); ++k) {
+        if (!kept[k]) continue;
+        const ShadedRow& member = members[k];
+        const double t = rows[member.row].template_grey;
+        const double s_now = Shading(options, m, member.y_now, c);
+        const double s_seen = Shading(options, m, member.y_seen, c);
+        // d deviation / dc = -T (Y(n_now) - (s_now / s_seen) Y(n_seen)) / s_seen.
+        const Eigen::VectorXd j =
+            -t / scale * (member.y_now.head(m) - (s_now / s_seen) * member.y_seen.head(m)) / s_seen;
+        jtj += per_error * j * j.transpose();
+        jtr += per_error * j * (deviation(k) / scale);
+      }
+      information = jtj;
+      Eigen::MatrixXd a = jtj + prior_information;
+      a.diagonal().array() += ridge;
+      const Eigen::VectorXd g = jtr + prior_information * (c - centre).head(m) + ridge * c.head(m);
+      Eigen::VectorXd delta = a.ldlt().solve(-g);
+      if (!delta.allFinite()) return false;
+      // Halved until it lowers the cost: where s(n) is held at min_shading the cost is flat, and a
+      // full step runs away there.
+      const double before = cost(c);
+      Basis trial = c;
+      bool lowered = false;
+      for (int halving = 0; halving < 8 && !lowered; ++halving, delta *= 0.5) {
+        trial.head(m) = c.head(m) + delta;
+        lowered = cost(trial) < before;
+      }
+      if (!lowered) break;
+      c = trial;
+    }
+    if (round == kTrimRounds) break;
+    deviations.clear();
+    for (size_t k = 0; k < members.size(); ++k) deviations.push_back(std::abs(deviation(k)));
+    const double limit = options.trim_scales * std::max(1e-6, 1.4826 * Median(&deviations));
+    for (size_t k = 0; k < members.size(); ++k) kept[k] = std::abs(deviation(k)) <= limit;
+  }
+  if (!c.allFinite()) return false;
+  fit->rows = used;
+  for (int j = 0; j < m; ++j) fit->coefficients[j] = c[j];
+  fit->information.setZero();
+  fit->information.topLeftCorner(m, m) = information + prior_information;
+  return true;
+}
+
+void ApplyShading(const ShadingOptions& options, const std::array<double, 8>& coefficients,
+                  const BodyData& data, const std::array<std::vector<int>, kNumParts>& part_dofs,
+                  std::vector<Row>* rows) {
+  int m = 3;
+  const std::vector<ShadedRow> members = ShadedRows(options, *rows, &m);
+  Basis c = Basis::Zero();
+  for (int j = 0; j < m; ++j) c[j] = coefficients[j];
+  for (const ShadedRow& member : members) {
+    Row& row = (*rows)[member.row];
+    const Eigen::Vector3d n_now = NormalOf(row.normal_now_in_world);
+    double y[kMaxBasis], gradient[3 * kMaxBasis];
+    ShadingBasis(options.order, n_now, y, gradient);
+    Eigen::Vector3d ds_dn = Eigen::Vector3d::Zero();
+    for (int j = 0; j < m; ++j)
+      ds_dn += c[j] * Eigen::Vector3d(gradient[3 * j], gradient[3 * j + 1], gradient[3 * j + 2]);
+    const double s_seen = Shading(options, m, member.y_seen, c);
+    const double t = row.template_grey;
+    row.residual = static_cast<float>(ShadedDeviation(options, m, row, member, c));
+    if (1 + member.y_now.head(m).dot(c.head(m)) <= options.min_shading) continue;  // held there
+    const std::vector<int>& dofs = part_dofs[row.part];
+    for (size_t k = 0; k < dofs.size(); ++k) {
+      const int d = dofs[k];
+      if (IsTranslationDof(d)) continue;
+      row.jacobian[k] -= t / s_seen * ds_dn.dot(data.axis_in_world[d].cross(n_now));
+    }
+  }
+}
+
 std::array<double, kNumParts> RobustScales(const std::vector<Row>& rows, double min_scale,
                                            std::array<std::vector<double>, kNumParts>* scratch) {
   for (std::vector<double>& m : *scratch) m.clear();

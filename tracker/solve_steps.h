@@ -25,6 +25,9 @@ struct Row {
   float template_grey = 0;  // the template (grey levels)
   float weight_set = 1;  // 1 for frame-to-frame points, anchor_weight for first-frame anchors
   std::array<double, kMaxPartDofs> jacobian{};  // d residual / d q over part_dofs[part], in order
+  // The surface's unit normal in the world now (at the row's pose) and where its template was
+  // seen; zero when the point has none (ApplyShading leaves such a row alone).
+  std::array<float, 3> normal_now_in_world{}, normal_seen_in_world{};
 };
 
 // The median of *values (reordered); 0 when empty.
@@ -63,6 +66,64 @@ struct BrightnessOptions {
 // compensated residual's exact Jacobian, trimmed rows included: they move with a and b too).
 // What the pose explains is then only what a change of the part's brightness cannot.
 void CompensateBrightness(const BrightnessOptions& options, std::vector<Row>* rows);
+
+// Shading by one distant light shared by every part (FitShading, ApplyShading): a surface point of
+// albedo A and world normal n is seen as A s(n), with s(n) = 1 + sum_j c_j Y_j(n) in the real
+// spherical harmonics of order 1 (Y = nx, ny, nz: a directional light and an ambient term, 3
+// coefficients) or 2 (adding nx ny, nx nz, ny nz, nx² - ny², 3 nz² - 1: 8, which holds a Lambertian
+// surface under any distant lighting to a few percent, Basri & Jacobs 2003). The light is fixed in
+// the world and in time (the sun over a clip), so a part turning changes its brightness only as its
+// normals say: a part's mean brightness against the background stays a cue, unlike with a free
+// gain and offset per part.
+struct ShadingOptions {
+  int order = 2;           // 1 or 2: the spherical harmonics' order
+  int min_rows = 50;       // fewer anchor rows with normals: no fit, rows left alone
+  double trim_scales = 3;  // rows beyond this many robust scales of the first fit are left out
+  // A ridge prior on each c_j (unitless), so that a light the normals do not yet see (no part has
+  // turned much) stays near none: at 2, a skier's first frames once fitted a light opposite to
+  // the true one, and held it (docs/tracker.md).
+  double coefficient_sigma = 0.5;
+  double min_shading = 0.1;  // s(n) is floored here (a fit must not divide by ~0)
+  // How many anchor rows one independent error spans: neighbouring anchors' misfits are alike
+  // (a texture misfit covers a patch of about 5 x 5 samples), so that the fit, and what it says
+  // of the light (the information pooled over frames), counts rows / this many errors.
+  double rows_per_independent_error = 25;
+  // The light is held in each frame's solve, so that the solve cannot trade a pose for a light,
+  // and fitted after it at the solved pose, with the earlier frames' light as its prior and their
+  // information times (1 - 1/memory_frames): about this many frames make the light, so that an
+  // early fit from parts that had hardly turned is outgrown.
+  double memory_frames = 30;
+};
+
+// A fitted light.
+struct ShadingFit {
+  int rows = 0;                          // the anchor rows it was fitted on (after trimming)
+  std::array<double, 8> coefficients{};  // c_j; the first 3 at order 1
+  // What the rows (and the prior) say of c: the Gauss-Newton normal matrix in units of the rows'
+  // robust scale (the top-left 3x3 at order 1).
+  Eigen::Matrix<double, 8, 8> information = Eigen::Matrix<double, 8, 8>::Zero();
+};
+
+// The spherical-harmonic basis Y_j(n) of `order` (3 or 8 values into y) and, when gradient is not
+// null, dY_j/dn (3 per j, row-major).
+int ShadingBasis(int order, const Eigen::Vector3d& n, double* y, double* gradient);
+
+// The light c that makes the first-frame anchors' (set 1) rows with normals agree: the least
+// squares of S - T s(n_now) / s(n_seen) over c (Gauss-Newton, three steps a round; robust: twice,
+// the rows beyond trim_scales robust scales left out and fitted again), under the ridge prior
+// (coefficient_sigma) and, when `prior` is given, its light with its information (a light known
+// from earlier frames). False, and *fit the prior's light (or none), when too few rows have
+// normals or the fit is not finite.
+bool FitShading(const ShadingOptions& options, const std::vector<Row>& rows,
+                const ShadingFit* prior, ShadingFit* fit);
+
+// The rows FitShading uses, compensated for light `coefficients`: each residual becomes
+// S - T s(n_now) / s(n_seen), and its Jacobian dS/dq - T / s(n_seen) ds(n_now)/dq with the light
+// held, where a rotation about axis a turns the normal by a x n (`data`'s axes; `part_dofs` as
+// the rows'). Other rows are left as they are.
+void ApplyShading(const ShadingOptions& options, const std::array<double, 8>& coefficients,
+                  const BodyData& data, const std::array<std::vector<int>, kNumParts>& part_dofs,
+                  std::vector<Row>* rows);
 
 // Robust residual scale per part: 1.4826 x the median |residual| of the part's rows, floored at
 // min_scale (grey levels); parts without rows get min_scale. `scratch` is reused storage.

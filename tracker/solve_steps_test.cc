@@ -359,3 +359,245 @@ TEST_CASE("tracker/damped_step_turns_with_the_world_about_its_vertical", "[track
     CHECK((turned_step - turn * step).cwiseAbs().maxCoeff() <= 1e-9 * step.cwiseAbs().maxCoeff());
   }
 }
+
+namespace {
+
+// s(n) = 1 + c . Y(n) of `order` (the model CompensateShading fits).
+double ShadingOf(int order, const std::array<double, 8>& c, const Eigen::Vector3d& n) {
+  double y[8];
+  const int m = ShadingBasis(order, n, y, nullptr);
+  double s = 1;
+  for (int j = 0; j < m; ++j) s += c[j] * y[j];
+  return s;
+}
+
+Eigen::Vector3d RandomUnit(std::mt19937* rng) {
+  std::normal_distribution<double> normal(0, 1);
+  Eigen::Vector3d n(normal(*rng), normal(*rng), normal(*rng));
+  return n.normalized();
+}
+
+void SetNormals(const Eigen::Vector3d& now, const Eigen::Vector3d& seen, Row* row) {
+  for (int k = 0; k < 3; ++k) {
+    row->normal_now_in_world[k] = static_cast<float>(now[k]);
+    row->normal_seen_in_world[k] = static_cast<float>(seen[k]);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("tracker/shading_basis_gradient_equals_finite_differences", "[tracker][solve]") {
+  std::mt19937 rng(8);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::Vector3d n = RandomUnit(&rng);
+    double y[8], gradient[24];
+    REQUIRE(ShadingBasis(2, n, y, gradient) == 8);
+    CHECK(ShadingBasis(1, n, y, nullptr) == 3);
+    for (int k = 0; k < 3; ++k) {
+      const double h = 1e-6;
+      Eigen::Vector3d plus = n, minus = n;
+      plus[k] += h;
+      minus[k] -= h;
+      double yp[8], ym[8];
+      ShadingBasis(2, plus, yp, nullptr);
+      ShadingBasis(2, minus, ym, nullptr);
+      for (int j = 0; j < 8; ++j)
+        CHECK((yp[j] - ym[j]) / (2 * h) == Approx(gradient[3 * j + k]).margin(1e-6));
+    }
+  }
+}
+
+TEST_CASE("tracker/shading_fit_recovers_a_shared_light_and_takes_it_out", "[tracker][solve]") {
+  // 600 anchors on several parts, each of its own albedo, seen first under normal n_seen and now
+  // under a turned normal n_now, lit by one light (order 2, a directional light and some of the
+  // quadratic terms), 1 grey level of noise; 10% of them behind something white.
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0, 1);
+  std::uniform_real_distribution<double> albedo(60, 180);
+  const std::array<double, 8> light = {0.25, 0.1, 0.4, 0.05, -0.04, 0.03, 0.02, 0.06};
+  std::vector<Row> rows;
+  std::vector<double> lit_now;  // A s(n_now): what an anchor shows now, unoccluded
+  for (int i = 0; i < 600; ++i) {
+    Eigen::Vector3d seen = RandomUnit(&rng);
+    if (seen.z() < 0) seen = -seen;  // lit surfaces mostly, as a camera sees them
+    const Eigen::Vector3d now = (seen + 0.5 * RandomUnit(&rng)).normalized();
+    const double a = albedo(rng);
+    Row row;
+    row.part = i % 7;
+    row.set = 1;
+    row.template_grey = static_cast<float>(a * ShadingOf(2, light, seen) + noise(rng));
+    lit_now.push_back(a * ShadingOf(2, light, now));
+    const double sample = i % 10 == 3 ? 255.0 : lit_now.back() + noise(rng);
+    row.residual = static_cast<float>(sample - row.template_grey);
+    SetNormals(now, seen, &row);
+    rows.push_back(row);
+  }
+  // A frame-to-frame row and a row without normals are left alone.
+  Row frame_row = rows[0];
+  frame_row.set = 0;
+  Row no_normal = rows[1];
+  no_normal.normal_now_in_world = {0, 0, 0};
+  rows.push_back(frame_row);
+  rows.push_back(no_normal);
+
+  ShadingOptions options;
+  options.order = 2;
+  ShadingFit fit;
+  REQUIRE(FitShading(options, rows, nullptr, &fit));
+  INFO("fitted on " << fit.rows << " rows");
+  CHECK(fit.rows >= 530);  // the occluded 60 left out, few others
+  for (int j = 0; j < 8; ++j) CHECK(fit.coefficients[j] == Approx(light[j]).margin(0.03));
+
+  BodyData data;  // the Jacobian's rotation term needs axes; the residuals do not
+  ForwardKinematics(DefaultModelForTests(), DofVector::Zero(), &data);
+  std::array<std::vector<int>, kNumParts> part_dofs;
+  std::vector<Row> compensated = rows;
+  ApplyShading(options, fit.coefficients, data, part_dofs, &compensated);
+  double square_sum = 0;
+  int n = 0;
+  for (int i = 0; i < 600; ++i) {
+    if (i % 10 == 3) {  // still an outlier, by what the white thing hides
+      CHECK(compensated[i].residual == Approx(255 - lit_now[i]).margin(4));
+      continue;
+    }
+    square_sum += compensated[i].residual * compensated[i].residual;
+    ++n;
+  }
+  const double rms = std::sqrt(square_sum / n);
+  INFO("residual RMS after compensation " << rms << " grey");
+  CHECK(rms < 2.0);  // the noise of S and T, sqrt(2) x 1 grey, scaled by the shading
+  double before = 0;
+  for (int i = 0; i < 600; ++i) {
+    if (i % 10 != 3) before += rows[i].residual * rows[i].residual;
+  }
+  CHECK(std::sqrt(before / n) > 10 * rms);  // the light changed the anchors far more than that
+  CHECK(compensated[600].residual == rows[600].residual);
+  CHECK(compensated[601].residual == rows[601].residual);
+
+  // Too few rows: no fit, the prior's light kept.
+  std::vector<Row> few(rows.begin(), rows.begin() + options.min_rows - 1);
+  ShadingFit prior;
+  prior.coefficients[2] = 0.3;
+  CHECK_FALSE(FitShading(options, few, &prior, &fit));
+  CHECK(fit.coefficients[2] == 0.3);
+}
+
+TEST_CASE("tracker/shading_fit_keeps_the_pooled_light_where_a_frame_cannot_see_it",
+          "[tracker][solve]") {
+  // A frame whose parts have not turned (n_now = n_seen) says nothing of the light: with the
+  // earlier frames' light and information as its prior, the fit stays there, where alone it
+  // stays near none.
+  std::mt19937 rng(12);
+  std::normal_distribution<double> noise(0, 1);
+  std::vector<Row> rows;
+  for (int i = 0; i < 300; ++i) {
+    Eigen::Vector3d n = RandomUnit(&rng);
+    if (n.z() < 0) n = -n;
+    Row row;
+    row.set = 1;
+    row.template_grey = 100;
+    row.residual = static_cast<float>(noise(rng));
+    SetNormals(n, n, &row);
+    rows.push_back(row);
+  }
+  ShadingOptions options;
+  ShadingFit alone, pooled, prior;
+  REQUIRE(FitShading(options, rows, nullptr, &alone));
+  for (int j = 0; j < 8; ++j) CHECK(std::abs(alone.coefficients[j]) < 0.05);
+  prior.coefficients = {0.5, 0.2, 0.8, 0, 0, 0, 0, 0};
+  prior.information.diagonal().setConstant(1e4);
+  REQUIRE(FitShading(options, rows, &prior, &pooled));
+  for (int j = 0; j < 8; ++j)
+    CHECK(pooled.coefficients[j] == Approx(prior.coefficients[j]).margin(0.02));
+  // Its information is the prior's and the frame's.
+  CHECK(pooled.information(0, 0) >= prior.information(0, 0));
+}
+
+TEST_CASE("tracker/shading_compensated_jacobian_equals_finite_differences", "[tracker][solve]") {
+  // Anchors on the body at pose q: the sample S(q) = A s(n_now(q)) under the true light, its
+  // Jacobian dS/dq by differences (what the image gradient gives in the tracker); compensated
+  // with another light held, the residual S - T s(n_now(q)) / s(n_seen) has the Jacobian that
+  // ApplyShading says (the normal turning with each rotational DOF). Under the true light held,
+  // the residual is zero.
+  const BodyModel& model = DefaultModelForTests();
+  const std::array<double, 8> truth = {0.3, -0.2, 0.5, 0.05, 0.02, -0.03, 0.04, 0.05};
+  const std::array<double, 8> light = {0.1, 0.3, 0.2, -0.05, 0.06, 0.02, -0.04, 0.1};
+  ShadingOptions options;
+  options.order = 2;
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> albedo(60, 180);
+  std::array<std::vector<int>, kNumParts> part_dofs;
+  for (int part = 0; part < kNumParts; ++part) part_dofs[part] = DofsOfPart(model, part);
+  struct Anchor {
+    int part;
+    Eigen::Vector3d normal_in_part, normal_seen;
+    double albedo;
+  };
+  std::vector<Anchor> anchors;
+  for (int part = 0; part < kNumParts; ++part) {
+    for (int k = 0; k < 3; ++k)
+      anchors.push_back({part, RandomUnit(&rng), RandomUnit(&rng), albedo(rng)});
+  }
+  const DofVector q = SomePose(model, 21);
+  auto rows_at = [&](const DofVector& x) {
+    BodyData data;
+    ForwardKinematics(model, x, &data);
+    std::vector<Row> rows;
+    for (const Anchor& anchor : anchors) {
+      const Eigen::Vector3d now =
+          data.world_from_part[anchor.part].linear() * anchor.normal_in_part;
+      Row row;
+      row.part = anchor.part;
+      row.set = 1;
+      row.template_grey =
+          static_cast<float>(anchor.albedo * ShadingOf(2, truth, anchor.normal_seen));
+      row.residual =
+          static_cast<float>(anchor.albedo * ShadingOf(2, truth, now) - row.template_grey);
+      SetNormals(now, anchor.normal_seen, &row);
+      rows.push_back(row);
+    }
+    return rows;
+  };
+  const double h = 1e-3;  // the residuals are floats: a smaller step is lost in their rounding
+  std::vector<Row> at = rows_at(q);
+  // dS/dq by differences, as the rows' uncompensated Jacobian.
+  for (int part = 0; part < kNumParts; ++part) {
+    for (size_t k = 0; k < part_dofs[part].size(); ++k) {
+      DofVector plus = q, minus = q;
+      plus[part_dofs[part][k]] += h;
+      minus[part_dofs[part][k]] -= h;
+      const std::vector<Row> a = rows_at(plus), b = rows_at(minus);
+      for (size_t i = 0; i < at.size(); ++i) {
+        if (at[i].part == part) at[i].jacobian[k] = (a[i].residual - b[i].residual) / (2 * h);
+      }
+    }
+  }
+  BodyData data;
+  ForwardKinematics(model, q, &data);
+  std::vector<Row> exact = at;
+  ApplyShading(options, truth, data, part_dofs, &exact);
+  for (const Row& row : exact) CHECK(std::abs(row.residual) < 1e-3);
+  std::vector<Row> compensated = at;
+  ApplyShading(options, light, data, part_dofs, &compensated);
+  int checked = 0, moved = 0;
+  for (int part = 0; part < kNumParts; ++part) {
+    for (size_t k = 0; k < part_dofs[part].size(); ++k) {
+      DofVector plus = q, minus = q;
+      plus[part_dofs[part][k]] += h;
+      minus[part_dofs[part][k]] -= h;
+      std::vector<Row> a = rows_at(plus), b = rows_at(minus);
+      ApplyShading(options, light, data, part_dofs, &a);  // the normals are a's own
+      ApplyShading(options, light, data, part_dofs, &b);
+      for (size_t i = 0; i < at.size(); ++i) {
+        if (at[i].part != part) continue;
+        const double difference = (a[i].residual - b[i].residual) / (2 * h);
+        INFO("part " << part << " dof " << kDofNames[part_dofs[part][k]]);
+        CHECK(difference == Approx(compensated[i].jacobian[k]).epsilon(2e-3).margin(2e-2));
+        ++checked;
+        moved += std::abs(difference) > 1;
+      }
+    }
+  }
+  CHECK(checked > 100);
+  CHECK(moved > checked / 4);  // the columns checked are not all zero
+}

@@ -17,6 +17,9 @@ namespace {
 
 constexpr int kMaxLevels = 7;
 constexpr double kDepthToleranceM = 0.02;  // an anchor is visible where the render's depth agrees
+// A surface point's normal is taken from the rendered depth this many pixels either side (wider
+// than one facet of the mesh, whose vertex normals the renderer interpolates).
+constexpr int kNormalBaselinePx = 2;
 constexpr int kMinTextureAnchors = 40;  // a part with fewer anchors does not enter the texture SD
 constexpr size_t kNoiseFloorFrames = 5;    // first frames whose residual sets the noise floor
 constexpr double kFirstStepPriorScale =
@@ -150,6 +153,15 @@ bool TrackerOptions::Check(std::string* why) const {
     return *why = "brightness gains must satisfy 0 < min_gain <= 1 <= max_gain", false;
   if (!(brightness.min_template_std_grey >= 0 && brightness.trim_scales > 0))
     return *why = "brightness: min_template_std_grey >= 0 and trim_scales > 0", false;
+  if (!(shading.order == 1 || shading.order == 2))
+    return *why = "shading.order must be 1 or 2", false;
+  if (!(shading.min_rows >= 10 && shading.trim_scales > 0 && shading.coefficient_sigma > 0 &&
+        shading.min_shading > 0 && shading.memory_frames >= 1 &&
+        shading.rows_per_independent_error >= 1))
+    return *why =
+               "shading: min_rows >= 10, trim_scales, coefficient_sigma, min_shading > 0, "
+               "memory_frames >= 1 and rows_per_independent_error >= 1",
+           false;
   if (brightness.min_rows_for_offset < 2 ||
       brightness.min_rows_for_gain < brightness.min_rows_for_offset)
     return *why = "brightness: 2 <= min_rows_for_offset <= min_rows_for_gain", false;
@@ -169,6 +181,10 @@ struct Tracker::SurfacePoint {
   int part = 0;
   Eigen::Vector3d point_in_part;
   std::array<float, kMaxLevels> template_grey{};  // intensity where it was seen, per level
+  // The surface's unit normal in the part's frame, and in the world where it was seen (from the
+  // rendered depth round it; zero where a neighbour is another part or background).
+  Eigen::Vector3d normal_in_part = Eigen::Vector3d::Zero();
+  std::array<float, 3> normal_seen_in_world{};
 };
 
 // The model rendered at a pose, in a region of interest around it.
@@ -317,6 +333,28 @@ void Tracker::CollectPoints(const Visibility& v, const Pyramid& pyramid,
       SurfacePoint point;
       point.part = v.part_id.at<std::uint8_t>(r, c) - 1;
       point.point_in_part = part_from_world[point.part] * (world_from_cam * point_in_cam);
+      // The normal: the cross product of the rendered surface's central differences.
+      const int h = kNormalBaselinePx;
+      if (r >= h && c >= h && r + h < v.part_id.rows && c + h < v.part_id.cols) {
+        const std::uint8_t id = v.part_id.at<std::uint8_t>(r, c);
+        if (v.part_id.at<std::uint8_t>(r, c - h) == id &&
+            v.part_id.at<std::uint8_t>(r, c + h) == id &&
+            v.part_id.at<std::uint8_t>(r - h, c) == id &&
+            v.part_id.at<std::uint8_t>(r + h, c) == id) {
+          auto at = [&](int dr, int dc) {
+            return PointInCam(camera_, u + dc, w + dr, v.depth_m.at<float>(r + dr, c + dc));
+          };
+          Eigen::Vector3d n = (at(0, h) - at(0, -h)).cross(at(h, 0) - at(-h, 0));
+          if (n.norm() > 0) {
+            n.normalize();
+            if (n.dot(point_in_cam) > 0) n = -n;  // toward the camera
+            const Eigen::Vector3d n_in_world = world_from_cam.linear() * n;
+            point.normal_in_part = part_from_world[point.part].linear() * n_in_world;
+            for (int k = 0; k < 3; ++k)
+              point.normal_seen_in_world[k] = static_cast<float>(n_in_world[k]);
+          }
+        }
+      }
       bool inside = true;
       for (int l = 0; l < options_.pyramid_levels; ++l) {
         const Camera& camera = pyramid.camera[l];
@@ -946,6 +984,7 @@ FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_p
   pose_ = previous_pose_ = ClampToLimits(model_, initial_pose);
   frame_ = 0;
   early_residuals_.clear();
+  light_ = ShadingFit();
   BuildPyramid(grey, camera_, options_.pyramid_levels, &current_->image,
                &current_->image_and_gradient, &current_->camera);
   const auto start = std::chrono::steady_clock::now();
@@ -1026,6 +1065,12 @@ void Tracker::BuildRows(const std::vector<const SurfacePoint*>& points,
     row.template_grey = point.template_grey[level];
     row.residual = sample[0] - row.template_grey;
     row.weight_set = set_weight[i];
+    if (point.normal_in_part.squaredNorm() > 0) {
+      const Eigen::Vector3d n_now =
+          data.world_from_part[point.part].linear() * point.normal_in_part;
+      for (int k = 0; k < 3; ++k) row.normal_now_in_world[k] = static_cast<float>(n_now[k]);
+      row.normal_seen_in_world = point.normal_seen_in_world;
+    }
     IntensityJacobian(camera, data, moments, part_dofs_[point.part], point_in_world, sample[1],
                       sample[2], row.jacobian.data());
     rows->push_back(row);
@@ -1127,6 +1172,11 @@ bool Tracker::Solve(const Pyramid& next, const Pyramid* region, const DofVector&
     auto build_brightness = [&](const DofVector& x, std::vector<Row>* out) {
       BuildRows(points, set_weight, first_anchor, next, level, stride, resolved, x, out);
       if (options_.compensate_brightness) CompensateBrightness(options_.brightness, out);
+      if (options_.compensate_shading) {
+        BodyData at;
+        ForwardKinematics(model_, x, &at);
+        ApplyShading(options_.shading, light_.coefficients, at, part_dofs_, out);
+      }
     };
     build_brightness(*q, &rows);
     build_region(*q, &region_rows);
@@ -1165,6 +1215,16 @@ bool Tracker::Solve(const Pyramid& next, const Pyramid* region, const DofVector&
       }
       if (largest < 1e-4 && iteration > 0) break;
     }
+  }
+  // The shared light, pooled: fitted at the solved pose, with the earlier frames' as its prior.
+  if (options_.compensate_shading && !refining_) {
+    std::array<bool, kNumParts> all_parts;
+    all_parts.fill(true);
+    BuildRows(points, set_weight, first_anchor, next, 0, 1, all_parts, *q, &rows);
+    ShadingFit prior = light_;
+    prior.information *= 1 - 1 / options_.shading.memory_frames;
+    ShadingFit updated;
+    if (FitShading(options_.shading, rows, &prior, &updated)) light_ = updated;
   }
   // 5. The summary, of the accepted pose's normal equations at level 0.
   summary->residual_rms =

@@ -100,6 +100,13 @@ struct TrackerOptions {
   // mean brightness is then much of what places it (docs/tracker.md has the figures).
   bool compensate_brightness = false;
   BrightnessOptions brightness;
+  // Shading by one distant light shared by every part and fixed in the world, fitted from the
+  // surface's normals after each frame's solve and held in the next (FitShading, ApplyShading):
+  // a part's brightness changes only as its normals turn against that light, so that its mean
+  // brightness against the background stays a cue. Off by default (docs/tracker.md has the
+  // figures).
+  bool compensate_shading = false;
+  ShadingOptions shading;
   // DOFs held at the first pose's value in every solve, refinement and limb search (true: held).
   // For a subject too small or too hidden for a DOF to be seen (a walker's arms inside a coat,
   // the hips' twist of a 100-px figure): the solve then cannot use it to absorb other errors.
@@ -310,6 +317,7 @@ class Tracker {
   DofVector pose_ = DofVector::Zero(), previous_pose_ = DofVector::Zero();
   int frame_ = 0;
   std::vector<double> early_residuals_;          // of the first frames: the noise floor
+  ShadingFit light_;  // the shared light, pooled over the frames so far (compensate_shading)
   std::unique_ptr<BackgroundModel> background_;  // null: silhouettes not measured
   bool refining_ = false;  // Solve's prior is the hand fit's error (refine_prior_sigma_*)
   DofVector refinement_ = DofVector::Zero();     // refined minus hand-fitted first pose
