@@ -49,13 +49,17 @@ uniform int lighting;
 uniform vec3 light_in_cam;
 uniform float ambient;
 uniform vec4 intrinsics;
+uniform int colour_wanted;  // 0: only the geometry is read back (RenderGeometry)
 layout(location = 0) out vec4 colour;
 layout(location = 1) out vec4 geometry;
 void main() {
-  float grey = texture(surface_texture, tex_uv).r;
-  if (lighting != 0) {
-    float lambert = abs(dot(normalize(normal_in_cam), light_in_cam));
-    grey *= ambient + (1.0 - ambient) * lambert;
+  float grey = 0.0;
+  if (colour_wanted != 0) {
+    grey = texture(surface_texture, tex_uv).r;
+    if (lighting != 0) {
+      float lambert = abs(dot(normalize(normal_in_cam), light_in_cam));
+      grey *= ambient + (1.0 - ambient) * lambert;
+    }
   }
   colour = vec4(grey, grey, grey, 1.0);
   vec2 pixel = intrinsics.xy * point_in_cam.xy / point_in_cam.z + intrinsics.zw;
@@ -296,20 +300,54 @@ void Renderer::EnsureFramebuffer(int width, int height) {
 void Renderer::Render(const Camera& camera, const BodyData& pose, const BodyData* next_pose,
                       bool ground_truth, RenderedFrame* frame, std::uint32_t parts) {
   const auto start = std::chrono::steady_clock::now();
+  Draw(camera, pose, next_pose, /*colour=*/true, ground_truth, parts);
+  timings_.draw_ms = MsSince(start);
+
+  const GlFunctions& gl = context_->gl();
+  const auto read_start = std::chrono::steady_clock::now();
+  gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+  frame->grey.create(camera.height, camera.width, CV_8UC1);
+  gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+  gl.ReadPixels(0, 0, camera.width, camera.height, GL_RED, GL_UNSIGNED_BYTE, frame->grey.data);
+  timings_.read_grey_ms = MsSince(read_start);
+  timings_.read_truth_ms = 0;
+  if (!ground_truth) return;
+
+  const auto truth_start = std::chrono::steady_clock::now();
+  ReadGeometry(camera, /*with_flow=*/true, frame);
+  timings_.read_truth_ms = MsSince(truth_start);
+}
+
+void Renderer::RenderGeometry(const Camera& camera, const BodyData& pose, RenderedFrame* frame,
+                              std::uint32_t parts) {
+  const auto start = std::chrono::steady_clock::now();
+  Draw(camera, pose, nullptr, /*colour=*/false, /*geometry=*/true, parts);
+  timings_.draw_ms = MsSince(start);
+  timings_.read_grey_ms = 0;
+  frame->grey.release();
+  frame->flow_px.release();
+  const auto truth_start = std::chrono::steady_clock::now();
+  ReadGeometry(camera, /*with_flow=*/false, frame);
+  timings_.read_truth_ms = MsSince(truth_start);
+}
+
+void Renderer::Draw(const Camera& camera, const BodyData& pose, const BodyData* next_pose,
+                    bool colour, bool geometry, std::uint32_t parts) {
   context_->MakeCurrent();
   const GlFunctions& gl = context_->gl();
   EnsureFramebuffer(camera.width, camera.height);
   gl.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
   gl.Viewport(0, 0, camera.width, camera.height);
-  const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-  gl.DrawBuffers(ground_truth ? 2 : 1, buffers);
+  const GLenum buffers[] = {colour ? GLenum(GL_COLOR_ATTACHMENT0) : GLenum(GL_NONE),
+                            GL_COLOR_ATTACHMENT1};
+  gl.DrawBuffers(geometry ? 2 : 1, buffers);
   gl.Enable(GL_DEPTH_TEST);
   gl.DepthFunc(GL_LESS);
   const float background[4] = {float(options_.background_grey / 255.0), 0, 0, 1};
   const float zeros[4] = {0, 0, 0, 0};
   const float far_depth = 1.0f;
-  gl.ClearBufferfv(GL_COLOR, 0, background);
-  if (ground_truth) gl.ClearBufferfv(GL_COLOR, 1, zeros);
+  if (colour) gl.ClearBufferfv(GL_COLOR, 0, background);
+  if (geometry) gl.ClearBufferfv(GL_COLOR, 1, zeros);
   gl.ClearBufferfv(GL_DEPTH, 0, &far_depth);
 
   gl.UseProgram(program_);
@@ -319,6 +357,7 @@ void Renderer::Render(const Camera& camera, const BodyData& pose, const BodyData
   gl.Uniform2f(location("image_size"), float(camera.width), float(camera.height));
   gl.Uniform2f(location("near_far"), float(options_.near_m), float(options_.far_m));
   gl.Uniform1i(location("lighting"), options_.lighting ? 1 : 0);
+  gl.Uniform1i(location("colour_wanted"), colour ? 1 : 0);
   const Eigen::Vector3d light_in_cam =
       (camera.cam_from_world.linear() * options_.light_in_world).normalized();
   gl.Uniform3f(location("light_in_cam"), float(light_in_cam.x()), float(light_in_cam.y()),
@@ -353,35 +392,30 @@ void Renderer::Render(const Camera& camera, const BodyData& pose, const BodyData
     draw(mesh, camera.cam_from_world, camera.cam_from_world, 0.f);
   gl.BindVertexArray(0);
   gl.Finish();
-  timings_.draw_ms = MsSince(start);
+}
 
-  const auto read_start = std::chrono::steady_clock::now();
+void Renderer::ReadGeometry(const Camera& camera, bool with_flow, RenderedFrame* frame) {
+  const GlFunctions& gl = context_->gl();
   gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
-  frame->grey.create(camera.height, camera.width, CV_8UC1);
-  gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
-  gl.ReadPixels(0, 0, camera.width, camera.height, GL_RED, GL_UNSIGNED_BYTE, frame->grey.data);
-  timings_.read_grey_ms = MsSince(read_start);
-  timings_.read_truth_ms = 0;
-  if (!ground_truth) return;
-
-  const auto truth_start = std::chrono::steady_clock::now();
   gl.ReadBuffer(GL_COLOR_ATTACHMENT1);
-  gl.ReadPixels(0, 0, camera.width, camera.height, GL_RGBA, GL_FLOAT, geometry_pixels_.data());
+  // Without the flow, the id and depth channels alone (half the pixels' bytes to convert).
+  const int channels = with_flow ? 4 : 2;
+  gl.ReadPixels(0, 0, camera.width, camera.height, with_flow ? GL_RGBA : GL_RG, GL_FLOAT,
+                geometry_pixels_.data());
   frame->part_id.create(camera.height, camera.width, CV_8UC1);
   frame->depth_m.create(camera.height, camera.width, CV_32FC1);
-  frame->flow_px.create(camera.height, camera.width, CV_32FC2);
+  if (with_flow) frame->flow_px.create(camera.height, camera.width, CV_32FC2);
   const float* g = geometry_pixels_.data();
   for (int r = 0; r < camera.height; ++r) {
     auto* ids = frame->part_id.ptr<std::uint8_t>(r);
     auto* depth = frame->depth_m.ptr<float>(r);
-    auto* flow = frame->flow_px.ptr<cv::Vec2f>(r);
-    for (int c = 0; c < camera.width; ++c, g += 4) {
-      ids[c] = static_cast<std::uint8_t>(std::lround(g[0]));
+    auto* flow = with_flow ? frame->flow_px.ptr<cv::Vec2f>(r) : nullptr;
+    for (int c = 0; c < camera.width; ++c, g += channels) {
+      ids[c] = static_cast<std::uint8_t>(g[0] + 0.5f);  // ids are whole and >= 0
       depth[c] = ids[c] != 0 ? g[1] : 0.f;
-      flow[c] = ids[c] != 0 ? cv::Vec2f(g[2], g[3]) : cv::Vec2f(0.f, 0.f);
+      if (flow) flow[c] = ids[c] != 0 ? cv::Vec2f(g[2], g[3]) : cv::Vec2f(0.f, 0.f);
     }
   }
-  timings_.read_truth_ms = MsSince(truth_start);
 }
 
 }  // namespace skiskill

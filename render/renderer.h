@@ -68,6 +68,11 @@ class Renderer {
   // drawn as always).
   void Render(const Camera& camera, const BodyData& pose, const BodyData* next_pose,
               bool ground_truth, RenderedFrame* frame, std::uint32_t parts = kAllParts);
+  // Draws only what says where the body is: part_id and depth_m, the same pixels as Render's
+  // (grey and flow_px are left empty). No texture is sampled and half the bytes are read back:
+  // for the tracker's visibility renders and the limb search's candidates.
+  void RenderGeometry(const Camera& camera, const BodyData& pose, RenderedFrame* frame,
+                      std::uint32_t parts = kAllParts);
 
   const RenderTimings& last_timings() const { return timings_; }
   std::string Description() const { return context_->Description(); }
@@ -76,6 +81,12 @@ class Renderer {
  private:
   struct GpuMesh;
   void EnsureFramebuffer(int width, int height);
+  // Binds the framebuffer, clears it and draws: colour into attachment 0, geometry (id, depth,
+  // flow) into attachment 1, each only when asked; returns after glFinish.
+  void Draw(const Camera& camera, const BodyData& pose, const BodyData* next_pose, bool colour,
+            bool geometry, std::uint32_t parts);
+  // Reads attachment 1 into frame's part_id, depth_m and (with_flow) flow_px.
+  void ReadGeometry(const Camera& camera, bool with_flow, RenderedFrame* frame);
   void UploadMesh(const Mesh& mesh, const cv::Mat& texture, GpuMesh* gpu);
 
   const BodyModel& model_;

@@ -304,3 +304,27 @@ TEST_CASE("bad render options are refused by name", "[render]") {
   CHECK_FALSE(options.Check(&why));
   CHECK(why.find("feature_size_m") != std::string::npos);
 }
+
+TEST_CASE("render/geometry_alone_gives_render's_ids_and_depth_pixel_for_pixel", "[render]") {
+  // RenderGeometry (the tracker's visibility renders) draws no colour and reads back ids and
+  // depth alone: they must be the very values Render gives, for the whole body and for a limb,
+  // over a scene, and a later Render must not see anything of it.
+  const Camera camera = DefaultCamera();
+  BodyData pose;
+  ForwardKinematics(DefaultModelForTests(), SkiingPose(0.7), &pose);
+  Renderer renderer(DefaultModelForTests(), Options(DefaultGlBackend()));
+  const std::uint32_t leg = (1u << PartIndex("r_upper_leg")) | (1u << PartIndex("r_lower_leg"));
+  for (const std::uint32_t parts : {kAllParts, leg}) {
+    RenderedFrame full, geometry;
+    renderer.Render(camera, pose, nullptr, true, &full, parts);
+    renderer.RenderGeometry(camera, pose, &geometry, parts);
+    REQUIRE(cv::countNonZero(full.part_id) > 200);
+    CHECK(geometry.grey.empty());
+    CHECK(geometry.flow_px.empty());
+    CHECK(cv::countNonZero(geometry.part_id != full.part_id) == 0);
+    CHECK(cv::norm(geometry.depth_m, full.depth_m, cv::NORM_INF) == 0.0);
+    RenderedFrame again;
+    renderer.Render(camera, pose, nullptr, true, &again, parts);
+    CHECK(cv::norm(again.grey, full.grey, cv::NORM_INF) == 0.0);
+  }
+}

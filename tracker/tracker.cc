@@ -299,7 +299,7 @@ void Tracker::RenderVisibility(const DofVector& q, Visibility* v, std::uint32_t 
   v->roi_camera.cx = camera_.cx - x0;
   v->roi_camera.cy = camera_.cy - y0;
   RenderedFrame frame;
-  renderer_->Render(v->roi_camera, v->pose, nullptr, true, &frame, parts);
+  renderer_->RenderGeometry(v->roi_camera, v->pose, &frame, parts);
   v->part_id = frame.part_id;
   v->depth_m = frame.depth_m;
   if (!with_interior) {
