@@ -203,10 +203,7 @@ RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
   RunRequest tracked_as = request;
   if (ladder.refine_hand_fit) tracked_as.tracker.refine_initial_pose = *ladder.refine_hand_fit;
   if (ladder.brightness) tracked_as.tracker.compensate_brightness = *ladder.brightness;
-  if (ladder.shading) {
-    tracked_as.tracker.compensate_shading = *ladder.shading > 0;
-    if (*ladder.shading > 0) tracked_as.tracker.shading.order = *ladder.shading;
-  }
+  if (ladder.shading) tracked_as.tracker.SetShadingOrderOrOff(*ladder.shading);
   if (request.adjust_tracker) request.adjust_tracker(&tracked_as.tracker);
   StagedDirectory out(request.out_dir, {"run", input_paths, request.force});
   const int n = static_cast<int>(ladder.skiers.size());
@@ -220,7 +217,7 @@ RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
   report.check_presets = ladder.check_presets;
   report.hand_fit_refined = tracked_as.tracker.refine_initial_pose;
   report.brightness = tracked_as.tracker.compensate_brightness;
-  report.shading = tracked_as.tracker.compensate_shading ? tracked_as.tracker.shading.order : 0;
+  report.shading = tracked_as.tracker.ShadingOrderOrOff();
   std::vector<SkierMotion> tracked, truth;
   for (SkierOutcome& outcome : outcomes) {
     if (outcome.run.lost) {

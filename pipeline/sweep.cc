@@ -101,8 +101,7 @@ const std::vector<SweepFactor>& FactorTable() {
        [](double v, Scenario*, TrackerOptions* t) { t->compensate_brightness = v > 0.5; }},
       {"shading", 0, 2, true, true,
        [](double v, Scenario*, TrackerOptions* t) {
-         t->compensate_shading = v > 0.5;
-         t->shading.order = v > 1.5 ? 2 : 1;
+         t->SetShadingOrderOrOff(static_cast<int>(std::lround(v)));
        }},
       {"limb_search", 0, 1, true, true,
        [](double v, Scenario*, TrackerOptions* t) { t->search_limbs_each_frame = v > 0.5; }},

@@ -341,8 +341,7 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
     request->options.backend = ParseGlBackend(*backend);
     request->options.smooth = !*no_smooth;
     request->options.use_foreground = !*no_foreground;
-    request->options.compensate_shading = *shading > 0;
-    if (*shading > 0) request->options.shading.order = *shading;
+    request->options.SetShadingOrderOrOff(*shading);
     ProgressReporter progress(*quiet);
     const TrackResult result = RunTrack(*request, &progress);
     if (result.lost) {

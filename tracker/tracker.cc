@@ -55,6 +55,29 @@ inline Eigen::Vector3d PointInCam(const Camera& camera, int u, int w, double z) 
   return {(u - camera.cx) / camera.fx * z, (w - camera.cy) / camera.fy * z, z};
 }
 
+// The surface's unit normal at pixel (r, c) of a render whose pixel (0, 0) is image pixel
+// (x0, y0), in the camera frame and facing the camera: the cross product of the rendered depth's
+// central differences kNormalBaselinePx to each side. False where a neighbour lies outside the
+// render or shows another part (an outline or occlusion edge), or the surface is degenerate.
+bool RenderedNormalInCam(const Camera& camera, const cv::Mat& part_id, const cv::Mat& depth_m,
+                         int x0, int y0, int r, int c, Eigen::Vector3d* normal_in_cam) {
+  const int h = kNormalBaselinePx;
+  if (r < h || c < h || r + h >= part_id.rows || c + h >= part_id.cols) return false;
+  const std::uint8_t id = part_id.at<std::uint8_t>(r, c);
+  if (part_id.at<std::uint8_t>(r, c - h) != id || part_id.at<std::uint8_t>(r, c + h) != id ||
+      part_id.at<std::uint8_t>(r - h, c) != id || part_id.at<std::uint8_t>(r + h, c) != id)
+    return false;
+  auto at = [&](int dr, int dc) {
+    return PointInCam(camera, c + dc + x0, r + dr + y0, depth_m.at<float>(r + dr, c + dc));
+  };
+  Eigen::Vector3d n = (at(0, h) - at(0, -h)).cross(at(h, 0) - at(-h, 0));
+  if (!(n.norm() > 0)) return false;
+  n.normalize();
+  if (n.dot(at(0, 0)) > 0) n = -n;  // toward the camera
+  *normal_in_cam = n;
+  return true;
+}
+
 // Bilinear sample of a CV_32F image at (x, y); the caller keeps 0 <= x < cols-1, 0 <= y < rows-1.
 inline float Bilinear(const cv::Mat& image, double x, double y) {
   const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
@@ -333,27 +356,12 @@ void Tracker::CollectPoints(const Visibility& v, const Pyramid& pyramid,
       SurfacePoint point;
       point.part = v.part_id.at<std::uint8_t>(r, c) - 1;
       point.point_in_part = part_from_world[point.part] * (world_from_cam * point_in_cam);
-      // The normal: the cross product of the rendered surface's central differences.
-      const int h = kNormalBaselinePx;
-      if (r >= h && c >= h && r + h < v.part_id.rows && c + h < v.part_id.cols) {
-        const std::uint8_t id = v.part_id.at<std::uint8_t>(r, c);
-        if (v.part_id.at<std::uint8_t>(r, c - h) == id &&
-            v.part_id.at<std::uint8_t>(r, c + h) == id &&
-            v.part_id.at<std::uint8_t>(r - h, c) == id &&
-            v.part_id.at<std::uint8_t>(r + h, c) == id) {
-          auto at = [&](int dr, int dc) {
-            return PointInCam(camera_, u + dc, w + dr, v.depth_m.at<float>(r + dr, c + dc));
-          };
-          Eigen::Vector3d n = (at(0, h) - at(0, -h)).cross(at(h, 0) - at(-h, 0));
-          if (n.norm() > 0) {
-            n.normalize();
-            if (n.dot(point_in_cam) > 0) n = -n;  // toward the camera
-            const Eigen::Vector3d n_in_world = world_from_cam.linear() * n;
-            point.normal_in_part = part_from_world[point.part].linear() * n_in_world;
-            for (int k = 0; k < 3; ++k)
-              point.normal_seen_in_world[k] = static_cast<float>(n_in_world[k]);
-          }
-        }
+      Eigen::Vector3d normal_in_cam;
+      if (RenderedNormalInCam(camera_, v.part_id, v.depth_m, v.x0, v.y0, r, c, &normal_in_cam)) {
+        const Eigen::Vector3d n_in_world = world_from_cam.linear() * normal_in_cam;
+        point.normal_in_part = part_from_world[point.part].linear() * n_in_world;
+        for (int k = 0; k < 3; ++k)
+          point.normal_seen_in_world[k] = static_cast<float>(n_in_world[k]);
       }
       bool inside = true;
       for (int l = 0; l < options_.pyramid_levels; ++l) {
@@ -677,7 +685,7 @@ void Tracker::MeasureSilhouetteInformation(const Pyramid& region, FrameSummary* 
   std::array<bool, kNumParts> resolved;
   resolved.fill(true);
   std::vector<Row> rows;
-  BuildRows(pointers, weights, pointers.size(), region, 0, 1, resolved, pose_, &rows);
+  BuildRowsAt(pointers, weights, pointers.size(), region, 0, 1, resolved, pose_, &rows);
   if (rows.empty()) return;
   std::array<std::vector<double>, kNumParts> scratch;
   const std::array<double, kNumParts> scales = RobustScales(rows, kMinRegionScale, &scratch);
@@ -1039,12 +1047,10 @@ FrameSummary Tracker::Initialize(const cv::Mat& grey, const DofVector& initial_p
 void Tracker::BuildRows(const std::vector<const SurfacePoint*>& points,
                         const std::vector<float>& set_weight, size_t first_anchor,
                         const Pyramid& next, int level, int stride,
-                        const std::array<bool, kNumParts>& resolved, const DofVector& q,
+                        const std::array<bool, kNumParts>& resolved, const BodyData& data,
                         std::vector<Row>* rows) const {
   const Camera& camera = next.camera[level];
   const cv::Mat& image = next.image_and_gradient[level];
-  BodyData data;
-  ForwardKinematics(model_, q, &data);
   const std::array<Eigen::Vector3d, kNumDofs> moments = DofMoments(data);
   rows->clear();
   for (size_t i = 0; i < points.size(); i += stride) {
@@ -1075,6 +1081,16 @@ void Tracker::BuildRows(const std::vector<const SurfacePoint*>& points,
                       sample[2], row.jacobian.data());
     rows->push_back(row);
   }
+}
+
+void Tracker::BuildRowsAt(const std::vector<const SurfacePoint*>& points,
+                          const std::vector<float>& set_weight, size_t first_anchor,
+                          const Pyramid& next, int level, int stride,
+                          const std::array<bool, kNumParts>& resolved, const DofVector& q,
+                          std::vector<Row>* rows) const {
+  BodyData data;
+  ForwardKinematics(model_, q, &data);
+  BuildRows(points, set_weight, first_anchor, next, level, stride, resolved, data, rows);
 }
 
 bool Tracker::Solve(const Pyramid& next, const Pyramid* region, const DofVector& predicted,
@@ -1152,8 +1168,8 @@ bool Tracker::Solve(const Pyramid& next, const Pyramid* region, const DofVector&
     const int region_stride = std::max(1, 1 << level);
     auto build_region = [&](const DofVector& x, std::vector<Row>* out) {
       if (region) {
-        BuildRows(region_points, region_weight, region_points.size(), *region, level,
-                  region_stride, resolved, x, out);
+        BuildRowsAt(region_points, region_weight, region_points.size(), *region, level,
+                    region_stride, resolved, x, out);
       }
     };
     std::array<double, kNumParts> scales{}, region_scales{};
@@ -1170,13 +1186,12 @@ bool Tracker::Solve(const Pyramid& next, const Pyramid* region, const DofVector&
       total->cost += region_equations.cost;
     };
     auto build_brightness = [&](const DofVector& x, std::vector<Row>* out) {
-      BuildRows(points, set_weight, first_anchor, next, level, stride, resolved, x, out);
+      BodyData at;
+      ForwardKinematics(model_, x, &at);
+      BuildRows(points, set_weight, first_anchor, next, level, stride, resolved, at, out);
       if (options_.compensate_brightness) CompensateBrightness(options_.brightness, out);
-      if (options_.compensate_shading) {
-        BodyData at;
-        ForwardKinematics(model_, x, &at);
+      if (options_.compensate_shading)
         ApplyShading(options_.shading, light_.coefficients, at, part_dofs_, out);
-      }
     };
     build_brightness(*q, &rows);
     build_region(*q, &region_rows);
@@ -1220,7 +1235,7 @@ bool Tracker::Solve(const Pyramid& next, const Pyramid* region, const DofVector&
   if (options_.compensate_shading && !refining_) {
     std::array<bool, kNumParts> all_parts;
     all_parts.fill(true);
-    BuildRows(points, set_weight, first_anchor, next, 0, 1, all_parts, *q, &rows);
+    BuildRowsAt(points, set_weight, first_anchor, next, 0, 1, all_parts, *q, &rows);
     ShadingFit prior = light_;
     prior.information *= 1 - 1 / options_.shading.memory_frames;
     ShadingFit updated;

@@ -107,6 +107,13 @@ struct TrackerOptions {
   // figures).
   bool compensate_shading = false;
   ShadingOptions shading;
+  // The shared light as one number, as `track --shading`, a ladder's `tracker.shading` and the
+  // sweep factor `shading` give it: 0 off, 1 or 2 on with that order of spherical harmonics.
+  int ShadingOrderOrOff() const { return compensate_shading ? shading.order : 0; }
+  void SetShadingOrderOrOff(int order) {
+    compensate_shading = order > 0;
+    if (order > 0) shading.order = order;
+  }
   // DOFs held at the first pose's value in every solve, refinement and limb search (true: held).
   // For a subject too small or too hidden for a DOF to be seen (a walker's arms inside a coat,
   // the hips' twist of a 100-px figure): the solve then cannot use it to absorb other errors.
@@ -228,14 +235,18 @@ class Tracker {
   void CollectPoints(const Visibility& visibility, const Pyramid& pyramid,
                      std::vector<SurfacePoint>* points) const;
   void SelectVisibleAnchors(const Visibility& visibility);
-  // The residual rows of `points` at pose q on one pyramid level (every stride-th point, resolved
-  // parts only).
-  // Points from first_anchor on are first-frame anchors (Row::set 1).
+  // The residual rows of `points` at the pose whose kinematics `data` holds, on one pyramid
+  // level (every stride-th point, resolved parts only). Points from first_anchor on are
+  // first-frame anchors (Row::set 1).
   void BuildRows(const std::vector<const SurfacePoint*>& points,
                  const std::vector<float>& set_weight, size_t first_anchor, const Pyramid& next,
-                 int level, int stride,
-                 const std::array<bool, kNumParts>& resolved, const DofVector& q,
-                 std::vector<Row>* rows) const;
+                 int level, int stride, const std::array<bool, kNumParts>& resolved,
+                 const BodyData& data, std::vector<Row>* rows) const;
+  // BuildRows at pose q.
+  void BuildRowsAt(const std::vector<const SurfacePoint*>& points,
+                   const std::vector<float>& set_weight, size_t first_anchor, const Pyramid& next,
+                   int level, int stride, const std::array<bool, kNumParts>& resolved,
+                   const DofVector& q, std::vector<Row>* rows) const;
   // Coarse to fine damped Gauss-Newton from *q (the prediction) to the next frame's pose. False,
   // with summary->message saying why, when the solve failed (a non-finite step, or a normal
   // matrix that is not positive definite at the end): *q is then the last accepted pose.
