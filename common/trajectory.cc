@@ -154,6 +154,19 @@ std::string TrajectoryToCsv(const Trajectory& trajectory) {
 }
 
 void WriteTrajectoryCsv(const std::string& path, const Trajectory& trajectory) {
+  // The contract's values are finite: a NaN written here would be read back as a refusal at best,
+  // and as a result at worst. Nothing is written.
+  for (int i = 0; i < trajectory.num_frames(); ++i) {
+    if (!std::isfinite(trajectory.t_s[i]))
+      throw RunError(path + ": not written: t of row " + std::to_string(i) + " is not finite");
+    for (int d = 0; d < kNumDofs; ++d) {
+      if (!std::isfinite(trajectory.values(i, d))) {
+        throw RunError(path + ": not written: " + std::string(kDofNames[d]) + " of row " +
+                       std::to_string(i) + " (t " + std::to_string(trajectory.t_s[i]) +
+                       " s) is not finite, a numerical failure upstream");
+      }
+    }
+  }
   WriteFileAtomically(path, TrajectoryToCsv(trajectory));
 }
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "common/error.h"
 #include "tests/temp_folder.h"
@@ -62,6 +63,22 @@ TEST_CASE("a trajectory survives a write and read exactly", "[common]") {
   const Trajectory read = ReadTrajectoryCsv(path);
   REQUIRE(read.t_s == trajectory.t_s);
   REQUIRE(read.values == trajectory.values);  // bit-exact: shortest round-trip text
+}
+
+TEST_CASE("common/a_trajectory_with_a_non_finite_value_is_not_written", "[common]") {
+  Trajectory trajectory;
+  trajectory.t_s = {0.0, 1.0 / 30.0};
+  trajectory.values = Eigen::MatrixXd::Zero(2, kNumDofs);
+  trajectory.values(1, 3) = std::numeric_limits<double>::quiet_NaN();
+  const std::string path = (FreshTestDir("trajectory_nan") / "track.csv").string();
+  CHECK_THROWS_WITH(WriteTrajectoryCsv(path, trajectory),
+                    Catch::Contains(path) && Catch::Contains("trunk.rx") &&
+                        Catch::Contains("row 1") && Catch::Contains("not finite"));
+  CHECK_FALSE(fs::exists(path));
+  trajectory.values(1, 3) = 0;
+  trajectory.t_s[0] = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_WITH(WriteTrajectoryCsv(path, trajectory), Catch::Contains("t of row 0"));
+  CHECK_FALSE(fs::exists(path));
 }
 
 TEST_CASE("columns are matched by name, not position", "[common]") {

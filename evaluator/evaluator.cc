@@ -226,7 +226,10 @@ SkierMotion MotionFromTrajectoryCsv(const std::string& path, const std::string& 
 }
 
 bool EvaluationOptions::Check(std::string* why) const {
-  if (period_s < 0) return *why = "period_s must be >= 0 (0: found in the data)", false;
+  // NaN and infinity too: NaN would silently mean "found in the data", and a period beyond a day
+  // of frames would overflow the count of frames it spans.
+  if (!(period_s >= 0 && period_s <= 86400))
+    return *why = "period_s must be in [0, 86400] s (0: found in the data)", false;
   if (harmonic_threshold < 1) return *why = "harmonic_threshold must be >= 1", false;
   if (resampled_max_order < harmonic_threshold)
     return *why = "resampled_max_order must be >= harmonic_threshold", false;

@@ -113,6 +113,17 @@ void CheckOutPath(const CameraRequest& request) {
   if (fs::is_directory(request.out_path, error)) {
     throw InputError(request.out_path, "--out", "is a folder: name the camera.json file to write");
   }
+  // An input is never replaced, --force or not.
+  for (const auto& [flag, input] :
+       {std::pair<const char*, std::string>{"--markers", request.markers_path},
+        {"--opencv", request.opencv_path}}) {
+    if (!input.empty() && fs::exists(input, error) &&
+        fs::equivalent(input, request.out_path, error)) {
+      throw InputError(
+          request.out_path, "--out",
+          std::string("is the ") + flag + " file, an input: name another file for camera.json");
+    }
+  }
   if (fs::exists(request.out_path, error) && !request.force) {
     throw InputError(request.out_path, "--out", "exists: pass --force to replace it");
   }

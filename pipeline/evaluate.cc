@@ -62,8 +62,21 @@ EvaluationReport RunEvaluate(const EvaluateRequest& request) {
                              (motion.velocity - velocity).cwiseAbs().maxCoeff() >
                                  kSmootherTolerance * (1 + velocity.cwiseAbs().maxCoeff()));
       }
-      // A track with weak frames: its intervals and orders are not calibrated ones.
-      motion.weak_track = CountFramesNotOk((folder / "diagnostics.csv").string()) > 0;
+      // A lost track is refused: its scores would be of the frames before the loss alone. A track
+      // with weak frames: its intervals and orders are not calibrated ones.
+      const std::string diagnostics = (folder / "diagnostics.csv").string();
+      const FrameStatusCounts statuses = CountFrameStatuses(diagnostics);
+      if (statuses.lost > 0) {
+        throw InputError(
+            diagnostics, "line " + std::to_string(statuses.first_lost_line),
+            "the track was lost at frame " + std::to_string(statuses.first_lost_frame) +
+                ": scores from it would be of the frames before the loss and say nothing of the "
+                "rest of the clip. Track it again (track --max-reacquisitions, a better hand "
+                "fit), or score the frames before the loss knowingly as a trajectory (evaluate "
+                "--trajectory " +
+                (folder / "track.csv").string() + ")");
+      }
+      motion.weak_track = statuses.weak > 0;
       AttachTrackingNoise(raw, standard_errors, request.smoother, request.noise, &motion);
       motions.push_back(std::move(motion));
       continue;

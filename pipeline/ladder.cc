@@ -84,6 +84,12 @@ Ladder LoadLadder(const std::string& path) {
       }
       ladder.check_presets.push_back(preset);
     }
+    if (ladder.check_presets.empty()) {
+      // A run would then agree with any expected order, however wrong: nothing would be checked.
+      throw InputError(path, root.Where("check"),
+                       "check lists no preset: name the rankings that must come out in "
+                       "expected_order (or leave check out for the default ones)");
+    }
   }
   if (root.Has("tracker")) {
     const YamlMap tracker = root.Map("tracker");

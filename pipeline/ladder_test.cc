@@ -64,7 +64,9 @@ TEST_CASE("pipeline/ladder_tracker_block_is_read_and_a_bad_one_is_refused_by_nam
            {"tracker: {brightness: 3}\n", "brightness"},
            {"tracker: {shading: 3}\n", "shading"},
            {"tracker: {shading: yes}\n", "shading"},
-           {"tracker: [1, 2]\n", "tracker"}}) {
+           {"tracker: [1, 2]\n", "tracker"},
+           // An empty check would agree with any expected order.
+           {"check: []\n", "check lists no preset"}}) {
     const fs::path path = WriteLadder(dir / "bad.yaml", block);
     CHECK_THROWS_WITH(LoadLadder(path.string()),
                       Catch::Contains(path.string()) && Catch::Contains(named));

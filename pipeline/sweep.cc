@@ -95,6 +95,8 @@ const std::vector<SweepFactor>& FactorTable() {
        [](double v, Scenario*, TrackerOptions* t) { t->smoother.accel_sigma_rad = v; }},
       {"region_weight", 0, 100, false, true,
        [](double v, Scenario*, TrackerOptions* t) { t->region_weight = v; }},
+      {"anchor_weight", 0, 100, false, true,
+       [](double v, Scenario*, TrackerOptions* t) { t->anchor_weight = v; }},
       {"refine_hand_fit", 0, 1, true, true,
        [](double v, Scenario*, TrackerOptions* t) { t->refine_initial_pose = v > 0.5; }},
       {"brightness", 0, 1, true, true,
@@ -664,6 +666,15 @@ Sweep LoadSweep(const std::string& path, const std::string& body_path) {
       cell.id = CellId(cell.index);
       for (const std::string& name : item.Keys()) {
         const SweepFactor& factor = check_factor(name, item.Where(name.c_str()));
+        if (cell.index > 0 &&
+            std::find(sweep.factors.begin(), sweep.factors.end(), name) == sweep.factors.end()) {
+          // Otherwise the cells before it would silently take this cell's value as theirs.
+          throw InputError(path, item.Where(name.c_str()),
+                           "cell " + std::to_string(cell.index + 1) + " names '" + name +
+                               "', which the first cell does not: the first cell is the "
+                               "baseline and gives every factor's value, which a later cell that "
+                               "does not name the factor takes");
+        }
         cell.values.push_back({name, item.Number(name.c_str(), 0, -1e6, 1e6)});
         CheckFactorValue(factor, cell.values.back().value, path, item.Where(name.c_str()));
         if (std::find(sweep.factors.begin(), sweep.factors.end(), name) == sweep.factors.end()) {
@@ -677,7 +688,7 @@ Sweep LoadSweep(const std::string& path, const std::string& body_path) {
       }
       sweep.cells.push_back(cell);
     }
-    // A list names factors per cell: a factor a cell does not name keeps its first listed value.
+    // A list names factors per cell: a factor a cell does not name takes the first cell's value.
     for (SweepCell& cell : sweep.cells) {
       for (size_t f = 0; f < sweep.factors.size(); ++f) {
         const bool named =

@@ -241,6 +241,7 @@ TEST_CASE("sweep factor values outside their key's range are refused by name", "
       {"lighting: [0.5]", "whole number"},
       {"refine_hand_fit: [-1]", "outside its range"},
       {"region_weight: [-1]", "outside its range"},
+      {"anchor_weight: [-1]", "outside its range"},
       {"texture_feature_size_m: [0]", "outside its range"},
       {"fps: [30, 30]", "twice"},
   };
@@ -258,6 +259,33 @@ TEST_CASE("sweep factor values outside their key's range are refused by name", "
   fs::copy_file(kSweep, path.parent_path() / "small_sweep.yaml",
                 fs::copy_options::overwrite_existing);
   CHECK_THROWS_WITH(LoadSweep(path.string()), Catch::Contains("not a usable ladder"));
+}
+
+TEST_CASE("sweep/a_cell_list_takes_unnamed_factors_from_the_first_cell_and_refuses_new_ones",
+          "[sweep]") {
+  const std::string ladder =
+      "ladder: " + std::string(SKISKILL_SOURCE_DIR) + "/scenarios/paper/ladder.yaml\n";
+  const fs::path good = TestTemp() / "skiskill_baseline_cells.yaml";
+  std::ofstream(good) << ladder << "cells:\n  - {fps: 30, region_weight: 1}\n"
+                      << "  - {region_weight: 0}\n  - {fps: 60}\n";
+  const Sweep sweep = LoadSweep(good.string());
+  REQUIRE(sweep.cells.size() == 3);
+  auto value = [&](int cell, const std::string& factor) {
+    for (const FactorValue& v : sweep.cells[cell].values)
+      if (v.factor == factor) return v.value;
+    FAIL("cell " << cell << " has no " << factor);
+    return 0.0;
+  };
+  CHECK(value(1, "fps") == 30);
+  CHECK(value(1, "region_weight") == 0);
+  CHECK(value(2, "fps") == 60);
+  CHECK(value(2, "region_weight") == 1);
+  // A factor first named by a later cell would give the cells before it that cell's value.
+  const fs::path bad = TestTemp() / "skiskill_unbaselined_cells.yaml";
+  std::ofstream(bad) << ladder << "cells:\n  - {fps: 30}\n  - {fps: 30, brightness: 0}\n";
+  CHECK_THROWS_WITH(LoadSweep(bad.string()), Catch::Contains(bad.string()) &&
+                                                 Catch::Contains("'brightness'") &&
+                                                 Catch::Contains("first cell"));
 }
 
 TEST_CASE("a sweep with an unknown factor is refused with the allowed ones", "[sweep]") {

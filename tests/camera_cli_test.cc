@@ -181,6 +181,11 @@ TEST_CASE("camera: bad input is refused with exit 2, naming it, and nothing is w
       {"--out c.json --opencv eight.yml" + look, "eight.yml: distortion_coefficients"},
       {"--out c.json --opencv calib.yml --size 320x240" + look, "the calibration is for 640x480"},
       {"--out c.json --size 640x480 --focal-px 1600 --fps 0" + look, "field fps"},
+      // An input is never the output, even with --force.
+      {"--out markers.csv --size 640x480 --focal-px 1600 --markers markers.csv --spacing 3 "
+       "--force",
+       "is the --markers file, an input"},
+      {"--out ./calib.yml --opencv calib.yml --force" + look, "is the --opencv file, an input"},
   };
   for (const auto& c : cases) {
     const ProcessResult r = RunSkiskill("camera " + c.arguments, dir);
@@ -190,4 +195,6 @@ TEST_CASE("camera: bad input is refused with exit 2, naming it, and nothing is w
     CHECK_FALSE(fs::exists(dir / "c.json"));
   }
   CHECK(ReadFileOrThrow(dir / "exists.json") == "{}");
+  CHECK(ReadFileOrThrow(dir / "markers.csv") == MarkersCsv());
+  CHECK(ReadFileOrThrow(dir / "calib.yml") == kOpenCvFile);
 }

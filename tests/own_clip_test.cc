@@ -157,6 +157,22 @@ TEST_CASE("own_clip: the README's commands calibrate, fit, track and score a fil
         std::string::npos);
   CHECK(scores["skiers"][0]["warnings"].dump().find("not track_raw.csv smoothed") ==
         std::string::npos);
+  // A lost track is not scored: its scores would be of the frames before the loss alone.
+  fs::copy(dir / "track", dir / "track_lost", fs::copy_options::recursive);
+  {
+    std::string diagnostics = ReadFileOrThrow(dir / "track_lost" / "diagnostics.csv");
+    const size_t last_row = diagnostics.rfind('\n', diagnostics.size() - 2) + 1;
+    // frame,t,status,...: the last row's third field.
+    const size_t status = diagnostics.find(',', diagnostics.find(',', last_row) + 1) + 1;
+    diagnostics.replace(status, diagnostics.find(',', status) - status, "lost");
+    std::ofstream(dir / "track_lost" / "diagnostics.csv") << diagnostics;
+  }
+  const ProcessResult lost = RunSkiskill("evaluate --track track_lost --name you", dir);
+  INFO(lost.err);
+  CHECK(lost.status == 2);
+  CHECK_THAT(lost.err, Catch::Contains("diagnostics.csv") && Catch::Contains("lost at frame") &&
+                           Catch::Contains("--trajectory"));
+  CHECK(lost.out.empty());
 }
 
 TEST_CASE("own_clip: a span of a longer clip is tracked from its first frame", "[own_clip]") {

@@ -54,13 +54,17 @@ def table(folder):
     """Prints one folder's table; returns (true, tracked) smoothness of every tracked skier."""
     points = []
     scores = []
-    print('| hand-fit seed / noise seed | checked rankings right | tracks lost / weak | worst velocity '
+    print('| cell (hand-fit seed / noise seed) | checked rankings right | tracks lost / weak | worst velocity '
           'corr. | mean joint RMSE, worst skier (deg) | pelvis RMSE, worst (cm) | smoothness error, '
           'worst (tracked − true) | wrong orders stated ≥ 0.9 (not marked weak) |')
     print('| --- | --- | --- | --- | --- | --- | --- | --- |')
     for path in sorted(glob.glob(os.path.join(folder, 'cells', '*', 'cell.json'))):
         cell = json.load(open(path))
-        seeds = '%d / %d' % (cell['values']['init_error_seed'], cell['values']['degrade_seed'])
+        values = cell['values']
+        if set(values) == {'init_error_seed', 'degrade_seed'}:
+            seeds = '%d / %d' % (values['init_error_seed'], values['degrade_seed'])
+        else:  # another sweep over the same ladders: the cell's factors by name
+            seeds = ', '.join('%s %g' % (k, v) for k, v in values.items())
         if cell.get('failed'):
             print(f'| {seeds} | failed: {cell.get("message", "?")} | | | | | | |')
             continue
@@ -84,7 +88,7 @@ def table(folder):
         scores.append((seeds, score_rows(cell)))
     # The scores themselves (issue #14's 0.05 under the real camera): the paper's and the de-biased
     # against the truth's, over the tracked skiers and the three interval presets.
-    print('\n| hand-fit seed / noise seed | paper score − truth, worst | de-biased − truth, worst | '
+    print('\n| cell (hand-fit seed / noise seed) | paper score − truth, worst | de-biased − truth, worst | '
           'de-biased within 0.02 / 0.05 of the truth | intervals holding the truth, tracks '
           'without weak frames | the same, weak tracks (no coverage claimed) |')
     print('| --- | --- | --- | --- | --- | --- |')

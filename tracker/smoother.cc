@@ -73,10 +73,12 @@ std::pair<double, double> BestLogAccel(const F& likelihood, double low, double h
 }  // namespace
 
 bool SmootherOptions::Check(std::string* why) const {
-  if (!(accel_sigma_rad > 0 && accel_sigma_m > 0 && std::isfinite(accel_sigma_rad) &&
-        std::isfinite(accel_sigma_m)))
-    return *why = "accel sigmas must be positive and finite", false;
-  if (!(strength > 0)) return *why = "smoothing strength must be positive", false;
+  // Beyond these the filter's variances overflow (a sigma of 1e100 made every value NaN).
+  if (!(accel_sigma_rad >= 1e-3 && accel_sigma_rad <= 1e4 && accel_sigma_m >= 1e-3 &&
+        accel_sigma_m <= 1e4))
+    return *why = "accel sigmas must be in [0.001, 10000] (rad/s², m/s² per sqrt(Hz))", false;
+  if (!(strength >= 1e-3 && strength <= 1e3))
+    return *why = "smoothing strength must be in [0.001, 1000]", false;
   if (!(min_sigma_rad > 0 && min_sigma_m > 0))
     return *why = "minimum sigmas must be positive", false;
   if (!(min_accel_factor > 0 && min_accel_factor < max_accel_factor &&

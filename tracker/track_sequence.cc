@@ -159,7 +159,7 @@ Eigen::MatrixXd ReadStandardErrors(const std::string& path, int frames) {
   return errors;
 }
 
-int CountFramesNotOk(const std::string& path) {
+FrameStatusCounts CountFrameStatuses(const std::string& path) {
   std::istringstream in(ReadFileOrThrow(path));
   std::string line;
   std::getline(in, line);
@@ -167,7 +167,8 @@ int CountFramesNotOk(const std::string& path) {
   const auto it = std::find(header.begin(), header.end(), "status");
   if (it == header.end()) throw InputError(path, "line 1", "no column status");
   const size_t column = it - header.begin();
-  int not_ok = 0;
+  const auto frame_it = std::find(header.begin(), header.end(), "frame");
+  FrameStatusCounts counts;
   for (int row = 2; std::getline(in, line); ++row) {
     if (line.empty()) continue;
     const std::vector<std::string> cells = SplitCsvLine(line);
@@ -176,9 +177,30 @@ int CountFramesNotOk(const std::string& path) {
       throw InputError(path, "line " + std::to_string(row),
                        "status '" + status + "' is not ok, weak or lost");
     }
-    not_ok += status != "ok";
+    counts.weak += status == "weak";
+    if (status == "lost") {
+      if (counts.lost++ == 0) {
+        counts.first_lost_line = row;
+        const size_t f = frame_it - header.begin();
+        int frame = row - 2;  // without a frame column, the row's place
+        if (frame_it != header.end() && f < cells.size()) {
+          try {
+            frame = std::stoi(cells[f]);
+          } catch (const std::exception&) {
+            throw InputError(path, "line " + std::to_string(row),
+                             "frame '" + cells[f] + "' is not a whole number");
+          }
+        }
+        counts.first_lost_frame = frame;
+      }
+    }
   }
-  return not_ok;
+  return counts;
+}
+
+int CountFramesNotOk(const std::string& path) {
+  const FrameStatusCounts counts = CountFrameStatuses(path);
+  return counts.weak + counts.lost;
 }
 
 Eigen::MatrixXd StandardErrors(const std::vector<FrameSummary>& summaries, int frames) {

@@ -37,8 +37,15 @@ std::string DiagnosticsCsv(const std::vector<FrameSummary>& frames);
 // `frames` rows (the frames tracked: a lost frame's row is last). Throws InputError naming the file
 // and line for a missing column, a short file or a value that is not a finite number >= 0.
 Eigen::MatrixXd ReadStandardErrors(const std::string& path, int frames);
-// How many rows of a diagnostics.csv have a status other than "ok" (weak or lost). Throws
-// InputError naming the file for a missing status column or an unknown status.
+// The statuses of a diagnostics.csv's rows. Throws InputError naming the file for a missing
+// status column or an unknown status.
+struct FrameStatusCounts {
+  int weak = 0, lost = 0;
+  int first_lost_frame = -1;  // the frame column of the first lost row; -1: none
+  int first_lost_line = -1;   // its line in the file (the header is line 1)
+};
+FrameStatusCounts CountFrameStatuses(const std::string& path);
+// How many rows have a status other than "ok" (weak or lost).
 int CountFramesNotOk(const std::string& path);
 // The same from the frames' summaries (the first `frames`).
 Eigen::MatrixXd StandardErrors(const std::vector<FrameSummary>& summaries, int frames);

@@ -136,6 +136,29 @@ const char* TrackStatusName(TrackStatus status) {
 }
 
 bool TrackerOptions::Check(std::string* why) const {
+  // Every real-valued option is finite (an infinite weight or prior would pass a ">= 0" test and
+  // freeze or lose the track instead of being refused).
+  const std::pair<const char*, double> reals[] = {
+      {"huber_k", huber_k},
+      {"min_scale_grey", min_scale_grey},
+      {"min_part_width_px", min_part_width_px},
+      {"prior_accel_rad", prior_accel_rad},
+      {"prior_accel_m", prior_accel_m},
+      {"damping", damping},
+      {"anchor_weight", anchor_weight},
+      {"plain_texture_std_grey", plain_texture_std_grey},
+      {"lost_residual_grey", lost_residual_grey},
+      {"lost_residual_factor", lost_residual_factor},
+      {"refine_prior_sigma_rad", refine_prior_sigma_rad},
+      {"refine_prior_sigma_m", refine_prior_sigma_m},
+      {"region_weight", region_weight},
+      {"undetermined_se_rad", undetermined_se_rad},
+      {"undetermined_se_m", undetermined_se_m},
+      {"brightness.max_gain", brightness.max_gain},
+      {"shading.coefficient_sigma", shading.coefficient_sigma}};
+  for (const auto& [name, value] : reals) {
+    if (!std::isfinite(value)) return *why = std::string(name) + " must be finite", false;
+  }
   if (pyramid_levels < 1 || pyramid_levels > kMaxLevels)
     return *why = "pyramid_levels must be in [1, 7]", false;
   if (iterations_per_level < 1 || iterations_per_level > 50)
@@ -154,7 +177,8 @@ bool TrackerOptions::Check(std::string* why) const {
   if (!(damping >= 0)) return *why = "damping must be >= 0", false;
   if (!(cost_tolerance >= 0 && cost_tolerance <= 1))
     return *why = "cost_tolerance must be in [0, 1]", false;
-  if (!(anchor_weight >= 0)) return *why = "anchor_weight must be >= 0", false;
+  if (!(anchor_weight >= 0 && anchor_weight <= 100))
+    return *why = "anchor_weight must be in [0, 100]", false;
   if (!(plain_texture_std_grey >= 0)) return *why = "plain_texture_std_grey must be >= 0", false;
   if (!(lost_residual_grey > 0)) return *why = "lost_residual_grey must be positive", false;
   if (!(lost_residual_factor > 1)) return *why = "lost_residual_factor must exceed 1", false;
@@ -169,7 +193,8 @@ bool TrackerOptions::Check(std::string* why) const {
     return *why = "refine_prior_sigma_rad and refine_prior_sigma_m must be positive", false;
   if (!(refuse_initial_iou >= 0 && refuse_initial_iou <= 1))
     return *why = "refuse_initial_iou must be in [0, 1]", false;
-  if (!(region_weight >= 0)) return *why = "region_weight must be >= 0", false;
+  if (!(region_weight >= 0 && region_weight <= 100))
+    return *why = "region_weight must be in [0, 100]", false;
   if (!(undetermined_se_rad > 0 && undetermined_se_m > 0))
     return *why = "undetermined_se_rad and undetermined_se_m must be positive", false;
   if (!(brightness.min_gain > 0 && brightness.min_gain <= 1 && brightness.max_gain >= 1))

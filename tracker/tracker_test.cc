@@ -144,6 +144,31 @@ TEST_CASE("bad tracker options are refused by name", "[tracker]") {
   std::string why;
   CHECK_FALSE(options.Check(&why));
   CHECK(why.find("pyramid_levels") != std::string::npos);
+  // Infinite or absurd values that a ">= 0" test would let through, and that froze a track (an
+  // infinite smoothing strength) or wrote NaN into track.csv (an accel sigma of 1e300).
+  const struct {
+    void (*set)(TrackerOptions*);
+    const char* named;
+  } cases[] = {
+      {[](TrackerOptions* o) { o->region_weight = std::numeric_limits<double>::infinity(); },
+       "region_weight"},
+      {[](TrackerOptions* o) { o->anchor_weight = std::numeric_limits<double>::infinity(); },
+       "anchor_weight"},
+      {[](TrackerOptions* o) { o->region_weight = 1e3; }, "region_weight"},
+      {[](TrackerOptions* o) { o->prior_accel_rad = std::numeric_limits<double>::infinity(); },
+       "prior_accel_rad"},
+      {[](TrackerOptions* o) { o->smoother.strength = std::numeric_limits<double>::infinity(); },
+       "smoothing strength"},
+      {[](TrackerOptions* o) { o->smoother.accel_sigma_rad = 1e300; }, "accel sigmas"},
+      {[](TrackerOptions* o) { o->smoother.accel_sigma_m = 1e-9; }, "accel sigmas"},
+  };
+  for (const auto& c : cases) {
+    TrackerOptions bad;
+    c.set(&bad);
+    CHECK_FALSE(bad.Check(&why));
+    INFO(why);
+    CHECK(why.find(c.named) != std::string::npos);
+  }
 }
 
 TEST_CASE("tracker/a_frame_whose_solve_is_not_finite_is_lost_never_ok", "[tracker][solve]") {
@@ -489,6 +514,11 @@ TEST_CASE("tracker/frames_not_ok_are_counted_from_diagnostics_csv_and_a_bad_stat
   std::ofstream(bad) << "frame,t,status,message\n0,0,ok,x\n1,0.03,fine,y\n";
   std::ofstream(none) << "frame,t,message\n0,0,x\n";
   CHECK(CountFramesNotOk(good.string()) == 2);
+  const FrameStatusCounts counts = CountFrameStatuses(good.string());
+  CHECK(counts.weak == 1);
+  CHECK(counts.lost == 1);
+  CHECK(counts.first_lost_frame == 3);
+  CHECK(counts.first_lost_line == 5);
   CHECK_THROWS_WITH(CountFramesNotOk(bad.string()), Catch::Contains(bad.string()) &&
                                                         Catch::Contains("line 3") &&
                                                         Catch::Contains("'fine'"));
