@@ -94,6 +94,19 @@ struct Destination {
   std::vector<std::string> foreign;  // entries that are not skiskill's
 };
 
+// The first folder between `root` and `root / relative` that is a symbolic link ("" when none);
+// the entry itself is not looked at (a rename replaces a link, and removing one removes the link).
+fs::path LinkOnTheWay(const fs::path& root, const std::string& relative) {
+  const fs::path rel(relative);
+  fs::path at = root;
+  for (auto it = rel.begin(); it != rel.end() && std::next(it) != rel.end(); ++it) {
+    at /= *it;
+    std::error_code error;
+    if (fs::is_symlink(fs::symlink_status(at, error))) return at;
+  }
+  return {};
+}
+
 // Every entry in `dir` that the marker does not list (a listed file's folders are listed too, and
 // whatever lies in a folder it was writing).
 std::vector<std::string> ForeignEntries(const fs::path& dir, const OutputMarker* marker) {
@@ -436,7 +449,22 @@ void StagedDirectory::Commit() {
   } else {
     // --force into a folder that holds other files: skiskill's files are moved in one by one,
     // replacing only same-named files; the files of an earlier skiskill output that this one does
-    // not write again are removed; everything else is kept.
+    // not write again are removed; everything else is kept. Never through a link: the files
+    // behind it are not in the folder given.
+    std::vector<std::string> touched = marker.files;
+    if (destination.marker)
+      touched.insert(touched.end(), destination.marker->files.begin(),
+                     destination.marker->files.end());
+    for (const std::string& file : touched) {
+      const fs::path link = LinkOnTheWay(final_path_, file);
+      if (!link.empty()) {
+        throw InputError(final_path_.string(), "--out",
+                         "holds a symbolic link, " + link.string() +
+                             ", where skiskill would write: --force never writes through links "
+                             "(what they point to is outside the folder); remove it or choose "
+                             "another folder");
+      }
+    }
     for (const std::string& file : marker.files) {
       const fs::path target = final_path_ / file;
       if (file.back() == '/') {

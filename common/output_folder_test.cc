@@ -121,6 +121,23 @@ TEST_CASE("a folder that holds other files is refused untouched, and --force kee
   fs::remove_all(dir);
 }
 
+TEST_CASE("common/force_never_writes_through_a_link_inside_the_folder", "[common]") {
+  const fs::path dir = FreshTestDir("force_link");
+  const fs::path out = dir / "out", elsewhere = dir / "elsewhere";
+  WriteTestFile(out / "notes.txt", "mine");
+  WriteTestFile(elsewhere / "000000.png", "theirs");
+  fs::create_directory_symlink("../elsewhere", out / "frames");
+  const std::string message =
+      InputErrorOf([&] { WriteOutput(out, {"frames/000000.png"}, "ours", /*force=*/true); });
+  INFO(message);
+  CHECK(message.find("symbolic link") != std::string::npos);
+  CHECK(message.find("frames") != std::string::npos);
+  CHECK(ReadFileOrThrow(elsewhere / "000000.png") == "theirs");
+  CHECK(ReadFileOrThrow(out / "notes.txt") == "mine");
+  CHECK(NoStagingLeft(dir));
+  fs::remove_all(dir);
+}
+
 TEST_CASE("a file added to a skiskill output is never removed", "[common]") {
   const fs::path dir = FreshTestDir("added");
   const fs::path out = dir / "out";

@@ -729,6 +729,29 @@ Sweep LoadSweep(const std::string& path, const std::string& body_path) {
   return sweep;
 }
 
+namespace {
+
+// A sweep's folder holds one study: a folder whose summary.json names another sweep is refused
+// without --force, so that a slip in --out neither mixes two studies' cells nor replaces one.
+void RefuseAnotherSweepsFolder(const fs::path& out, const std::string& name, bool force) {
+  std::error_code error;
+  const fs::path summary = out / "summary.json";
+  if (force || !fs::is_regular_file(summary, error)) return;
+  const std::optional<OutputMarker> marker = ReadOutputMarker(out);
+  if (!marker || marker->command != "sweep") return;  // the output rules judge it
+  const Json written = Json::parse(ReadFileOrThrow(summary.string()), nullptr, false);
+  if (!written.is_object() || !written.contains("name") || !written["name"].is_string()) return;
+  const std::string other = written["name"].get<std::string>();
+  if (other == name) return;
+  throw InputError(out.string(), "--out",
+                   "holds the results of sweep '" + other + "' (its summary.json), not of '" +
+                       name +
+                       "': choose another folder (--force writes into it, keeping that sweep's "
+                       "cells)");
+}
+
+}  // namespace
+
 SweepSummary RunSweep(const SweepRequest& request, ProgressReporter* progress) {
   const auto start = std::chrono::steady_clock::now();
   if (request.shard_count < 1 || request.shard_index < 0 ||
@@ -738,6 +761,7 @@ SweepSummary RunSweep(const SweepRequest& request, ProgressReporter* progress) {
   const Sweep sweep = LoadSweep(request.sweep_path, request.body_path);
   if (request.out_dir.empty()) throw InputError("", "--out", "an output folder is required");
   std::vector<fs::path> inputs(sweep.inputs.begin(), sweep.inputs.end());
+  RefuseAnotherSweepsFolder(request.out_dir, sweep.name, request.force);
   OutputStore store(request.out_dir, {"sweep", inputs, request.force});
   const fs::path out = store.path();
   // Cells are found by content: a cell is reused only when its key (factor values, version and
@@ -872,6 +896,7 @@ void MergeSweep(const std::string& sweep_path, const std::vector<std::string>& s
     for (const std::string& id : failed) list += " " + id;
     throw RunError("cells failed in their shards:" + list + ": rerun those shards first");
   }
+  RefuseAnotherSweepsFolder(out_dir, sweep.name, force);
   StagedDirectory out(out_dir, {"sweep", inputs, force});
   for (const Json& cell : cells) {
     const fs::path dir = out.path() / "cells" / cell["id"].get<std::string>();

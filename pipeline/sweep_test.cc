@@ -10,6 +10,7 @@
 
 #include "common/error.h"
 #include "common/files.h"
+#include "common/output_folder.h"
 #include "evaluator/evaluator.h"
 #include "tests/temp_folder.h"
 
@@ -286,6 +287,27 @@ TEST_CASE("sweep/a_cell_list_takes_unnamed_factors_from_the_first_cell_and_refus
   CHECK_THROWS_WITH(LoadSweep(bad.string()), Catch::Contains(bad.string()) &&
                                                  Catch::Contains("'brightness'") &&
                                                  Catch::Contains("first cell"));
+}
+
+TEST_CASE("sweep/another_sweeps_folder_is_refused_and_kept", "[sweep]") {
+  // A finished study of another sweep (its marker and summary.json, as a sweep leaves them).
+  const fs::path other = Fresh("other_study");
+  fs::create_directories(other / "cells" / "c000");
+  const std::string summary = "{\"name\": \"another_study\", \"cells\": 1}";
+  const std::string cell = "{\"id\": \"c000\"}";
+  std::ofstream(other / "summary.json") << summary;
+  std::ofstream(other / "cells" / "c000" / "cell.json") << cell;
+  OutputMarker marker;
+  marker.command = "sweep";
+  marker.version = SkiskillVersion();
+  marker.complete = true;
+  marker.files = {"cells/c000/cell.json", "summary.json"};
+  WriteOutputMarker(other, marker);
+  CHECK_THROWS_WITH(Run(other), Catch::Contains(other.string()) &&
+                                    Catch::Contains("sweep 'another_study'") &&
+                                    Catch::Contains("--force"));
+  CHECK(ReadFileOrThrow(other / "summary.json") == summary);
+  CHECK(ReadFileOrThrow(other / "cells" / "c000" / "cell.json") == cell);
 }
 
 TEST_CASE("a sweep with an unknown factor is refused with the allowed ones", "[sweep]") {
