@@ -295,6 +295,7 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
   s.name = motion.name;
   s.fps = motion.fps();
   s.weak_track = motion.weak_track;
+  s.tracker_not_as_calibrated = motion.tracker_not_as_calibrated;
   const int n = static_cast<int>(motion.t_s.size());
   const double fps = s.fps;
   if (n < 4 || fps <= 0)
@@ -559,6 +560,12 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
           "not calibrated on such tracks, whose error can be far larger than the noise draws and "
           "the model error allow for (measured_coverage null; rests_on_weak_track)");
     }
+    if (s.uncertainty && !motion.tracker_not_as_calibrated.empty()) {
+      s.warnings.push_back(
+          "tracked with options other than those its intervals' coverage was "
+          "measured with (" +
+          motion.tracker_not_as_calibrated + "): measured_coverage null");
+    }
     if (!s.uncertainty) {
       s.warnings.push_back("too few noise draws (" +
                            std::to_string(motion.velocity_noise_draws.size()) + ", at least " +
@@ -729,8 +736,12 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
       const MeasuredCoverage* measured =
           MeasuredCoverageAt(report.interval_measured_coverage, s.fps);
       std::string measured_on;
+      const bool calibrated_tracker = s.tracker_not_as_calibrated.empty();
       if (s.weak_track) {
         measured_on = "not measured on tracks with weak frames (measured_coverage null)";
+      } else if (!calibrated_tracker) {
+        measured_on = "not measured with these tracker options (" + s.tracker_not_as_calibrated +
+                      "; measured_coverage null)";
       } else if (report.interval_measured_coverage.empty()) {
         measured_on = "not measured at these settings (measured_coverage null)";
       } else if (!u.velocity_gain_undone) {
@@ -757,10 +768,11 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
       for (size_t p = 0; p < kIntervalPresets.size(); ++p) {
         const std::string preset(kIntervalPresets[p]);
         debiased_scores[preset] = Nullable(u.debiased_score[p]);
-        auto coverage = [p, &s, &u,
-                         measured](const std::array<double, 3> MeasuredCoverage::*which) {
-          return measured && !s.weak_track && u.velocity_gain_undone ? Json((measured->*which)[p])
-                                                                     : Json(nullptr);
+        auto coverage = [p, &s, &u, measured,
+                         calibrated_tracker](const std::array<double, 3> MeasuredCoverage::*which) {
+          return measured && !s.weak_track && calibrated_tracker && u.velocity_gain_undone
+                     ? Json((measured->*which)[p])
+                     : Json(nullptr);
         };
         // The interval to read first; the noise's alone last, named as what it is.
         intervals[preset] = {

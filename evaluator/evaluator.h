@@ -36,6 +36,10 @@ struct SkierMotion {
   // intervals and the order probabilities it enters are not calibrated ones (they were measured
   // on tracks without weak frames) and are reported as such.
   bool weak_track = false;
+  // Non-empty: the track was made with tracker options other than those the intervals' coverage
+  // was measured with (the defaults), named here ("region_weight 4, fixed_dofs ..."): its
+  // intervals claim no measured coverage, and say why.
+  std::string tracker_not_as_calibrated;
   double fps() const;
 };
 
@@ -120,6 +124,7 @@ struct ScoreUncertainty {
 struct SkierScores {
   std::string name;
   bool weak_track = false;  // SkierMotion::weak_track: its intervals' coverage is not measured
+  std::string tracker_not_as_calibrated;  // SkierMotion's: the same, for other tracker options
   double fps = 0;           // SkierMotion::fps(): which measured coverage its intervals report
   double period_s = 0;
   bool period_estimated = false;

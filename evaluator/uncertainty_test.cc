@@ -542,3 +542,34 @@ TEST_CASE("evaluator/a_weak_track_claims_no_coverage_and_its_orders_say_so", "[e
   CHECK(marked > 0);
   CHECK(marked + unmarked == 6);  // 3 presets, 2 neighbour pairs each
 }
+
+TEST_CASE("evaluator/a_track_made_with_other_tracker_options_claims_no_coverage", "[evaluator]") {
+  // Two skiers with noise draws, tracked alike but for the options: the second's were not the
+  // defaults the coverage was measured with, so its intervals claim none, and say why.
+  std::mt19937_64 random(7);
+  std::vector<SkierMotion> motions;
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::MatrixXd clean = SkierVelocity(0.1 * k);
+    const int n = static_cast<int>(clean.rows());
+    auto noise = [&] {
+      Eigen::MatrixXd e(n, kNumDofs);
+      for (int d = 0; d < kNumDofs; ++d) e.col(d) = WhiteNoise(n, 0.02, &random);
+      return e;
+    };
+    SkierMotion motion = MotionOf(clean + noise());
+    motion.name = std::string(1, static_cast<char>('a' + k));
+    for (int b = 0; b < 60; ++b) motion.velocity_noise_draws.push_back(noise());
+    KeepsEverything(&motion);
+    if (k == 1) motion.tracker_not_as_calibrated = "region_weight 4";
+    motions.push_back(motion);
+  }
+  const nlohmann::ordered_json json =
+      ReportToJson(Evaluate(motions, EvaluationOptions(), {}, std::nullopt));
+  for (const auto& skier : json["skiers"]) {
+    const bool other = skier["name"] == "b";
+    INFO(skier["name"] << " " << skier["intervals"].dump().substr(0, 400));
+    for (const char* preset : {"similarity", "smoothness", "combined"})
+      CHECK(skier["intervals"]["scores"][preset]["measured_coverage"].is_null() == other);
+    CHECK((skier["warnings"].dump().find("region_weight 4") != std::string::npos) == other);
+  }
+}

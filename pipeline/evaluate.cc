@@ -77,6 +77,7 @@ EvaluationReport RunEvaluate(const EvaluateRequest& request) {
                 (folder / "track.csv").string() + ")");
       }
       motion.weak_track = statuses.weak > 0;
+      motion.tracker_not_as_calibrated = TrackerNotAsCalibrated(folder);
       AttachTrackingNoise(raw, standard_errors, request.smoother, request.noise, &motion);
       motions.push_back(std::move(motion));
       continue;

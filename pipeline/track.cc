@@ -1,6 +1,7 @@
 #include "pipeline/track.h"
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "common/error.h"
@@ -76,7 +77,32 @@ TrackResult TrackIntoFolder(const BodyModel& model, FrameSource* source, const D
     WriteTrajectoryCsv(dir / "track_raw.csv", result.raw);
   }
   WriteFileAtomically(dir / "diagnostics.csv", DiagnosticsCsv(result.frames));
+  const nlohmann::ordered_json tracker = {
+      {"options_not_as_calibrated", OptionsNotAsCalibrated(options)},
+      {"note",
+       "tracker options that differ from the defaults the scores' intervals were calibrated with "
+       "(results/score_intervals); evaluate --track claims no measured coverage when any do"}};
+  WriteFileAtomically(dir / "tracker.json", tracker.dump(2) + "\n");
   return result;
+}
+
+std::string TrackerNotAsCalibrated(const fs::path& track_dir) {
+  const fs::path path = track_dir / "tracker.json";
+  std::error_code error;
+  if (!fs::is_regular_file(path, error))
+    return "not known: no tracker.json in the track folder (written by an older skiskill)";
+  const nlohmann::json json = nlohmann::json::parse(ReadFileOrThrow(path.string()), nullptr, false);
+  if (!json.is_object() || !json.contains("options_not_as_calibrated") ||
+      !json["options_not_as_calibrated"].is_array()) {
+    throw InputError(path.string(), "options_not_as_calibrated", "missing or not a list");
+  }
+  std::string joined;
+  for (const nlohmann::json& item : json["options_not_as_calibrated"]) {
+    if (!item.is_string())
+      throw InputError(path.string(), "options_not_as_calibrated", "an entry is not a string");
+    joined += (joined.empty() ? "" : ", ") + item.get<std::string>();
+  }
+  return joined;
 }
 
 void AttachTrackingNoise(const Trajectory& raw, const Eigen::MatrixXd& standard_errors,

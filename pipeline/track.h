@@ -40,13 +40,20 @@ DofVector InitialPose(const TrackRequest& request, const BodyModel& model);
 TrackResult RunTrack(const TrackRequest& request, ProgressReporter* progress);
 
 // The tracking stage of `track` and of `run`'s skiers: tracks `source` from `initial` into `dir`:
-// track.csv, velocity.csv and track_raw.csv (when a frame was tracked), diagnostics.csv, and
+// track.csv, velocity.csv and track_raw.csv (when a frame was tracked), diagnostics.csv,
+// tracker.json (`options_not_as_calibrated`: OptionsNotAsCalibrated(options)), and
 // overlay/NNNNNN.png for each frame `overlay_at` picks (the caller makes overlay/). A lost track
 // keeps what was tracked, marked in diagnostics.csv. `label` names the progress lines.
 TrackResult TrackIntoFolder(const BodyModel& model, FrameSource* source, const DofVector& initial,
                             const TrackerOptions& options, const std::filesystem::path& dir,
                             const std::function<bool(int frame)>& overlay_at,
                             const std::string& label, ProgressReporter* progress);
+
+// What a track folder's tracker.json says of the options it was made with, for
+// SkierMotion::tracker_not_as_calibrated: "" when they are the defaults the intervals were
+// calibrated with; the differing options joined by ", "; or why it is not known (no tracker.json:
+// a folder written before it was). Throws InputError naming the file when it is malformed.
+std::string TrackerNotAsCalibrated(const std::filesystem::path& track_dir);
 
 // How many frequencies AttachTrackingNoise measures the smoother's gain at, uniformly in
 // (0, 0.5] cycles per frame.

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 
 #include "common/elapsed.h"
 #include "common/error.h"
@@ -133,6 +134,53 @@ const char* TrackStatusName(TrackStatus status) {
       return "lost";
   }
   return "?";
+}
+
+std::vector<std::string> OptionsNotAsCalibrated(const TrackerOptions& o) {
+  const TrackerOptions d;
+  std::vector<std::string> differ;
+  auto number = [&](const char* name, double value, double default_value) {
+    if (value != default_value) {
+      std::ostringstream text;
+      text << name << " " << value;
+      differ.push_back(text.str());
+    }
+  };
+  number("pyramid_levels", o.pyramid_levels, d.pyramid_levels);
+  number("iterations_per_level", o.iterations_per_level, d.iterations_per_level);
+  number("fine_iterations", o.fine_iterations, d.fine_iterations);
+  number("sample_step_px", o.sample_step_px, d.sample_step_px);
+  number("edge_margin_px", o.edge_margin_px, d.edge_margin_px);
+  number("min_part_width_px", o.min_part_width_px, d.min_part_width_px);
+  number("huber_k", o.huber_k, d.huber_k);
+  number("min_scale_grey", o.min_scale_grey, d.min_scale_grey);
+  number("prior_accel_rad", o.prior_accel_rad, d.prior_accel_rad);
+  number("prior_accel_m", o.prior_accel_m, d.prior_accel_m);
+  number("damping", o.damping, d.damping);
+  number("cost_tolerance", o.cost_tolerance, d.cost_tolerance);
+  number("anchor_weight", o.anchor_weight, d.anchor_weight);
+  number("region_weight", o.region_weight, d.region_weight);
+  number("use_foreground", o.use_foreground, d.use_foreground);
+  number("foreground.shadow_ratio", o.foreground.shadow_ratio, d.foreground.shadow_ratio);
+  if (o.foreground.background_image != d.foreground.background_image)
+    differ.push_back("foreground.background_image " + o.foreground.background_image);
+  number("refine_initial_pose", o.refine_initial_pose, d.refine_initial_pose);
+  number("compensate_brightness", o.compensate_brightness, d.compensate_brightness);
+  number("shading", o.ShadingOrderOrOff(), d.ShadingOrderOrOff());
+  number("search_limbs_each_frame", o.search_limbs_each_frame, d.search_limbs_each_frame);
+  std::string fixed;
+  for (int dof = 0; dof < kNumDofs; ++dof) {
+    if (o.fixed_dofs[dof]) fixed += (fixed.empty() ? "" : ",") + std::string(kDofNames[dof]);
+  }
+  if (!fixed.empty()) differ.push_back("fixed_dofs " + fixed);
+  number("smooth", o.smooth, d.smooth);
+  number("smoother.accel_sigma_rad", o.smoother.accel_sigma_rad, d.smoother.accel_sigma_rad);
+  number("smoother.accel_sigma_m", o.smoother.accel_sigma_m, d.smoother.accel_sigma_m);
+  number("smoother.strength", o.smoother.strength, d.smoother.strength);
+  if (o.smoother.noise != d.smoother.noise) differ.push_back("smoother.noise likelihood");
+  number("smoother.estimate_measurement_scale", o.smoother.estimate_measurement_scale,
+         d.smoother.estimate_measurement_scale);
+  return differ;
 }
 
 bool TrackerOptions::Check(std::string* why) const {

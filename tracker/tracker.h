@@ -133,6 +133,13 @@ struct TrackerOptions {
   bool Check(std::string* why) const;
 };
 
+// The options of `options` that differ from the defaults (TrackerOptions()) and change a track,
+// each as "name value" ("region_weight 4", "fixed_dofs r_upper_arm.rx"): the scores' intervals
+// were calibrated on tracks made with the defaults (results/score_intervals), so a track made
+// otherwise claims no measured coverage. The GL backend (the same pixels) and
+// max_reacquisitions (a re-acquired track is weak anyway) are not counted.
+std::vector<std::string> OptionsNotAsCalibrated(const TrackerOptions& options);
+
 enum class TrackStatus { kOk, kWeak, kLost };
 const char* TrackStatusName(TrackStatus status);
 

@@ -691,3 +691,19 @@ TEST_CASE("tracker/searching_limbs_each_frame_brings_back_a_limb_the_solve_left_
   CHECK(std::abs(searched.raw.values(last, arm) - s.motion.position.values(last, arm)) <
         10 * M_PI / 180);
 }
+
+TEST_CASE("tracker/options_not_as_calibrated_names_each_option_that_changes_a_track", "[tracker]") {
+  CHECK(OptionsNotAsCalibrated(TrackerOptions()).empty());
+  TrackerOptions options;
+  options.backend = options.backend == GlBackend::kEgl ? GlBackend::kOsMesa : GlBackend::kEgl;
+  options.max_reacquisitions = 0;
+  CHECK(OptionsNotAsCalibrated(options).empty());  // the same pixels; a re-acquired track is weak
+  options.region_weight = 4;
+  options.fixed_dofs[*DofIndex("r_lower_leg.ry")] = true;
+  options.SetShadingOrderOrOff(2);
+  options.smoother.strength = 2;
+  const std::vector<std::string> differ = OptionsNotAsCalibrated(options);
+  const std::vector<std::string> expected = {"region_weight 4", "shading 2",
+                                             "fixed_dofs r_lower_leg.ry", "smoother.strength 2"};
+  CHECK(differ == expected);
+}
