@@ -174,8 +174,9 @@ TEST_CASE("evaluate takes skiers in command-line order and prints docs/contracts
   CHECK(Skiskill("evaluate --bogus").status == 2);
   // Smoother and noise-draw settings that no smoother can use are refused by name, not used.
   for (const std::string bad :
-       {"--accel-sigma 0", "--accel-sigma-m -1", "--accel-sigma nan", "--noise-se-scale 0",
-        "--noise-correlation 1", "--noise-correlation nan", "--min-velocity-gain 0"}) {
+       {"--accel-sigma 0", "--accel-sigma-m -1", "--accel-sigma nan", "--accel-sigma 1e300",
+        "--noise-se-scale 0", "--noise-se-scale 1e300", "--noise-correlation 1",
+        "--noise-correlation nan", "--min-velocity-gain 0"}) {
     const ProcessResult refused = Skiskill(arguments + " " + bad);
     INFO(bad << ": " << refused.err);
     CHECK(refused.status == 2);

@@ -224,8 +224,8 @@ void SmoothTrajectoryWith(double dt, const Eigen::MatrixXd& q, const Eigen::Matr
 
 bool NoiseDrawOptions::Check(std::string* why) const {
   if (draws < 2) return *why = "at least 2 noise draws are needed", false;
-  if (!(se_scale > 0 && std::isfinite(se_scale)))
-    return *why = "se_scale must be positive and finite", false;
+  // Above 100 the draws would be of a noise 100 x the solve's own: scores leave [0, 1].
+  if (!(se_scale > 0 && se_scale <= 100)) return *why = "se_scale must be in (0, 100]", false;
   if (!(error_correlation >= 0 && error_correlation < 1))
     return *why = "error_correlation must be in [0, 1)", false;
   return true;
