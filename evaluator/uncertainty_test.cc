@@ -110,6 +110,23 @@ ScoredBothWays ScoreWithAndWithoutGain(const Eigen::MatrixXd& velocity, const Ve
   return scored;
 }
 
+// A skier of SkierVelocity(jerk) measured with white noise (sd 0.02), with 60 draws of that
+// noise, named `name`, keeping every motion.
+SkierMotion NoisySkier(double jerk, char name, std::mt19937_64* random) {
+  const Eigen::MatrixXd clean = SkierVelocity(jerk);
+  const int n = static_cast<int>(clean.rows());
+  auto noise = [&] {
+    Eigen::MatrixXd e(n, kNumDofs);
+    for (int d = 0; d < kNumDofs; ++d) e.col(d) = WhiteNoise(n, 0.02, random);
+    return e;
+  };
+  SkierMotion motion = MotionOf(clean + noise());
+  motion.name = std::string(1, name);
+  for (int b = 0; b < 60; ++b) motion.velocity_noise_draws.push_back(noise());
+  KeepsEverything(&motion);
+  return motion;
+}
+
 }  // namespace
 
 TEST_CASE("evaluator/debiased_ratio_without_noise_is_the_papers", "[evaluator]") {
@@ -507,17 +524,7 @@ TEST_CASE("evaluator/a_weak_track_claims_no_coverage_and_its_orders_say_so", "[e
   std::vector<SkierMotion> motions;
   const std::array<double, 3> jerks = {0.0, 0.15, 0.4};
   for (int k = 0; k < 3; ++k) {
-    const Eigen::MatrixXd clean = SkierVelocity(jerks[k]);
-    const int n = static_cast<int>(clean.rows());
-    auto noise = [&] {
-      Eigen::MatrixXd e(n, kNumDofs);
-      for (int d = 0; d < kNumDofs; ++d) e.col(d) = WhiteNoise(n, 0.02, &random);
-      return e;
-    };
-    SkierMotion motion = MotionOf(clean + noise());
-    motion.name = std::string(1, static_cast<char>('a' + k));
-    for (int b = 0; b < 60; ++b) motion.velocity_noise_draws.push_back(noise());
-    KeepsEverything(&motion);
+    SkierMotion motion = NoisySkier(jerks[k], static_cast<char>('a' + k), &random);
     motion.weak_track = k == 1;
     motions.push_back(motion);
   }
@@ -549,17 +556,7 @@ TEST_CASE("evaluator/a_track_made_with_other_tracker_options_claims_no_coverage"
   std::mt19937_64 random(7);
   std::vector<SkierMotion> motions;
   for (int k = 0; k < 2; ++k) {
-    const Eigen::MatrixXd clean = SkierVelocity(0.1 * k);
-    const int n = static_cast<int>(clean.rows());
-    auto noise = [&] {
-      Eigen::MatrixXd e(n, kNumDofs);
-      for (int d = 0; d < kNumDofs; ++d) e.col(d) = WhiteNoise(n, 0.02, &random);
-      return e;
-    };
-    SkierMotion motion = MotionOf(clean + noise());
-    motion.name = std::string(1, static_cast<char>('a' + k));
-    for (int b = 0; b < 60; ++b) motion.velocity_noise_draws.push_back(noise());
-    KeepsEverything(&motion);
+    SkierMotion motion = NoisySkier(0.1 * k, static_cast<char>('a' + k), &random);
     if (k == 1) motion.tracker_not_as_calibrated = "region_weight 4";
     motions.push_back(motion);
   }

@@ -137,10 +137,7 @@ SkierOutcome RunSkier(const SkierInput& input, const BodyModel& model, const Run
   outcome.tracked.velocity = result.velocity.values;
   outcome.tracked.position = result.position.values;
   outcome.tracked.weak_track = outcome.run.status == "weak";
-  for (const std::string& option : OptionsNotAsCalibrated(options)) {
-    outcome.tracked.tracker_not_as_calibrated +=
-        (outcome.tracked.tracker_not_as_calibrated.empty() ? "" : ", ") + option;
-  }
+  outcome.tracked.tracker_not_as_calibrated = JoinedOptions(OptionsNotAsCalibrated(options));
   // Draws of the tracking noise in the smoothed velocity: the scores' de-biased values, intervals
   // and order probabilities (evaluator/README.md), reproducible per skier name.
   if (!result.lost && options.smooth) {

@@ -96,12 +96,18 @@ std::string TrackerNotAsCalibrated(const fs::path& track_dir) {
       !json["options_not_as_calibrated"].is_array()) {
     throw InputError(path.string(), "options_not_as_calibrated", "missing or not a list");
   }
-  std::string joined;
+  std::vector<std::string> options;
   for (const nlohmann::json& item : json["options_not_as_calibrated"]) {
     if (!item.is_string())
       throw InputError(path.string(), "options_not_as_calibrated", "an entry is not a string");
-    joined += (joined.empty() ? "" : ", ") + item.get<std::string>();
+    options.push_back(item.get<std::string>());
   }
+  return JoinedOptions(options);
+}
+
+std::string JoinedOptions(const std::vector<std::string>& options) {
+  std::string joined;
+  for (const std::string& option : options) joined += (joined.empty() ? "" : ", ") + option;
   return joined;
 }
 

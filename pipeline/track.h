@@ -54,6 +54,8 @@ TrackResult TrackIntoFolder(const BodyModel& model, FrameSource* source, const D
 // calibrated with; the differing options joined by ", "; or why it is not known (no tracker.json:
 // a folder written before it was). Throws InputError naming the file when it is malformed.
 std::string TrackerNotAsCalibrated(const std::filesystem::path& track_dir);
+// OptionsNotAsCalibrated's list as TrackerNotAsCalibrated gives it: joined by ", ".
+std::string JoinedOptions(const std::vector<std::string>& options);
 
 // How many frequencies AttachTrackingNoise measures the smoother's gain at, uniformly in
 // (0, 0.5] cycles per frame.
