@@ -28,6 +28,11 @@ option(SKISKILL_BUILD_PYTHON "Build the Python module skiskill (needs pybind11-d
 set(SKISKILL_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
     "Where the Python module installs, relative to the prefix (Debian's /usr layout)")
 
+# A GNU build ID in every binary, a digest of its linked content: a sweep keys its cells on it
+# (SkiskillBuildId), so that a changed program recomputes them. Debian's gcc and clang pass it
+# already; named here so that no toolchain leaves it out.
+add_link_options(-Wl,--build-id=sha1)
+
 set(SKISKILL_WARNINGS -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12 reports false positives inside std::string concatenation (GCC PR 105329).

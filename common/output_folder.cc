@@ -1,12 +1,15 @@
 #include "common/output_folder.h"
 
+#include <elf.h>
 #include <fcntl.h>
+#include <link.h>
 #include <signal.h>
 #include <stdio.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <nlohmann/json.hpp>
@@ -211,6 +214,65 @@ OutputMarker NewMarker(const std::string& command, bool complete) {
 }  // namespace
 
 const char* SkiskillVersion() { return SKISKILL_VERSION; }
+
+namespace {
+
+// The NT_GNU_BUILD_ID note of the loaded object whose PT_LOAD segments hold `address`.
+struct BuildIdSearch {
+  std::uintptr_t address = 0;
+  std::string id;
+};
+
+int FindBuildId(dl_phdr_info* info, size_t, void* data) {
+  auto* search = static_cast<BuildIdSearch*>(data);
+  bool holds = false;
+  for (int i = 0; i < info->dlpi_phnum; ++i) {
+    const ElfW(Phdr)& segment = info->dlpi_phdr[i];
+    const std::uintptr_t start = info->dlpi_addr + segment.p_vaddr;
+    if (segment.p_type == PT_LOAD && search->address >= start &&
+        search->address < start + segment.p_memsz) {
+      holds = true;
+    }
+  }
+  if (!holds) return 0;  // go on to the next object
+  for (int i = 0; i < info->dlpi_phnum; ++i) {
+    const ElfW(Phdr)& segment = info->dlpi_phdr[i];
+    if (segment.p_type != PT_NOTE) continue;
+    const char* note = reinterpret_cast<const char*>(info->dlpi_addr + segment.p_vaddr);
+    const char* end = note + segment.p_memsz;
+    while (note + sizeof(ElfW(Nhdr)) <= end) {
+      ElfW(Nhdr) header;
+      std::memcpy(&header, note, sizeof header);
+      const char* name = note + sizeof header;
+      const char* description = name + ((header.n_namesz + 3) & ~3u);
+      if (description + header.n_descsz > end) break;
+      if (header.n_type == NT_GNU_BUILD_ID && header.n_namesz == 4 &&
+          std::memcmp(name, "GNU", 4) == 0) {
+        static const char kHex[] = "0123456789abcdef";
+        for (unsigned k = 0; k < header.n_descsz; ++k) {
+          const auto byte = static_cast<unsigned char>(description[k]);
+          search->id += kHex[byte >> 4];
+          search->id += kHex[byte & 15];
+        }
+        return 1;
+      }
+      note = description + ((header.n_descsz + 3) & ~3u);
+    }
+  }
+  return 1;  // the object holding the code, without a build ID
+}
+
+}  // namespace
+
+const std::string& SkiskillBuildId() {
+  static const std::string id = [] {
+    BuildIdSearch search;
+    search.address = reinterpret_cast<std::uintptr_t>(&FindBuildId);
+    dl_iterate_phdr(FindBuildId, &search);
+    return search.id;
+  }();
+  return id;
+}
 
 void CheckOutputPath(const fs::path& out, const std::vector<fs::path>& inputs) {
   if (out.empty()) throw InputError("", "--out", "an output folder is required");

@@ -51,6 +51,13 @@ struct OutputMarker {
 // skiskill's version, as written into markers ("0.1.0").
 const char* SkiskillVersion();
 
+// The GNU build ID (hex) of the binary or shared library this code was linked into: a digest of
+// its whole linked content (the build links with --build-id=sha1), so it changes with any change to
+// the code and not with a rebuild of the same code. "" where the binary carries none. A sweep keys
+// its cells on it beside the version, so that a changed program never reuses a cell it did not
+// compute.
+const std::string& SkiskillBuildId();
+
 // Throws InputError (field --out) when `out` may never be written: empty, a file, `/`, the home
 // folder, the current folder or one of its parents, or a folder that contains or lies inside one
 // of `inputs`. Symbolic links are resolved first.

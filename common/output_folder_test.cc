@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <stdexcept>
@@ -77,6 +78,28 @@ TEST_CASE("a new output appears only when committed, with a marker listing its f
   CHECK(marker->files == std::vector<std::string>{"a.txt", "frames/000000.png"});
   CHECK(NoStagingLeft(dir));
   fs::remove_all(dir);
+}
+
+TEST_CASE("common/the_build_id_is_the_running_binary's_gnu_build_id", "[common]") {
+  // What readelf reads from the file of this test program, which links this code statically.
+  const std::string id = SkiskillBuildId();
+  INFO(id);
+  REQUIRE(id.size() == 40);  // --build-id=sha1
+  CHECK(id.find_first_not_of("0123456789abcdef") == std::string::npos);
+  const std::string command =
+      "readelf -n /proc/" + std::to_string(getpid()) + "/exe 2>/dev/null";  // not readelf's own
+  FILE* pipe = popen(command.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  std::string notes;
+  char buffer[4096];
+  for (size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) notes.append(buffer, n);
+  pclose(pipe);
+  if (notes.empty()) {
+    WARN("readelf is not installed (binutils): the ID's format alone was checked");
+  } else {
+    CHECK(notes.find("Build ID: " + id) != std::string::npos);
+  }
+  CHECK(&SkiskillBuildId() == &SkiskillBuildId());  // computed once
 }
 
 TEST_CASE("rerunning into skiskill's own output replaces it whole, with no flag", "[common]") {

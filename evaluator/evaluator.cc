@@ -135,7 +135,8 @@ std::optional<ScoreUncertainty> UncertaintyOf(const SkierMotion& motion,
     std::vector<double> errors;
     for (const ComponentScores& error : components->errors)
       errors.push_back(total(error, kIntervalPresets[p]));
-    u.debiased_score[p] = total(components->observed, kIntervalPresets[p]);
+    // At most 1 like the paper's score: a weighted mean of values at most 1 can round above it.
+    u.debiased_score[p] = std::min(total(components->observed, kIntervalPresets[p]), 1.0);
     u.noise_only_interval[p] =
         BasicInterval(u.debiased_score[p], errors, options.uncertainty.level);
     u.model_error_sd[p] = ModelErrorSd(

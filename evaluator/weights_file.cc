@@ -31,6 +31,15 @@ Weights ReadWeightsFile(const std::string& path) {
       throw InputError(path, beta.Where(key.c_str()), "not one of the 11 smoothness motions");
     w.beta[index] = beta.Number(key.c_str(), 0, -100, 100);
   }
+  // A score that weighs nothing is 0 for everyone, and its ranking mere name order.
+  bool any = false;
+  for (double a : w.alpha) any = any || a != 0;
+  for (double b : w.beta) any = any || b != 0;
+  if (!any) {
+    throw InputError(path, "",
+                     "every weight is 0 or absent: the score would be 0 for every skier and its "
+                     "ranking mere name order; give at least one weight under alpha or beta");
+  }
   return w;
 }
 

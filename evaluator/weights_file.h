@@ -10,7 +10,8 @@
 namespace skiskill {
 
 // A weights file (YAML or JSON): {alpha: {edging: ..}, beta: {trunk.rz: ..}}; absent terms are 0.
-// Throws InputError naming the file, the line and the key for an unknown motion or a bad value.
+// Throws InputError naming the file, the line and the key for an unknown motion or a bad value,
+// and naming the file when every weight is 0 (a score of nothing ranks by name alone).
 Weights ReadWeightsFile(const std::string& path);
 
 }  // namespace skiskill

@@ -10,6 +10,7 @@
 #include "common/error.h"
 #include "common/files.h"
 #include "pipeline/parse_number.h"
+#include "tracker/frame_source.h"
 
 namespace fs = std::filesystem;
 
@@ -141,6 +142,17 @@ std::string Fixed(double value, int digits) {
 
 CameraResult RunCamera(const CameraRequest& request) {
   CheckOutPath(request);
+  // 0 is "not given"; anything else must be a length or an angle.
+  for (const auto& [flag, value] : {std::pair<const char*, double>{"--focal-px", request.focal_px},
+                                    {"--focal-mm", request.focal_mm},
+                                    {"--sensor-width-mm", request.sensor_width_mm},
+                                    {"--fov-deg", request.fov_deg},
+                                    {"--spacing", request.spacing_m},
+                                    {"--height", request.height_m}}) {
+    if (value != 0 && !(std::isfinite(value) && value > 0)) {
+      throw InputError("", flag, "must be a positive finite number");
+    }
+  }
   const int intrinsics = (request.focal_px > 0) +
                          (request.focal_mm > 0 || request.sensor_width_mm > 0) +
                          (request.fov_deg > 0) + !request.opencv_path.empty();
@@ -158,6 +170,10 @@ CameraResult RunCamera(const CameraRequest& request) {
   }
   if (look_at && !(request.position_m && request.look_at_m))
     throw InputError("", "pose", "--position and --look-at go together");
+  if (look_at && (request.spacing_m != 0 || request.height_m != 0)) {
+    throw InputError("", request.spacing_m != 0 ? "--spacing" : "--height",
+                     "only with --markers: --position and --look-at give the whole pose");
+  }
 
   Camera camera;
   camera.fps = request.fps;
@@ -263,10 +279,11 @@ CameraResult RunCamera(const CameraRequest& request) {
                      "\n  distance " + Fixed(solved.distance_m, 2) + " m +- " + Fixed(se[3], 2) +
                      " from the first marker, " + Fixed(solved.lateral_m, 2) + " m +- " +
                      Fixed(se[4], 2) + " along +y from its line\n  " + solved.message + "\n";
-    if (!solved.well_determined && !request.force) {
+    if (!solved.well_determined && !request.accept_poorly_determined) {
       throw RunError(request.markers_path + ": the camera is " + solved.message +
                      "; nothing written (more markers, a farther spread, or the focal length or "
-                     "height measured; --force writes it anyway)\n" +
+                     "height measured; --accept-poorly-determined writes it anyway, marked "
+                     "\"well_determined\": false)\n" +
                      result.summary);
     }
   }
@@ -311,6 +328,27 @@ CameraResult RunCamera(const CameraRequest& request) {
                    "\n" + result.summary;
   result.camera = camera;
   return result;
+}
+
+std::string PoorCalibrationWarning(const std::string& clip, const std::string& camera_path) {
+  const std::string path = CameraFileOfClip(clip, camera_path);
+  nlohmann::json json;
+  try {
+    json = nlohmann::json::parse(ReadFileOrThrow(path));
+  } catch (const std::exception&) {
+    return "";  // opening the clip says what is wrong with it
+  }
+  if (!json.is_object() || !json.contains("calibration")) return "";
+  const nlohmann::json& calibration = json["calibration"];
+  if (!calibration.is_object() || !calibration.contains("well_determined") ||
+      calibration["well_determined"] != false) {
+    return "";
+  }
+  const nlohmann::json message = calibration.value("message", nlohmann::json());
+  return path + ": the camera was calibrated from markers that leave it " +
+         (message.is_string() ? message.get<std::string>() : std::string("poorly determined")) +
+         " (written with --accept-poorly-determined): the tracked pose, and every length and "
+         "speed, inherit its error";
 }
 
 }  // namespace skiskill

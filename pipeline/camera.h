@@ -15,7 +15,8 @@ namespace skiskill {
 
 struct CameraRequest {
   std::string out_path;       // camera.json to write
-  bool force = false;         // replace an existing file; write a poorly determined calibration
+  bool force = false;         // replace an existing file
+  bool accept_poorly_determined = false;  // write a calibration the markers leave poorly determined
   int width = 0, height = 0;  // image size, pixels (0: from the OpenCV file)
   double fps = 30;            // frames per second of the clip
   // Intrinsics: at most one of these (none: the markers solve the focal length, which then needs
@@ -40,8 +41,16 @@ struct CameraResult {
 
 // Writes request.out_path whole (camera.json, with a "calibration" record in markers mode).
 // InputError for bad or conflicting options and unreadable files (naming them), an --out that is a
-// folder, or one that exists without --force; RunError (nothing written) for markers that leave
-// the camera poorly determined, unless --force.
+// folder, or one that exists without --force; a length or angle given that is not a positive
+// finite number (0 is "not given"); --spacing or --height without --markers. RunError (nothing
+// written) for markers that leave the camera poorly determined, unless accept_poorly_determined.
 CameraResult RunCamera(const CameraRequest& request);
+
+// What the camera.json a clip is read with says of its own calibration, for `track` and `fit`,
+// which warn of it: "" when it has no "calibration" record, its markers fit is well determined, or
+// the file cannot be read (opening the clip says why); otherwise the record's message ("poorly
+// determined: ...") and what it means for a track. The camera.json is CameraFileOfClip's, the one
+// OpenFrames reads.
+std::string PoorCalibrationWarning(const std::string& clip, const std::string& camera_path);
 
 }  // namespace skiskill

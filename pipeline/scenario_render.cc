@@ -55,7 +55,7 @@ RenderResult RenderScenarioInto(const Scenario& scenario, const GeneratedMotion&
   const DegradeOptions degrade = scenario.degrade;
   const SequenceSummary summary = RenderSequence(
       model, ScenarioCamera(scenario), ScenarioRenderOptions(scenario, backend), motion.position,
-      [&](double t) { return motion_model.Position(t); }, options,
+      [&](double t) { return GroundedPosition(motion_model, motion, t); }, options,
       [&](int frame, cv::Mat* grey) { DegradeFrame(degrade, frame, grey); }, dir,
       [&](int done, int total) {
         if (progress) progress->Update(label, "render", done, total);
@@ -69,7 +69,22 @@ RenderResult RenderScenarioInto(const Scenario& scenario, const GeneratedMotion&
   return {summary.frames, summary.render_ms, summary.write_ms};
 }
 
+namespace {
+
+// The first n frames of a trajectory (all of it when n is 0 or at least its length).
+Trajectory FirstFrames(Trajectory trajectory, int n) {
+  if (n <= 0 || n >= trajectory.num_frames()) return trajectory;
+  trajectory.t_s.resize(n);
+  trajectory.values.conservativeResize(n, Eigen::NoChange);
+  return trajectory;
+}
+
+}  // namespace
+
 RenderResult RunRender(const RenderRequest& request, ProgressReporter* progress) {
+  if (request.max_frames < 0) {
+    throw InputError("", "--max-frames", "must be 0 (every frame) or a positive frame count");
+  }
   if (request.scenario_path.empty() == request.trajectory_path.empty()) {
     throw InputError("", "arguments", "give a SCENARIO.yaml or --trajectory T.csv (one of them)");
   }
@@ -78,7 +93,9 @@ RenderResult RunRender(const RenderRequest& request, ProgressReporter* progress)
   if (!request.scenario_path.empty()) {
     const Scenario scenario = LoadScenario(request.scenario_path, request.force);
     // Bad input (a joint limit) fails here, before any folder is made.
-    const GeneratedMotion motion = Generate(scenario, model);
+    GeneratedMotion motion = Generate(scenario, model);
+    motion.position = FirstFrames(motion.position, request.max_frames);
+    motion.velocity = FirstFrames(motion.velocity, request.max_frames);
     StagedDirectory out(request.out_dir, {"render",
                                           {request.scenario_path, request.body_model_path,
                                            scenario.render.texture_image},
@@ -89,7 +106,8 @@ RenderResult RunRender(const RenderRequest& request, ProgressReporter* progress)
     out.Commit();
     return result;
   }
-  const Trajectory truth = ReadTrajectoryCsv(request.trajectory_path);
+  const Trajectory whole = ReadTrajectoryCsv(request.trajectory_path);
+  const Trajectory truth = FirstFrames(whole, request.max_frames);
   const int outside = [&] {
     for (int i = 0; i < truth.num_frames(); ++i) {
       if (FirstDofOutsideLimits(model, truth.values.row(i).transpose()) >= 0) return i;
@@ -110,7 +128,7 @@ RenderResult RunRender(const RenderRequest& request, ProgressReporter* progress)
                      "the renderer draws pinhole frames: a camera with lens distortion cannot be "
                      "rendered (set \"model\": \"pinhole\" and drop \"distortion\")");
   }
-  camera.fps = FpsOfUniformTrajectory(truth, request.trajectory_path);
+  camera.fps = FpsOfUniformTrajectory(whole, request.trajectory_path);
   // The same work budget as a scenario's: frames x pixels (a 10^6-row file would be ~50 GB).
   const double work = static_cast<double>(truth.num_frames()) * camera.width * camera.height;
   if (work > kMaxScenarioWork && !request.force) {

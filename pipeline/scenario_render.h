@@ -29,6 +29,8 @@ struct RenderRequest {
   GlBackend backend = DefaultGlBackend();
   bool ground_truth = true;  // parts/, depth/, flow/
   int overlay_every = 0;     // overlay/ every N frames; 0 none
+  // Render only the clip's first N frames (truth and velocity cut to them); 0: every frame.
+  int max_frames = 0;
   std::string label;         // for progress lines
   bool force = false;        // --force: write into a folder holding other files (keeping them)
 };

@@ -705,10 +705,12 @@ Sweep LoadSweep(const std::string& path, const std::string& body_path) {
                          " cells, more than the limit of " + std::to_string(kMaxSweepCells) +
                          ": split it into several sweeps");
   }
-  // What a cell's result depends on besides its factor values: the program's version and every
-  // file the pipeline reads. A change to any of them recomputes the cell; nothing else does.
+  // What a cell's result depends on besides its factor values: the program itself (its version
+  // and build ID: any change to the code) and every file the pipeline reads. A change to any of
+  // them recomputes the cell; nothing else does.
   sweep.inputs = {path, sweep.ladder_path};
-  std::string digest_text = std::string("skiskill ") + SkiskillVersion() + "\n";
+  std::string digest_text =
+      std::string("skiskill ") + SkiskillVersion() + " build " + SkiskillBuildId() + "\n";
   digest_text += "ladder\n" + ReadFileOrThrow(sweep.ladder_path) + "\n";
   for (const LadderSkier& skier : loaded.skiers) {
     const std::string& file =

@@ -98,6 +98,17 @@ SequenceSummary RenderSequence(const BodyModel& model, const Camera& camera,
     if (has_next) ForwardKinematics(model, truth.values.row(i + 1).transpose(), &next_pose);
     renderer.Render(camera, pose, has_next ? &next_pose : nullptr, options.ground_truth, &frame);
     if (options.motion_blur_samples > 1) {
+      // The blurred frame must show the truth: at the frame's own time the poses agree (a pose
+      // function that missed the scenario's ground lift had drawn every blurred skier 10 cm low).
+      const DofVector at_frame = sample(truth.t_s[i]);
+      Eigen::Index worst = 0;
+      const double off = (at_frame - truth.values.row(i).transpose()).cwiseAbs().maxCoeff(&worst);
+      if (!(off <= kPoseAtTolerance)) {
+        throw RunError("motion blur: the pose function gives " + std::string(kDofNames[worst]) +
+                       " " + std::to_string(at_frame[worst]) + " at frame " + std::to_string(i) +
+                       ", truth.csv " + std::to_string(truth.values(i, worst)) +
+                       ": the blurred frames would not show the truth");
+      }
       // The shutter is centred on the frame time; each sample is one pose of the open shutter.
       cv::Mat accumulated;
       frame.grey.convertTo(accumulated, CV_32F);

@@ -46,8 +46,13 @@ struct SequenceSummary {
 // `path` otherwise.
 double FpsOfUniformTrajectory(const Trajectory& trajectory, const std::string& path);
 
+// How far (metres, radians) pose_at(t_i) may be from truth's row i.
+inline constexpr double kPoseAtTolerance = 1e-6;
+
 // Renders every row of `truth` (its pose at t = i / camera.fps) into `out_dir`, which must exist.
-// pose_at may be empty when motion_blur_samples is 1.
+// pose_at may be empty when motion_blur_samples is 1; when given, it must be the truth at each
+// frame's time (within kPoseAtTolerance: RunError otherwise), since the blurred frames are drawn
+// from it and truth.csv from `truth`.
 SequenceSummary RenderSequence(const BodyModel& model, const Camera& camera,
                                const RenderOptions& render_options, const Trajectory& truth,
                                const PoseAt& pose_at, const SequenceOptions& options,

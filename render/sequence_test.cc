@@ -81,10 +81,10 @@ TEST_CASE("motion blur averages poses across the shutter", "[render]") {
   const BodyModel model = LoadBodyModel(DefaultBodyModelPath());
   Camera camera = DefaultCamera();
   Trajectory truth = Walk(2, 30);
-  for (int i = 0; i < 2; ++i) truth.values(i, DofIndexOrDie("trunk.ty")) = 0.0;
   // The skier moves sideways at 3 m/s: 0.1 m (10.7 px) a frame.
+  for (int i = 0; i < 2; ++i) truth.values(i, DofIndexOrDie("trunk.ty")) = 3.0 * truth.t_s[i];
   const PoseAt pose_at = [&](double t) {
-    DofVector q = truth.values.row(0).transpose();
+    DofVector q = InterpolateTrajectory(truth, t);
     q[DofIndexOrDie("trunk.ty")] = 3.0 * t;
     return q;
   };
@@ -106,4 +106,17 @@ TEST_CASE("motion blur averages poses across the shutter", "[render]") {
   cv::Sobel(a, dx_a, CV_32F, 1, 0);
   cv::Sobel(b, dx_b, CV_32F, 1, 0);
   CHECK(cv::norm(dx_b) < 0.8 * cv::norm(dx_a));  // horizontal detail is smeared
+  // A pose function that is not the truth at a frame's time would draw blurred frames of another
+  // motion than truth.csv's: refused, naming the DOF and the frame.
+  const PoseAt lowered = [&](double t) {
+    DofVector q = pose_at(t);
+    q[DofIndexOrDie("trunk.tz")] -= 0.1;
+    return q;
+  };
+  fs::remove_all(blurred);
+  fs::create_directories(blurred);
+  CHECK_THROWS_WITH(
+      RenderSequence(model, camera, RenderOptions(), truth, lowered, options, {}, blurred),
+      Catch::Contains("trunk.tz") && Catch::Contains("frame 0") &&
+          Catch::Contains("would not show the truth"));
 }

@@ -188,6 +188,13 @@ DofVector MotionModel::Position(double t_s) const {
   return q;
 }
 
+DofVector GroundedPosition(const MotionModel& motion_model, const GeneratedMotion& motion,
+                           double t_s) {
+  DofVector q = motion_model.Position(t_s);
+  q[DofIndexOrDie("trunk.tz")] += motion.ground_lift_m;
+  return q;
+}
+
 GeneratedMotion Generate(const Scenario& scenario, const BodyModel& model) {
   const MotionModel motion(scenario);
   const int n = scenario.NumFrames();

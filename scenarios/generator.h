@@ -51,4 +51,10 @@ class MotionModel {
 // initial pose is clamped into the limits.
 GeneratedMotion Generate(const Scenario& scenario, const BodyModel& model);
 
+// The pose at any time t (seconds) of the clip `motion` was generated as: the motion model's,
+// lifted onto the snow by motion.ground_lift_m as every frame of motion.position is (for the
+// renderer's motion blur, which samples between frames).
+DofVector GroundedPosition(const MotionModel& motion_model, const GeneratedMotion& motion,
+                           double t_s);
+
 }  // namespace skiskill

@@ -81,7 +81,7 @@ add_test(NAME "error_budget: its smoother reproduces tracker/smoother.cc on resu
                  ${PROJECT_SOURCE_DIR}/results/paper --check-smoother)
 
 # skiskill camera: each mode reads back to its camera; bad input exit 2 and nothing written.
-skiskill_add_test(NAME camera_cli SRCS camera_cli_test.cc DEPS skiskill_body)
+skiskill_add_test(NAME camera_cli SRCS camera_cli_test.cc DEPS skiskill_body opencv_imgcodecs)
 add_dependencies(test_camera_cli skiskill)
 target_compile_definitions(test_camera_cli PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>")
 

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "body/camera.h"
@@ -121,8 +122,10 @@ TEST_CASE("camera: an OpenCV calibration carries its distortion, and its markers
   CHECK(camera.distortion[0] == -0.12);
 }
 
-TEST_CASE("camera: markers that leave the camera poorly determined write nothing unless --force",
-          "[camera_cli]") {
+TEST_CASE(
+    "camera: markers that leave the camera poorly determined write nothing unless accepted by "
+    "name, and track and fit warn of such a camera",
+    "[camera_cli]") {
   const fs::path dir = FreshTestDir("camera_poor");
   // Three markers close together far away: the focal length is barely seen.
   WriteTestFile(dir / "markers.csv", "u,v\n320.0,250.0\n320.3,249.0\n320.6,248.1\n");
@@ -132,12 +135,48 @@ TEST_CASE("camera: markers that leave the camera poorly determined write nothing
   CHECK(r.status == 1);
   CHECK(r.err.find("poorly determined") != std::string::npos);
   CHECK_FALSE(fs::exists(dir / "c.json"));
+  // --force replaces a file; it does not accept a poor calibration.
+  WriteTestFile(dir / "c.json", "{}");
   r = RunSkiskill(
       "camera --out c.json --size 640x480 --markers markers.csv --spacing 1 --height 1.2 --force",
       dir);
+  CHECK(r.status == 1);
+  CHECK(r.err.find("--accept-poorly-determined") != std::string::npos);
+  CHECK(ReadFileOrThrow(dir / "c.json") == "{}");
+  r = RunSkiskill(
+      "camera --out c.json --size 640x480 --markers markers.csv --spacing 1 --height 1.2 --force "
+      "--accept-poorly-determined",
+      dir);
   CHECK(r.status == 0);
-  std::ifstream in(dir / "c.json");
-  CHECK(nlohmann::json::parse(in)["calibration"]["well_determined"] == false);
+  {
+    std::ifstream in(dir / "c.json");
+    CHECK(nlohmann::json::parse(in)["calibration"]["well_determined"] == false);
+  }
+  // A clip (a frames folder) read with that camera: track and fit say so on stderr.
+  fs::create_directories(dir / "clip/frames");
+  for (int i = 0; i < 3; ++i) {
+    cv::imwrite((dir / "clip/frames" / ("00000" + std::to_string(i) + ".png")).string(),
+                cv::Mat(480, 640, CV_8UC1, cv::Scalar(128 + i)));
+  }
+  fs::copy_file(dir / "c.json", dir / "clip/camera.json");
+  for (const std::string command : {"fit clip --out fit --rough 0,0,0 --no-refine",
+                                    "track clip --init fit/init.csv --out track --quiet"}) {
+    const ProcessResult warned = RunSkiskill(command, dir);
+    INFO(command << "\n" << warned.out << warned.err);
+    CHECK(warned.err.find("warning: ") != std::string::npos);
+    CHECK(warned.err.find("poorly determined") != std::string::npos);
+  }
+  // A well-determined camera (the markers of the case above) brings no warning.
+  WriteTestFile(dir / "good.csv", MarkersCsv());
+  REQUIRE(RunSkiskill("camera --out clip/camera.json --size 640x480 --markers good.csv "
+                      "--spacing 3 --height 1.2 --force",
+                      dir)
+              .status == 0);
+  const ProcessResult good_fit =
+      RunSkiskill("fit clip --out fit_good --rough 0,0,0 --no-refine", dir);
+  INFO(good_fit.err);
+  CHECK(good_fit.status == 0);
+  CHECK(good_fit.err.find("warning: ") == std::string::npos);
 }
 
 TEST_CASE("camera: bad input is refused with exit 2, naming it, and nothing is written",
@@ -181,6 +220,15 @@ TEST_CASE("camera: bad input is refused with exit 2, naming it, and nothing is w
       {"--out c.json --opencv eight.yml" + look, "eight.yml: distortion_coefficients"},
       {"--out c.json --opencv calib.yml --size 320x240" + look, "the calibration is for 640x480"},
       {"--out c.json --size 640x480 --focal-px 1600 --fps 0" + look, "field fps"},
+      // A length or angle is a positive number: none is read as "not given".
+      {"--out c.json --size 640x480 --focal-px -1600" + look, "--focal-px"},
+      {"--out c.json --size 640x480 --focal-px nan" + look, "--focal-px"},
+      {"--out c.json --size 640x480 --fov-deg 0" + look, "--fov-deg"},
+      {"--out c.json --size 640x480 --markers markers.csv --spacing -3 --height 1", "--spacing"},
+      {"--out c.json --size 640x480 --markers markers.csv --spacing 3 --height nan", "--height"},
+      // The markers' options belong to the markers' mode.
+      {"--out c.json --size 640x480 --focal-px 1600 --spacing 3" + look, "only with --markers"},
+      {"--out c.json --size 640x480 --focal-px 1600 --height 1.2" + look, "only with --markers"},
       // An input is never the output, even with --force.
       {"--out markers.csv --size 640x480 --focal-px 1600 --markers markers.csv --spacing 3 "
        "--force",

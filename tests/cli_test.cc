@@ -6,11 +6,14 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "common/dof.h"
 #include "common/error.h"
 #include "common/files.h"
+#include "common/trajectory.h"
 #include "pipeline/evaluate.h"
 #include "pipeline/ladder.h"
 #include "tests/skiskill_process.h"
@@ -116,6 +119,78 @@ TEST_CASE("no GL context is exit 1 with no output folder", "[cli]") {
   CHECK(r.status == 1);
   CHECK(r.err.find("egl") != std::string::npos);
   CHECK_FALSE(fs::exists(out));
+}
+
+TEST_CASE("render --max-frames draws the clip's first frames, byte for byte the whole render's",
+          "[cli]") {
+  const std::string scenario = Write(
+      "preview.yaml", "name: preview\nduration_s: 0.3\nfps: 20\ndegrade: {jpeg_quality: 75}\n");
+  const fs::path whole = Scratch("preview_whole");
+  const fs::path first = Scratch("preview_first");
+  REQUIRE(Skiskill("render " + scenario + " --out " + whole.string() + " --quiet").status == 0);
+  const ProcessResult r =
+      Skiskill("render " + scenario + " --out " + first.string() + " --max-frames 2 --quiet");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK_FALSE(fs::exists(first / "frames/000002.png"));
+  for (const char* file :
+       {"frames/000000.png", "frames/000001.png", "parts/000001.png", "init.csv", "camera.json"}) {
+    INFO(file);
+    CHECK(ReadFileOrThrow(first / file) == ReadFileOrThrow(whole / file));
+  }
+  for (const char* csv : {"truth.csv", "velocity.csv"}) {
+    const Trajectory cut = ReadTrajectoryCsv((first / csv).string(), 1);
+    const Trajectory all = ReadTrajectoryCsv((whole / csv).string());
+    INFO(csv);
+    REQUIRE(cut.num_frames() == 2);
+    REQUIRE(all.num_frames() > 2);
+    CHECK(cut.values == all.values.topRows(2));
+  }
+  // A trajectory is cut the same way; its frame rate still comes from the whole file.
+  const fs::path one = Scratch("preview_one");
+  const ProcessResult traj =
+      Skiskill("render --trajectory " + Write("walk3.csv", TrajectoryText(3)) + " --out " +
+               one.string() + " --max-frames 1 --quiet");
+  INFO(traj.err);
+  REQUIRE(traj.status == 0);
+  CHECK(fs::exists(one / "frames/000000.png"));
+  CHECK_FALSE(fs::exists(one / "frames/000001.png"));
+  const ProcessResult negative = Skiskill(
+      "render " + scenario + " --out " + Scratch("preview_negative").string() + " --max-frames -1");
+  CHECK(negative.status == 2);
+  CHECK_FALSE(fs::exists(Scratch("preview_negative")));
+}
+
+TEST_CASE("motion blur over a shutter open for an instant draws the sharp frame: truth.csv's pose",
+          "[cli]") {
+  // Each blurred frame is drawn from the scenario's poses between frames; truth.csv from its
+  // frames. They must be one motion (they were not: the blurred skier was drawn without the
+  // ground lift, 10 cm below truth.csv's, and 3000 pixels of a frame differed).
+  const std::string sharp_yaml = Write("sharp.yaml", "name: sharp\nduration_s: 0.3\nfps: 20\n");
+  const std::string blurred_yaml =
+      Write("instant.yaml",
+            "name: instant\nduration_s: 0.3\nfps: 20\n"
+            "degrade: {motion_blur_samples: 8, shutter_fraction: 0.01}\n");
+  const fs::path sharp = Scratch("sharp_out"), blurred = Scratch("instant_out");
+  for (const auto& [yaml, out] : {std::pair{sharp_yaml, sharp}, std::pair{blurred_yaml, blurred}}) {
+    const ProcessResult r =
+        Skiskill("render " + yaml + " --out " + out.string() + " --no-ground-truth --quiet");
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+  }
+  CHECK(ReadFileOrThrow(sharp / "truth.csv") == ReadFileOrThrow(blurred / "truth.csv"));
+  for (const char* frame : {"frames/000000.png", "frames/000006.png"}) {
+    const cv::Mat a = cv::imread((sharp / frame).string(), cv::IMREAD_GRAYSCALE);
+    const cv::Mat b = cv::imread((blurred / frame).string(), cv::IMREAD_GRAYSCALE);
+    REQUIRE(!a.empty());
+    REQUIRE(a.size() == b.size());
+    cv::Mat difference;
+    cv::absdiff(a, b, difference);
+    INFO(frame);
+    // 1.6 ms of motion at most a pixel's edge, and 8 averaged renders' rounding.
+    CHECK(cv::countNonZero(difference > 10) < 100);
+    CHECK(cv::mean(difference)[0] < 0.1);
+  }
 }
 
 TEST_CASE("render SCENARIO writes velocity, the resolved scenario and the first pose", "[cli]") {

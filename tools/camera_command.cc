@@ -22,10 +22,14 @@ std::function<int()> DefineCameraCommand(CLI::App* app) {
   app->add_option("--out", request->out_path, "camera.json to write")->required();
   app->add_option("--size", *size, "image size WIDTHxHEIGHT, pixels (or from --opencv)");
   app->add_option("--fps", request->fps, "frames per second of the clip")->capture_default_str();
-  app->add_option("--focal-px", request->focal_px, "focal length, pixels");
-  app->add_option("--focal-mm", request->focal_mm, "focal length, mm (with --sensor-width-mm)");
-  app->add_option("--sensor-width-mm", request->sensor_width_mm, "the sensor's width, mm");
-  app->add_option("--fov-deg", request->fov_deg, "horizontal field of view, degrees");
+  app->add_option("--focal-px", request->focal_px, "focal length, pixels")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--focal-mm", request->focal_mm, "focal length, mm (with --sensor-width-mm)")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--sensor-width-mm", request->sensor_width_mm, "the sensor's width, mm")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--fov-deg", request->fov_deg, "horizontal field of view, degrees")
+      ->check(CLI::PositiveNumber);
   app->add_option("--opencv", request->opencv_path,
                   "OpenCV calibration file (camera_matrix, distortion_coefficients)");
   app->add_option("--position", *position, "camera centre X,Y,Z in W, metres")
@@ -37,12 +41,16 @@ std::function<int()> DefineCameraCommand(CLI::App* app) {
   app->add_option("--markers", request->markers_path,
                   "CSV \"u,v\" of slalom markers on one line parallel to the optical axis, "
                   "nearest first (W's origin is the first)");
-  app->add_option("--spacing", request->spacing_m, "the markers' spacing, metres");
+  app->add_option("--spacing", request->spacing_m, "the markers' spacing, metres")
+      ->check(CLI::PositiveNumber);
   app->add_option("--height", request->height_m,
                   "the camera's height above the snow, metres (markers mode, when the focal "
-                  "length is not given)");
-  app->add_flag("--force", request->force,
-                "replace an existing --out; write a poorly determined calibration anyway");
+                  "length is not given)")
+      ->check(CLI::PositiveNumber);
+  app->add_flag("--force", request->force, "replace an existing --out");
+  app->add_flag("--accept-poorly-determined", request->accept_poorly_determined,
+                "write a markers calibration that is poorly determined anyway (camera.json says "
+                "\"well_determined\": false, and track and fit warn of it)");
   return [=] {
     if (!size->empty()) {
       int w = 0, h = 0;

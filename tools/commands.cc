@@ -9,6 +9,7 @@
 
 #include "common/dof.h"
 #include "common/error.h"
+#include "pipeline/camera.h"
 #include "pipeline/evaluate.h"
 #include "pipeline/ladder.h"
 #include "pipeline/run.h"
@@ -213,6 +214,11 @@ std::function<int()> DefineRenderCommand(CLI::App* app) {
   app->add_option("--overlay-every", request->overlay_every,
                   "write overlay/ (model outline) every N frames")
       ->check(CLI::Range(0, 1000000));
+  app->add_option("--max-frames", request->max_frames,
+                  "render only the clip's first N frames, truth.csv and velocity.csv cut to them "
+                  "(a preview; 0: every frame)")
+      ->check(CLI::Range(0, 100000000))
+      ->capture_default_str();
   app->add_flag("--no-ground-truth", *no_truth, "skip parts/, depth/ and flow/");
   app->add_flag("--force", request->force, kForceHelp);
   app->add_flag("--quiet", *quiet, "no progress lines");
@@ -237,10 +243,12 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
   app->add_option("input", request->input, "frames folder (docs/contracts.md) or video file")
       ->required();
   app->add_option("--out", request->out_dir, "output folder")->required();
-  app->add_option("--init", request->init_path,
-                  "first pose: a trajectory CSV with one row (default: truth.csv's first row)");
+  CLI::Option* init =
+      app->add_option("--init", request->init_path,
+                      "first pose: a trajectory CSV with one row (default: truth.csv's first row)");
   app->add_option("--init-perturb", request->init_perturb_rad,
-                  "without --init: every angle of truth's first row off by this, rad");
+                  "without --init: every angle of truth's first row off by this, rad")
+      ->excludes(init);
   app->add_option("--camera", request->camera_path, "camera.json for a video file");
   app->add_option("--first-frame", request->first_frame,
                   "track from this frame of the clip (--init is the pose there); outputs number "
@@ -343,6 +351,8 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
     request->options.use_foreground = !*no_foreground;
     request->options.SetShadingOrderOrOff(*shading);
     ProgressReporter progress(*quiet);
+    const std::string poor_camera = PoorCalibrationWarning(request->input, request->camera_path);
+    if (!poor_camera.empty()) std::cerr << "skiskill track: warning: " << poor_camera << "\n";
     const TrackResult result = RunTrack(*request, &progress);
     if (result.lost) {
       std::cerr << "skiskill track: failed: " << result.message << " (frames so far written to "

@@ -11,6 +11,7 @@ The numbers of docs/tracker.md's tables come from it.
 Renders are kept in --out and reused; each track flag set gets its own track folder.
 """
 import argparse
+import csv
 import math
 import os
 import subprocess
@@ -27,7 +28,20 @@ CONDITIONS = {
     'lighting': 'render: {lighting: true}\n',
     'plain': 'render: {texture: {contrast_grey: 10, feature_size_m: 0.1}}\n',
     'lighting_plain': 'render: {lighting: true, texture: {contrast_grey: 20, feature_size_m: 0.06}}\n',
+    # The real camera's sensor and lens (tools/make_realistic.py's degrade block), nothing else.
+    'sensor': 'degrade: {blur_sigma_px: 0.7, motion_blur_samples: 8, shutter_fraction: 0.5, '
+              'noise_sigma_grey: 3, poisson_gain: 20, jpeg_quality: 75}\n',
 }
+
+
+def silhouette_minima(path):
+    """The smallest silhouette_iou and worst_part_foreground of a diagnostics.csv ('-' if none)."""
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    def smallest(column):
+        values = [float(r[column]) for r in rows if r.get(column) not in (None, '', 'nan')]
+        return f'{min(values):.3f}' if values else '-'
+    return smallest('silhouette_iou'), smallest('worst_part_foreground')
 
 
 
@@ -72,7 +86,8 @@ def main():
         worst = min(corr, key=corr.get)
         print(f'{name:13s} velocity corr worst {corr[worst]:.3f} ({worst}) mean '
               f'{np.mean(list(corr.values())):.3f}; joint RMSE mean {np.mean(joints):.2f} worst '
-              f'{max(joints):.2f} deg; pelvis worst {pelvis * 100:.1f} cm; {counts}'
+              f'{max(joints):.2f} deg; pelvis worst {pelvis * 100:.1f} cm; IoU min %s, worst part '
+              'min %s; ' % silhouette_minima(os.path.join(track, 'diagnostics.csv')) + f'{counts}'
               + ('' if run.returncode == 0 else ' (lost)'))
 
 

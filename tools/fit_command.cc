@@ -19,6 +19,7 @@
 
 #include "common/error.h"
 #include "common/output_folder.h"
+#include "pipeline/camera.h"
 #include "tools/commands.h"
 #include "tools/fit_page.h"
 
@@ -114,6 +115,8 @@ int RunFit(const FitRequest& request, std::ostream& log) {
   const BodyModel model = LoadBodyModel(request.body_model_path);
   FitSession session(model, OpenFrames(request.clip, request.camera_path), request.backend,
                      request.foreground);
+  const std::string poor_camera = PoorCalibrationWarning(request.clip, request.camera_path);
+  if (!poor_camera.empty()) std::cerr << "skiskill fit: warning: " << poor_camera << "\n";
   const DofVector start = FitStartPose(request, model);
   session.Frame(request.frame);  // the fitted frame exists
   CheckOutputPath(request.out_dir, {request.clip, request.camera_path, request.init_path});
@@ -295,22 +298,28 @@ std::function<int()> DefineFitCommand(CLI::App* app) {
   app->add_option("--camera", request->camera_path, "camera.json for a video file");
   app->add_option("--out", request->out_dir, "output folder: init.csv and fit.json")->required();
   app->add_option("--init", request->init_path, "a starting pose (trajectory CSV, first row)");
-  app->add_option("--rough", *rough,
-                  "a rough start X,Y,HEADING: pelvis on the snow at (X, Y) in W, metres, facing "
-                  "HEADING degrees from +x toward +y")
-      ->delimiter(',')
-      ->expected(3);
+  CLI::Option* rough_option =
+      app->add_option(
+             "--rough", *rough,
+             "a rough start X,Y,HEADING: pelvis on the snow at (X, Y) in W, metres, facing "
+             "HEADING degrees from +x toward +y")
+          ->delimiter(',')
+          ->expected(3);
   app->add_option("--stance", request->stance,
                   "the rough start's joints: ski (the basic slalom stance) or upright (every "
                   "joint 0)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->needs(rough_option);
   app->add_option("--frame", request->frame, "the frame to fit on")->capture_default_str();
-  app->add_flag("--serve", request->serve, "serve the fitting page on 127.0.0.1");
+  CLI::Option* serve =
+      app->add_flag("--serve", request->serve, "serve the fitting page on 127.0.0.1");
   app->add_flag("!--no-refine", request->refine,
                 "headless: write the start pose as given, without refining it against the "
-                "frame's silhouette");
+                "frame's silhouette")
+      ->excludes(serve);
   app->add_option("--port", request->port, "the page's port (0: any free one)")
-      ->check(CLI::Range(0, 65535));
+      ->check(CLI::Range(0, 65535))
+      ->needs(serve);
   app->add_option("--body", request->body_model_path, "body model file");
   app->add_option("--shadow-ratio", request->foreground.shadow_ratio, kShadowRatioHelp)
       ->capture_default_str();

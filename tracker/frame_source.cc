@@ -180,9 +180,23 @@ std::unique_ptr<FrameSource> OpenVideo(const std::string& path, const Camera& ca
   return Undistorted(std::make_unique<VideoSource>(path, camera));
 }
 
+std::string CameraFileOfClip(const std::string& path, const std::string& camera_path) {
+  std::error_code error;
+  if (fs::is_directory(path, error)) return (fs::path(path) / "camera.json").string();
+  if (!camera_path.empty()) return camera_path;
+  return (fs::path(path).parent_path() / "camera.json").string();
+}
+
 std::unique_ptr<FrameSource> OpenFrames(const std::string& path, const std::string& camera_path) {
   std::error_code error;
-  if (fs::is_directory(path, error)) return OpenFramesFolder(path);
+  if (fs::is_directory(path, error)) {
+    if (!camera_path.empty()) {
+      throw InputError(camera_path, "--camera",
+                       "is for a video: the frames folder " + path +
+                           " is read with its own camera.json (replace that file to use another)");
+    }
+    return OpenFramesFolder(path);
+  }
   if (!fs::exists(path, error)) {
     throw InputError(path, "",
                      error ? "cannot read: " + error.message()
@@ -194,7 +208,7 @@ std::unique_ptr<FrameSource> OpenFrames(const std::string& path, const std::stri
       throw InputError(camera_path, "", "cannot read the camera file (--camera)");
     return OpenVideo(path, ReadCameraJson(camera_path));
   }
-  const std::string beside = (fs::path(path).parent_path() / "camera.json").string();
+  const std::string beside = CameraFileOfClip(path, "");
   if (!fs::is_regular_file(beside, error)) {
     throw InputError(path, "",
                      "a video needs a camera: --camera camera.json (none at " + beside + ")");

@@ -54,8 +54,11 @@ std::unique_ptr<FrameSource> OpenVideo(const std::string& path, const Camera& ca
 
 // A folder or a video, by what `path` is. For a video, camera_path (or camera.json beside the
 // video) gives the camera; a camera_path that cannot be read is an InputError naming it. A folder
-// always uses its own camera.json.
+// is read with its own camera.json: a camera_path with a folder is an InputError, not ignored.
 std::unique_ptr<FrameSource> OpenFrames(const std::string& path, const std::string& camera_path);
+// The camera.json OpenFrames reads for `path`: a folder's own, else camera_path when given, else
+// the one beside the video (whether or not it exists).
+std::string CameraFileOfClip(const std::string& path, const std::string& camera_path);
 
 // Frames first .. first + count - 1 of `source` (count -1: to its end), numbered from 0: frame 0
 // of the span, at t = 0, is the clip's frame `first`. Reopen gives the span again, ReopenWholeClip

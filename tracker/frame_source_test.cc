@@ -179,6 +179,15 @@ TEST_CASE("a camera file that cannot be read is named as such", "[tracker]") {
     CHECK(e.file() == "/nonexistent/camera.json");
     CHECK_THAT(e.what(), Catch::Contains("cannot read the camera file"));
   }
+  // A frames folder is read with its own camera.json: another named beside it is refused, not
+  // ignored.
+  try {
+    OpenFrames(dir.string(), (dir / "camera.json").string());
+    FAIL("--camera with a frames folder was accepted");
+  } catch (const InputError& e) {
+    CHECK(e.file() == (dir / "camera.json").string());
+    CHECK_THAT(e.what(), Catch::Contains("is for a video"));
+  }
   fs::remove(dir / "camera.json");
   CHECK_THROWS_WITH(OpenFrames(video.string(), ""), Catch::Contains("a video needs a camera"));
 }
