@@ -7,3 +7,8 @@ foreach(name render_bench tracker_bench evaluator_bench)
   target_compile_definitions(${name} PRIVATE SKISKILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 target_link_libraries(tracker_bench PRIVATE ${OpenCV_LIBS})
+
+# A study tool (not a benchmark): how much of the body the foreground finds, against part ids.
+add_executable(foreground_study foreground_study.cc)
+target_link_libraries(foreground_study PRIVATE skiskill_pipeline ${OpenCV_LIBS})
+target_compile_options(foreground_study PRIVATE ${SKISKILL_WARNINGS})

@@ -197,6 +197,11 @@ nlohmann::ordered_json RefinementJson(const PoseRefinement& refinement) {
           : nlohmann::ordered_json(nullptr);
   json["unchecked_likely_off"] = after.hand_fit_far_off;
   json["hand_fit_unverified"] = after.hand_fit_unverified;
+  // The DOFs the silhouette cannot check that the refinement moved by more than it can tell
+  // apart: their refined values are guesses (Tracker's JudgeHandFit; `track` makes frame 0 weak).
+  nlohmann::ordered_json guessed = nlohmann::ordered_json::array();
+  for (int d : after.moved_unchecked_dofs) guessed.push_back(kDofNames[d]);
+  json["moved_unchecked"] = guessed;
   // The suit's texture at the refined pose (Tracker's JudgeTexture): too plain, and `track`
   // makes frame 0 weak.
   json["texture_std_grey"] = after.texture_measured ? nlohmann::ordered_json(after.texture_std_grey)

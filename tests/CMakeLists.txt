@@ -89,7 +89,8 @@ target_compile_definitions(test_camera_cli PRIVATE SKISKILL_EXE="$<TARGET_FILE:s
 # (tests/browser, driven by playwright-core; tools/install_deps.sh installs both).
 skiskill_add_test(NAME fit SRCS fit_test.cc DEPS skiskill_pipeline)
 add_dependencies(test_fit skiskill)
-target_compile_definitions(test_fit PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>")
+target_compile_definitions(test_fit PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>"
+                                          SKISKILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The README's "Your own clip" commands, run as written.
 skiskill_add_test(NAME own_clip SRCS own_clip_test.cc DEPS skiskill_tracker skiskill_evaluator)
 add_dependencies(test_own_clip skiskill)
@@ -106,11 +107,10 @@ add_test(NAME "layers/one_way: no library includes a layer above it, and the eva
          COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/tests/layers.cmake)
 # examples/vtest: a walker on OpenCV's vtest.avi, tracked and scored, checked against issue #13's
 # assertions (examples/vtest/README.md). Disabled: the track reaches 100 frames with no frame lost
-# and the silhouette IoU >= 0.5 on 96% of them, but its step period (0.60 s, half the stride its
-# hip flexion shows, at an autocorrelation of only 0.28) is 20% off her steps marked by eye
-# (examples/vtest/toe_offs.csv, 0.498 s) and 46% off the blob width's oscillation (1.11 s, which
-# from behind is the stride), so both period checks fail; the test is here to be enabled when
-# they pass. Run by hand: bash examples/vtest/run.sh build/skiskill
+# and the silhouette IoU >= 0.5 on 98% of them, but its hip flexion shows no step period at all
+# (autocorrelation -0.055; 0.60 s, 20% off her steps marked by eye in examples/vtest/toe_offs.csv,
+# with the fit before 2026-12-21), so both period checks fail; the test is here to be enabled
+# when they pass. Run by hand: bash examples/vtest/run.sh build/skiskill
 # build/tests/vtest_blob_width /tmp/vtest_out
 add_executable(vtest_blob_width ${PROJECT_SOURCE_DIR}/examples/vtest/blob_width.cc)
 target_link_libraries(vtest_blob_width PRIVATE ${OpenCV_LIBS})

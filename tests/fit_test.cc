@@ -135,6 +135,46 @@ TEST_CASE("fit: headless refinement pulls a rough start onto the skier", "[fit]"
   CHECK_FALSE(fs::exists(dir / "short"));
 }
 
+TEST_CASE(
+    "fit: a realistic clip's true first pose keeps its pelvis, and a hand fit's guesses are named",
+    "[fit]") {
+  // Expert A under the real camera (lighting, a plainer suit, blur, noise, JPEG; 30 frames, the
+  // skier crossing 3 m). The shaded trunk stands out less from the dark backdrop than the legs
+  // from the snow, and blur widens the mask more where the contrast is higher, so the foreground
+  // blob's centroid lies about 5 px below the model's at the true pose. Shifted onto it without
+  // checking the IoU, the pelvis moved 5.4 cm (5.2 cm down); with the check 1.6 cm.
+  const fs::path dir = FreshTestDir("fit_true_pose");
+  const std::string scenario =
+      std::string(SKISKILL_SOURCE_DIR) + "/scenarios/realistic/paper/expert_a.yaml";
+  const ProcessResult rendered =
+      RunSkiskill("render '" + scenario + "' --max-frames 30 --out clip --quiet", dir);
+  INFO(rendered.err);
+  REQUIRE(rendered.status == 0);
+  const ProcessResult r = RunSkiskill("fit clip --init clip/truth.csv --out fitted", dir);
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  const Trajectory truth = ReadTrajectoryCsv((dir / "clip" / "truth.csv").string(), kNumDofs);
+  const Trajectory init = ReadTrajectoryCsv((dir / "fitted" / "init.csv").string(), 1);
+  double squared = 0;
+  for (int d = 0; d < 3; ++d) squared += std::pow(init.values(0, d) - truth.values(0, d), 2);
+  INFO("the refined pelvis is " << std::sqrt(squared) << " m from the truth");
+  CHECK(std::sqrt(squared) < 0.03);
+  auto moved_unchecked = [&](const std::string& folder) {
+    std::ifstream in(dir / folder / "fit.json");
+    return nlohmann::json::parse(in)["refinement"]["moved_unchecked"];
+  };
+  CHECK(moved_unchecked("fitted").empty());  // from the truth nothing unchecked moves far
+  // From the clip's hand fit (3 deg, 2 cm off) the limb search swings the left leg to match the
+  // silhouette, twisting the hip and bending the knee, which the silhouette cannot check: the
+  // refined values there are guesses, and fit says so (track makes frame 0 weak by the same rule).
+  const ProcessResult hand = RunSkiskill("fit clip --init clip/init.csv --out hand", dir);
+  INFO(hand.out << hand.err);
+  REQUIRE(hand.status == 0);
+  const nlohmann::json guessed = moved_unchecked("hand");
+  CHECK(std::find(guessed.begin(), guessed.end(), "l_upper_leg.rz") != guessed.end());
+  CHECK(hand.out.find("their refined values are guesses") != std::string::npos);
+}
+
 TEST_CASE("fit: a suit too plain to track is said at fit time, and fit.json says so", "[fit]") {
   // Texture contrast 5 grey: the suit measures about 6 grey SD, under the tracker's 10, and
   // `track` would make frame 0 weak (docs/tracker.md, "A suit too plain to track"). The coach

@@ -152,6 +152,14 @@ int RunFit(const FitRequest& request, std::ostream& log) {
           << " deg RMS, so the start was at least that far off: those it cannot check are likely "
              "off as far or further (fit.json: hand_fit_error_rms_deg)\n";
     }
+    if (!refined.after.moved_unchecked_dofs.empty()) {
+      log << "the refinement moved DOFs the silhouette cannot check by more than it can tell "
+             "apart:";
+      for (int d : refined.after.moved_unchecked_dofs)
+        log << " " << kDofNames[d] << " " << DofValueText(d, refined.moved[d]);
+      log << ": their refined values are guesses; set them by eye with --serve, or fit again "
+             "with --no-refine (fit.json: moved_unchecked)\n";
+    }
     if (refined.after.hand_fit_unverified) {
       log << "the silhouette checks too few joint angles to tell how far off the start was: "
              "nothing vouches for this fit; check it by eye with --serve (fit.json: "

@@ -193,6 +193,10 @@ document.getElementById("refine").addEventListener("click", async () => {
                    "\u00b0 RMS: the start was at least that far off, and the unchecked ones " +
                    "likely are too"
              : "") +
+        (reply.moved_unchecked && reply.moved_unchecked.length
+             ? ". Moved further than the silhouette can check (guesses: set them by eye): " +
+                   reply.moved_unchecked.join(", ")
+             : "") +
         (reply.hand_fit_unverified
              ? ". The silhouette checks too few joint angles to tell how far off the start " +
                    "was: check the fit by eye"

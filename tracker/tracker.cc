@@ -882,8 +882,25 @@ DofVector Tracker::RefineToSilhouette(const cv::Mat& grey) {
   // A limb the solve leaves off the silhouette is then searched on a grid (SearchLimbs), and the
   // solve run again from there. visibility_ is of pose_ throughout: as the caller left it, as
   // each alignment and the search left it, and rendered again after each accepted solve.
+  //
+  // An alignment stands only if it raises the silhouette IoU. The blob's centroid is not the
+  // body's: blur widens the mask more where the body stands out more (the legs against the snow
+  // than the shaded trunk against a dark backdrop), and the closing fills the gap between the
+  // legs, so at the true pose of a realistic clip the blob's centroid is 3-6 px below the
+  // model's, and an unchecked shift moved the pelvis 3-6 cm down (docs/tracker.md).
   for (int pass = 0; pass < kBlobAlignPasses; ++pass) {
+    FrameSummary before;
+    MeasureSilhouette(grey, &before);
+    const DofVector unaligned = pose_;
     if (!AlignToForegroundBlob(grey)) break;
+    FrameSummary after;
+    MeasureSilhouette(grey, &after);
+    if (before.silhouette_measured &&
+        !(after.silhouette_measured && after.silhouette_iou > before.silhouette_iou)) {
+      pose_ = unaligned;
+      RenderVisibility(pose_, visibility_.get());
+      break;
+    }
   }
   frame_points_.clear();
   visible_anchors_.clear();
@@ -909,8 +926,32 @@ DofVector Tracker::RefineToSilhouette(const cv::Mat& grey) {
 void Tracker::JudgeHandFit(const DofVector& moved, FrameSummary* summary) const {
   summary->hand_fit_error_measured = false;
   summary->hand_fit_unverified = false;
+  summary->moved_unchecked_dofs.clear();
   if (!summary->silhouette_se_measured) return;
   const std::vector<int>& undetermined = summary->undetermined_dofs;
+  // A DOF the silhouette cannot check, moved by the refinement further than the error the
+  // silhouette can tell apart there (undetermined_se_*): the move is not the silhouette's
+  // evidence but a choice among poses it cannot tell apart (the limb search's grid twisting and
+  // bending a leg, a bias of the mask's outline), so the refined value is a guess, and the track
+  // built on it must not read as checked.
+  std::string guessed;
+  for (int d : undetermined) {
+    const double limit =
+        IsTranslationDof(d) ? options_.undetermined_se_m : options_.undetermined_se_rad;
+    if (std::abs(moved[d]) <= limit) continue;
+    summary->moved_unchecked_dofs.push_back(d);
+    guessed += " " + std::string(kDofNames[d]) + " " + DofValueText(d, moved[d]);
+  }
+  if (!guessed.empty()) {
+    if (summary->status == TrackStatus::kOk) summary->status = TrackStatus::kWeak;
+    summary->message += (summary->message.empty() ? "" : "; ") +
+                        std::string(
+                            "the refinement moved DOFs the silhouette cannot check "
+                            "by more than it can tell apart (") +
+                        OneDecimal(options_.undetermined_se_rad * 180 / M_PI, "deg") + ", " +
+                        OneDecimal(options_.undetermined_se_m * 100, "cm") + "):" + guessed +
+                        ": their refined values are guesses; set them by eye";
+  }
   double sum = 0;
   int count = 0;
   for (int d = 0; d < kNumDofs; ++d) {

@@ -177,6 +177,9 @@ struct FrameSummary {
   // Refined, but the silhouette checked fewer than 3 joint angles and they barely moved: how far
   // off the hand fit is cannot be told, and nothing vouches for it (frame 0 weak).
   bool hand_fit_unverified = false;
+  // Refined: the undetermined DOFs the refinement moved by more than undetermined_se_* (their
+  // refined values are guesses; frame 0 weak).
+  std::vector<int> moved_unchecked_dofs;
   // Frame 0 (and RefinePose's refined pose): the suit's texture, the median over the parts (with
   // at least 40 anchors) of the standard deviation of their first-frame templates at level 0,
   // grey levels; below TrackerOptions::plain_texture_std_grey the suit is too plain to hold the
