@@ -11,5 +11,6 @@ skiskill_add_library(NAME skiskill_common_io
   DEPS skiskill_common yaml-cpp nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_definitions(skiskill_common_io PRIVATE SKISKILL_VERSION="${PROJECT_VERSION}")
 skiskill_add_test(NAME common
-  SRCS data_dir_test.cc parallel_test.cc trajectory_test.cc files_test.cc output_folder_test.cc yaml_reader_test.cc
+  SRCS data_dir_test.cc interrupt_test.cc parallel_test.cc trajectory_test.cc files_test.cc output_folder_test.cc
+       yaml_reader_test.cc
   DEPS skiskill_common_io)

@@ -47,4 +47,16 @@ std::string ReadFileOrThrow(const fs::path& path) {
   return bytes.str();
 }
 
+std::mutex& DirectoryCreationMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+void CreateDirectories(const std::filesystem::path& dir) {
+  std::lock_guard<std::mutex> lock(DirectoryCreationMutex());
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error) throw RunError("cannot create " + dir.string() + ": " + error.message());
+}
+
 }  // namespace skiskill

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <mutex>
 #include <string>
 
 namespace skiskill {
@@ -17,5 +18,13 @@ std::string ResolveRelativeTo(const std::string& file, const std::string& path);
 
 // Reads a whole file; throws InputError naming the file when it cannot be read.
 std::string ReadFileOrThrow(const std::filesystem::path& path);
+
+// Creates `dir` and its missing parents; RunError naming it when it cannot. Every folder inside an
+// output is made through this, not std::filesystem::create_directories: the interrupt cleanup
+// (common/interrupt.h) takes DirectoryCreationMutex() before it removes the staging folders and
+// holds it until the process exits, so a writer thread cannot make a staging folder again after
+// the cleanup moved it away (it would have no marker, and no later command removes such a folder).
+void CreateDirectories(const std::filesystem::path& dir);
+std::mutex& DirectoryCreationMutex();
 
 }  // namespace skiskill

@@ -9,6 +9,8 @@
 #include <thread>
 #include <vector>
 
+#include "common/files.h"
+
 namespace fs = std::filesystem;
 
 namespace skiskill {
@@ -33,6 +35,9 @@ sigset_t InterruptSignals() {
   while (sigwait(&signals, &signal_number) != 0) {
   }
   std::lock_guard<std::mutex> lock(InterruptCleanupMutex());
+  // Held until the exit: no writer thread makes a folder from here on (CreateDirectories), so
+  // none makes a staging folder again once it is moved away below.
+  DirectoryCreationMutex().lock();
   for (const fs::path& folder : Registered()) {
     // Moved out of the writers' way first: a thread still writing into the folder would otherwise
     // add a file while remove_all empties it, and the folder would stay. The new name still reads

@@ -52,13 +52,9 @@ SkierOutcome RunSkier(const SkierInput& input, const BodyModel& model, const Run
   const LadderSkier& skier = input.skier;
   SkierOutcome outcome;
   outcome.run.name = skier.name;
-  std::error_code error;
-  fs::create_directories(skier_dir / "overlay", error);
-  if (error)
-    throw RunError("cannot create " + (skier_dir / "overlay").string() + ": " + error.message());
+  CreateDirectories(skier_dir / "overlay");
   const fs::path frames_dir = skier_dir / "frames_folder";
-  fs::create_directories(frames_dir, error);
-  if (error) throw RunError("cannot create " + frames_dir.string() + ": " + error.message());
+  CreateDirectories(frames_dir);
 
   // 1. The true motion and the frames.
   auto start = std::chrono::steady_clock::now();

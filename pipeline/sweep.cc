@@ -790,9 +790,7 @@ SweepSummary RunSweep(const SweepRequest& request, ProgressReporter* progress) {
     ParallelFor(static_cast<int>(todo.size()), request.jobs, [&](int i) {
       const SweepCell& cell = *todo[i];
       const fs::path cell_dir = out / "cells" / cell.id;
-      std::error_code made;
-      fs::create_directories(cell_dir, made);
-      if (made) throw RunError("cannot create " + cell_dir.string() + ": " + made.message());
+      CreateDirectories(cell_dir);
       const Json json = RunCell(sweep, cell, cell_dir);
       WriteFileAtomically(cell_dir / "cell.json", json.dump(2) + "\n");
       const int finished = ++done;
@@ -902,7 +900,7 @@ void MergeSweep(const std::string& sweep_path, const std::vector<std::string>& s
   StagedDirectory out(out_dir, {"sweep", inputs, force});
   for (const Json& cell : cells) {
     const fs::path dir = out.path() / "cells" / cell["id"].get<std::string>();
-    fs::create_directories(dir);
+    CreateDirectories(dir);
     WriteFileAtomically(dir / "cell.json", cell.dump(2) + "\n");
   }
   WriteResults(sweep, cells, out.path(), figures, progress);

@@ -44,7 +44,7 @@ TrackResult RunTrack(const TrackRequest& request, ProgressReporter* progress) {
   const std::vector<fs::path> inputs = {request.input, request.camera_path, request.init_path,
                                         request.body_model_path};
   StagedDirectory out(request.out_dir, {"track", inputs, request.force});
-  if (request.overlay_every > 0) fs::create_directories(out.path() / "overlay");
+  if (request.overlay_every > 0) CreateDirectories(out.path() / "overlay");
   const std::string label =
       request.label.empty() ? fs::path(request.input).filename().string() : request.label;
   TrackResult result = TrackIntoFolder(

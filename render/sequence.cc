@@ -80,7 +80,7 @@ SequenceSummary RenderSequence(const BodyModel& model, const Camera& camera,
     const bool wanted = std::string(folder) == "frames" ||
                         (options.ground_truth && std::string(folder) != "overlay") ||
                         (std::string(folder) == "overlay" && options.overlay_every > 0);
-    if (wanted) fs::create_directories(out_dir / folder);
+    if (wanted) CreateDirectories(out_dir / folder);
   }
   WriteFileAtomically(out_dir / "camera.json", CameraToJson(camera));
   WriteTrajectoryCsv(out_dir / "truth.csv", truth);
