@@ -154,10 +154,9 @@ int RunFit(const FitRequest& request, std::ostream& log) {
     }
     if (!refined.after.moved_unchecked_dofs.empty()) {
       log << "the refinement moved DOFs the silhouette cannot check by more than it can tell "
-             "apart:";
-      for (int d : refined.after.moved_unchecked_dofs)
-        log << " " << kDofNames[d] << " " << DofValueText(d, refined.moved[d]);
-      log << ": their refined values are guesses; set them by eye with --serve, or fit again "
+             "apart:"
+          << MovedUncheckedText(refined.after, refined.moved)
+          << ": their refined values are guesses; set them by eye with --serve, or fit again "
              "with --no-refine (fit.json: moved_unchecked)\n";
     }
     if (refined.after.hand_fit_unverified) {

@@ -115,6 +115,13 @@ std::string DofValueText(int dof, double value) {
                                : OneDecimal(value * 180 / M_PI, "deg");
 }
 
+std::string MovedUncheckedText(const FrameSummary& frame, const DofVector& moved) {
+  std::string text;
+  for (int d : frame.moved_unchecked_dofs)
+    text += " " + std::string(kDofNames[d]) + " " + DofValueText(d, moved[d]);
+  return text;
+}
+
 std::string UndeterminedDofsText(const FrameSummary& frame) {
   std::string text;
   if (!frame.silhouette_se_measured) return text;
@@ -888,9 +895,9 @@ DofVector Tracker::RefineToSilhouette(const cv::Mat& grey) {
   // than the shaded trunk against a dark backdrop), and the closing fills the gap between the
   // legs, so at the true pose of a realistic clip the blob's centroid is 3-6 px below the
   // model's, and an unchecked shift moved the pelvis 3-6 cm down (docs/tracker.md).
+  FrameSummary before;
+  MeasureSilhouette(grey, &before);
   for (int pass = 0; pass < kBlobAlignPasses; ++pass) {
-    FrameSummary before;
-    MeasureSilhouette(grey, &before);
     const DofVector unaligned = pose_;
     if (!AlignToForegroundBlob(grey)) break;
     FrameSummary after;
@@ -901,6 +908,7 @@ DofVector Tracker::RefineToSilhouette(const cv::Mat& grey) {
       RenderVisibility(pose_, visibility_.get());
       break;
     }
+    before = after;
   }
   frame_points_.clear();
   visible_anchors_.clear();
@@ -934,22 +942,20 @@ void Tracker::JudgeHandFit(const DofVector& moved, FrameSummary* summary) const 
   // evidence but a choice among poses it cannot tell apart (the limb search's grid twisting and
   // bending a leg, a bias of the mask's outline), so the refined value is a guess, and the track
   // built on it must not read as checked.
-  std::string guessed;
   for (int d : undetermined) {
     const double limit =
         IsTranslationDof(d) ? options_.undetermined_se_m : options_.undetermined_se_rad;
-    if (std::abs(moved[d]) <= limit) continue;
-    summary->moved_unchecked_dofs.push_back(d);
-    guessed += " " + std::string(kDofNames[d]) + " " + DofValueText(d, moved[d]);
+    if (std::abs(moved[d]) > limit) summary->moved_unchecked_dofs.push_back(d);
   }
-  if (!guessed.empty()) {
+  if (!summary->moved_unchecked_dofs.empty()) {
     if (summary->status == TrackStatus::kOk) summary->status = TrackStatus::kWeak;
     summary->message += (summary->message.empty() ? "" : "; ") +
                         std::string(
                             "the refinement moved DOFs the silhouette cannot check "
                             "by more than it can tell apart (") +
                         OneDecimal(options_.undetermined_se_rad * 180 / M_PI, "deg") + ", " +
-                        OneDecimal(options_.undetermined_se_m * 100, "cm") + "):" + guessed +
+                        OneDecimal(options_.undetermined_se_m * 100, "cm") +
+                        "):" + MovedUncheckedText(*summary, moved) +
                         ": their refined values are guesses; set them by eye";
   }
   double sum = 0;

@@ -210,6 +210,10 @@ std::string DofValueText(int dof, double value);
 // (one leading space per DOF; empty when none, or when not measured).
 std::string UndeterminedDofsText(const FrameSummary& frame);
 
+// frame's moved_unchecked_dofs, each with how far `moved` (rad, m) took it: " l_upper_leg.rz
+// 19.3 deg ..." (one leading space per DOF; empty when none).
+std::string MovedUncheckedText(const FrameSummary& frame, const DofVector& moved);
+
 class Tracker {
  public:
   // Throws RunError when no GL context can be made, InputError for bad options.
