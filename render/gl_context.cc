@@ -13,6 +13,7 @@
 namespace skiskill {
 namespace {
 
+
 template <typename GetProc>
 void LoadFunctions(GetProc get_proc, const std::string& backend, GlFunctions* gl) {
 #define SKISKILL_GL_LOAD(type, name)                       \
@@ -48,6 +49,7 @@ class OsMesaContext final : public GlContext {
         "osmesa", &gl_);
   }
   ~OsMesaContext() override {
+    std::lock_guard<std::recursive_mutex> lock(GlSetupMutex());
     // Unbind first: destroying the current context leaves Mesa's per-thread state pointing at it
     // (LeakSanitizer reports what OSMesaMakeCurrent allocated).
     if (OSMesaGetCurrentContext() == context_) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
@@ -96,6 +98,7 @@ class EglContext final : public GlContext {
                   "egl", &gl_);
   }
   ~EglContext() override {
+    std::lock_guard<std::recursive_mutex> lock(GlSetupMutex());
     // Unbind first (only if it is this one: another context may be current on this thread).
     if (eglGetCurrentContext() == context_)
       eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
@@ -156,6 +159,11 @@ GlBackend DefaultGlBackend() {
                    "expected 'egl' or 'osmesa', found '" + std::string(name) + "'");
 }
 
+std::recursive_mutex& GlSetupMutex() {
+  static std::recursive_mutex mutex;
+  return mutex;
+}
+
 std::string GlContext::Description() const {
   auto text = [&](GLenum name) {
     const GLubyte* value = gl_.GetString(name);
@@ -165,6 +173,7 @@ std::string GlContext::Description() const {
 }
 
 std::unique_ptr<GlContext> GlContext::Create(GlBackend backend) {
+  std::lock_guard<std::recursive_mutex> lock(GlSetupMutex());
   if (backend == GlBackend::kOsMesa) return std::make_unique<OsMesaContext>();
   return std::make_unique<EglContext>();
 }

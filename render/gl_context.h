@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <mutex>
 #include <string>
 #include <string_view>
 
@@ -22,6 +23,14 @@ GlBackend ParseGlBackend(std::string_view name);
 // other non-empty value throws InputError naming the variable. Options structs call this in their
 // default member initialisers, so the CLI builds them inside its try (tools/main.cc: exit 2).
 GlBackend DefaultGlBackend();
+
+// Held while a context is made or destroyed (GlContext::Create, the destructors) and while a
+// renderer sets up or tears down its shaders, meshes and textures: one thread at a time through
+// the driver's context, display and compiler bookkeeping, while drawing stays parallel. Each
+// skier's thread makes its own contexts (the render's, the tracker's), and Mesa 22's llvmpipe has
+// had sporadic crashes from contexts made and torn down on many threads at once (reported by other
+// projects' CI; a crash of unknown cause in this project's CI, never reproduced here, led to it).
+std::recursive_mutex& GlSetupMutex();
 
 class GlContext {
  public:

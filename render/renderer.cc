@@ -145,6 +145,7 @@ Renderer::Renderer(const BodyModel& model, const RenderOptions& options)
     : model_(model), options_(options) {
   std::string why;
   if (!options_.Check(&why)) throw InputError("", "render options", why);
+  std::lock_guard<std::recursive_mutex> setup(GlSetupMutex());  // gl_context.h
   context_ = GlContext::Create(options_.backend);
   const GlFunctions& gl = context_->gl();
 
@@ -203,6 +204,7 @@ Renderer::Renderer(const BodyModel& model, const RenderOptions& options)
 
 Renderer::~Renderer() {
   if (!context_) return;
+  std::lock_guard<std::recursive_mutex> setup(GlSetupMutex());  // gl_context.h
   context_->MakeCurrent();
   const GlFunctions& gl = context_->gl();
   for (auto* meshes : {&part_meshes_, &scene_meshes_}) {

@@ -35,7 +35,8 @@ def main():
     rc, said = run.returncode, run.stderr
     problems = []
     if rc not in (0, 1, 3):
-        print(f'skiskill run {ladder} exited with {rc} (0, 1 or 3 expected)')
+        print(f'skiskill run {ladder} exited with {rc} (0, 1 or 3 expected); its stderr ended:')
+        print('\n'.join(said.splitlines()[-60:]))
         return 1
     report = json.load(open(f'{out}/report.json'))
     for track in report['tracking']:

@@ -8,4 +8,6 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 add_executable(skiskill main.cc commands.cc camera_command.cc fit_command.cc)
 target_link_libraries(skiskill PRIVATE skiskill_pipeline CLI11::CLI11 PkgConfig::HTTPLIB)
 target_compile_options(skiskill PRIVATE ${SKISKILL_WARNINGS})
-set_target_properties(skiskill PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# ENABLE_EXPORTS (-rdynamic): function names in a crash's backtrace (common/crash_report.h).
+set_target_properties(skiskill PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
+                                          ENABLE_EXPORTS ON)

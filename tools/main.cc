@@ -15,6 +15,7 @@
 #include <string>
 
 #include "common/error.h"
+#include "common/crash_report.h"
 #include "common/interrupt.h"
 #include "tools/commands.h"
 
@@ -95,5 +96,7 @@ int Main(int argc, char** argv) {
 int main(int argc, char** argv) {
   // Before any thread starts: Ctrl-C removes partial output instead of leaving it (interrupt.h).
   skiskill::InstallInterruptCleanup();
+  // A crash writes where it happened before it dies (crash_report.h).
+  skiskill::InstallCrashReport();
   return Guarded("", [&] { return Main(argc, argv); });
 }
