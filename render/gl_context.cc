@@ -49,7 +49,7 @@ class OsMesaContext final : public GlContext {
         "osmesa", &gl_);
   }
   ~OsMesaContext() override {
-    std::lock_guard<std::recursive_mutex> lock(GlSetupMutex());
+    std::unique_lock<std::shared_mutex> lock(GlLifetimeMutex());
     // Unbind first: destroying the current context leaves Mesa's per-thread state pointing at it
     // (LeakSanitizer reports what OSMesaMakeCurrent allocated).
     if (OSMesaGetCurrentContext() == context_) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
@@ -98,7 +98,7 @@ class EglContext final : public GlContext {
                   "egl", &gl_);
   }
   ~EglContext() override {
-    std::lock_guard<std::recursive_mutex> lock(GlSetupMutex());
+    std::unique_lock<std::shared_mutex> lock(GlLifetimeMutex());
     // Unbind first (only if it is this one: another context may be current on this thread).
     if (eglGetCurrentContext() == context_)
       eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
@@ -159,8 +159,8 @@ GlBackend DefaultGlBackend() {
                    "expected 'egl' or 'osmesa', found '" + std::string(name) + "'");
 }
 
-std::recursive_mutex& GlSetupMutex() {
-  static std::recursive_mutex mutex;
+std::shared_mutex& GlLifetimeMutex() {
+  static std::shared_mutex mutex;
   return mutex;
 }
 
@@ -173,7 +173,7 @@ std::string GlContext::Description() const {
 }
 
 std::unique_ptr<GlContext> GlContext::Create(GlBackend backend) {
-  std::lock_guard<std::recursive_mutex> lock(GlSetupMutex());
+  std::unique_lock<std::shared_mutex> lock(GlLifetimeMutex());
   if (backend == GlBackend::kOsMesa) return std::make_unique<OsMesaContext>();
   return std::make_unique<EglContext>();
 }

@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <mutex>
+#include <shared_mutex>
 #include <string>
 #include <string_view>
 
@@ -24,13 +25,15 @@ GlBackend ParseGlBackend(std::string_view name);
 // default member initialisers, so the CLI builds them inside its try (tools/main.cc: exit 2).
 GlBackend DefaultGlBackend();
 
-// Held while a context is made or destroyed (GlContext::Create, the destructors) and while a
-// renderer sets up or tears down its shaders, meshes and textures: one thread at a time through
-// the driver's context, display and compiler bookkeeping, while drawing stays parallel. Each
-// skier's thread makes its own contexts (the render's, the tracker's), and Mesa 22's llvmpipe has
-// had sporadic crashes from contexts made and torn down on many threads at once (reported by other
-// projects' CI; a crash of unknown cause in this project's CI, never reproduced here, led to it).
-std::recursive_mutex& GlSetupMutex();
+// Between the driver's bookkeeping and its drawing. Held exclusively while a context is made or
+// destroyed (GlContext::Create and the destructors take it themselves) and while a renderer sets
+// up or tears down its shaders, meshes and textures; held shared while a renderer draws and reads
+// back. So contexts are made and torn down one at a time, never while another thread draws, and
+// drawing stays parallel. Each skier's thread makes its own contexts (the render's, the
+// tracker's), and Mesa 22's llvmpipe has had sporadic crashes from contexts made and torn down on
+// many threads at once (reported by other projects' CI; a crash of unknown cause in this
+// project's CI, never reproduced here, led to this lock).
+std::shared_mutex& GlLifetimeMutex();
 
 class GlContext {
  public:

@@ -145,8 +145,8 @@ Renderer::Renderer(const BodyModel& model, const RenderOptions& options)
     : model_(model), options_(options) {
   std::string why;
   if (!options_.Check(&why)) throw InputError("", "render options", why);
-  std::lock_guard<std::recursive_mutex> setup(GlSetupMutex());  // gl_context.h
   context_ = GlContext::Create(options_.backend);
+  std::unique_lock<std::shared_mutex> setup(GlLifetimeMutex());  // gl_context.h
   const GlFunctions& gl = context_->gl();
 
   auto compile = [&](GLenum type, const char* source) {
@@ -204,7 +204,8 @@ Renderer::Renderer(const BodyModel& model, const RenderOptions& options)
 
 Renderer::~Renderer() {
   if (!context_) return;
-  std::lock_guard<std::recursive_mutex> setup(GlSetupMutex());  // gl_context.h
+  // Then context_'s destructor takes the lock again, on its own.
+  std::unique_lock<std::shared_mutex> teardown(GlLifetimeMutex());  // gl_context.h
   context_->MakeCurrent();
   const GlFunctions& gl = context_->gl();
   for (auto* meshes : {&part_meshes_, &scene_meshes_}) {
@@ -301,6 +302,7 @@ void Renderer::EnsureFramebuffer(int width, int height) {
 
 void Renderer::Render(const Camera& camera, const BodyData& pose, const BodyData* next_pose,
                       bool ground_truth, RenderedFrame* frame, std::uint32_t parts) {
+  std::shared_lock<std::shared_mutex> drawing(GlLifetimeMutex());  // gl_context.h
   const auto start = std::chrono::steady_clock::now();
   Draw(camera, pose, next_pose, /*colour=*/true, ground_truth, parts);
   timings_.draw_ms = MsSince(start);
@@ -322,6 +324,7 @@ void Renderer::Render(const Camera& camera, const BodyData& pose, const BodyData
 
 void Renderer::RenderGeometry(const Camera& camera, const BodyData& pose, RenderedFrame* frame,
                               std::uint32_t parts) {
+  std::shared_lock<std::shared_mutex> drawing(GlLifetimeMutex());  // gl_context.h
   const auto start = std::chrono::steady_clock::now();
   Draw(camera, pose, nullptr, /*colour=*/false, /*geometry=*/true, parts);
   timings_.draw_ms = MsSince(start);
