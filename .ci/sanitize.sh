@@ -20,7 +20,7 @@ header() { printf '\n==== %s ====\n' "$*"; }
 
 # Unit tests: every case of the modules' Catch2 executables and of the CLI (catch_discover_tests
 # names them "common:<case>", the prefix's space lost).
-asan_unit='^(common|body|render|scenarios|evaluator|tracker|cli|bad_input|camera_cli|fit):'
+asan_unit='^(common|body|render|scenarios|evaluator|tracker|cli|camera_cli|fit):'
 # Reduced end-to-end set: two scenario files rendered by the program, and the sweep test case that
 # runs a cell end to end.
 asan_e2e='^scenario_file: (paper/expert_a|knobs/smoothness/jerk4) '
@@ -29,10 +29,10 @@ asan_e2e='^scenario_file: (paper/expert_a|knobs/smoothness/jerk4) '
 #   under ASan; a two-skier one run twice, 88 s). The lost-skier cli:run case runs the same
 #   pipeline under ASan, and what the two add (run's summary, its exit status) is string
 #   formatting;
-# - bad_input (89 s: every subcommand on malformed files): the readers it reaches are fuzzed
-#   under ASan + UBSan by .ci/fuzz.sh, and their unit tests run here;
+# - bad_input (89 s: every subcommand on malformed files; not even built here): the readers it
+#   reaches are fuzzed under ASan + UBSan by .ci/fuzz.sh, and their unit tests run here;
 # - cli:evaluate's command-line-order case (32 s): the evaluator's unit tests run here.
-asan_skip='^(cli:run (names the neighbours whose order may be wrong|exits 0 for a ladder that only ranks)|bad_input:|cli:evaluate takes skiers in command-line order)'
+asan_skip='^(cli:run (names the neighbours whose order may be wrong|exits 0 for a ladder that only ranks)|cli:evaluate takes skiers in command-line order)'
 
 asan() {
   header "sanitizer job: AddressSanitizer + UndefinedBehaviorSanitizer (build-asan)"
@@ -48,7 +48,7 @@ asan() {
         -DSKISKILL_SANITIZE=address,undefined -DCMAKE_UNITY_BUILD=ON
   # Only what the selection below runs (not the pipeline/ tests): less to build.
   cmake --build build-asan -j2 --target skiskill test_common test_body test_render test_scenarios \
-    test_evaluator test_tracker test_cli test_bad_input test_camera_cli test_fit
+    test_evaluator test_tracker test_cli test_camera_cli test_fit
   echo "asan: built in $((SECONDS - start)) s"
   export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1
   export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
