@@ -36,29 +36,16 @@ class Line {
     while (*text && size_ + 1 < sizeof(buffer_)) buffer_[size_++] = *text++;
     buffer_[size_] = '\0';
   }
-  void AddDecimal(unsigned long value) {
-    char digits[24];
-    int n = 0;
-    do {
-      digits[n++] = static_cast<char>('0' + value % 10);
-      value /= 10;
-    } while (value);
+  // `value` in `base` (10 or 16), most significant digit first.
+  void AddUnsigned(std::uintptr_t value, unsigned base) {
     char text[24];
-    for (int i = 0; i < n; ++i) text[i] = digits[n - 1 - i];
+    int n = sizeof(text) - 1;
     text[n] = '\0';
-    Add(text);
-  }
-  void AddHex(std::uintptr_t value) {
-    char digits[24];
-    int n = 0;
     do {
-      digits[n++] = "0123456789abcdef"[value & 15];
-      value >>= 4;
+      text[--n] = "0123456789abcdef"[value % base];
+      value /= base;
     } while (value);
-    char text[28] = "0x";
-    for (int i = 0; i < n; ++i) text[2 + i] = digits[n - 1 - i];
-    text[2 + n] = '\0';
-    Add(text);
+    Add(text + n);
   }
   const char* c_str() const { return buffer_; }
   size_t size() const { return size_; }
@@ -71,13 +58,13 @@ class Line {
 Line Headline(int signal_number, const void* address) {
   Line line;
   line.Add("skiskill: crashed: signal ");
-  line.AddDecimal(static_cast<unsigned long>(signal_number));
+  line.AddUnsigned(static_cast<std::uintptr_t>(signal_number), 10);
   line.Add(" (");
   line.Add(SignalName(signal_number));
   line.Add(")");
   if (signal_number != SIGABRT && address) {
-    line.Add(" at address ");
-    line.AddHex(reinterpret_cast<std::uintptr_t>(address));
+    line.Add(" at address 0x");
+    line.AddUnsigned(reinterpret_cast<std::uintptr_t>(address), 16);
   }
   return line;
 }

@@ -13,7 +13,6 @@
 namespace skiskill {
 namespace {
 
-
 template <typename GetProc>
 void LoadFunctions(GetProc get_proc, const std::string& backend, GlFunctions* gl) {
 #define SKISKILL_GL_LOAD(type, name)                       \

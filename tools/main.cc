@@ -14,8 +14,8 @@
 #include <map>
 #include <string>
 
-#include "common/error.h"
 #include "common/crash_report.h"
+#include "common/error.h"
 #include "common/interrupt.h"
 #include "tools/commands.h"
 
