@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "common/files.h"
+#include "common/output_folder.h"
 
 namespace fs = std::filesystem;
 
@@ -46,8 +47,10 @@ sigset_t InterruptSignals() {
     const fs::path doomed = folder.parent_path() / (".interrupted" + folder.filename().string());
     fs::rename(folder, doomed, error);
     const fs::path& target = error ? folder : doomed;
+    // Its marker last (RemoveOutputFolder): a SIGKILL in the middle leaves a folder the next
+    // command still knows as skiskill's.
     for (int attempt = 0; attempt < 5 && fs::exists(target, error); ++attempt) {
-      fs::remove_all(target, error);
+      RemoveOutputFolder(target, error);
     }
   }
   std::fprintf(stderr,

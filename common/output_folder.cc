@@ -12,8 +12,10 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 #include <system_error>
 
 #include "common/error.h"
@@ -56,9 +58,35 @@ bool IsWithin(const fs::path& inner, const fs::path& outer) {
   return true;
 }
 
-bool ProcessIsRunning(long pid) {
+// The start time of process `pid`, in clock ticks after boot (field 22 of /proc/PID/stat); 0 when
+// it cannot be read (no such process, or no /proc).
+unsigned long long ProcessStartTime(long pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat;
+  if (!std::getline(in, stat)) return 0;
+  const size_t name_end = stat.rfind(')');  // the command name, field 2, may hold spaces
+  if (name_end == std::string::npos) return 0;
+  std::istringstream fields(stat.substr(name_end + 1));
+  std::string field;
+  for (int number = 3; number <= 22; ++number) {
+    if (!(fields >> field)) return 0;
+  }
+  if (field.empty() ||
+      !std::all_of(field.begin(), field.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    return 0;
+  }
+  return std::stoull(field);
+}
+
+// Whether process `pid` runs now. When `started` (its start time, as ProcessStartTime) is known, a
+// process that was given the same PID since is not taken for it: PIDs are reused, and soon (32768
+// of them by default, threads included).
+bool ProcessIsRunning(long pid, unsigned long long started = 0) {
   if (pid <= 0) return false;
-  return kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
+  const bool exists = kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
+  if (!exists || started == 0) return exists;
+  const unsigned long long now = ProcessStartTime(pid);
+  return now == 0 || now == started;  // unreadable: assume it is the same process
 }
 
 // Parses ".NAME.partial-PID" / ".NAME.old-PID": the PID, or -1.
@@ -73,6 +101,20 @@ long StagingPid(const std::string& file_name, const char* kind) {
     return -1;
   }
   return std::stol(digits);
+}
+
+// Whether `dir` holds nothing but regular files named as process `pid`'s temporaries
+// (`.NAME.tmp-PID`, WriteFileAtomically): true for an empty folder.
+bool HoldsOnlyTemporariesOf(const fs::path& dir, long pid) {
+  std::error_code error;
+  fs::directory_iterator it(dir, error), end;
+  for (; !error && it != end; it.increment(error)) {
+    if (StagingPid(it->path().filename().string(), "tmp") != pid ||
+        !fs::is_regular_file(it->symlink_status(error))) {
+      return false;
+    }
+  }
+  return !error;
 }
 
 // The destination `.NAME` of a staging folder ".NAME.kind-PID".
@@ -207,6 +249,7 @@ OutputMarker NewMarker(const std::string& command, bool complete) {
   marker.version = SkiskillVersion();
   marker.complete = complete;
   marker.pid = getpid();
+  marker.started = ProcessStartTime(getpid());
   marker.host = HostName();
   return marker;
 }
@@ -324,6 +367,7 @@ std::optional<OutputMarker> ReadOutputMarker(const fs::path& dir) {
     marker.version = json.at("version").get<std::string>();
     marker.complete = json.at("complete").get<bool>();
     marker.pid = json.value("pid", 0L);
+    marker.started = json.value("started", 0ULL);
     marker.host = json.value("host", std::string());
     marker.files = json.at("files").get<std::vector<std::string>>();
     marker.writing = json.value("writing", std::vector<std::string>());
@@ -354,6 +398,7 @@ void WriteOutputMarker(const fs::path& dir, const OutputMarker& marker) {
   json["complete"] = marker.complete;
   if (!marker.complete || !marker.writing.empty()) {
     json["pid"] = marker.pid;
+    if (marker.started != 0) json["started"] = marker.started;
     json["host"] = marker.host;
   }
   json["files"] = marker.files;
@@ -415,21 +460,54 @@ int CleanStaleStaging(const fs::path& parent) {
     } catch (const InputError&) {
       continue;  // not ours, or damaged: leave it
     }
-    if (!marker) continue;  // not skiskill's: never touched
+    if (!marker) {
+      // Made by a process killed before it wrote the marker, or killed after it removed the
+      // marker (RemoveOutputFolder): then it holds at most that process's temporaries, and
+      // nothing of anyone's. Anything else without a marker is not skiskill's: never touched.
+      if (!ProcessIsRunning(pid) && HoldsOnlyTemporariesOf(path, pid)) {
+        RemoveOutputFolder(path, error);
+        if (!error) ++cleaned;
+      }
+      continue;
+    }
     // A staging folder names its process and machine; an old output moved aside keeps its own
     // (complete) marker, and is judged by the PID in its name.
     if (!marker->complete && marker->host != host) continue;
-    if (ProcessIsRunning(pid)) continue;
+    if (ProcessIsRunning(pid, marker->complete ? 0 : marker->started)) continue;
     const fs::path destination = path.parent_path() / StagedName(name, partial ? "partial" : "old");
     if (old && !fs::exists(fs::symlink_status(destination, error))) {
       fs::rename(path, destination, error);  // the old output, put back where it was
       if (!error) ++cleaned;
       continue;
     }
-    fs::remove_all(path, error);
+    RemoveOutputFolder(path, error);
     if (!error) ++cleaned;
   }
   return cleaned;
+}
+
+bool RemoveOutputFolder(const fs::path& dir, std::error_code& error) {
+  error.clear();
+  const fs::file_status status = fs::symlink_status(dir, error);
+  if (!fs::exists(status)) {
+    error.clear();
+    return true;
+  }
+  if (error) return false;
+  if (!fs::is_directory(status)) return fs::remove(dir, error), !error;
+  std::vector<fs::path> entries;
+  fs::directory_iterator it(dir, error), end;
+  for (; !error && it != end; it.increment(error)) {
+    if (it->path().filename() != kOutputMarkerName) entries.push_back(it->path());
+  }
+  if (error) return false;
+  for (const fs::path& entry : entries) {
+    fs::remove_all(entry, error);
+    if (error) return false;
+  }
+  fs::remove(dir / kOutputMarkerName, error);
+  if (!error) fs::remove(dir, error);
+  return !error;
 }
 
 StagedDirectory::StagedDirectory(fs::path final_path, OutputPolicy policy)
@@ -445,7 +523,7 @@ StagedDirectory::StagedDirectory(fs::path final_path, OutputPolicy policy)
   CheckDestination(final_path_, Inspect(final_path_), policy_);
   staging_path_ =
       parent / ("." + final_path_.filename().string() + ".partial-" + std::to_string(getpid()));
-  fs::remove_all(staging_path_, error);
+  RemoveOutputFolder(staging_path_, error);
   if (!fs::create_directory(staging_path_, error) || error) {
     throw RunError("cannot create the output folder " + staging_path_.string() +
                    (error ? ": " + error.message() : ""));
@@ -455,7 +533,7 @@ StagedDirectory::StagedDirectory(fs::path final_path, OutputPolicy policy)
     WriteOutputMarker(staging_path_, NewMarker(policy_.command, false));
   } catch (...) {
     UnregisterForInterruptCleanup(staging_path_);
-    fs::remove_all(staging_path_, error);
+    RemoveOutputFolder(staging_path_, error);
     throw;
   }
 }
@@ -464,7 +542,7 @@ StagedDirectory::~StagedDirectory() {
   if (!committed_) {
     std::lock_guard<std::mutex> lock(InterruptCleanupMutex());
     std::error_code ignored;
-    fs::remove_all(staging_path_, ignored);
+    RemoveOutputFolder(staging_path_, ignored);
     UnregisterForInterruptCleanupLocked(staging_path_);
   }
 }
@@ -488,7 +566,7 @@ void StagedDirectory::Commit() {
   } else if (destination.foreign.empty()) {
     // Skiskill's own output (or an empty folder): swapped whole, in one step.
     if (ExchangeAtomically(staging_path_, final_path_)) {
-      fs::remove_all(staging_path_, error);  // now the old output
+      RemoveOutputFolder(staging_path_, error);  // now the old output
     } else {
       // No RENAME_EXCHANGE on this file system: the old output is moved aside first, and put back
       // by the next command here (CleanStaleStaging) if this one dies between the two renames.
@@ -506,7 +584,7 @@ void StagedDirectory::Commit() {
         throw RunError("cannot move the output into " + final_path_.string() + ": " +
                        error.message());
       }
-      fs::remove_all(aside, error);
+      RemoveOutputFolder(aside, error);
     }
   } else {
     // --force into a folder that holds other files: skiskill's files are moved in one by one,
@@ -546,7 +624,7 @@ void StagedDirectory::Commit() {
       }
     }
     WriteOutputMarker(final_path_, marker);
-    fs::remove_all(staging_path_, error);
+    RemoveOutputFolder(staging_path_, error);
   }
   UnregisterForInterruptCleanupLocked(staging_path_);
   committed_ = true;

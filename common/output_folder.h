@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <system_error>
 #include <vector>
 
 namespace skiskill {
@@ -40,6 +41,9 @@ struct OutputMarker {
   std::string version;             // skiskill's version
   bool complete = false;           // false while the folder is being staged
   long pid = 0;                    // the writing process (staging only)
+  // That process's start time, in clock ticks after boot (staging only; 0: unknown), so that
+  // another process given the same PID later is not taken for it.
+  unsigned long long started = 0;
   std::string host;                // the machine it ran on (staging only)
   std::vector<std::string> files;  // every file written, relative, '/'-separated, sorted
   // A store only: what process `pid` on `host` is writing now and has not listed in `files` yet.
@@ -77,9 +81,17 @@ std::vector<std::string> ListOutputFiles(const std::filesystem::path& dir);
 
 // Removes the staging folders (`.NAME.partial-PID`, `.NAME.old-PID`) that skiskill processes on
 // this machine left in `parent` and that are no longer running. A `.old` folder is moved back
-// into place when its destination is missing (an interrupted swap). Returns how many were
-// removed or restored.
+// into place when its destination is missing (an interrupted swap). A staging folder without a
+// marker is removed only when it holds nothing but temporaries of its own dead process (what is
+// left by a process killed just after it made the folder, or just before it removed it). Returns
+// how many were removed or restored.
 int CleanStaleStaging(const std::filesystem::path& parent);
+
+// Removes the skiskill folder `dir` (nothing when it does not exist) so that, until the moment it
+// is gone, it still reads as skiskill's: everything but the marker first, then the marker, then
+// the folder, empty by then. A process killed while it removes one (SIGKILL) leaves a folder that
+// CleanStaleStaging still knows. False, with `error` set, when something could not be removed.
+bool RemoveOutputFolder(const std::filesystem::path& dir, std::error_code& error);
 
 // An output folder written in a hidden sibling and moved into place by Commit(). If the object
 // dies uncommitted (an exception, a failed run) the staging folder is removed, so a failed command

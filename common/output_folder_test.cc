@@ -1,13 +1,16 @@
 #include "common/output_folder.h"
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <stdexcept>
+#include <thread>
 
 #include "common/error.h"
 #include "common/files.h"
@@ -52,6 +55,34 @@ long DeadPid() {
   if (child == 0) _exit(0);
   int status = 0;
   waitpid(child, &status, 0);
+  return child;
+}
+
+// Forks a child that stages an output of `files` files in `out`, tells the parent it has, and
+// then runs `then` (and exits). Returns the child's PID once the staging folder is written.
+template <typename Then>
+pid_t ForkStaging(const fs::path& out, int files, Then then) {
+  int ready[2];
+  if (pipe(ready) != 0) throw std::runtime_error("pipe failed");
+  const pid_t child = fork();
+  if (child == 0) {
+    close(ready[0]);
+    StagedDirectory staged(out, {"render", {}, false});
+    // In folders of 10, many entries beside the marker, so that it is not the last in the
+    // folder's order.
+    for (int file = 0; file < files; ++file) {
+      WriteTestFile(staged.path() / ("f" + std::to_string(file / 10)) / std::to_string(file % 10),
+                    "x");
+    }
+    if (write(ready[1], "r", 1) != 1) _exit(3);
+    then(staged.path());
+    _exit(0);
+  }
+  close(ready[1]);
+  char byte = 0;
+  const bool told = read(ready[0], &byte, 1) == 1;
+  close(ready[0]);
+  if (!told) throw std::runtime_error("the child died before it staged its output");
   return child;
 }
 
@@ -349,5 +380,85 @@ TEST_CASE("a malformed marker is reported, never trusted", "[common]") {
       "{\"command\": \"render\", \"version\": \"0\", \"complete\": true, \"files\": [\"../x\"]}");
   CHECK(InputErrorOf([&] { ReadOutputMarker(dir / "out"); }).find("not a path inside") !=
         std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("common/a_folder_killed_while_it_is_removed_still_reads_as_skiskill's", "[common]") {
+  const fs::path dir = FreshTestDir("killed_removal");
+  // A child stages an output of many files, then removes it; it is killed at moments spread over
+  // the removal. What it leaves must carry the marker, or hold nothing: the next command removes
+  // it (a folder that lost its marker first and kept files would stay for ever).
+  int landed_inside = 0;
+  for (int delay_us : {0, 200, 500, 1000, 2000, 4000, 8000, 16000, 32000, 64000, 128000}) {
+    // (A plain remove_all, marker wherever the folder's order puts it, fails this here at 64 ms.)
+    const pid_t child = ForkStaging(dir / "out", 2000, [](const fs::path& staging) {
+      std::error_code error;
+      RemoveOutputFolder(staging, error);
+    });
+    std::this_thread::sleep_for(std::chrono::microseconds(delay_us));
+    kill(child, SIGKILL);
+    int status = 0;
+    waitpid(child, &status, 0);
+    const fs::path left = dir / (".out.partial-" + std::to_string(child));
+    INFO("killed " << delay_us << " us into the removal");
+    if (fs::exists(left)) {
+      const bool marked = fs::exists(left / kOutputMarkerName);
+      CHECK((marked || fs::is_empty(left)));
+      const auto entries = std::distance(fs::directory_iterator(left), fs::directory_iterator());
+      const bool partly = entries < 201;  // 200 folders and the marker
+      if (marked && partly) ++landed_inside;
+    }
+    CleanStaleStaging(dir);
+    CHECK(NoStagingLeft(dir));
+  }
+  // The kills are meant to land inside the removal; if none did, the test proved nothing.
+  CHECK(landed_inside > 0);
+  fs::remove_all(dir);
+}
+
+TEST_CASE(
+    "common/a_staging_folder_without_a_marker_is_removed_only_when_it_holds_nothing_of_anyone's",
+    "[common]") {
+  const fs::path dir = FreshTestDir("unmarked");
+  const long dead = DeadPid();
+  const std::string tag = ".partial-" + std::to_string(dead);
+  // A process killed just after it made the folder, before (or while) it wrote the marker.
+  fs::create_directories(dir / (".empty" + tag));
+  WriteTestFile(dir / (".writing" + tag) /
+                    ("." + std::string(kOutputMarkerName) + ".tmp-" + std::to_string(dead)),
+                "{\"comm");
+  // Not skiskill's, or not that process's: never touched.
+  WriteTestFile(dir / (".data" + tag) / "thesis.tex", "years of work");
+  WriteTestFile(dir / (".other" + tag) / (".x.tmp-" + std::to_string(dead + 1)), "?");
+  fs::create_directories(dir / (".live.partial-" + std::to_string(getppid())));
+
+  CHECK(CleanStaleStaging(dir) == 2);
+  CHECK_FALSE(fs::exists(dir / (".empty" + tag)));
+  CHECK_FALSE(fs::exists(dir / (".writing" + tag)));
+  CHECK(ReadFileOrThrow(dir / (".data" + tag) / "thesis.tex") == "years of work");
+  CHECK(fs::exists(dir / (".other" + tag)));
+  CHECK(fs::exists(dir / (".live.partial-" + std::to_string(getppid()))));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("common/a_staging_folder_whose_pid_was_given_to_another_process_is_stale", "[common]") {
+  const fs::path dir = FreshTestDir("pid_reused");
+  // A live child stages an output and waits: its folder is left alone.
+  const pid_t child = ForkStaging(dir / "out", 0, [](const fs::path&) { pause(); });
+  const fs::path staging = dir / (".out.partial-" + std::to_string(child));
+  OutputMarker marker = *ReadOutputMarker(staging);
+  CHECK(marker.pid == child);
+  CHECK(marker.started > 0);
+  CHECK(CleanStaleStaging(dir) == 0);
+  CHECK(fs::exists(staging));
+  // The same PID, but a process that started at another time: the one that wrote the folder is
+  // gone, and the PID was given to another since.
+  marker.started += 1;
+  WriteOutputMarker(staging, marker);
+  CHECK(CleanStaleStaging(dir) == 1);
+  CHECK_FALSE(fs::exists(staging));
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
   fs::remove_all(dir);
 }

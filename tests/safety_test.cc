@@ -45,13 +45,27 @@ bool IsWholeOutput(const fs::path& dir) {
   return marker && marker->complete && ListOutputFiles(dir) == marker->files;
 }
 
-bool NoStagingLeft(const fs::path& parent) {
+// The staging folders left in `parent` ("" when none), each with what it holds and its marker, so
+// that a failure says which state a command left behind.
+std::string StagingLeft(const fs::path& parent) {
+  std::string left;
   for (const auto& entry : fs::directory_iterator(parent)) {
     const std::string name = entry.path().filename().string();
-    if (name.find(".partial-") != std::string::npos || name.find(".old-") != std::string::npos)
-      return false;
+    if (name.find(".partial-") == std::string::npos && name.find(".old-") == std::string::npos)
+      continue;
+    left += name + " holds:";
+    int shown = 0;
+    for (const auto& inside : fs::recursive_directory_iterator(entry.path())) {
+      if (++shown > 12) {
+        left += " ...";
+        break;
+      }
+      left += " " + inside.path().lexically_relative(entry.path()).string();
+    }
+    const fs::path marker = entry.path() / kOutputMarkerName;
+    left += fs::exists(marker) ? "; marker: " + ReadFileOrThrow(marker) : "; no marker\n";
   }
-  return true;
+  return left;
 }
 
 // A study folder with a scenario, a two-skier ladder and a sweep over it.
@@ -122,8 +136,8 @@ TEST_CASE(
     }
   }
   CHECK(Snapshot(root) == before);
-  CHECK(NoStagingLeft(root));
-  CHECK(NoStagingLeft(study));
+  CHECK(StagingLeft(root) == "");
+  CHECK(StagingLeft(study) == "");
   fs::remove_all(root);
 }
 
@@ -162,7 +176,7 @@ TEST_CASE("rerunning into its own output is a one-liner, and --force keeps other
   REQUIRE(Skiskill(root, render + " --out frames --force").status == 0);
   CHECK(ReadFileOrThrow(root / "frames" / "README.txt") == "my notes");
   CHECK(fs::exists(root / "frames" / "frames" / "000000.png"));
-  CHECK(NoStagingLeft(root));
+  CHECK(StagingLeft(root) == "");
   fs::remove_all(root);
 }
 
@@ -248,14 +262,14 @@ TEST_CASE("an interrupt at any moment leaves the old output or the new one, whol
             if (file.ends_with("cell.json")) CHECK(bytes.back() == '\n');
           }
         }
-        if (signal == SIGINT) CHECK(NoStagingLeft(root));
+        if (signal == SIGINT) CHECK(StagingLeft(root) == "");
       }
     }
     // The next command cleans up what SIGKILL left behind, with no flag.
     const ProcessResult rerun = Skiskill(root, command.first + " --out '" + out.string() + "'");
     INFO(command.name << " after the interrupts: " << rerun.err);
     REQUIRE(rerun.status == 0);
-    CHECK(NoStagingLeft(root));
+    CHECK(StagingLeft(root) == "");
   }
   fs::remove_all(root);
 }
