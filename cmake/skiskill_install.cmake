@@ -49,7 +49,7 @@ set(skiskill_export_sets core io full)
 set(skiskill_core_targets skiskill_common skiskill_evaluator)
 set(skiskill_io_targets skiskill_common_io skiskill_evaluator_io)
 set(skiskill_full_targets skiskill_body skiskill_render skiskill_scenarios skiskill_tracker
-                          skiskill_pipeline)
+                          skiskill_pipeline_files skiskill_pipeline)
 set(skiskill_core_export skiskill-core-targets)
 set(skiskill_io_export skiskill-io-targets)
 set(skiskill_full_export skiskill-targets)

@@ -12,7 +12,8 @@ option(SKISKILL_ALL_TARGETS "find every component" OFF)
 
 if(SKISKILL_ALL_TARGETS)
   find_package(skiskill ${SKISKILL_WANTED_VERSION} CONFIG REQUIRED)
-  foreach(target common evaluator common_io evaluator_io body render scenarios tracker pipeline)
+  foreach(target common evaluator common_io evaluator_io body render scenarios tracker pipeline_files
+                 pipeline)
     if(NOT TARGET skiskill::${target})
       message(FATAL_ERROR "find_package(skiskill) did not define skiskill::${target}")
     endif()
@@ -21,7 +22,7 @@ if(SKISKILL_ALL_TARGETS)
 endif()
 
 find_package(skiskill ${SKISKILL_WANTED_VERSION} CONFIG REQUIRED COMPONENTS evaluator)
-foreach(target common_io evaluator_io body render scenarios tracker pipeline)
+foreach(target common_io evaluator_io body render scenarios tracker pipeline_files pipeline)
   if(TARGET skiskill::${target})
     message(FATAL_ERROR "COMPONENTS evaluator defined skiskill::${target} too")
   endif()
