@@ -3,8 +3,9 @@
 #   asan: build-asan with -DSKISKILL_SANITIZE=address,undefined, the module unit tests, the cli
 #         tests and a reduced end-to-end set; any ASan/UBSan/LSan report fails the job.
 #   tsan: build-tsan with -DSKISKILL_SANITIZE=thread, only the skiskill program, run on the --jobs
-#         paths: `skiskill run --jobs 2` on a two-skier ladder, `skiskill sweep --jobs 2` on
-#         tests/small_sweep.yaml; any data race fails the job, but for those .ci/tsan.supp lists
+#         paths: `skiskill run --jobs 2` on tests/tsan/ladder.yaml (three short clips for two
+#         workers), `skiskill sweep --jobs 2` on tests/tsan/sweep.yaml (two cells of that ladder);
+#         any data race fails the job, but for those .ci/tsan.supp lists
 #         (inside uninstrumented Mesa/LLVM/OpenCV/GDAL, and one open finding in assimp).
 # LeakSanitizer: .ci/lsan.supp suppresses the 480 bytes Mesa keeps under OSMesaMakeCurrent.
 # Usage: bash .ci/sanitize.sh [asan] [tsan]   (default: both)
@@ -122,8 +123,11 @@ tsan() {
   tsan_probe
   local out=build-tsan/runs
   rm -rf "$out"
-  tsan_run run scenarios/knobs/pairs/smoothness.yaml --jobs 2 --out "$out/run" --no-figures --quiet
-  tsan_run sweep tests/small_sweep.yaml --jobs 2 --out "$out/sweep" --no-figures --quiet
+  # Short clips (2 s at 15 fps): the threads are what is checked. The smooth-vs-jerky pair of 3 s
+  # clips at 30 fps and tests/small_sweep.yaml, used until 2026-12-21, took 89 + 165 s here under
+  # TSan; these 53 + 102 s.
+  tsan_run run tests/tsan/ladder.yaml --jobs 2 --out "$out/run" --no-figures --quiet
+  tsan_run sweep tests/tsan/sweep.yaml --jobs 2 --out "$out/sweep" --no-figures --quiet
   echo "tsan: done in $((SECONDS - start)) s"
 }
 
