@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the benchmarks and prints the figures the README and the notes quote: renderer ms/frame,
-# tracker ms/frame beside DIS (the ratio), evaluator time per skier, peak memory of tracking a
-# 1000-frame sequence, and the default run's wall time split by stage.
+# tracker ms/frame beside DIS (the ratio), evaluator time per skier, the program's start-up, peak
+# memory of tracking a 1000-frame sequence, and the default run's wall time split by stage.
 # Usage: bash bench/print_figures.sh   (from the repository root, after the README's set-up)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -27,6 +27,16 @@ json "$build/bench/evaluator_bench" | /usr/bin/python3 -c '
 import json, sys
 for b in json.load(sys.stdin)["benchmarks"]:
     print("  %-28s %8.3f %s" % (b["name"], b["real_time"], b["time_unit"]))'
+echo "== start-up: skiskill --version, 20 runs (OpenCV's codecs and video reader load on first use)"
+/usr/bin/python3 - "$build/skiskill" <<'PY'
+import statistics, subprocess, sys, time
+times = []
+for _ in range(20):
+    start = time.perf_counter()
+    subprocess.run([sys.argv[1], "--version"], check=True, stdout=subprocess.DEVNULL)
+    times.append(1000 * (time.perf_counter() - start))
+print("  median %.1f ms, min %.1f ms" % (statistics.median(times), min(times)))
+PY
 echo "== peak memory, tracking 1000 frames"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

@@ -15,6 +15,8 @@ set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_GENERATOR DEB)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
+# Named by hand: the program loads libopencv-imgcodecs and libopencv-videoio on first use
+# (body/image_io.h), so they are not among its NEEDED libraries, but it cannot work without them.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
     "libc6, libstdc++6, libgcc-s1, libosmesa6, libegl1, libegl-mesa0, libgl1-mesa-dri, libassimp5, libyaml-cpp0.7, libopencv-core406, libopencv-imgproc406, libopencv-imgcodecs406, libopencv-video406, libopencv-videoio406, libcpp-httplib0.11")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3, python3-matplotlib, python3-numpy")

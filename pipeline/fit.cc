@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "body/image_io.h"
 #include "common/error.h"
 #include "common/files.h"
 #include "common/output_folder.h"
@@ -83,8 +84,8 @@ std::vector<unsigned char> FitSession::OverlayPng(int index, const DofVector& po
   RenderedFrame frame;
   renderer_->Render(camera(), data, nullptr, true, &frame);
   std::vector<unsigned char> png;
-  cv::imencode(".png", DrawModelOutline(grey, frame.part_id), png,
-               {cv::IMWRITE_PNG_COMPRESSION, 1});
+  EncodeImage(".png", DrawModelOutline(grey, frame.part_id), &png,
+              {cv::IMWRITE_PNG_COMPRESSION, 1});
   return png;
 }
 

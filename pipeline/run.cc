@@ -6,7 +6,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
-#include <opencv2/imgcodecs.hpp>
 #include <optional>
 
 #include "common/data_dir.h"

@@ -5,6 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/video/tracking.hpp>
 
+#include "body/image_io.h"
 #include "common/elapsed.h"
 #include "common/error.h"
 #include "common/files.h"
@@ -18,7 +19,7 @@ void WriteImageAtomically(const fs::path& path, const cv::Mat& image) {
   std::vector<uchar> bytes;
   bool encoded = false;
   try {
-    encoded = cv::imencode(path.extension().string(), image, bytes);
+    encoded = EncodeImage(path.extension().string(), image, &bytes);
   } catch (const cv::Exception& e) {
     throw RunError("cannot encode " + path.string() + ": " + e.what());
   }

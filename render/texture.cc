@@ -5,6 +5,7 @@
 #include <random>
 #include <vector>
 
+#include "body/image_io.h"
 #include "common/error.h"
 
 namespace skiskill {
@@ -72,7 +73,7 @@ cv::Mat MakeNoiseTexture(const TextureOptions& options, double extent_u_m, doubl
 }
 
 cv::Mat LoadTextureImage(const std::string& path) {
-  cv::Mat image = cv::imread(path, cv::IMREAD_GRAYSCALE);
+  cv::Mat image = ReadImage(path, cv::IMREAD_GRAYSCALE);
   if (image.empty()) throw InputError(path, "", "cannot read the texture image");
   return image;
 }

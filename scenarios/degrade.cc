@@ -4,6 +4,8 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "body/image_io.h"
+
 namespace skiskill {
 
 bool DegradesFrames(const DegradeOptions& o) {
@@ -31,8 +33,8 @@ void DegradeFrame(const DegradeOptions& o, int frame, cv::Mat* grey) {
   image.convertTo(*grey, CV_8U);  // rounds and saturates to 0..255
   if (o.jpeg_quality > 0) {
     std::vector<std::uint8_t> bytes;
-    cv::imencode(".jpg", *grey, bytes, {cv::IMWRITE_JPEG_QUALITY, o.jpeg_quality});
-    *grey = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
+    EncodeImage(".jpg", *grey, &bytes, {cv::IMWRITE_JPEG_QUALITY, o.jpeg_quality});
+    *grey = DecodeImage(bytes, cv::IMREAD_GRAYSCALE);
   }
 }
 

@@ -1,6 +1,6 @@
 # End-to-end tests of the CLI, and one test per scenario file and per ladder (the pipeline's own
 # tests are beside it, in pipeline/).
-skiskill_add_test(NAME cli SRCS cli_test.cc DEPS skiskill_pipeline)
+skiskill_add_test(NAME cli SRCS cli_test.cc DEPS skiskill_pipeline opencv_imgcodecs)
 add_dependencies(test_cli skiskill)
 target_compile_definitions(test_cli PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>")
 
@@ -92,7 +92,7 @@ add_dependencies(test_fit skiskill)
 target_compile_definitions(test_fit PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>"
                                           SKISKILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The README's "Your own clip" commands, run as written.
-skiskill_add_test(NAME own_clip SRCS own_clip_test.cc DEPS skiskill_tracker skiskill_evaluator)
+skiskill_add_test(NAME own_clip SRCS own_clip_test.cc DEPS skiskill_tracker skiskill_evaluator opencv_imgcodecs opencv_videoio)
 add_dependencies(test_own_clip skiskill)
 target_compile_definitions(test_own_clip PRIVATE SKISKILL_EXE="$<TARGET_FILE:skiskill>"
                                                  SKISKILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -105,6 +105,10 @@ set_tests_properties("fit_page: drag, slider, refine, save and quit in headless 
 # and the YAML-free half of common include no YAML, and only tools/ knows the command line.
 add_test(NAME "layers/one_way: no library includes a layer above it, and the evaluator no YAML"
          COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/tests/layers.cmake)
+# OpenCV's codecs and video reader are loaded on first use (body/image_io.h), not at the start.
+add_test(NAME "layers/lazy_opencv_io: skiskill starts without OpenCV's codecs and video libraries"
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DPROGRAM=$<TARGET_FILE:skiskill>
+                 -P ${PROJECT_SOURCE_DIR}/tests/lazy_opencv_io.cmake)
 # examples/vtest: a walker on OpenCV's vtest.avi, tracked and scored, checked against issue #13's
 # assertions (examples/vtest/README.md). Disabled: the track reaches 100 frames with no frame lost
 # and the silhouette IoU >= 0.5 on 98% of them, but its hip flexion shows no step period at all

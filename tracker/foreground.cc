@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "body/image_io.h"
 #include "common/error.h"
 #include "tracker/solve_steps.h"
 
@@ -96,7 +97,7 @@ BackgroundModel EstimateBackground(FrameSource* source, const ForegroundOptions&
   const auto start = std::chrono::steady_clock::now();
   BackgroundModel background;
   if (!options.background_image.empty()) {
-    const cv::Mat grey = cv::imread(options.background_image, cv::IMREAD_GRAYSCALE);
+    const cv::Mat grey = ReadImage(options.background_image, cv::IMREAD_GRAYSCALE);
     if (grey.empty()) throw InputError(options.background_image, "", "cannot read the image");
     if (grey.cols != source->camera().width || grey.rows != source->camera().height) {
       throw InputError(options.background_image, "",

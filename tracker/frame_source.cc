@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgcodecs.hpp>  // cv::IMREAD_GRAYSCALE
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>  // cv::CAP_PROP_FPS
 
+#include "body/image_io.h"
 #include "common/error.h"
 #include "tracker/undistort.h"
 
@@ -39,7 +41,7 @@ class FolderSource final : public FrameSource {
   bool Next(cv::Mat* grey) override {
     if (next_ >= files_.size()) return false;
     const std::string name = files_[next_++].string();
-    *grey = cv::imread(name, cv::IMREAD_GRAYSCALE);
+    *grey = ReadImage(name, cv::IMREAD_GRAYSCALE);
     if (grey->empty()) throw InputError(name, "", "cannot read the image");
     CheckSize(*grey, camera_, name);
     return true;
@@ -78,7 +80,7 @@ class VideoSource final : public FrameSource {
   }
   bool Next(cv::Mat* grey) override {
     cv::Mat frame;
-    if (!capture_.read(frame) || frame.empty()) {
+    if (!capture_.read(&frame) || frame.empty()) {
       if (read_ == 0) throw InputError(origin_, "", "the video holds no frames");
       return false;
     }
@@ -98,7 +100,7 @@ class VideoSource final : public FrameSource {
   }
 
  private:
-  cv::VideoCapture capture_;
+  VideoReader capture_;
   int read_ = 0;
 };
 
