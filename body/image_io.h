@@ -1,11 +1,11 @@
 // OpenCV's image codecs (libopencv_imgcodecs) and video reader (libopencv_videoio), loaded the
 // first time one is called instead of when the program starts.
 //
-// Linked directly, the two bring about 220 shared libraries (GDAL, FFmpeg, GStreamer and theirs)
-// whose loading and symbol binding took 0.33 s of every skiskill process's start on the 2-core
-// machine, `skiskill --version` and a command refused for bad input included, against 0.02 s for
-// OpenCV's core and imgproc. Loaded on first use they cost that once, and only in a process that
-// reads or writes an image. Here, in the lowest layer that render, scenarios and tracker share;
+// Linked directly, the two bring about 210 shared libraries (GDAL, FFmpeg, GStreamer and theirs)
+// whose loading and symbol binding took about 0.3 s of every skiskill process's start on the
+// 2-core machine, `skiskill --version` and a command refused for bad input included (`--version`:
+// 250-365 ms with them linked, 50-67 ms without, the machine busy alike). Loaded on first use they
+// cost that once, and only in a process that reads or writes an image. Here, in the lowest layer that render, scenarios and tracker share;
 // every library of skiskill reads and writes images through these, never through cv::imread and
 // its kin (a test, `layers/`, says so).
 //

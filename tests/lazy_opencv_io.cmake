@@ -1,6 +1,6 @@
 # OpenCV's codecs and video reader stay off skiskill's start (body/image_io.h): the program does not
-# link libopencv_imgcodecs or libopencv_videoio (they and theirs, about 220 shared libraries, took
-# 0.33 s of every process's start), and no library of skiskill (tests aside) calls cv::imread,
+# link libopencv_imgcodecs or libopencv_videoio (they and theirs, about 210 shared libraries, took
+# about 0.3 s of every process's start), and no library of skiskill (tests aside) calls cv::imread,
 # cv::imwrite, cv::imencode, cv::imdecode, cv::VideoCapture or cv::VideoWriter but body/image_io.cc.
 # Fails naming the library it links or each file and call.
 # Usage: cmake -DSOURCE=<source dir> -DPROGRAM=<skiskill> -P tests/lazy_opencv_io.cmake
