@@ -97,6 +97,14 @@ cv::Mat DecodeImage(const std::vector<uchar>& bytes, int flags) {
 // The capture is made by videoio's own constructor in storage of its size; everything after that
 // goes through its virtual functions (isOpened, get, read and the destructor are virtual in
 // OpenCV 4), so no symbol of videoio is referred to but the constructor's.
+// UndefinedBehaviorSanitizer's check of virtual calls (-fsanitize=vptr) would refer to the class's
+// typeinfo, which is in videoio: it is off for these few functions (NotVptrChecked).
+#if defined(__clang__) || defined(__GNUC__)
+#define NotVptrChecked __attribute__((no_sanitize("vptr")))
+#else
+#define NotVptrChecked
+#endif
+
 VideoReader::VideoReader(const std::string& path) {
   static CaptureConstructor* const construct =
       Video().Symbol<CaptureConstructor>(kCaptureConstructor);
@@ -111,13 +119,13 @@ VideoReader::VideoReader(const std::string& path) {
   capture_ = static_cast<cv::VideoCapture*>(storage);
 }
 
-VideoReader::~VideoReader() {
+NotVptrChecked VideoReader::~VideoReader() {
   capture_->~VideoCapture();
   ::operator delete(capture_, std::align_val_t(alignof(cv::VideoCapture)));
 }
 
-bool VideoReader::isOpened() const { return capture_->isOpened(); }
-double VideoReader::get(int property) const { return capture_->get(property); }
-bool VideoReader::read(cv::Mat* frame) { return capture_->read(*frame); }
+NotVptrChecked bool VideoReader::isOpened() const { return capture_->isOpened(); }
+NotVptrChecked double VideoReader::get(int property) const { return capture_->get(property); }
+NotVptrChecked bool VideoReader::read(cv::Mat* frame) { return capture_->read(*frame); }
 
 }  // namespace skiskill
