@@ -79,8 +79,9 @@ TEST_CASE("body/video_reader_reads_a_clip_as_opencv's_capture_does", "[body]") {
   CHECK_FALSE(theirs.read(reference));
   CHECK(frames == 7);
   // Not asked here: a file that does not exist. OpenCV then tries every backend, and one of them
-  // leaks 22 KB inside libusb (LeakSanitizer fails the ASan job on it); no test opens a missing
-  // video yet, so that path (OpenVideo's "cannot open the video") is checked by hand only.
+  // leaks 22 KB inside libusb (LeakSanitizer fails the ASan job on it). A file that is not a video
+  // is tested by the CLI's bad-input table (tests/bad_input_test.cc, outside the ASan job):
+  // "cannot open the video", naming the file, exit 2.
   fs::remove_all(dir);
 }
 
