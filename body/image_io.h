@@ -5,9 +5,9 @@
 // whose loading and symbol binding took about 0.3 s of every skiskill process's start on the
 // 2-core machine, `skiskill --version` and a command refused for bad input included (`--version`:
 // 250-365 ms with them linked, 50-67 ms without, the machine busy alike). Loaded on first use they
-// cost that once, and only in a process that reads or writes an image. Here, in the lowest layer that render, scenarios and tracker share;
-// every library of skiskill reads and writes images through these, never through cv::imread and
-// its kin (a test, `layers/`, says so).
+// cost that once, and only in a process that reads or writes an image. They are here, in the
+// lowest layer that render, scenarios and tracker share: every library of skiskill reads and
+// writes images through these, never through cv::imread and its kin (a test, `layers/`, says so).
 //
 // Each function behaves as the OpenCV function it names. When a library cannot be loaded they
 // throw RunError naming it and the loader's message.

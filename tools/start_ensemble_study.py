@@ -23,7 +23,6 @@ fits") has the measurement and what it says.
 """
 import argparse
 import json
-import math
 import os
 import random
 import subprocess
@@ -38,9 +37,8 @@ THRESHOLDS_DEG = (5, 7, 10)
 
 
 def member_start(pose, spread_deg, rng):
-    return {name: value + (rng.gauss(0, 0.02 * spread_deg / 3) if name in TRANSLATIONS
-                           else rng.gauss(0, math.radians(spread_deg)))
-            for name, value in pose.items()}
+    """The hand fit `pose` with the hand-fit error model of hand_fit_study.py on top."""
+    return perturbed_first_pose({name: [value] for name, value in pose.items()}, spread_deg, rng)
 
 
 def scores(skiskill, flag, path):
@@ -90,11 +88,10 @@ def main():
                     if 'refused' not in track_one(args.skiskill, frames, out,
                                                   member_start(pose, args.spread, rng)):
                         members.append(out)
-                n = min([len(main_track['t'])] +
-                        [len(load(os.path.join(m, 'track', 'track.csv'))['t']) for m in members])
+                member_tracks = [load(os.path.join(m, 'track', 'track.csv')) for m in members]
+                n = min([len(main_track['t'])] + [len(track['t']) for track in member_tracks])
                 deviation = np.zeros(n)  # per frame: the largest member-to-main joint difference
-                for m in members:
-                    track = load(os.path.join(m, 'track', 'track.csv'))
+                for track in member_tracks:
                     deviation = np.maximum(deviation, np.max(
                         [np.degrees(np.abs(track[j][:n] - main_track[j][:n])) for j in joints],
                         axis=0))
