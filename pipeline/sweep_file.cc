@@ -91,6 +91,8 @@ const std::vector<SweepFactor>& FactorTable() {
        }},
       {"limb_search", 0, 1, true, true,
        [](double v, Scenario*, TrackerOptions* t) { t->search_limbs_each_frame = v > 0.5; }},
+      {"occlusion_recheck", 0, 1, true, true,
+       [](double v, Scenario*, TrackerOptions* t) { t->recheck_occlusion = v > 0.5; }},
       {"max_reacquisitions", 0, 100, true, true,
        [](double v, Scenario*, TrackerOptions* t) {
          t->max_reacquisitions = static_cast<int>(std::lround(v));

@@ -338,6 +338,9 @@ std::function<int()> DefineTrackCommand(CLI::App* app) {
   app->add_flag("--limb-search", o.search_limbs_each_frame,
                 "after each frame's solve, search a limb left off the silhouette on a grid, as the "
                 "hand-fit refinement does (off; docs/tracker.md)");
+  app->add_flag("--occlusion-recheck", o.recheck_occlusion,
+                "drop the points that a frame's solved pose hides behind another part and solve "
+                "the frame again (off: one solve a frame; docs/tracker.md)");
   app->add_flag("--force", request->force, kForceHelp);
   app->add_flag("--quiet", *quiet, "no progress lines");
   return [=] {

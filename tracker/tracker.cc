@@ -175,6 +175,7 @@ std::vector<std::string> OptionsNotAsCalibrated(const TrackerOptions& o) {
   number("compensate_brightness", o.compensate_brightness, d.compensate_brightness);
   number("shading", o.ShadingOrderOrOff(), d.ShadingOrderOrOff());
   number("search_limbs_each_frame", o.search_limbs_each_frame, d.search_limbs_each_frame);
+  number("recheck_occlusion", o.recheck_occlusion, d.recheck_occlusion);
   std::string fixed;
   for (int dof = 0; dof < kNumDofs; ++dof) {
     if (o.fixed_dofs[dof]) fixed += (fixed.empty() ? "" : ",") + std::string(kDofNames[dof]);
@@ -506,6 +507,29 @@ void Tracker::SelectVisibleAnchors(const Visibility& v) {
     if (std::abs(v.depth_m.at<float>(r, c) - point_in_cam.z()) > kDepthToleranceM) continue;
     visible_anchors_.push_back(i);
   }
+}
+
+int Tracker::DropOccludedPoints(const Visibility& v) {
+  if (v.empty) return 0;
+  auto occluded = [&](const SurfacePoint& point) {
+    const Eigen::Vector3d point_in_cam =
+        v.roi_camera.cam_from_world * (v.pose.world_from_part[point.part] * point.point_in_part);
+    if (point_in_cam.z() <= 0) return false;
+    const Eigen::Vector2d pixel = v.roi_camera.ProjectFromCam(point_in_cam);
+    const int c = static_cast<int>(std::lround(pixel.x())),
+              r = static_cast<int>(std::lround(pixel.y()));
+    if (c < 0 || r < 0 || c >= v.part_id.cols || r >= v.part_id.rows) return false;
+    const int id = v.part_id.at<std::uint8_t>(r, c);
+    return id != 0 && id != point.part + 1 &&
+           v.depth_m.at<float>(r, c) < point_in_cam.z() - kDepthToleranceM;
+  };
+  const size_t before = frame_points_.size() + visible_anchors_.size();
+  frame_points_.erase(std::remove_if(frame_points_.begin(), frame_points_.end(), occluded),
+                      frame_points_.end());
+  visible_anchors_.erase(std::remove_if(visible_anchors_.begin(), visible_anchors_.end(),
+                                        [&](int i) { return occluded(anchors_[i]); }),
+                         visible_anchors_.end());
+  return static_cast<int>(before - frame_points_.size() - visible_anchors_.size());
 }
 
 void Tracker::SetBackground(BackgroundModel background) {
@@ -1393,7 +1417,22 @@ FrameSummary Tracker::Track(const cv::Mat& grey) {
   DofVector q = predicted;
   const auto solve_start = std::chrono::steady_clock::now();
   const std::unique_ptr<Pyramid> region = RegionPyramid(grey);
-  const bool solved = Solve(next, region.get(), predicted, &q, &summary);
+  const ShadingFit light_before = light_;
+  bool solved = Solve(next, region.get(), predicted, &q, &summary);
+  bool rendered_at_q = false;  // visibility_ is of q already
+  if (solved && options_.recheck_occlusion) {
+    // The points were chosen where the previous pose showed them: those the solved pose hides
+    // behind another part are dropped, and the frame solved again from the solved pose.
+    RenderVisibility(q, visibility_.get());
+    summary.occluded_points = DropOccludedPoints(*visibility_);
+    rendered_at_q = summary.occluded_points == 0;
+    if (!rendered_at_q) {
+      light_ = light_before;
+      const int rejected = summary.rejected_steps;
+      solved = Solve(next, region.get(), predicted, &q, &summary);
+      summary.rejected_steps += rejected;
+    }
+  }
   summary.solve_ms = MsSince(solve_start);
   summary.anchor_points = static_cast<int>(visible_anchors_.size());
   summary.points_used = static_cast<int>(frame_points_.size());
@@ -1402,7 +1441,7 @@ FrameSummary Tracker::Track(const cv::Mat& grey) {
   *current_ = std::move(next);
 
   const auto render_start = std::chrono::steady_clock::now();
-  RenderVisibility(pose_, visibility_.get());
+  if (!rendered_at_q) RenderVisibility(pose_, visibility_.get());
   CollectPoints(*visibility_, *current_, &frame_points_);
   CollectContour(*visibility_, false, &contour_points_);
   SelectVisibleAnchors(*visibility_);

@@ -126,6 +126,13 @@ struct TrackerOptions {
   // not show a limb's bend toward the camera. Off by default: the paper's clips need no search,
   // and each searched limb costs up to ~700 renders of the limb (fewer with fixed_dofs).
   bool search_limbs_each_frame = false;
+  // After each frame's solve, the frame-to-frame points and anchors that the solved pose puts
+  // behind another part (legs crossing in the image, an arm before the trunk) are dropped and the
+  // frame is solved again from there: the points were chosen where the previous pose showed them,
+  // and once hidden their residuals compare another part's texture with theirs. Off by default:
+  // measured, it changes well-tracked clips little (a crossing knee's worst error 0.041 -> 0.029
+  // rad on one knob skier), and tracks that fail it changes either way (docs/tracker.md).
+  bool recheck_occlusion = false;
   GlBackend backend = DefaultGlBackend();
   SmootherOptions smoother;  // Kalman / RTS on (q, dq/dt)
   bool smooth = true;        // false: velocities by central differences of the raw track
@@ -151,6 +158,9 @@ struct FrameSummary {
   double residual_rms = 0;      // grey levels, inliers at level 0
   double condition_number = 0;  // of the scaled normal matrix at level 0
   int rejected_steps = 0;       // damped steps that did not lower the cost, all levels
+  // Points (frame-to-frame and anchors) that the first solve's pose hid behind another part,
+  // dropped before the frame was solved again (TrackerOptions::recheck_occlusion); 0: one solve.
+  int occluded_points = 0;
   // Silhouette agreement at the solved pose, when a background is known (else not measured).
   bool silhouette_measured = false;
   double silhouette_iou = 0;         // rendered model against thresholded foreground, 0-1
@@ -249,6 +259,9 @@ class Tracker {
   void CollectPoints(const Visibility& visibility, const Pyramid& pyramid,
                      std::vector<SurfacePoint>* points) const;
   void SelectVisibleAnchors(const Visibility& visibility);
+  // Drops the frame points and visible anchors that `visibility`'s pose puts behind another part
+  // (its render shows a nearer part there); returns how many.
+  int DropOccludedPoints(const Visibility& visibility);
   // The residual rows of `points` at the pose whose kinematics `data` holds, on one pyramid
   // level (every stride-th point, resolved parts only). Points from first_anchor on are
   // first-frame anchors (Row::set 1).

@@ -708,3 +708,44 @@ TEST_CASE("tracker/options_not_as_calibrated_names_each_option_that_changes_a_tr
                                              "fixed_dofs r_lower_leg.ry", "smoother.strength 2"};
   CHECK(differ == expected);
 }
+
+TEST_CASE("tracker/rechecking_occlusion_drops_points_a_crossing_leg_hides", "[tracker]") {
+  // The knob skier sym4 (scenarios/knobs/symmetry: the left leg lags by 1.2 rad with 40% more
+  // amplitude) crosses its lower legs in the image once a period; at 30 fps the left lower leg
+  // passes behind the right one around frame 23.
+  Scenario scenario = DefaultScenario();
+  scenario.asymmetry.phase_lag_rad = 1.2;
+  scenario.asymmetry.amplitude_mismatch = 0.4;
+  scenario.duration_s = 29 / scenario.fps;
+  const fs::path dir = FreshTestDir("tracker_crossing");
+  const GeneratedMotion motion = Generate(scenario, DefaultModelForTests());
+  Camera camera = DefaultCamera();
+  camera.fps = scenario.fps;
+  RenderSequence(DefaultModelForTests(), camera, RenderOptions(), motion.position, {},
+                 SequenceOptions(), {}, dir);
+  const int knee = *DofIndex("l_lower_leg.ry");
+  auto track = [&](bool recheck, int* occluded_frames) {
+    TrackerOptions options;
+    options.recheck_occlusion = recheck;
+    auto source = OpenFramesFolder(dir.string());
+    const TrackResult result =
+        TrackFrames(DefaultModelForTests(), source.get(), motion.initial_pose, options);
+    REQUIRE_FALSE(result.lost);
+    *occluded_frames = 0;
+    for (const FrameSummary& frame : result.frames) *occluded_frames += frame.occluded_points > 0;
+    double worst = 0;  // the left knee's largest error over the crossing, rad
+    for (int i = 18; i < 29; ++i)
+      worst =
+          std::max(worst, std::abs(result.raw.values(i, knee) - motion.position.values(i, knee)));
+    return worst;
+  };
+  int off_frames = 0, on_frames = 0;
+  const double off = track(false, &off_frames);
+  const double on = track(true, &on_frames);
+  std::printf(
+      "crossing: worst left knee error %.4f rad without the recheck, %.4f with (%d frames)\n", off,
+      on, on_frames);
+  CHECK(off_frames == 0);   // off, nothing is dropped
+  CHECK(on_frames >= 3);    // the crossing hides points on several frames
+  CHECK(on < off - 0.004);  // measured 0.035 -> 0.029 rad
+}
