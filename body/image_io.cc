@@ -4,6 +4,7 @@
 
 #include <mutex>
 #include <new>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -110,12 +111,22 @@ VideoReader::VideoReader(const std::string& path) {
       Video().Symbol<CaptureConstructor>(kCaptureConstructor);
   void* storage =
       ::operator new(sizeof(cv::VideoCapture), std::align_val_t(alignof(cv::VideoCapture)));
+  // A file no backend can read makes each backend OpenCV tries log its own failure (GStreamer's
+  // pipeline, the image-sequence reader's pattern) before the caller can say what is wrong; the
+  // caller's message (isOpened() false) is the one a user needs. OpenCV's log level is global:
+  // the opens are serialised so that each restores the level it found.
+  static std::mutex open_mutex;
+  std::lock_guard<std::mutex> lock(open_mutex);
+  const cv::utils::logging::LogLevel level =
+      cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   try {
     construct(static_cast<cv::VideoCapture*>(storage), path, cv::CAP_ANY);
   } catch (...) {
+    cv::utils::logging::setLogLevel(level);
     ::operator delete(storage, std::align_val_t(alignof(cv::VideoCapture)));
     throw;
   }
+  cv::utils::logging::setLogLevel(level);
   capture_ = static_cast<cv::VideoCapture*>(storage);
 }
 

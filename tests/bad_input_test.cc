@@ -348,6 +348,10 @@ TEST_CASE("every subcommand answers bad input with exit 2, a message naming it, 
     CHECK(status == c.status);
     for (const std::string& fragment : c.fragments) CHECK(err.find(fragment) != std::string::npos);
     CHECK(err.find("internal error") == std::string::npos);
+    // skiskill's message alone: no library's own log lines before it (OpenCV's video backends
+    // each log their failure to open a file that is not a video).
+    CHECK(err.find("[ERROR:") == std::string::npos);
+    CHECK(err.find("[ WARN:") == std::string::npos);
     CHECK_FALSE(fs::exists(dir / "out"));
   }
   WARN(tried << " bad inputs tried across every subcommand");
