@@ -39,6 +39,15 @@ std::string ResolveRelativeTo(const std::string& file, const std::string& path) 
   return (fs::path(file).parent_path() / path).lexically_normal().string();
 }
 
+std::string RegularFileProblem(const fs::path& path) {
+  std::error_code error;
+  const fs::file_status status = fs::status(path, error);
+  if (status.type() == fs::file_type::not_found) return "no such file";
+  if (error) return error.message();
+  if (!fs::is_regular_file(status)) return "not a regular file";
+  return "";
+}
+
 std::string ReadFileOrThrow(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string(), "", "cannot open the file");

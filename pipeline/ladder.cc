@@ -57,18 +57,24 @@ Ladder LoadLadder(const std::string& path) {
     }
     const std::string& relative = scenario.empty() ? trajectory : scenario;
     const std::string resolved = ResolveRelativeTo(path, relative);
-    if (!fs::is_regular_file(resolved)) {
-      throw InputError(path, item.Where(scenario.empty() ? "trajectory" : "scenario"),
-                       "skier '" + skier.name + "': no such file " + resolved);
+    if (const std::string problem = RegularFileProblem(resolved); !problem.empty()) {
+      throw InputError(
+          path, item.Where(scenario.empty() ? "trajectory" : "scenario"),
+          "skier '" + skier.name + "': " +
+              (problem == "no such file" ? "no such file " + resolved : resolved + ": " + problem));
     }
     (scenario.empty() ? skier.trajectory_path : skier.scenario_path) = resolved;
     const std::string body = item.String("body", "");
     if (item.Has("body")) {
       skier.body_path = ResolveRelativeTo(path, body);
-      if (body.empty() || !fs::is_regular_file(skier.body_path)) {
-        throw InputError(
-            path, item.Where("body"),
-            "skier '" + skier.name + "': no such body model file '" + skier.body_path + "'");
+      const std::string problem =
+          body.empty() ? "no such file" : RegularFileProblem(skier.body_path);
+      if (!problem.empty()) {
+        throw InputError(path, item.Where("body"),
+                         "skier '" + skier.name + "': " +
+                             (problem == "no such file"
+                                  ? "no such body model file '" + skier.body_path + "'"
+                                  : "body model file '" + skier.body_path + "': " + problem));
       }
     }
     ladder.skiers.push_back(skier);

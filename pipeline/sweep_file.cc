@@ -276,8 +276,11 @@ Sweep LoadSweep(const std::string& path, const std::string& body_path) {
     throw InputError(path, "field ladder",
                      "a sweep needs a ladder (a path relative to the sweep file)");
   sweep.ladder_path = ResolveRelativeTo(path, ladder);
-  if (!fs::is_regular_file(sweep.ladder_path))
-    throw InputError(path, root.Where("ladder"), "no such ladder " + sweep.ladder_path);
+  if (const std::string problem = RegularFileProblem(sweep.ladder_path); !problem.empty()) {
+    throw InputError(path, root.Where("ladder"),
+                     problem == "no such file" ? "no such ladder " + sweep.ladder_path
+                                               : "ladder " + sweep.ladder_path + ": " + problem);
+  }
   // The ladder is read now: a file that is not a ladder (a sweep, a scenario) is refused here, not
   // found out cell by cell.
   Ladder loaded;

@@ -16,7 +16,7 @@ DofVector InitialPose(const TrackRequest& request, const BodyModel& model) {
   std::string path = request.init_path;
   if (path.empty()) {
     path = (fs::path(request.input) / "truth.csv").string();
-    if (!fs::is_regular_file(path)) {
+    if (!RegularFileProblem(path).empty()) {
       throw InputError(request.input, "",
                        "no --init POSE.csv given and no truth.csv to take the first pose from");
     }
