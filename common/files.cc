@@ -42,7 +42,7 @@ std::string ResolveRelativeTo(const std::string& file, const std::string& path) 
 std::string RegularFileProblem(const fs::path& path) {
   std::error_code error;
   const fs::file_status status = fs::status(path, error);
-  if (status.type() == fs::file_type::not_found) return "no such file";
+  if (status.type() == fs::file_type::not_found) return kNoSuchFile;
   if (error) return error.message();
   if (!fs::is_regular_file(status)) return "not a regular file";
   return "";

@@ -16,9 +16,10 @@ void WriteFileAtomically(const std::filesystem::path& path, const std::string& b
 // folder holding `file` otherwise.
 std::string ResolveRelativeTo(const std::string& file, const std::string& path);
 
-// Why `path` is not a regular file that can be opened: "" when it is one; else "no such file",
+// Why `path` is not a regular file that can be opened: "" when it is one; else kNoSuchFile,
 // "not a regular file", or the system's reason ("File name too long", "Permission denied"). Never
 // throws (std::filesystem::is_regular_file(path) throws on the system's reasons).
+inline constexpr const char* kNoSuchFile = "no such file";
 std::string RegularFileProblem(const std::filesystem::path& path);
 
 // Reads a whole file; throws InputError naming the file when it cannot be read.

@@ -61,20 +61,19 @@ Ladder LoadLadder(const std::string& path) {
       throw InputError(
           path, item.Where(scenario.empty() ? "trajectory" : "scenario"),
           "skier '" + skier.name + "': " +
-              (problem == "no such file" ? "no such file " + resolved : resolved + ": " + problem));
+              (problem == kNoSuchFile ? "no such file " + resolved : resolved + ": " + problem));
     }
     (scenario.empty() ? skier.trajectory_path : skier.scenario_path) = resolved;
     const std::string body = item.String("body", "");
     if (item.Has("body")) {
       skier.body_path = ResolveRelativeTo(path, body);
-      const std::string problem =
-          body.empty() ? "no such file" : RegularFileProblem(skier.body_path);
+      const std::string problem = body.empty() ? kNoSuchFile : RegularFileProblem(skier.body_path);
       if (!problem.empty()) {
-        throw InputError(path, item.Where("body"),
-                         "skier '" + skier.name + "': " +
-                             (problem == "no such file"
-                                  ? "no such body model file '" + skier.body_path + "'"
-                                  : "body model file '" + skier.body_path + "': " + problem));
+        throw InputError(
+            path, item.Where("body"),
+            "skier '" + skier.name + "': " +
+                (problem == kNoSuchFile ? "no such body model file '" + skier.body_path + "'"
+                                        : "body model file '" + skier.body_path + "': " + problem));
       }
     }
     ladder.skiers.push_back(skier);

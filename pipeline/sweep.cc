@@ -216,7 +216,7 @@ std::vector<Json> ReadCells(const Sweep& sweep, const fs::path& dir) {
   for (const SweepCell& cell : sweep.cells) {
     const fs::path file = dir / "cells" / cell.id / "cell.json";
     // Missing: not computed yet. Anything else (unreadable, a folder) is refused, naming it.
-    if (RegularFileProblem(file) == "no such file") continue;
+    if (RegularFileProblem(file) == kNoSuchFile) continue;
     Json json = ReadCellFile(file, sweep);
     if (json["key"] == cell.key && json["id"] == cell.id) cells[cell.index] = std::move(json);
   }
@@ -483,7 +483,7 @@ void MergeSweep(const std::string& sweep_path, const std::vector<std::string>& s
     if (!fs::is_directory(fs::path(dir) / "cells")) continue;
     for (const auto& entry : fs::directory_iterator(fs::path(dir) / "cells")) {
       const fs::path file = entry.path() / "cell.json";
-      if (RegularFileProblem(file) == "no such file") continue;
+      if (RegularFileProblem(file) == kNoSuchFile) continue;
       const Json json = ReadCellFile(file, sweep);
       const std::string id = json["id"].get<std::string>();
       const auto cell = std::find_if(sweep.cells.begin(), sweep.cells.end(),

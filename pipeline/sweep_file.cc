@@ -278,8 +278,8 @@ Sweep LoadSweep(const std::string& path, const std::string& body_path) {
   sweep.ladder_path = ResolveRelativeTo(path, ladder);
   if (const std::string problem = RegularFileProblem(sweep.ladder_path); !problem.empty()) {
     throw InputError(path, root.Where("ladder"),
-                     problem == "no such file" ? "no such ladder " + sweep.ladder_path
-                                               : "ladder " + sweep.ladder_path + ": " + problem);
+                     problem == kNoSuchFile ? "no such ladder " + sweep.ladder_path
+                                            : "ladder " + sweep.ladder_path + ": " + problem);
   }
   // The ladder is read now: a file that is not a ladder (a sweep, a scenario) is refused here, not
   // found out cell by cell.

@@ -240,6 +240,10 @@ std::vector<Case> Cases() {
        "evaluate --ladder " + kLadderPath + " --weights w.yaml",
        {"w.yaml"}},
       // run
+      {"sweep: a ladder path longer than the system allows",
+       {{"s.yaml", "name: s\nladder: " + std::string(300, 'K') + ".yaml\ncells:\n  - {fps: 30}\n"}},
+       "sweep s.yaml --out OUT",
+       {"s.yaml", "field ladder", "File name too long"}},
       {"run: missing ladder", {}, "run nowhere.yaml --out OUT", {"nowhere.yaml"}},
       {"run: ladder without skiers",
        {{"l.yaml", "name: x\n"}},
