@@ -239,11 +239,12 @@ std::vector<Case> Cases() {
        {{"w.yaml", "alpha: [\n"}},
        "evaluate --ladder " + kLadderPath + " --weights w.yaml",
        {"w.yaml"}},
-      // run
+      // sweep
       {"sweep: a ladder path longer than the system allows",
        {{"s.yaml", "name: s\nladder: " + std::string(300, 'K') + ".yaml\ncells:\n  - {fps: 30}\n"}},
        "sweep s.yaml --out OUT",
        {"s.yaml", "field ladder", "File name too long"}},
+      // run
       {"run: missing ladder", {}, "run nowhere.yaml --out OUT", {"nowhere.yaml"}},
       {"run: ladder without skiers",
        {{"l.yaml", "name: x\n"}},

@@ -28,8 +28,8 @@ struct Short {
 };
 
 Short RenderShort(const std::string& name, int frames,
-                  const RenderOptions& render_options = RenderOptions(), double focal_scale = 1) {
-  Scenario scenario = DefaultScenario();
+                  const RenderOptions& render_options = RenderOptions(), double focal_scale = 1,
+                  Scenario scenario = DefaultScenario()) {
   scenario.duration_s = (frames - 1) / scenario.fps;
   // In the test process's own folder (tests/temp_folder.h), removed when the process exits.
   Short s{FreshTestDir("tracker_" + name), Generate(scenario, DefaultModelForTests())};
@@ -716,27 +716,21 @@ TEST_CASE("tracker/rechecking_occlusion_drops_points_a_crossing_leg_hides", "[tr
   Scenario scenario = DefaultScenario();
   scenario.asymmetry.phase_lag_rad = 1.2;
   scenario.asymmetry.amplitude_mismatch = 0.4;
-  scenario.duration_s = 29 / scenario.fps;
-  const fs::path dir = FreshTestDir("tracker_crossing");
-  const GeneratedMotion motion = Generate(scenario, DefaultModelForTests());
-  Camera camera = DefaultCamera();
-  camera.fps = scenario.fps;
-  RenderSequence(DefaultModelForTests(), camera, RenderOptions(), motion.position, {},
-                 SequenceOptions(), {}, dir);
+  const Short s = RenderShort("crossing", 30, RenderOptions(), 1, scenario);
   const int knee = *DofIndex("l_lower_leg.ry");
   auto track = [&](bool recheck, int* occluded_frames) {
     TrackerOptions options;
     options.recheck_occlusion = recheck;
-    auto source = OpenFramesFolder(dir.string());
+    auto source = OpenFramesFolder(s.dir.string());
     const TrackResult result =
-        TrackFrames(DefaultModelForTests(), source.get(), motion.initial_pose, options);
+        TrackFrames(DefaultModelForTests(), source.get(), s.motion.initial_pose, options);
     REQUIRE_FALSE(result.lost);
     *occluded_frames = 0;
     for (const FrameSummary& frame : result.frames) *occluded_frames += frame.occluded_points > 0;
     double worst = 0;  // the left knee's largest error over the crossing, rad
     for (int i = 18; i < 29; ++i)
       worst =
-          std::max(worst, std::abs(result.raw.values(i, knee) - motion.position.values(i, knee)));
+          std::max(worst, std::abs(result.raw.values(i, knee) - s.motion.position.values(i, knee)));
     return worst;
   };
   int off_frames = 0, on_frames = 0;
