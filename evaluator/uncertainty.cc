@@ -80,17 +80,45 @@ std::optional<double> DebiasedLegs(const Eigen::MatrixXd& velocity, const NoiseP
                              times * n[1], times * n[2]);
 }
 
-// The de-biased amplitudes of a spectrum above the threshold (DebiasedMainComponentRatio's S'_k),
-// as a spectrum: each harmonic above it shrunk to that amplitude, its phase kept.
-Eigen::VectorXcd Shrunk(const Eigen::VectorXcd& spectrum, const Eigen::VectorXd& noise_power,
-                        int threshold, double gate) {
-  Eigen::VectorXcd shrunk = spectrum;
-  for (Eigen::Index k = threshold + 1; k < spectrum.size(); ++k) {
-    const double power = std::norm(spectrum[k]);
-    shrunk[k] *= power > gate * noise_power[k] && power > 0
-                     ? std::sqrt((power - noise_power[k]) / power)
-                     : 0.0;
+// DebiasedMainComponentRatio's amplitudes: S_k at and below the threshold, S'_k above it.
+Eigen::VectorXd DebiasedAmplitudes(const Eigen::VectorXd& spectrum,
+                                   const Eigen::VectorXd& noise_power, int threshold, double gate,
+                                   int band_half_width, double band_z) {
+  const Eigen::Index last = spectrum.size() - 1;
+  // Whether harmonic k's neighbourhood holds more than the noise (UncertaintyOptions::
+  // noise_band_z): its excess power against the sum's standard deviation under the noise alone
+  // (a noise-only harmonic's power is exponential, of variance N²).
+  auto band_holds_more_than_noise = [&](Eigen::Index k) {
+    if (band_half_width < 0) return true;
+    double excess = 0, variance = 0;
+    const Eigen::Index from = std::max<Eigen::Index>(threshold + 1, k - band_half_width);
+    for (Eigen::Index j = from; j <= std::min(last, k + band_half_width); ++j) {
+      excess += spectrum[j] * spectrum[j] - noise_power[j];
+      variance += noise_power[j] * noise_power[j];
+    }
+    return excess > band_z * std::sqrt(variance);
+  };
+  Eigen::VectorXd kept = spectrum;
+  for (Eigen::Index k = threshold + 1; k <= last; ++k) {
+    const double power = spectrum[k] * spectrum[k];
+    kept[k] = power > gate * noise_power[k] && band_holds_more_than_noise(k)
+                  ? std::sqrt(std::max(0.0, power - noise_power[k]))
+                  : 0.0;
   }
+  return kept;
+}
+
+// The de-biased amplitudes of a spectrum above the threshold (DebiasedAmplitudes' S'_k), as a
+// spectrum: each harmonic above it shrunk to that amplitude, its phase kept.
+Eigen::VectorXcd Shrunk(const Eigen::VectorXcd& spectrum, const Eigen::VectorXd& noise_power,
+                        int threshold, const UncertaintyOptions& options) {
+  const Eigen::VectorXd amplitude = spectrum.cwiseAbs();
+  const Eigen::VectorXd kept =
+      DebiasedAmplitudes(amplitude, noise_power, threshold, options.noise_gate,
+                         options.noise_band_half_width, options.noise_band_z);
+  Eigen::VectorXcd shrunk = spectrum;
+  for (Eigen::Index k = threshold + 1; k < spectrum.size(); ++k)
+    shrunk[k] *= amplitude[k] > 0 ? kept[k] / amplitude[k] : 0.0;
   return shrunk;
 }
 
@@ -190,16 +218,17 @@ bool VelocityGain::Check(std::string* why) const {
 bool UncertaintyOptions::MeasuredSettings() const {
   const UncertaintyOptions defaults;
   return level == defaults.level && noise_gate == defaults.noise_gate &&
-         min_velocity_gain == defaults.min_velocity_gain &&
+         noise_band_half_width == defaults.noise_band_half_width &&
+         noise_band_z == defaults.noise_band_z && min_velocity_gain == defaults.min_velocity_gain &&
          model_error_sd == defaults.model_error_sd &&
          model_error_per_correction == defaults.model_error_per_correction;
 }
 
 std::vector<MeasuredCoverage> DefaultMeasuredCoverage() {
   // fps, skier-runs, {with the model error}, {the noise alone}; similarity, smoothness, combined.
-  return {{15, 35, {0.857, 0.943, 0.943}, {0.714, 0.543, 0.457}},
-          {30, 38, {1.000, 1.000, 1.000}, {0.737, 0.316, 0.368}},
-          {60, 37, {0.946, 0.946, 0.946}, {0.703, 0.514, 0.486}}};
+  return {{15, 35, {0.857, 0.943, 0.943}, {0.714, 0.629, 0.543}},
+          {30, 38, {1.000, 1.000, 1.000}, {0.737, 0.342, 0.342}},
+          {60, 37, {0.946, 0.946, 0.946}, {0.703, 0.568, 0.514}}};
 }
 
 const MeasuredCoverage* MeasuredCoverageAt(const std::vector<MeasuredCoverage>& rows, double fps) {
@@ -220,6 +249,9 @@ bool UncertaintyOptions::Check(std::string* why) const {
   if (!(level > 0 && level < 1)) return *why = "interval level must lie in (0, 1)", false;
   if (min_draws < 2) return *why = "at least 2 draws are needed", false;
   if (!(noise_gate >= 1)) return *why = "noise_gate must be >= 1", false;
+  if (noise_band_half_width < -1 || noise_band_half_width > 1000)
+    return *why = "noise_band_half_width must lie in [-1, 1000] (-1: no neighbourhood test)", false;
+  if (!std::isfinite(noise_band_z)) return *why = "noise_band_z must be finite", false;
   if (!(min_velocity_gain > 0 && min_velocity_gain <= 1))
     return *why = "min_velocity_gain must lie in (0, 1]", false;
   for (double sd : model_error_sd) {
@@ -243,15 +275,11 @@ bool UncertaintyOptions::Check(std::string* why) const {
 
 std::optional<double> DebiasedMainComponentRatio(const Eigen::VectorXd& spectrum,
                                                  const Eigen::VectorXd& noise_power, int threshold,
-                                                 double gate) {
+                                                 double gate, int band_half_width, double band_z) {
+  const Eigen::VectorXd kept =
+      DebiasedAmplitudes(spectrum, noise_power, threshold, gate, band_half_width, band_z);
   double main = 0, rest = 0;
-  for (Eigen::Index k = 1; k < spectrum.size(); ++k) {
-    if (k <= threshold) {
-      main += spectrum[k];
-    } else if (const double power = spectrum[k] * spectrum[k]; power > gate * noise_power[k]) {
-      rest += std::sqrt(std::max(0.0, power - noise_power[k]));
-    }
-  }
+  for (Eigen::Index k = 1; k < kept.size(); ++k) (k <= threshold ? main : rest) += kept[k];
   if (!(main > 0) || !std::isfinite(main + rest)) return std::nullopt;
   return main / (main + rest);
 }
@@ -328,14 +356,15 @@ std::optional<DebiasedComponents> DebiasComponents(const Eigen::MatrixXd& veloci
               .cwiseProduct(inverse_gains[m][p].cast<std::complex<double>>());
       const Eigen::VectorXd& power = noise.power[m][p];
       const std::optional<double> ratio = DebiasedMainComponentRatio(
-          spectrum.cwiseAbs(), power, harmonic_threshold, options.noise_gate);
+          spectrum.cwiseAbs(), power, harmonic_threshold, options.noise_gate,
+          options.noise_band_half_width, options.noise_band_z);
       if (!ratio) continue;
       // The bootstrap's truth: the de-biased spectrum, whose eq. 11 is `ratio`.
-      const Eigen::VectorXcd truth =
-          Shrunk(spectrum, power, harmonic_threshold, options.noise_gate);
+      const Eigen::VectorXcd truth = Shrunk(spectrum, power, harmonic_threshold, options);
       for (int b = 0; b < draws; ++b) {
         drawn[b] += DebiasedMainComponentRatio((truth + noise.spectra[m][p][b]).cwiseAbs(), power,
-                                               harmonic_threshold, options.noise_gate)
+                                               harmonic_threshold, options.noise_gate,
+                                               options.noise_band_half_width, options.noise_band_z)
                         .value_or(*ratio);
       }
       observed += *ratio;

@@ -43,6 +43,16 @@ struct UncertaintyOptions {
   // 37% of its amplitude on average; with 3, 9% (a noise-only harmonic passes 5% of the time),
   // and it drops true harmonics weaker than about the noise (evaluator/README.md).
   double noise_gate = 3;
+  // ... and only when its neighbourhood holds more than the noise: the harmonics within this many
+  // of it above the threshold (it included; unitless, >= 0) must exceed their noise power in sum by
+  // noise_band_z standard deviations of that sum under the noise alone, sqrt(sum N_j²) (a
+  // one-sided test at about 2.5% for z = 2). A noise-only harmonic then rarely passes; true
+  // jerkiness, whose harmonics come in bands, passes as before. -1: no neighbourhood test (the
+  // gate alone). Chosen on the 24 noise-free tracks of the paper and four knob ladders at 30 fps
+  // among half widths 1-3 and z 1-2, where under a known noise model (tools/debias_budget.py) it
+  // halves the estimator's own bias (results/score_intervals/README.md).
+  int noise_band_half_width = 3;
+  double noise_band_z = 2;
   // The de-biased eq. 11 divides each harmonic by the velocity's gain there (VelocityGain), but by
   // no less than this (in (0, 1], unitless): near the Nyquist frequency the smoother keeps almost
   // nothing, and dividing by almost nothing would make the noise there the score. 1: nothing is
@@ -54,14 +64,14 @@ struct UncertaintyOptions {
   // Measured on the tuning set only (the smoothness and the symmetry knob ladders, 30 fps,
   // committed seeds: 10 skier-runs): the RMS error of the de-biased score against the truth's
   // (results/score_intervals). Zeros: the noise alone.
-  std::array<double, 3> model_error_sd = {0.0039, 0.0242, 0.0180};
+  std::array<double, 3> model_error_sd = {0.0039, 0.0212, 0.0157};
   // ... and at least this x the size of the de-biasing correction, |paper's score − de-biased
   // score| (unitless, kIntervalPresets order): the model error's standard deviation is
   // max(model_error_sd, model_error_per_correction x correction). Measured on the same tuning set:
   // sqrt(Σ error² / Σ correction²) over its 10 skier-runs. The correction is what the track knows
   // of its own error's size: it is largest where the error above the 3rd harmonic is (60 fps, the
   // smoothest skiers). Zeros: the constant alone.
-  std::array<double, 3> model_error_per_correction = {0.503, 0.304, 0.305};
+  std::array<double, 3> model_error_per_correction = {0.503, 0.255, 0.256};
   // The share of held-out skier-runs whose truth's score each interval covered, measured with
   // these defaults (level, noise_gate, min_velocity_gain, model error; the tracker's se_scale 1.09,
   // error_correlation 0.575 and fixed smoother) on noise-free synthetic skier-runs without weak
@@ -74,8 +84,8 @@ struct UncertaintyOptions {
   // theirs).
   std::vector<MeasuredCoverage> measured_coverage = DefaultMeasuredCoverage();
 
-  // Whether level, noise_gate, min_velocity_gain, model_error_sd and model_error_per_correction
-  // are the defaults the coverages were measured at.
+  // Whether level, noise_gate, noise_band_half_width, noise_band_z, min_velocity_gain,
+  // model_error_sd and model_error_per_correction are the defaults the coverages were measured at.
   bool MeasuredSettings() const;
   bool Check(std::string* why) const;
 };
@@ -102,14 +112,17 @@ struct FramePeriod {
 };
 
 // Eq. 11 over one period with the noise's expected power taken from each harmonic above the
-// threshold: S'_k = sqrt(S_k² − N_k) for k > threshold where S_k² > gate x N_k, else 0 (S_k itself
-// at and below the threshold), ratio =
+// threshold: S'_k = sqrt(S_k² − N_k) for k > threshold where S_k² > gate x N_k and, when
+// band_half_width >= 0, Σ_{j∈B_k} (S_j² − N_j) > band_z x sqrt(Σ_{j∈B_k} N_j²) over the
+// neighbourhood B_k = {j : |j − k| <= band_half_width, threshold < j <= floor(n/2)}; else 0 (S_k
+// itself at and below the threshold), ratio =
 // Σ_{k≤threshold} S_k / (Σ_{k≤threshold} S_k + Σ_{k>threshold} S'_k). `spectrum` is
 // HalfAmplitudeSpectrum (k = 0 .. floor(n/2)), `noise_power` N_k = E[S_k²] of the noise alone (the
 // same length). nullopt when the main components are all zero.
 std::optional<double> DebiasedMainComponentRatio(const Eigen::VectorXd& spectrum,
                                                  const Eigen::VectorXd& noise_power,
-                                                 int threshold = 3, double gate = 1);
+                                                 int threshold = 3, double gate = 1,
+                                                 int band_half_width = -1, double band_z = 2);
 
 // Eq. 7 with the noise's expected (co)variances removed: (c_ab − n_ab) / sqrt((v_a − n_a)(v_b −
 // n_b)), clamped to [−1, 1], where c, v are the sample (co)variances of a and b and n those of the

@@ -157,16 +157,17 @@ TEST_CASE("evaluator/debiased_ratio_recovers_the_clean_ratio_in_known_white_nois
   Eigen::VectorXd noise_power = Eigen::VectorXd::Constant(n / 2 + 1, sigma * sigma / n);
   noise_power[n / 2] *= 2;
   std::mt19937_64 random(3);
-  double paper = 0, debiased = 0, gated = 0;
+  double paper = 0, debiased = 0, gated = 0, banded = 0;
   for (int s = 0; s < seeds; ++s) {
     const Eigen::VectorXd x = CleanPeriod(n) + WhiteNoise(n, sigma, &random);
     const Eigen::VectorXd spectrum = HalfAmplitudeSpectrum(x, n / 2);
     paper += *MainComponentRatio(x) / seeds;
     debiased += *DebiasedMainComponentRatio(spectrum, noise_power) / seeds;
     gated += *DebiasedMainComponentRatio(spectrum, noise_power, 3, 3) / seeds;
+    banded += *DebiasedMainComponentRatio(spectrum, noise_power, 3, 3, 3, 2) / seeds;
   }
-  INFO("clean " << clean << ", paper " << paper << ", de-biased " << debiased << ", gated "
-                << gated);
+  INFO("clean " << clean << ", paper " << paper << ", de-biased " << debiased << ", gated " << gated
+                << ", gated and banded " << banded);
   // The noise (20 harmonics above the 3rd, each S about 0.886 sigma / sqrt(n) = 0.0026, a sum of
   // 0.051 against 0.85) lowers the paper's ratio to about 0.75 / 0.90 = 0.833; power subtraction
   // leaves 37% of each noise-only harmonic's amplitude (0.019: 0.864), the gate of 3 about 9%
@@ -175,6 +176,42 @@ TEST_CASE("evaluator/debiased_ratio_recovers_the_clean_ratio_in_known_white_nois
   CHECK(debiased == Approx(0.864).margin(0.006));
   CHECK(gated == Approx(clean).margin(0.008));
   CHECK(std::abs(gated - clean) < 0.25 * std::abs(paper - clean));
+  // The neighbourhood test (UncertaintyOptions' defaults, half width 3, z 2) keeps the true 5th
+  // harmonic (its power is about 1200 x the noise's) and drops most of the noise-only ones that
+  // pass the gate alone: less than half the gate's bias is left.
+  CHECK(banded == Approx(clean).margin(0.003));
+  CHECK(std::abs(banded - clean) < 0.5 * std::abs(gated - clean));
+}
+
+TEST_CASE("evaluator/debiased_ratio_drops_a_harmonic_whose_neighbourhood_holds_only_noise",
+          "[evaluator]") {
+  // S_1 = 0.5, S_2 = 0.25 (main: 0.75) and S_5 = 0.1, against a noise power N_k = 0.0025 above the
+  // 3rd harmonic: S_5² = 4 N_5 passes a gate of 3.
+  Eigen::VectorXd spectrum = Eigen::VectorXd::Zero(25), noise = Eigen::VectorXd::Zero(25);
+  spectrum[1] = 0.5;
+  spectrum[2] = 0.25;
+  spectrum[5] = 0.1;
+  for (int k = 4; k < 25; ++k) noise[k] = 0.0025;
+  const double kept = std::sqrt(0.01 - 0.0025);  // S'_5 = 0.0866
+  CHECK(*DebiasedMainComponentRatio(spectrum, noise, 3, 3) == Approx(0.75 / (0.75 + kept)));
+  // Half width 3: harmonics 4-8 hold 0.01 against a noise power of 5 x 0.0025: no excess at all.
+  CHECK(*DebiasedMainComponentRatio(spectrum, noise, 3, 3, 3, 2) == Approx(1.0).margin(1e-12));
+  // Half width 0 (the harmonic alone): an excess of 0.0075 against 2 x sd 0.0025 = 0.005 passes,
+  // against 4 x 0.0025 = 0.01 it does not.
+  CHECK(*DebiasedMainComponentRatio(spectrum, noise, 3, 3, 0, 2) == Approx(0.75 / (0.75 + kept)));
+  CHECK(*DebiasedMainComponentRatio(spectrum, noise, 3, 3, 0, 4) == Approx(1.0).margin(1e-12));
+  // A band of jerk, S_4 = S_5 = S_6 = 0.1: around harmonic 5 (4-8) an excess of 0.03 - 0.0125 =
+  // 0.0175 against 2 x sqrt(5) x 0.0025 = 0.0112, around 4 (4-7) 0.02 against 0.0100, around 6
+  // (4-9) 0.015 against 0.0122: all three are kept, as by the gate alone.
+  spectrum[4] = spectrum[6] = 0.1;
+  CHECK(*DebiasedMainComponentRatio(spectrum, noise, 3, 3, 3, 2) ==
+        Approx(0.75 / (0.75 + 3 * kept)).margin(1e-12));
+  CHECK(*DebiasedMainComponentRatio(spectrum, noise, 3, 3, 3, 2) ==
+        Approx(*DebiasedMainComponentRatio(spectrum, noise, 3, 3)).margin(1e-12));
+  // -1: no neighbourhood test, the gate alone.
+  spectrum[4] = spectrum[6] = 0;
+  CHECK(*DebiasedMainComponentRatio(spectrum, noise, 3, 3, -1, 100) ==
+        Approx(0.75 / (0.75 + kept)));
 }
 
 TEST_CASE("evaluator/debiased_correlation_removes_known_noise_variance", "[evaluator]") {
@@ -424,9 +461,9 @@ TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluato
   CHECK(intervals["nominal_level"].get<double>() == 0.95);
   // The clip is at 30 fps: the coverage measured on the held-out skier-runs at 30 fps.
   const std::array<double, 3> with_model = {1.000, 1.000, 1.000},
-                              noise_only = {0.737, 0.316, 0.368};
-  const std::array<double, 3> floor_sd = {0.0039, 0.0242, 0.0180},
-                              per_correction = {0.503, 0.304, 0.305};
+                              noise_only = {0.737, 0.342, 0.342};
+  const std::array<double, 3> floor_sd = {0.0039, 0.0212, 0.0157},
+                              per_correction = {0.503, 0.255, 0.256};
   for (size_t p = 0; p < kIntervalPresets.size(); ++p) {
     const nlohmann::ordered_json& i = intervals["scores"][std::string(kIntervalPresets[p])];
     INFO(kIntervalPresets[p] << ": " << i.dump());
@@ -439,7 +476,7 @@ TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluato
     CHECK(noise_lower <= i["estimate"].get<double>());
     CHECK(i["estimate"].get<double>() <= noise_upper);
     CHECK(noise_upper <= upper);
-    // The model error's half-width alone is 1.96 x model_error_sd (0.0039, 0.0242, 0.0180).
+    // The model error's half-width alone is 1.96 x model_error_sd (0.0039, 0.0212, 0.0157).
     CHECK(i["estimate"].get<double>() - lower >= 1.96 * floor_sd[p] - 1e-9);
     // The model error's sd: the floor, or the share of the de-biasing correction when larger.
     const double paper = json["skiers"][0]["scores"][std::string(kIntervalPresets[p])];
@@ -452,6 +489,13 @@ TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluato
     CHECK(i["noise_only"]["note"].get<std::string>().find("not a 95% interval") !=
           std::string::npos);
   }
+  // Without the neighbourhood test the coverage was not measured either.
+  options.uncertainty.noise_band_half_width = -1;
+  CHECK(ReportToJson(Evaluate(
+      {motion}, options, {},
+      std::nullopt))["skiers"][0]["intervals"]["scores"]["smoothness"]["measured_coverage"]
+            .is_null());
+  options.uncertainty.noise_band_half_width = UncertaintyOptions().noise_band_half_width;
   options.uncertainty.noise_gate = 1;
   const nlohmann::ordered_json other =
       ReportToJson(Evaluate({motion}, options, {}, std::nullopt))["skiers"][0]["intervals"];
@@ -473,7 +517,7 @@ TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluato
 TEST_CASE("evaluator/measured_coverage_is_the_one_measured_nearest_the_clips_frame_rate",
           "[evaluator]") {
   // The intervals' coverage differs with the frame rate (the noise's smoothness interval alone
-  // covered 54% of held-out truths at 15 fps, 32% at 30 fps): each clip reports the row measured
+  // covered 63% of held-out truths at 15 fps, 34% at 30 fps): each clip reports the row measured
   // nearest its own frame rate, within a factor of sqrt(2), and null where none was measured.
   const UncertaintyOptions defaults;
   const std::vector<MeasuredCoverage>& rows = defaults.measured_coverage;

@@ -416,6 +416,12 @@ std::function<int()> DefineEvaluateCommand(CLI::App* app) {
   app->add_option("--noise-gate", request->options.uncertainty.noise_gate,
                   "de-biased eq. 11 (--track): a harmonic above the 3rd counts only when its power "
                   "exceeds this x the noise's (>= 1; evaluator/README.md)");
+  app->add_option("--noise-band", request->options.uncertainty.noise_band_half_width,
+                  "de-biased eq. 11 (--track): a harmonic counts only when the harmonics within "
+                  "this many of it exceed their noise power by --noise-band-z standard deviations "
+                  "(-1: no such test; evaluator/README.md)");
+  app->add_option("--noise-band-z", request->options.uncertainty.noise_band_z,
+                  "de-biased eq. 11 (--track): the standard deviations of --noise-band's test");
   app->add_option("--min-velocity-gain", request->options.uncertainty.min_velocity_gain,
                   "de-biased eq. 11 (--track): the smoother's attenuation is undone down to this "
                   "gain, in (0, 1] (1: not undone; evaluator/README.md)");

@@ -13,7 +13,8 @@ is measured on) is reported apart from the held-out sets. A skier whose track ha
 frames claims no coverage (the program reports measured_coverage null for it): such rows are kept
 in skier_runs.csv (column `weak`) and left out of every coverage and error table.
 
-usage: score_intervals.py SKISKILL RUNS OUT [--gate G] [--se-scale S] [--correlation PHI]
+usage: score_intervals.py SKISKILL RUNS OUT [--gate G] [--band H [--band-z Z]] [--se-scale S]
+       [--correlation PHI]
        [--min-velocity-gain G]
        [--smoother-noise fixed|likelihood [--smoother-estimate-scale]] [--recalibrate-model-error
        [--tuning RUN ...] [--model-error-per-fps]]
@@ -101,6 +102,9 @@ def main():
     parser.add_argument("runs")
     parser.add_argument("out")
     parser.add_argument("--gate", type=float)
+    parser.add_argument("--band", type=int,
+                        help="the gate's neighbourhood half width (evaluate --noise-band; -1: none)")
+    parser.add_argument("--band-z", type=float, help="its test's z (evaluate --noise-band-z)")
     parser.add_argument("--se-scale", type=float)
     parser.add_argument("--correlation", type=float,
                         help="the noise draws' frame-to-frame correlation (0: white)")
@@ -134,6 +138,10 @@ def main():
             extra += ["--smoother-estimate-scale"]
     if args.gate is not None:
         extra += ["--noise-gate", str(args.gate)]
+    if args.band is not None:
+        extra += ["--noise-band", str(args.band)]
+    if args.band_z is not None:
+        extra += ["--noise-band-z", str(args.band_z)]
     if args.se_scale is not None:
         extra += ["--noise-se-scale", str(args.se_scale)]
     if args.correlation is not None:
@@ -236,9 +244,11 @@ def main():
         writer = csv.DictWriter(f, fieldnames=list(orders[0].keys()))
         writer.writeheader()
         writer.writerows(orders)
-    lines = ["noise gate %s, se scale %s, correlation %s, min velocity gain %s, smoother %s%s "
-             "(defaults when '-')" %
+    lines = ["noise gate %s, band %s, band z %s, se scale %s, correlation %s, min velocity gain %s, "
+             "smoother %s%s (defaults when '-')" %
              (args.gate if args.gate is not None else "-",
+              args.band if args.band is not None else "-",
+              args.band_z if args.band_z is not None else "-",
               args.se_scale if args.se_scale is not None else "-",
               args.correlation if args.correlation is not None else "-",
               args.min_velocity_gain if args.min_velocity_gain is not None else "-",
