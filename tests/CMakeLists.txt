@@ -80,6 +80,12 @@ add_test(NAME "error_budget: its smoother reproduces tracker/smoother.cc on resu
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/error_budget.py
                  ${PROJECT_SOURCE_DIR}/results/paper --check-smoother)
 
+# tools/debias_budget.py draws the evaluator's noise model itself to measure the estimator's own
+# bias; its draws must be that model (frame-to-frame change and AR(1) correlation).
+add_test(NAME "debias_budget: its noise draws are the evaluator's noise model on results/paper"
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/debias_budget.py
+                 $<TARGET_FILE:skiskill> ${PROJECT_SOURCE_DIR}/results/paper --check-noise)
+
 # skiskill camera: each mode reads back to its camera; bad input exit 2 and nothing written.
 skiskill_add_test(NAME camera_cli SRCS camera_cli_test.cc DEPS skiskill_body opencv_imgcodecs)
 add_dependencies(test_camera_cli skiskill)

@@ -23,6 +23,7 @@ truth's, beside the real track's), which says whether the model's noise is as la
 error in what the paper's score sees.
 
   /usr/bin/python3 tools/debias_budget.py ./build/skiskill RUN [RUN ...] --out DIR [--draws 20]
+      [--noise-band H]
   /usr/bin/python3 tools/debias_budget.py ./build/skiskill RUN --check-noise
 
 Writes DIR/budget.csv (per run, skier and preset: truth, the real track's paper and de-biased
@@ -86,10 +87,14 @@ def skier_arrays(folder):
     return dofs, q, [r["t"] for r in truth], se
 
 
+EVALUATE_FLAGS = []  # --noise-band: passed to every evaluate
+
+
 def evaluate(skiskill, folder, extra):
     out = subprocess.run([skiskill, "evaluate", "--track", folder, "--name", "x",
                           "--noise-se-scale", str(SE_SCALE), "--noise-correlation",
-                          str(CORRELATION)] + extra, capture_output=True, text=True)
+                          str(CORRELATION)] + EVALUATE_FLAGS + extra, capture_output=True,
+                         text=True)
     if out.returncode != 0:
         sys.exit("debias_budget: evaluate --track %s failed: %s" % (folder, out.stderr.strip()))
     skier = json.loads(out.stdout)["skiers"][0]
@@ -154,7 +159,12 @@ def main():
     parser.add_argument("--draws", type=int, default=20)
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--check-noise", action="store_true")
+    parser.add_argument("--noise-band", type=int,
+                        help="evaluate --noise-band for the real and the simulated tracks alike "
+                        "(-1: the gate alone; default: the program's)")
     args = parser.parse_args()
+    if args.noise_band is not None:
+        EVALUATE_FLAGS.extend(["--noise-band", str(args.noise_band)])
     if args.check_noise:
         sys.exit(0 if all(check_noise(run) for run in args.runs) else 1)
     if not args.out:
@@ -203,7 +213,8 @@ def main():
             w.writerow({k: ("%.6f" % v if isinstance(v, float) else v) for k, v in r.items()})
 
     lines = ["De-biased score error split (tools/debias_budget.py, %d draws per skier; noise model "
-             "se_scale %.3f, phi %.3f)" % (args.draws, SE_SCALE, CORRELATION), ""]
+             "se_scale %.3f, phi %.3f; evaluate flags: %s)" %
+             (args.draws, SE_SCALE, CORRELATION, " ".join(EVALUATE_FLAGS) or "none"), ""]
     for p in PRESETS:
         lines += ["### %s" % p, "",
                   "| run | skier | truth | paper − truth: real / simulated | de-biased − truth: "
