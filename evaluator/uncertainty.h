@@ -45,14 +45,15 @@ struct UncertaintyOptions {
   double noise_gate = 3;
   // ... and only when its neighbourhood holds more than the noise: the harmonics within this many
   // of it above the threshold (it included; unitless, >= 0) must exceed their noise power in sum by
-  // noise_band_z standard deviations of that sum under the noise alone, sqrt(sum N_j²) (a
-  // one-sided test at about 2.5% for z = 2). A noise-only harmonic then rarely passes; true
+  // noise_band_z standard deviations of that sum under the noise alone, sqrt(sum N_j²) (with z =
+  // 2 a noise-only neighbourhood passes 4-5% of the time). A noise-only harmonic then passes both
+  // 0.9% of the time and keeps 2% of its amplitude on average (the gate alone: 5% and 9%); true
   // jerkiness, whose harmonics come in bands, passes as before. -1: no neighbourhood test (the
   // gate alone). Chosen on the 24 noise-free tracks of the paper and four knob ladders at 30 fps
   // among half widths 1-3 and z 1-2, where under a known noise model (tools/debias_budget.py) it
-  // halves the estimator's own bias (results/score_intervals/README.md).
-  int noise_band_half_width = 3;
-  double noise_band_z = 2;
+  // cuts the estimator's own bias by 40% (results/score_intervals/README.md).
+  int noise_band_half_width = 3;  // harmonics either side, >= 0; -1: no neighbourhood test
+  double noise_band_z = 2;        // standard deviations of the sum under the noise alone
   // The de-biased eq. 11 divides each harmonic by the velocity's gain there (VelocityGain), but by
   // no less than this (in (0, 1], unitless): near the Nyquist frequency the smoother keeps almost
   // nothing, and dividing by almost nothing would make the noise there the score. 1: nothing is
@@ -73,7 +74,8 @@ struct UncertaintyOptions {
   // smoothest skiers). Zeros: the constant alone.
   std::array<double, 3> model_error_per_correction = {0.503, 0.255, 0.256};
   // The share of held-out skier-runs whose truth's score each interval covered, measured with
-  // these defaults (level, noise_gate, min_velocity_gain, model error; the tracker's se_scale 1.09,
+  // these defaults (level, noise_gate and its neighbourhood test, min_velocity_gain, model error;
+  // the tracker's se_scale 1.09,
   // error_correlation 0.575 and fixed smoother) on noise-free synthetic skier-runs without weak
   // frames, per frame rate (results/score_intervals: 110 distinct skier-runs; runs at 20 and 45 fps
   // in the 15 and 60 fps rows), kIntervalPresets order, in [0, 1]. Each skier's intervals report
