@@ -108,14 +108,19 @@ Eigen::VectorXd DebiasedAmplitudes(const Eigen::VectorXd& spectrum,
   return kept;
 }
 
-// The de-biased amplitudes of a spectrum above the threshold (DebiasedAmplitudes' S'_k), as a
-// spectrum: each harmonic above it shrunk to that amplitude, its phase kept.
-Eigen::VectorXcd Shrunk(const Eigen::VectorXcd& spectrum, const Eigen::VectorXd& noise_power,
-                        int threshold, const UncertaintyOptions& options) {
-  const Eigen::VectorXd amplitude = spectrum.cwiseAbs();
-  const Eigen::VectorXd kept =
-      DebiasedAmplitudes(amplitude, noise_power, threshold, options.noise_gate,
-                         options.noise_band_half_width, options.noise_band_z);
+// Eq. 11 of DebiasedAmplitudes' output: Σ_{k≤threshold} / Σ_{k≥1}; nullopt when the main
+// components are all zero.
+std::optional<double> RatioOfKept(const Eigen::VectorXd& kept, int threshold) {
+  double main = 0, rest = 0;
+  for (Eigen::Index k = 1; k < kept.size(); ++k) (k <= threshold ? main : rest) += kept[k];
+  if (!(main > 0) || !std::isfinite(main + rest)) return std::nullopt;
+  return main / (main + rest);
+}
+
+// `spectrum` (of amplitudes `amplitude`) with each harmonic above the threshold shrunk to its
+// de-biased amplitude `kept` (DebiasedAmplitudes), its phase kept.
+Eigen::VectorXcd Shrunk(const Eigen::VectorXcd& spectrum, const Eigen::VectorXd& amplitude,
+                        const Eigen::VectorXd& kept, int threshold) {
   Eigen::VectorXcd shrunk = spectrum;
   for (Eigen::Index k = threshold + 1; k < spectrum.size(); ++k)
     shrunk[k] *= amplitude[k] > 0 ? kept[k] / amplitude[k] : 0.0;
@@ -276,12 +281,9 @@ bool UncertaintyOptions::Check(std::string* why) const {
 std::optional<double> DebiasedMainComponentRatio(const Eigen::VectorXd& spectrum,
                                                  const Eigen::VectorXd& noise_power, int threshold,
                                                  double gate, int band_half_width, double band_z) {
-  const Eigen::VectorXd kept =
-      DebiasedAmplitudes(spectrum, noise_power, threshold, gate, band_half_width, band_z);
-  double main = 0, rest = 0;
-  for (Eigen::Index k = 1; k < kept.size(); ++k) (k <= threshold ? main : rest) += kept[k];
-  if (!(main > 0) || !std::isfinite(main + rest)) return std::nullopt;
-  return main / (main + rest);
+  return RatioOfKept(
+      DebiasedAmplitudes(spectrum, noise_power, threshold, gate, band_half_width, band_z),
+      threshold);
 }
 
 std::optional<double> DebiasedCorrelation(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
@@ -355,17 +357,19 @@ std::optional<DebiasedComponents> DebiasComponents(const Eigen::MatrixXd& veloci
                               periods[p].length / 2)
               .cwiseProduct(inverse_gains[m][p].cast<std::complex<double>>());
       const Eigen::VectorXd& power = noise.power[m][p];
-      const std::optional<double> ratio = DebiasedMainComponentRatio(
-          spectrum.cwiseAbs(), power, harmonic_threshold, options.noise_gate,
-          options.noise_band_half_width, options.noise_band_z);
+      auto kept_of = [&](const Eigen::VectorXd& amplitude) {
+        return DebiasedAmplitudes(amplitude, power, harmonic_threshold, options.noise_gate,
+                                  options.noise_band_half_width, options.noise_band_z);
+      };
+      const Eigen::VectorXd amplitude = spectrum.cwiseAbs(), kept = kept_of(amplitude);
+      const std::optional<double> ratio = RatioOfKept(kept, harmonic_threshold);
       if (!ratio) continue;
       // The bootstrap's truth: the de-biased spectrum, whose eq. 11 is `ratio`.
-      const Eigen::VectorXcd truth = Shrunk(spectrum, power, harmonic_threshold, options);
+      const Eigen::VectorXcd truth = Shrunk(spectrum, amplitude, kept, harmonic_threshold);
       for (int b = 0; b < draws; ++b) {
-        drawn[b] += DebiasedMainComponentRatio((truth + noise.spectra[m][p][b]).cwiseAbs(), power,
-                                               harmonic_threshold, options.noise_gate,
-                                               options.noise_band_half_width, options.noise_band_z)
-                        .value_or(*ratio);
+        drawn[b] +=
+            RatioOfKept(kept_of((truth + noise.spectra[m][p][b]).cwiseAbs()), harmonic_threshold)
+                .value_or(*ratio);
       }
       observed += *ratio;
       ++counted;
