@@ -130,6 +130,7 @@ std::optional<ScoreUncertainty> UncertaintyOf(const SkierMotion& motion,
   ScoreUncertainty u;
   u.draws = static_cast<int>(components->errors.size());
   u.velocity_gain_undone = !motion.velocity_gain.empty();
+  u.periods_pooled = options.uncertainty.PoolsPeriods(static_cast<int>(periods.size()));
   u.debiased = components->observed;
   for (size_t p = 0; p < kIntervalPresets.size(); ++p) {
     std::vector<double> errors;
@@ -735,7 +736,7 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
       Json debiased_similarity, debiased_smoothness, debiased_scores, intervals, model_error;
       // The coverage measured at the frame rate nearest this clip's, when one is near enough.
       const MeasuredCoverage* measured =
-          MeasuredCoverageAt(report.interval_measured_coverage, s.fps);
+          MeasuredCoverageAt(report.interval_measured_coverage, s.fps, u.periods_pooled);
       std::string measured_on;
       const bool calibrated_tracker = s.tracker_not_as_calibrated.empty();
       if (s.weak_track) {
@@ -749,16 +750,20 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
         measured_on = "not measured without the velocity's smoother gain (measured_coverage null)";
       } else if (!measured) {
         measured_on = "not measured at " + FpsText(s.fps) + " fps, nor within a factor of " +
-                      FpsText(kMeasuredCoverageFpsFactor) + " of it (measured_coverage null)";
+                      FpsText(kMeasuredCoverageFpsFactor) + " of it" +
+                      (u.periods_pooled ? ", on clips whose periods are pooled" : "") +
+                      " (measured_coverage null)";
       } else {
         measured_on =
             "share of " + std::to_string(measured->skier_runs) +
             " held-out noise-free synthetic skier-runs at " + FpsText(measured->fps) +
-            " fps, the measured frame rate nearest this clip's, whose truth's score the "
-            "interval covered, at these settings (results/score_intervals), on noise-free "
-            "frames; under JPEG 75, shading or a skier at 0.75 scale, intervals of "
-            "tracks without weak frames held the truth 8 or 9 times in 12 "
-            "(results/sensitivity/realism): read it as an upper bound on a real clip";
+            " fps, the measured frame rate nearest this clip's" +
+            (u.periods_pooled ? ", of clips whose periods were pooled" : "") +
+            ", whose truth's score the interval covered, at these settings "
+            "(results/score_intervals), on noise-free frames; under JPEG 75, shading or a "
+            "skier at 0.75 scale, intervals of tracks without weak frames held the truth 8 or "
+            "9 times in 12 (results/sensitivity/realism): read it as an upper bound on a real "
+            "clip";
       }
       for (int i = 0; i < 4; ++i)
         debiased_similarity[std::string(kLegPairs[i].motion)] = Nullable(u.debiased.similarity[i]);
@@ -798,6 +803,7 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
       skier["intervals"] = {
           {"nominal_level", report.interval_level},
           {"draws", u.draws},
+          {"periods_pooled", u.periods_pooled},
           {"method",
            "de-biased score; basic bootstrap over the tracking noise's draws, each side widened in "
            "quadrature by z x the model error's sd: max(floor, per_correction x |paper's score - "

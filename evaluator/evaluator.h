@@ -119,6 +119,9 @@ struct ScoreUncertainty {
   std::array<double, 3> model_error_sd{};  // the model error's sd `interval` was widened by
   std::array<std::vector<double>, 3> reflected_draws;  // ReflectedDraws, for order probabilities
   bool velocity_gain_undone = false;  // SkierMotion::velocity_gain was given (and undone)
+  // Eq. 11's harmonics were decided on the periods' pooled power (UncertaintyOptions::
+  // PoolsPeriods): which measured coverage the intervals report.
+  bool periods_pooled = false;
 };
 
 struct SkierScores {

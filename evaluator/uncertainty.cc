@@ -80,30 +80,61 @@ std::optional<double> DebiasedLegs(const Eigen::MatrixXd& velocity, const NoiseP
                              times * n[1], times * n[2]);
 }
 
+// Whether harmonic k's neighbourhood holds more than the noise (UncertaintyOptions::
+// noise_band_z): the excess power Σ_j excess_j over the harmonics above the threshold within
+// band_half_width of k against z standard deviations of that sum under the noise alone,
+// sqrt(Σ_j variance_j) (a noise-only harmonic's power is exponential, of variance N²).
+bool BandHoldsMoreThanNoise(const Eigen::VectorXd& excess, const Eigen::VectorXd& variance,
+                            Eigen::Index k, int threshold, int band_half_width, double band_z) {
+  double sum = 0, sum_variance = 0;
+  const Eigen::Index from = std::max<Eigen::Index>(threshold + 1, k - band_half_width);
+  for (Eigen::Index j = from; j <= std::min(excess.size() - 1, k + band_half_width); ++j) {
+    sum += excess[j];
+    sum_variance += variance[j];
+  }
+  return sum > band_z * std::sqrt(sum_variance);
+}
+
 // DebiasedMainComponentRatio's amplitudes: S_k at and below the threshold, S'_k above it.
 Eigen::VectorXd DebiasedAmplitudes(const Eigen::VectorXd& spectrum,
                                    const Eigen::VectorXd& noise_power, int threshold, double gate,
                                    int band_half_width, double band_z) {
-  const Eigen::Index last = spectrum.size() - 1;
-  // Whether harmonic k's neighbourhood holds more than the noise (UncertaintyOptions::
-  // noise_band_z): its excess power against the sum's standard deviation under the noise alone
-  // (a noise-only harmonic's power is exponential, of variance N²).
-  auto band_holds_more_than_noise = [&](Eigen::Index k) {
-    if (band_half_width < 0) return true;
-    double excess = 0, variance = 0;
-    const Eigen::Index from = std::max<Eigen::Index>(threshold + 1, k - band_half_width);
-    for (Eigen::Index j = from; j <= std::min(last, k + band_half_width); ++j) {
-      excess += spectrum[j] * spectrum[j] - noise_power[j];
-      variance += noise_power[j] * noise_power[j];
-    }
-    return excess > band_z * std::sqrt(variance);
-  };
+  const Eigen::VectorXd excess = spectrum.cwiseAbs2() - noise_power;
+  const Eigen::VectorXd variance = noise_power.cwiseAbs2();
   Eigen::VectorXd kept = spectrum;
-  for (Eigen::Index k = threshold + 1; k <= last; ++k) {
-    const double power = spectrum[k] * spectrum[k];
-    kept[k] = power > gate * noise_power[k] && band_holds_more_than_noise(k)
-                  ? std::sqrt(std::max(0.0, power - noise_power[k]))
+  for (Eigen::Index k = threshold + 1; k < spectrum.size(); ++k) {
+    const bool band = band_half_width < 0 || BandHoldsMoreThanNoise(excess, variance, k, threshold,
+                                                                    band_half_width, band_z);
+    kept[k] = spectrum[k] * spectrum[k] > gate * noise_power[k] && band
+                  ? std::sqrt(std::max(0.0, excess[k]))
                   : 0.0;
+  }
+  return kept;
+}
+
+// PooledDebiasedMainComponentRatios' amplitudes, per period: harmonic k above the threshold is
+// decided once by the neighbourhood test on the excess power and the noise's variance summed over
+// the periods (those long enough to hold it), and kept at sqrt(max(0, S_k² − N_k)) in each.
+std::vector<Eigen::VectorXd> PooledAmplitudes(const std::vector<Eigen::VectorXd>& spectra,
+                                              const std::vector<const Eigen::VectorXd*>& noise,
+                                              int threshold, int band_half_width, double band_z) {
+  Eigen::Index longest = 0;
+  for (const Eigen::VectorXd& spectrum : spectra) longest = std::max(longest, spectrum.size());
+  Eigen::VectorXd excess = Eigen::VectorXd::Zero(longest), variance = excess;
+  for (size_t p = 0; p < spectra.size(); ++p) {
+    const Eigen::Index n = spectra[p].size();
+    excess.head(n) += spectra[p].cwiseAbs2() - *noise[p];
+    variance.head(n) += noise[p]->cwiseAbs2();
+  }
+  std::vector<Eigen::VectorXd> kept = spectra;
+  for (Eigen::Index k = threshold + 1; k < longest; ++k) {
+    const bool keep =
+        BandHoldsMoreThanNoise(excess, variance, k, threshold, band_half_width, band_z);
+    for (size_t p = 0; p < spectra.size(); ++p) {
+      if (k >= kept[p].size()) continue;
+      const double power = spectra[p][k] * spectra[p][k] - (*noise[p])[k];
+      kept[p][k] = keep ? std::sqrt(std::max(0.0, power)) : 0.0;
+    }
   }
   return kept;
 }
@@ -224,23 +255,31 @@ bool UncertaintyOptions::MeasuredSettings() const {
   const UncertaintyOptions defaults;
   return level == defaults.level && noise_gate == defaults.noise_gate &&
          noise_band_half_width == defaults.noise_band_half_width &&
-         noise_band_z == defaults.noise_band_z && min_velocity_gain == defaults.min_velocity_gain &&
+         noise_band_z == defaults.noise_band_z && pool_min_periods == defaults.pool_min_periods &&
+         min_velocity_gain == defaults.min_velocity_gain &&
          model_error_sd == defaults.model_error_sd &&
          model_error_per_correction == defaults.model_error_per_correction;
 }
 
 std::vector<MeasuredCoverage> DefaultMeasuredCoverage() {
   // fps, skier-runs, {with the model error}, {the noise alone}; similarity, smoothness, combined.
+  // Clips of one period (results/score_intervals/skier_runs.csv) ...
   return {{15, 35, {0.857, 0.943, 0.943}, {0.714, 0.629, 0.543}},
           {30, 38, {1.000, 1.000, 1.000}, {0.737, 0.342, 0.342}},
-          {60, 37, {0.946, 0.946, 0.946}, {0.703, 0.568, 0.514}}};
+          {60, 37, {0.946, 0.946, 0.946}, {0.703, 0.568, 0.514}},
+          // ... and of 3-12 periods, pooled (results/score_intervals/long/skier_runs.csv).
+          {15, 20, {0.850, 1.000, 0.950}, {0.350, 0.400, 0.400}, true},
+          {30, 26, {1.000, 1.000, 1.000}, {0.500, 0.346, 0.385}, true},
+          {60, 26, {0.885, 0.962, 0.923}, {0.308, 0.231, 0.231}, true}};
 }
 
-const MeasuredCoverage* MeasuredCoverageAt(const std::vector<MeasuredCoverage>& rows, double fps) {
+const MeasuredCoverage* MeasuredCoverageAt(const std::vector<MeasuredCoverage>& rows, double fps,
+                                           bool periods_pooled) {
   if (!(fps > 0 && std::isfinite(fps))) return nullptr;
   const MeasuredCoverage* nearest = nullptr;
   double nearest_log_ratio = std::log(kMeasuredCoverageFpsFactor) + 1e-12;
   for (const MeasuredCoverage& row : rows) {
+    if (row.periods_pooled != periods_pooled) continue;
     const double log_ratio = std::abs(std::log(fps / row.fps));
     if (log_ratio <= nearest_log_ratio) {
       nearest = &row;
@@ -257,6 +296,8 @@ bool UncertaintyOptions::Check(std::string* why) const {
   if (noise_band_half_width < -1 || noise_band_half_width > 1000)
     return *why = "noise_band_half_width must lie in [-1, 1000] (-1: no neighbourhood test)", false;
   if (!std::isfinite(noise_band_z)) return *why = "noise_band_z must be finite", false;
+  if (pool_min_periods < 0 || pool_min_periods > 1000)
+    return *why = "pool_min_periods must lie in [0, 1000] (0: each period on its own)", false;
   if (!(min_velocity_gain > 0 && min_velocity_gain <= 1))
     return *why = "min_velocity_gain must lie in (0, 1]", false;
   for (double sd : model_error_sd) {
@@ -284,6 +325,22 @@ std::optional<double> DebiasedMainComponentRatio(const Eigen::VectorXd& spectrum
   return RatioOfKept(
       DebiasedAmplitudes(spectrum, noise_power, threshold, gate, band_half_width, band_z),
       threshold);
+}
+
+std::vector<std::optional<double>> PooledDebiasedMainComponentRatios(
+    const std::vector<Eigen::VectorXd>& spectra, const std::vector<Eigen::VectorXd>& noise_power,
+    int threshold, int band_half_width, double band_z) {
+  if (spectra.size() != noise_power.size()) return {};
+  std::vector<const Eigen::VectorXd*> noise;
+  for (size_t p = 0; p < spectra.size(); ++p) {
+    if (spectra[p].size() != noise_power[p].size()) return {};
+    noise.push_back(&noise_power[p]);
+  }
+  std::vector<std::optional<double>> ratios;
+  for (const Eigen::VectorXd& kept :
+       PooledAmplitudes(spectra, noise, threshold, std::max(band_half_width, 0), band_z))
+    ratios.push_back(RatioOfKept(kept, threshold));
+  return ratios;
 }
 
 std::optional<double> DebiasedCorrelation(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
@@ -346,38 +403,62 @@ std::optional<DebiasedComponents> DebiasComponents(const Eigen::MatrixXd& veloci
         result.errors[b].similarity[i] = *drawn - *observed;
     }
   }
+  const bool pooled = options.PoolsPeriods(static_cast<int>(periods.size()));
   for (int m = 0; m < 11; ++m) {
     const int column = DofIndexOrDie(kSmoothnessMotions[m]);
-    double observed = 0;
-    Eigen::VectorXd drawn = Eigen::VectorXd::Zero(draws);
-    int counted = 0;
+    // Each period's amplitudes above the threshold de-biased: on its own, or decided on the
+    // periods' pooled power (UncertaintyOptions::pool_min_periods).
+    std::vector<const Eigen::VectorXd*> power;
+    for (const Eigen::VectorXd& period_power : noise.power[m]) power.push_back(&period_power);
+    auto kept_of = [&](const std::vector<Eigen::VectorXd>& amplitudes) {
+      if (pooled) {
+        return PooledAmplitudes(amplitudes, power, harmonic_threshold,
+                                options.noise_band_half_width, options.noise_band_z);
+      }
+      std::vector<Eigen::VectorXd> kept;
+      for (size_t p = 0; p < amplitudes.size(); ++p) {
+        kept.push_back(DebiasedAmplitudes(amplitudes[p], *power[p], harmonic_threshold,
+                                          options.noise_gate, options.noise_band_half_width,
+                                          options.noise_band_z));
+      }
+      return kept;
+    };
+    std::vector<Eigen::VectorXcd> spectra;
+    std::vector<Eigen::VectorXd> amplitudes;
     for (size_t p = 0; p < periods.size(); ++p) {
-      const Eigen::VectorXcd spectrum =
+      spectra.push_back(
           HalfComplexSpectrum(velocity.col(column).segment(periods[p].start, periods[p].length),
                               periods[p].length / 2)
-              .cwiseProduct(inverse_gains[m][p].cast<std::complex<double>>());
-      const Eigen::VectorXd& power = noise.power[m][p];
-      auto kept_of = [&](const Eigen::VectorXd& amplitude) {
-        return DebiasedAmplitudes(amplitude, power, harmonic_threshold, options.noise_gate,
-                                  options.noise_band_half_width, options.noise_band_z);
-      };
-      const Eigen::VectorXd amplitude = spectrum.cwiseAbs(), kept = kept_of(amplitude);
-      const std::optional<double> ratio = RatioOfKept(kept, harmonic_threshold);
-      if (!ratio) continue;
-      // The bootstrap's truth: the de-biased spectrum, whose eq. 11 is `ratio`.
-      const Eigen::VectorXcd truth = Shrunk(spectrum, amplitude, kept, harmonic_threshold);
-      for (int b = 0; b < draws; ++b) {
-        drawn[b] +=
-            RatioOfKept(kept_of((truth + noise.spectra[m][p][b]).cwiseAbs()), harmonic_threshold)
-                .value_or(*ratio);
-      }
-      observed += *ratio;
+              .cwiseProduct(inverse_gains[m][p].cast<std::complex<double>>()));
+      amplitudes.push_back(spectra.back().cwiseAbs());
+    }
+    const std::vector<Eigen::VectorXd> kept = kept_of(amplitudes);
+    // The bootstrap's truth: each period's spectrum shrunk to its de-biased amplitudes, whose
+    // eq. 11 is that period's ratio.
+    std::vector<std::optional<double>> ratios;
+    std::vector<Eigen::VectorXcd> truth;
+    double observed = 0;
+    int counted = 0;
+    for (size_t p = 0; p < periods.size(); ++p) {
+      ratios.push_back(RatioOfKept(kept[p], harmonic_threshold));
+      truth.push_back(Shrunk(spectra[p], amplitudes[p], kept[p], harmonic_threshold));
+      if (!ratios.back()) continue;
+      observed += *ratios.back();
       ++counted;
     }
     if (counted == 0) continue;
     result.observed.smoothness[m] = observed / counted;
-    for (int b = 0; b < draws; ++b)
-      result.errors[b].smoothness[m] = (drawn[b] - observed) / counted;
+    std::vector<Eigen::VectorXd> drawn_amplitudes(periods.size());
+    for (int b = 0; b < draws; ++b) {
+      for (size_t p = 0; p < periods.size(); ++p)
+        drawn_amplitudes[p] = (truth[p] + noise.spectra[m][p][b]).cwiseAbs();
+      const std::vector<Eigen::VectorXd> drawn_kept = kept_of(drawn_amplitudes);
+      double drawn = 0;
+      for (size_t p = 0; p < periods.size(); ++p) {
+        if (ratios[p]) drawn += RatioOfKept(drawn_kept[p], harmonic_threshold).value_or(*ratios[p]);
+      }
+      result.errors[b].smoothness[m] = (drawn - observed) / counted;
+    }
   }
   // The median error is what de-biasing left of the bias: taken off too.
   for (int i = 0; i < 4; ++i) {

@@ -20,20 +20,24 @@ struct MeasuredCoverage {
   int skier_runs = 0;  // how many held-out skier-runs it was measured on
   std::array<double, 3> with_model_error{};  // the interval to read
   std::array<double, 3> noise_only{};        // the noise draws' interval alone: far from `level`
+  // Measured on clips whose periods were pooled (UncertaintyOptions::PoolsPeriods), or not.
+  bool periods_pooled = false;
 };
 
 // The coverages measured with UncertaintyOptions' defaults (results/score_intervals): at 15, 30
-// and 60 fps, on 26, 37 and 33 held-out skier-runs.
+// and 60 fps, on 35, 38 and 37 held-out skier-runs of one period each, and on 20, 26 and 26 of
+// 3-12 periods, whose periods were pooled (results/score_intervals/long).
 std::vector<MeasuredCoverage> DefaultMeasuredCoverage();
 
 // How far a clip's frame rate may lie from a measured one for that row's coverage to be reported:
 // a factor of sqrt(2) either way, so that rows an octave apart (15, 30, 60 fps) tile the range.
 inline constexpr double kMeasuredCoverageFpsFactor = 1.4142135623730951;
 
-// The row of `rows` for a clip at `fps`: the nearest frame rate in ratio, when within
-// kMeasuredCoverageFpsFactor of it (10.6-84.9 fps for the defaults); nullptr otherwise (not
-// measured there).
-const MeasuredCoverage* MeasuredCoverageAt(const std::vector<MeasuredCoverage>& rows, double fps);
+// The row of `rows` for a clip at `fps` whose periods were pooled or not (`periods_pooled`): among
+// the rows measured so, the nearest frame rate in ratio, when within kMeasuredCoverageFpsFactor of
+// it (10.6-84.9 fps for the defaults); nullptr otherwise (not measured there).
+const MeasuredCoverage* MeasuredCoverageAt(const std::vector<MeasuredCoverage>& rows, double fps,
+                                           bool periods_pooled = false);
 
 struct UncertaintyOptions {
   double level = 0.95;  // the intervals' nominal coverage, in (0, 1)
@@ -54,6 +58,17 @@ struct UncertaintyOptions {
   // cuts the estimator's own bias by 40% (results/score_intervals/README.md).
   int noise_band_half_width = 3;  // harmonics either side, >= 0; -1: no neighbourhood test
   double noise_band_z = 2;        // standard deviations of the sum under the noise alone
+  // A clip of at least this many periods (>= 0; 0: never) decides each harmonic above the
+  // threshold once, on the periods' pooled power, instead of in each period on its own: harmonic
+  // k is kept in every period, at sqrt(max(0, S_k² − N_k)) there, when the neighbourhood test
+  // passes on the excess power and the noise's variance summed over the periods as well as over
+  // the neighbourhood, and in none when it fails; no per-period gate. Per period, a harmonic as
+  // strong as the noise passes the gate only when the noise adds to it, so a skier's faint true
+  // tremor is dropped and the score comes out too smooth, however long the clip; pooled over P
+  // periods the test's noise falls as 1/sqrt(P) and the tremor is kept (results/error_budget:
+  // expert A over 12 periods +0.028 -> +0.009). Needs the neighbourhood test
+  // (noise_band_half_width >= 0); with -1 each period is decided on its own.
+  int pool_min_periods = 2;
   // The de-biased eq. 11 divides each harmonic by the velocity's gain there (VelocityGain), but by
   // no less than this (in (0, 1], unitless): near the Nyquist frequency the smoother keeps almost
   // nothing, and dividing by almost nothing would make the noise there the score. 1: nothing is
@@ -74,21 +89,27 @@ struct UncertaintyOptions {
   // smoothest skiers). Zeros: the constant alone.
   std::array<double, 3> model_error_per_correction = {0.503, 0.255, 0.256};
   // The share of held-out skier-runs whose truth's score each interval covered, measured with
-  // these defaults (level, noise_gate and its neighbourhood test, min_velocity_gain, model error;
-  // the tracker's se_scale 1.09,
-  // error_correlation 0.575 and fixed smoother) on noise-free synthetic skier-runs without weak
-  // frames, per frame rate (results/score_intervals: 110 distinct skier-runs; runs at 20 and 45 fps
-  // in the 15 and 60 fps rows), kIntervalPresets order, in [0, 1]. Each skier's intervals report
-  // the row of the frame rate nearest its clip's (MeasuredCoverageAt), so that none is read as
-  // covering `level` of the time when it does not: the similarity interval covered 86% at 15 fps,
-  // 100% at 30 fps, 95% at 60 fps. Empty: not
+  // these defaults (level, noise_gate and its neighbourhood test, pool_min_periods,
+  // min_velocity_gain, model error; the tracker's se_scale 1.09, error_correlation 0.575 and fixed
+  // smoother) on noise-free synthetic skier-runs without weak frames, per frame rate and whether
+  // the clip's periods were pooled (results/score_intervals: 110 distinct skier-runs of one period,
+  // runs at 20 and 45 fps in the 15 and 60 fps rows; results/score_intervals/long: 72 of 3-12
+  // periods), kIntervalPresets order, in [0, 1]. Each skier's intervals report the row of the
+  // frame rate nearest its clip's among those pooled as it was (MeasuredCoverageAt), so that none
+  // is read as covering `level` of the time when it does not: the similarity interval covered 86%
+  // at 15 fps, 100% at 30 fps, 95% at 60 fps (pooled: 85%, 100%, 88%). Empty: not
   // measured (the evaluator reports null when its own settings are not these; callers clear it for
   // theirs).
   std::vector<MeasuredCoverage> measured_coverage = DefaultMeasuredCoverage();
 
-  // Whether level, noise_gate, noise_band_half_width, noise_band_z, min_velocity_gain,
-  // model_error_sd and model_error_per_correction are the defaults the coverages were measured at.
+  // Whether level, noise_gate, noise_band_half_width, noise_band_z, pool_min_periods,
+  // min_velocity_gain, model_error_sd and model_error_per_correction are the defaults the
+  // coverages were measured at.
   bool MeasuredSettings() const;
+  // Whether a clip of `periods` periods has its harmonics decided on the periods' pooled power.
+  bool PoolsPeriods(int periods) const {
+    return pool_min_periods > 0 && noise_band_half_width >= 0 && periods >= pool_min_periods;
+  }
   bool Check(std::string* why) const;
 };
 
@@ -125,6 +146,17 @@ std::optional<double> DebiasedMainComponentRatio(const Eigen::VectorXd& spectrum
                                                  const Eigen::VectorXd& noise_power,
                                                  int threshold = 3, double gate = 1,
                                                  int band_half_width = -1, double band_z = 2);
+
+// Eq. 11 of each of several periods of one motion, the harmonics above the threshold decided on
+// the periods' pooled power (UncertaintyOptions::pool_min_periods): harmonic k is kept in every
+// period p that holds it, at sqrt(max(0, S_{k,p}² − N_{k,p})), when Σ_p Σ_{j∈B_k} (S_{j,p}² −
+// N_{j,p}) > band_z x sqrt(Σ_p Σ_{j∈B_k} N_{j,p}²), B_k the neighbourhood of
+// DebiasedMainComponentRatio (a band_half_width below 0 counts as 0), and in none otherwise.
+// `spectra` and `noise_power` as there, one per period (of each period's own length). One ratio per
+// period, nullopt where its main components are all zero; empty when the two do not pair up.
+std::vector<std::optional<double>> PooledDebiasedMainComponentRatios(
+    const std::vector<Eigen::VectorXd>& spectra, const std::vector<Eigen::VectorXd>& noise_power,
+    int threshold = 3, int band_half_width = 3, double band_z = 2);
 
 // Eq. 7 with the noise's expected (co)variances removed: (c_ab − n_ab) / sqrt((v_a − n_a)(v_b −
 // n_b)), clamped to [−1, 1], where c, v are the sample (co)variances of a and b and n those of the

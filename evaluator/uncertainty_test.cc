@@ -214,6 +214,108 @@ TEST_CASE("evaluator/debiased_ratio_drops_a_harmonic_whose_neighbourhood_holds_o
         Approx(0.75 / (0.75 + kept)));
 }
 
+TEST_CASE("evaluator/pooled_periods_keep_a_faint_true_band_that_each_period_drops", "[evaluator]") {
+  // Tremor as strong as the noise: harmonics 4-8 of every period hold S_k² = N_k (phases drawn
+  // anew each period), in white noise of known power. Each period on its own, such a harmonic
+  // passes the gate only when the noise adds to it, so the ratio comes out too smooth however many
+  // periods there are; decided on the pooled power, the band is kept in every period.
+  const int n = 48, seeds = 200;
+  const double sigma = 0.02, noise = sigma * sigma / n, tremor = std::sqrt(noise);
+  const double clean = 0.75 / (0.75 + 5 * tremor);  // 0.981
+  Eigen::VectorXd noise_power = Eigen::VectorXd::Constant(n / 2 + 1, noise);
+  noise_power[n / 2] *= 2;
+  std::mt19937_64 random(11);
+  std::uniform_real_distribution<double> phase(0, 2 * M_PI);
+  double pooled_error_at_4 = 0;
+  for (const int periods : {4, 12}) {
+    double each = 0, pooled = 0;
+    for (int s = 0; s < seeds; ++s) {
+      std::vector<Eigen::VectorXd> spectra;
+      for (int p = 0; p < periods; ++p) {
+        Eigen::VectorXd x(n);
+        std::array<double, 9> phases{};
+        for (int k = 4; k <= 8; ++k) phases[k] = phase(random);
+        for (int j = 0; j < n; ++j) {
+          const double t = 2 * M_PI * j / n;
+          x[j] = std::sin(t) + 0.5 * std::cos(2 * t);
+          for (int k = 4; k <= 8; ++k) x[j] += 2 * tremor * std::sin(k * t + phases[k]);
+        }
+        spectra.push_back(HalfAmplitudeSpectrum(x + WhiteNoise(n, sigma, &random), n / 2));
+        each += *DebiasedMainComponentRatio(spectra.back(), noise_power, 3, 3, 3, 2) /
+                (seeds * periods);
+      }
+      const std::vector<Eigen::VectorXd> powers(periods, noise_power);
+      for (const std::optional<double>& r : PooledDebiasedMainComponentRatios(spectra, powers))
+        pooled += *r / (seeds * periods);
+    }
+    INFO(periods << " periods: clean " << clean << ", each period on its own " << each
+                 << ", pooled " << pooled);
+    // On its own: the band is mostly dropped, most of the way to 1 (no tremor at all).
+    CHECK(each - clean > 0.5 * (1 - clean));
+    // Pooled: the band is kept, within a fifth of that distance, 12 periods closer than 4.
+    CHECK(std::abs(pooled - clean) < 0.2 * (1 - clean));
+    if (periods == 4) pooled_error_at_4 = std::abs(pooled - clean);
+    if (periods == 12) CHECK(std::abs(pooled - clean) < pooled_error_at_4);
+  }
+}
+
+TEST_CASE("evaluator/pooled_periods_keep_no_noise_only_band", "[evaluator]") {
+  // Nothing above the 3rd harmonic but the noise: decided on the pooled power, a noise-only
+  // neighbourhood passes as rarely as in one period (z = 2), and the ratio stays within 0.002 of 1.
+  const int n = 48, seeds = 200;
+  const double sigma = 0.02;
+  Eigen::VectorXd noise_power = Eigen::VectorXd::Constant(n / 2 + 1, sigma * sigma / n);
+  noise_power[n / 2] *= 2;
+  std::mt19937_64 random(13);
+  for (const int periods : {2, 4, 12}) {
+    double pooled = 0, each = 0;
+    for (int s = 0; s < seeds; ++s) {
+      std::vector<Eigen::VectorXd> spectra;
+      for (int p = 0; p < periods; ++p) {
+        Eigen::VectorXd x(n);
+        for (int j = 0; j < n; ++j) {
+          const double t = 2 * M_PI * j / n;
+          x[j] = std::sin(t) + 0.5 * std::cos(2 * t);
+        }
+        spectra.push_back(HalfAmplitudeSpectrum(x + WhiteNoise(n, sigma, &random), n / 2));
+        each += *DebiasedMainComponentRatio(spectra.back(), noise_power, 3, 3, 3, 2) /
+                (seeds * periods);
+      }
+      for (const std::optional<double>& r : PooledDebiasedMainComponentRatios(
+               spectra, std::vector<Eigen::VectorXd>(periods, noise_power)))
+        pooled += *r / (seeds * periods);
+    }
+    INFO(periods << " periods: pooled " << pooled << ", each period on its own " << each);
+    CHECK(pooled == Approx(1.0).margin(0.002));
+  }
+  // Periods of different lengths: a harmonic beyond a shorter period's last is decided on the
+  // periods that hold it and kept only there. Hand-computed: main 0.75 in each; harmonic 5 of
+  // 0.1 in both against N = 0.0025, pooled excess 2 x 0.0075 over the band 4-8 of the first
+  // (noise 5 x 0.0025 each: 0.02 - 0.025 = -0.005 < 0), so with half width 0: 0.015 against
+  // 2 x sqrt(2) x 0.0025 = 0.0071, kept at sqrt(0.0075) in both.
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(25), b = Eigen::VectorXd::Zero(13);
+  a[1] = b[1] = 0.5;
+  a[2] = b[2] = 0.25;
+  a[5] = b[5] = 0.1;
+  Eigen::VectorXd na = Eigen::VectorXd::Zero(25), nb = Eigen::VectorXd::Zero(13);
+  na.tail(21).setConstant(0.0025);
+  nb.tail(9).setConstant(0.0025);
+  const double kept = std::sqrt(0.0075);
+  const auto ratios = PooledDebiasedMainComponentRatios({a, b}, {na, nb}, 3, 0, 2);
+  REQUIRE(ratios.size() == 2);
+  CHECK(*ratios[0] == Approx(0.75 / (0.75 + kept)).margin(1e-12));
+  CHECK(*ratios[1] == Approx(0.75 / (0.75 + kept)).margin(1e-12));
+  // Harmonic 20 of 0.1 in the first period alone (the second ends at 12): excess 0.0075 against
+  // 2 x 0.0025, kept there.
+  a[20] = 0.1;
+  const auto longer = PooledDebiasedMainComponentRatios({a, b}, {na, nb}, 3, 0, 2);
+  CHECK(*longer[0] == Approx(0.75 / (0.75 + 2 * kept)).margin(1e-12));
+  CHECK(*longer[1] == Approx(0.75 / (0.75 + kept)).margin(1e-12));
+  // Spectra and noise powers that do not pair up: nothing, not a guess.
+  CHECK(PooledDebiasedMainComponentRatios({a, b}, {na}).empty());
+  CHECK(PooledDebiasedMainComponentRatios({a, b}, {nb, na}).empty());
+}
+
 TEST_CASE("evaluator/debiased_correlation_removes_known_noise_variance", "[evaluator]") {
   // a = s + e1, b = s + e2, var(s) = 0.5, var(e) = 0.25: Pearson 0.5 / 0.75; with the noise's
   // (co)variances removed, 1.
@@ -459,9 +561,11 @@ TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluato
   const nlohmann::ordered_json& intervals = json["skiers"][0]["intervals"];
   CHECK_FALSE(intervals.contains("level"));
   CHECK(intervals["nominal_level"].get<double>() == 0.95);
-  // The clip is at 30 fps: the coverage measured on the held-out skier-runs at 30 fps.
+  // The clip is at 30 fps and of 4 periods, pooled: the coverage measured on the held-out
+  // skier-runs at 30 fps of clips whose periods were pooled.
+  CHECK(intervals["periods_pooled"].get<bool>());
   const std::array<double, 3> with_model = {1.000, 1.000, 1.000},
-                              noise_only = {0.737, 0.342, 0.342};
+                              noise_only = {0.500, 0.346, 0.385};
   const std::array<double, 3> floor_sd = {0.0039, 0.0212, 0.0157},
                               per_correction = {0.503, 0.255, 0.256};
   for (size_t p = 0; p < kIntervalPresets.size(); ++p) {
@@ -521,11 +625,23 @@ TEST_CASE("evaluator/measured_coverage_is_the_one_measured_nearest_the_clips_fra
   // nearest its own frame rate, within a factor of sqrt(2), and null where none was measured.
   const UncertaintyOptions defaults;
   const std::vector<MeasuredCoverage>& rows = defaults.measured_coverage;
-  REQUIRE(rows.size() == 3);
+  REQUIRE(rows.size() == 6);
   auto fps_at = [&](double fps) {
     const MeasuredCoverage* row = MeasuredCoverageAt(rows, fps);
+    CHECK((row == nullptr || !row->periods_pooled));
     return row ? row->fps : 0.0;
   };
+  // A clip whose periods were pooled reads the rows measured on such clips, at the same rates.
+  for (const double fps : {12.5, 15.0, 29.97, 50.0}) {
+    const MeasuredCoverage *pooled = MeasuredCoverageAt(rows, fps, true),
+                           *one = MeasuredCoverageAt(rows, fps, false);
+    REQUIRE(pooled != nullptr);
+    REQUIRE(one != nullptr);
+    CHECK(pooled->periods_pooled);
+    CHECK(pooled->fps == one->fps);
+    CHECK(pooled->skier_runs != one->skier_runs);
+  }
+  CHECK(MeasuredCoverageAt(rows, 10, true) == nullptr);
   CHECK(fps_at(15) == 15);
   CHECK(fps_at(12.5) == 15);
   CHECK(fps_at(20) == 15);
@@ -540,18 +656,40 @@ TEST_CASE("evaluator/measured_coverage_is_the_one_measured_nearest_the_clips_fra
   CHECK(MeasuredCoverageAt({}, 30) == nullptr);
   CHECK(rows[0].noise_only[1] > 1.5 * rows[1].noise_only[1]);  // smoothness: 15 fps against 30
   // In the report: a clip at 15 fps gets the 15-fps row and says so; one at 10 fps gets none.
+  // NoisySkier's 4 periods are pooled; its first 48 frames, one period, are not.
   for (const double fps : {15.0, 10.0}) {
-    const SkierMotion motion = NoisySkier(fps);
+    SkierMotion motion = NoisySkier(fps);
     const nlohmann::ordered_json intervals = ReportToJson(
         Evaluate({motion}, EvaluationOptions(), {}, std::nullopt))["skiers"][0]["intervals"];
     INFO(fps << " fps: " << intervals.dump().substr(0, 1500));
     const nlohmann::ordered_json& smoothness = intervals["scores"]["smoothness"];
     const std::string measured_on = intervals["measured_on"];
     if (fps == 15) {
-      CHECK(smoothness["measured_coverage"].get<double>() == rows[0].with_model_error[1]);
-      CHECK(smoothness["noise_only"]["measured_coverage"].get<double>() == rows[0].noise_only[1]);
-      CHECK(measured_on.find("35 held-out") != std::string::npos);
+      CHECK(intervals["periods_pooled"].get<bool>());
+      CHECK(smoothness["measured_coverage"].get<double>() == rows[3].with_model_error[1]);
+      CHECK(smoothness["noise_only"]["measured_coverage"].get<double>() == rows[3].noise_only[1]);
+      CHECK(measured_on.find("20 held-out") != std::string::npos);
       CHECK(measured_on.find("at 15 fps") != std::string::npos);
+      CHECK(measured_on.find("periods were pooled") != std::string::npos);
+      // One period (the first 72 frames, the period given): the rows of clips of one period.
+      const int frames = 72;
+      motion.t_s.resize(frames);
+      motion.velocity.conservativeResize(frames, Eigen::NoChange);
+      for (Eigen::MatrixXd& draw : motion.velocity_noise_draws)
+        draw.conservativeResize(frames, Eigen::NoChange);
+      EvaluationOptions given_period;
+      given_period.period_s = 48 / fps;
+      const nlohmann::ordered_json scored =
+          ReportToJson(Evaluate({motion}, given_period, {}, std::nullopt))["skiers"][0];
+      const nlohmann::ordered_json& one = scored["intervals"];
+      INFO("one period: " << one.dump().substr(0, 1500));
+      CHECK(scored["periods_scored"] == 1);
+      CHECK_FALSE(one["periods_pooled"].get<bool>());
+      CHECK(one["scores"]["smoothness"]["measured_coverage"].get<double>() ==
+            rows[0].with_model_error[1]);
+      const std::string one_measured_on = one["measured_on"];
+      CHECK(one_measured_on.find("35 held-out") != std::string::npos);
+      CHECK(one_measured_on.find("pooled") == std::string::npos);
     } else {
       CHECK(smoothness["measured_coverage"].is_null());
       CHECK(smoothness["noise_only"]["measured_coverage"].is_null());

@@ -251,14 +251,15 @@ TEST_CASE("evaluate takes skiers in command-line order and prints docs/contracts
   for (const std::string bad :
        {"--accel-sigma 0", "--accel-sigma-m -1", "--accel-sigma nan", "--accel-sigma 1e300",
         "--noise-se-scale 0", "--noise-se-scale 1e300", "--noise-correlation 1",
-        "--noise-correlation nan", "--min-velocity-gain 0"}) {
+        "--noise-correlation nan", "--min-velocity-gain 0", "--pool-periods -1"}) {
     const ProcessResult refused = Skiskill(arguments + " " + bad);
     INFO(bad << ": " << refused.err);
     CHECK(refused.status == 2);
     CHECK(refused.out.empty());
     CHECK((refused.err.find("smoother options") != std::string::npos ||
            refused.err.find("noise draw options") != std::string::npos ||
-           refused.err.find("evaluation options: min_velocity_gain") != std::string::npos));
+           refused.err.find("evaluation options: min_velocity_gain") != std::string::npos ||
+           refused.err.find("evaluation options: pool_min_periods") != std::string::npos));
   }
 }
 

@@ -111,9 +111,11 @@ TEST_CASE("own_clip: the README's commands calibrate, fit, track and score a fil
   CHECK(smoothness["estimate"].get<double>() < smoothness["upper"].get<double>());
   CHECK(smoothness["lower"].get<double>() <= smoothness["noise_only"]["lower"].get<double>());
   CHECK(smoothness["noise_only"]["upper"].get<double>() <= smoothness["upper"].get<double>());
-  // The coverages are those measured at 30 fps, the clip's (evaluator/uncertainty.h), not the
-  // nominal 0.95: the noise's alone covered far less.
-  const MeasuredCoverage* measured = MeasuredCoverageAt(UncertaintyOptions().measured_coverage, 30);
+  // The coverages are those measured at 30 fps, the clip's, on clips pooled as its periods were
+  // (evaluator/uncertainty.h), not the nominal 0.95: the noise's alone covered far less.
+  const MeasuredCoverage* measured =
+      MeasuredCoverageAt(UncertaintyOptions().measured_coverage, 30,
+                         scores["skiers"][0]["intervals"]["periods_pooled"].get<bool>());
   REQUIRE(measured != nullptr);
   CHECK(smoothness["measured_coverage"].get<double>() == measured->with_model_error[1]);
   CHECK(smoothness["noise_only"]["measured_coverage"].get<double>() == measured->noise_only[1]);

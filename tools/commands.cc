@@ -422,6 +422,10 @@ std::function<int()> DefineEvaluateCommand(CLI::App* app) {
                   "(-1: no such test; evaluator/README.md)");
   app->add_option("--noise-band-z", request->options.uncertainty.noise_band_z,
                   "de-biased eq. 11 (--track): the standard deviations of --noise-band's test");
+  app->add_option("--pool-periods", request->options.uncertainty.pool_min_periods,
+                  "de-biased eq. 11 (--track): a clip of at least this many periods decides each "
+                  "harmonic once, by --noise-band's test on the periods' pooled power (0: each "
+                  "period on its own; evaluator/README.md)");
   app->add_option("--min-velocity-gain", request->options.uncertainty.min_velocity_gain,
                   "de-biased eq. 11 (--track): the smoother's attenuation is undone down to this "
                   "gain, in (0, 1] (1: not undone; evaluator/README.md)");

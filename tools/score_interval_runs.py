@@ -6,7 +6,7 @@ by the offset and `fps` set, tracked from pixels by `skiskill run --no-figures` 
 perfect first pose, as the committed scenarios are). The runs are left in OUT/<ladder>_s<offset>_f<fps>
 for tools/score_intervals.py. Deterministic: the scenarios' seeds are fixed.
 
-usage: score_interval_runs.py SKISKILL OUT [--sets ladder:offset:fps ...]
+usage: score_interval_runs.py SKISKILL OUT [--sets ladder:offset:fps ... | --long]
 """
 import argparse
 import os
@@ -21,6 +21,12 @@ LADDERS = {
     "stance": "scenarios/knobs/stance",
     "symmetry": "scenarios/knobs/symmetry",
     "trunk": "scenarios/knobs/trunk",
+    # Clips of many periods (3-12), whose eq. 11 harmonics are decided on the periods' pooled
+    # power (UncertaintyOptions::pool_min_periods): --long.
+    "paper_8s": "scenarios/long/paper_8s",
+    "smoothness_8s": "scenarios/long/smoothness_8s",
+    "paper_20s": "scenarios/long/paper_20s",
+    "smoothness_20s": "scenarios/long/smoothness_20s",
 }
 DEFAULT_SETS = [
     "smoothness:0:30",  # the tuning set (the only one the method was looked at on) ...
@@ -41,6 +47,16 @@ DEFAULT_SETS = [
     # frame rates not tracked before.
     "paper:7000:30", "symmetry:0:20", "stance:3000:30", "trunk:4000:15", "smoothness:4000:30",
     "symmetry:0:45",
+]
+# The long clips' sets (--long), for the coverage of clips whose periods are pooled: all held out
+# (the pooling was looked at on the committed long ladders, seed offset 0, only).
+LONG_SETS = [
+    "paper_8s:1000:15", "smoothness_8s:1000:15", "paper_20s:1000:15", "smoothness_20s:1000:15",
+    "paper_8s:2000:15", "smoothness_8s:2000:15",
+    "paper_8s:1000:30", "smoothness_8s:1000:30", "paper_20s:1000:30", "smoothness_20s:1000:30",
+    "paper_8s:2000:30", "smoothness_8s:2000:30",
+    "paper_8s:1000:60", "smoothness_8s:1000:60", "paper_20s:1000:60", "smoothness_20s:1000:60",
+    "paper_8s:2000:60", "smoothness_8s:2000:60",
 ]
 # Not in the default sets: "smoothness:0:15" and "smoothness:0:60", the tuning set's twins at the
 # other frame rates, for a model error calibrated per frame rate (score_intervals.py --tuning ...
@@ -76,7 +92,11 @@ def main():
     parser.add_argument("skiskill")
     parser.add_argument("out")
     parser.add_argument("--sets", nargs="*", default=DEFAULT_SETS)
+    parser.add_argument("--long", action="store_true",
+                        help="the long clips' sets (LONG_SETS) in place of --sets")
     args = parser.parse_args()
+    if args.long:
+        args.sets = LONG_SETS
     for spec in args.sets:
         ladder, offset, fps = spec.split(":")
         tag = "%s_s%s_f%s" % (ladder, offset, fps)

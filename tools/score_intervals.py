@@ -13,7 +13,8 @@ is measured on) is reported apart from the held-out sets. A skier whose track ha
 frames claims no coverage (the program reports measured_coverage null for it): such rows are kept
 in skier_runs.csv (column `weak`) and left out of every coverage and error table.
 
-usage: score_intervals.py SKISKILL RUNS OUT [--gate G] [--band H [--band-z Z]] [--se-scale S]
+usage: score_intervals.py SKISKILL RUNS OUT [--gate G] [--band H [--band-z Z]] [--pool-periods P]
+       [--se-scale S]
        [--correlation PHI]
        [--min-velocity-gain G]
        [--smoother-noise fixed|likelihood [--smoother-estimate-scale]] [--recalibrate-model-error
@@ -105,6 +106,9 @@ def main():
     parser.add_argument("--band", type=int,
                         help="the gate's neighbourhood half width (evaluate --noise-band; -1: none)")
     parser.add_argument("--band-z", type=float, help="its test's z (evaluate --noise-band-z)")
+    parser.add_argument("--pool-periods", type=int,
+                        help="clips of at least this many periods decide eq. 11's harmonics on "
+                        "the periods' pooled power (evaluate --pool-periods; 0: never)")
     parser.add_argument("--se-scale", type=float)
     parser.add_argument("--correlation", type=float,
                         help="the noise draws' frame-to-frame correlation (0: white)")
@@ -142,6 +146,8 @@ def main():
         extra += ["--noise-band", str(args.band)]
     if args.band_z is not None:
         extra += ["--noise-band-z", str(args.band_z)]
+    if args.pool_periods is not None:
+        extra += ["--pool-periods", str(args.pool_periods)]
     if args.se_scale is not None:
         extra += ["--noise-se-scale", str(args.se_scale)]
     if args.correlation is not None:
@@ -254,6 +260,8 @@ def main():
               args.min_velocity_gain if args.min_velocity_gain is not None else "-",
               args.smoother_noise or "- (velocity.csv as tracked)",
               " with measurement scale" if args.smoother_estimate_scale else "")]
+    if args.pool_periods is not None:
+        lines[0] += "; pool periods %d" % args.pool_periods
     if recalibrated:
         lines.append("model error recalibrated on the tuning set (floor sd, per correction): " +
                      ", ".join("%s %.4f, %.3f" % (p, *c) for p, c in recalibrated.items()))
