@@ -255,7 +255,8 @@ bool UncertaintyOptions::MeasuredSettings() const {
   const UncertaintyOptions defaults;
   return level == defaults.level && noise_gate == defaults.noise_gate &&
          noise_band_half_width == defaults.noise_band_half_width &&
-         noise_band_z == defaults.noise_band_z && pool_min_periods == defaults.pool_min_periods &&
+         noise_band_z == defaults.noise_band_z &&
+         (pool_min_periods == 0 || pool_min_periods == 2) &&
          min_velocity_gain == defaults.min_velocity_gain &&
          model_error_sd == defaults.model_error_sd &&
          model_error_per_correction == defaults.model_error_per_correction;
@@ -267,7 +268,7 @@ std::vector<MeasuredCoverage> DefaultMeasuredCoverage() {
   return {{15, 35, {0.857, 0.943, 0.943}, {0.714, 0.629, 0.543}},
           {30, 38, {1.000, 1.000, 1.000}, {0.737, 0.342, 0.342}},
           {60, 37, {0.946, 0.946, 0.946}, {0.703, 0.568, 0.514}},
-          // ... and of 3-12 periods, pooled (results/score_intervals/long/skier_runs.csv).
+          // ... and of 3-12 periods, pooled (results/score_intervals/long/pooled/skier_runs.csv).
           {15, 20, {0.850, 1.000, 0.950}, {0.350, 0.400, 0.400}, true},
           {30, 26, {1.000, 1.000, 1.000}, {0.500, 0.346, 0.385}, true},
           {60, 26, {0.885, 0.962, 0.923}, {0.308, 0.231, 0.231}, true}};

@@ -26,7 +26,7 @@ struct MeasuredCoverage {
 
 // The coverages measured with UncertaintyOptions' defaults (results/score_intervals): at 15, 30
 // and 60 fps, on 35, 38 and 37 held-out skier-runs of one period each, and on 20, 26 and 26 of
-// 3-12 periods, whose periods were pooled (results/score_intervals/long).
+// 3-12 periods, whose periods were pooled (results/score_intervals/long/pooled).
 std::vector<MeasuredCoverage> DefaultMeasuredCoverage();
 
 // How far a clip's frame rate may lie from a measured one for that row's coverage to be reported:
@@ -68,7 +68,13 @@ struct UncertaintyOptions {
   // periods the test's noise falls as 1/sqrt(P) and the tremor is kept (results/error_budget:
   // expert A over 12 periods +0.028 -> +0.009). Needs the neighbourhood test
   // (noise_band_half_width >= 0); with -1 each period is decided on its own.
-  int pool_min_periods = 2;
+  // Off by default (0), and 2 when asked for: on noise-free frames it is better (held out, 72
+  // long-clip skier-runs: de-biased smoothness mean |error| 0.0152 -> 0.0109), but where the
+  // tracking error outgrows the noise model (shading, a plain suit, JPEG at 15 fps) the pooled test
+  // takes that error for jerk, and each period's gate, too strict for faint tremor, is the safer
+  // of the two there (the paper's skiers over 8 s under shading: mean |error| 0.006 -> 0.015;
+  // evaluator/README.md, "Pooling the periods"). Coverage was measured both ways.
+  int pool_min_periods = 0;
   // The de-biased eq. 11 divides each harmonic by the velocity's gain there (VelocityGain), but by
   // no less than this (in (0, 1], unitless): near the Nyquist frequency the smoother keeps almost
   // nothing, and dividing by almost nothing would make the noise there the score. 1: nothing is
@@ -102,9 +108,9 @@ struct UncertaintyOptions {
   // theirs).
   std::vector<MeasuredCoverage> measured_coverage = DefaultMeasuredCoverage();
 
-  // Whether level, noise_gate, noise_band_half_width, noise_band_z, pool_min_periods,
-  // min_velocity_gain, model_error_sd and model_error_per_correction are the defaults the
-  // coverages were measured at.
+  // Whether level, noise_gate, noise_band_half_width, noise_band_z, min_velocity_gain,
+  // model_error_sd and model_error_per_correction are the defaults the coverages were measured at,
+  // and pool_min_periods 0 or 2 (the coverage of pooled clips was measured at 2).
   bool MeasuredSettings() const;
   // Whether a clip of `periods` periods has its harmonics decided on the periods' pooled power.
   bool PoolsPeriods(int periods) const {

@@ -561,11 +561,11 @@ TEST_CASE("evaluator/report_json_names_each_interval_for_what_it_is", "[evaluato
   const nlohmann::ordered_json& intervals = json["skiers"][0]["intervals"];
   CHECK_FALSE(intervals.contains("level"));
   CHECK(intervals["nominal_level"].get<double>() == 0.95);
-  // The clip is at 30 fps and of 4 periods, pooled: the coverage measured on the held-out
-  // skier-runs at 30 fps of clips whose periods were pooled.
-  CHECK(intervals["periods_pooled"].get<bool>());
+  // The clip is at 30 fps (4 periods, each on its own by default): the coverage measured on the
+  // held-out skier-runs at 30 fps.
+  CHECK_FALSE(intervals["periods_pooled"].get<bool>());
   const std::array<double, 3> with_model = {1.000, 1.000, 1.000},
-                              noise_only = {0.500, 0.346, 0.385};
+                              noise_only = {0.737, 0.342, 0.342};
   const std::array<double, 3> floor_sd = {0.0039, 0.0212, 0.0157},
                               per_correction = {0.503, 0.255, 0.256};
   for (size_t p = 0; p < kIntervalPresets.size(); ++p) {
@@ -656,7 +656,8 @@ TEST_CASE("evaluator/measured_coverage_is_the_one_measured_nearest_the_clips_fra
   CHECK(MeasuredCoverageAt({}, 30) == nullptr);
   CHECK(rows[0].noise_only[1] > 1.5 * rows[1].noise_only[1]);  // smoothness: 15 fps against 30
   // In the report: a clip at 15 fps gets the 15-fps row and says so; one at 10 fps gets none.
-  // NoisySkier's 4 periods are pooled; its first 48 frames, one period, are not.
+  // Asked to pool (pool_min_periods 2), NoisySkier's 4 periods read the pooled rows; its first 72
+  // frames, one period, the one-period rows; a pooling measured nowhere (3) none.
   for (const double fps : {15.0, 10.0}) {
     SkierMotion motion = NoisySkier(fps);
     const nlohmann::ordered_json intervals = ReportToJson(
@@ -665,13 +666,32 @@ TEST_CASE("evaluator/measured_coverage_is_the_one_measured_nearest_the_clips_fra
     const nlohmann::ordered_json& smoothness = intervals["scores"]["smoothness"];
     const std::string measured_on = intervals["measured_on"];
     if (fps == 15) {
-      CHECK(intervals["periods_pooled"].get<bool>());
-      CHECK(smoothness["measured_coverage"].get<double>() == rows[3].with_model_error[1]);
-      CHECK(smoothness["noise_only"]["measured_coverage"].get<double>() == rows[3].noise_only[1]);
-      CHECK(measured_on.find("20 held-out") != std::string::npos);
+      CHECK_FALSE(intervals["periods_pooled"].get<bool>());
+      CHECK(smoothness["measured_coverage"].get<double>() == rows[0].with_model_error[1]);
+      CHECK(smoothness["noise_only"]["measured_coverage"].get<double>() == rows[0].noise_only[1]);
+      CHECK(measured_on.find("35 held-out") != std::string::npos);
       CHECK(measured_on.find("at 15 fps") != std::string::npos);
-      CHECK(measured_on.find("periods were pooled") != std::string::npos);
-      // One period (the first 72 frames, the period given): the rows of clips of one period.
+      CHECK(measured_on.find("pooled") == std::string::npos);
+      EvaluationOptions pooling;
+      pooling.uncertainty.pool_min_periods = 2;
+      const nlohmann::ordered_json pooled =
+          ReportToJson(Evaluate({motion}, pooling, {}, std::nullopt))["skiers"][0]["intervals"];
+      INFO("pooled: " << pooled.dump().substr(0, 1500));
+      CHECK(pooled["periods_pooled"].get<bool>());
+      CHECK(pooled["scores"]["smoothness"]["measured_coverage"].get<double>() ==
+            rows[3].with_model_error[1]);
+      CHECK(pooled["scores"]["smoothness"]["noise_only"]["measured_coverage"].get<double>() ==
+            rows[3].noise_only[1]);
+      const std::string pooled_on = pooled["measured_on"];
+      CHECK(pooled_on.find("20 held-out") != std::string::npos);
+      CHECK(pooled_on.find("periods were pooled") != std::string::npos);
+      pooling.uncertainty.pool_min_periods = 3;
+      CHECK(ReportToJson(Evaluate(
+          {motion}, pooling, {},
+          std::nullopt))["skiers"][0]["intervals"]["scores"]["smoothness"]["measured_coverage"]
+                .is_null());
+      // One period (the first 72 frames, the period given), asked to pool: not pooled, the rows
+      // of clips of one period.
       const int frames = 72;
       motion.t_s.resize(frames);
       motion.velocity.conservativeResize(frames, Eigen::NoChange);
@@ -679,6 +699,7 @@ TEST_CASE("evaluator/measured_coverage_is_the_one_measured_nearest_the_clips_fra
         draw.conservativeResize(frames, Eigen::NoChange);
       EvaluationOptions given_period;
       given_period.period_s = 48 / fps;
+      given_period.uncertainty.pool_min_periods = 2;
       const nlohmann::ordered_json scored =
           ReportToJson(Evaluate({motion}, given_period, {}, std::nullopt))["skiers"][0];
       const nlohmann::ordered_json& one = scored["intervals"];

@@ -424,8 +424,9 @@ std::function<int()> DefineEvaluateCommand(CLI::App* app) {
                   "de-biased eq. 11 (--track): the standard deviations of --noise-band's test");
   app->add_option("--pool-periods", request->options.uncertainty.pool_min_periods,
                   "de-biased eq. 11 (--track): a clip of at least this many periods decides each "
-                  "harmonic once, by --noise-band's test on the periods' pooled power (0: each "
-                  "period on its own; evaluator/README.md)");
+                  "harmonic once, by --noise-band's test on the periods' pooled power (default 0: "
+                  "each period on its own; 2 is the pooling whose coverage was measured: better "
+                  "on clean frames, worse under shading; evaluator/README.md)");
   app->add_option("--min-velocity-gain", request->options.uncertainty.min_velocity_gain,
                   "de-biased eq. 11 (--track): the smoother's attenuation is undone down to this "
                   "gain, in (0, 1] (1: not undone; evaluator/README.md)");
