@@ -86,6 +86,12 @@ add_test(NAME "debias_budget: its noise draws are the evaluator's noise model on
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/debias_budget.py
                  $<TARGET_FILE:skiskill> ${PROJECT_SOURCE_DIR}/results/paper --check-noise)
 
+# tools/condition_scores.py compares evaluator settings under rendering conditions; the errors it
+# prints must be a run's own de-biased score less the truth's, and a folder without tracks refused.
+add_test(NAME "condition_scores: prints results/paper's de-biased errors and refuses an empty study"
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/condition_scores.py
+                 --check ${PROJECT_SOURCE_DIR}/results/paper --skiskill $<TARGET_FILE:skiskill>)
+
 # skiskill camera: each mode reads back to its camera; bad input exit 2 and nothing written.
 skiskill_add_test(NAME camera_cli SRCS camera_cli_test.cc DEPS skiskill_body opencv_imgcodecs)
 add_dependencies(test_camera_cli skiskill)
