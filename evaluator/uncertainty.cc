@@ -116,15 +116,15 @@ Eigen::VectorXd DebiasedAmplitudes(const Eigen::VectorXd& spectrum,
 // decided once by the neighbourhood test on the excess power and the noise's variance summed over
 // the periods (those long enough to hold it), and kept at sqrt(max(0, S_k² − N_k)) in each.
 std::vector<Eigen::VectorXd> PooledAmplitudes(const std::vector<Eigen::VectorXd>& spectra,
-                                              const std::vector<const Eigen::VectorXd*>& noise,
+                                              const std::vector<Eigen::VectorXd>& noise,
                                               int threshold, int band_half_width, double band_z) {
   Eigen::Index longest = 0;
   for (const Eigen::VectorXd& spectrum : spectra) longest = std::max(longest, spectrum.size());
   Eigen::VectorXd excess = Eigen::VectorXd::Zero(longest), variance = excess;
   for (size_t p = 0; p < spectra.size(); ++p) {
     const Eigen::Index n = spectra[p].size();
-    excess.head(n) += spectra[p].cwiseAbs2() - *noise[p];
-    variance.head(n) += noise[p]->cwiseAbs2();
+    excess.head(n) += spectra[p].cwiseAbs2() - noise[p];
+    variance.head(n) += noise[p].cwiseAbs2();
   }
   std::vector<Eigen::VectorXd> kept = spectra;
   for (Eigen::Index k = threshold + 1; k < longest; ++k) {
@@ -132,7 +132,7 @@ std::vector<Eigen::VectorXd> PooledAmplitudes(const std::vector<Eigen::VectorXd>
         BandHoldsMoreThanNoise(excess, variance, k, threshold, band_half_width, band_z);
     for (size_t p = 0; p < spectra.size(); ++p) {
       if (k >= kept[p].size()) continue;
-      const double power = spectra[p][k] * spectra[p][k] - (*noise[p])[k];
+      const double power = spectra[p][k] * spectra[p][k] - noise[p][k];
       kept[p][k] = keep ? std::sqrt(std::max(0.0, power)) : 0.0;
     }
   }
@@ -332,14 +332,12 @@ std::vector<std::optional<double>> PooledDebiasedMainComponentRatios(
     const std::vector<Eigen::VectorXd>& spectra, const std::vector<Eigen::VectorXd>& noise_power,
     int threshold, int band_half_width, double band_z) {
   if (spectra.size() != noise_power.size()) return {};
-  std::vector<const Eigen::VectorXd*> noise;
   for (size_t p = 0; p < spectra.size(); ++p) {
     if (spectra[p].size() != noise_power[p].size()) return {};
-    noise.push_back(&noise_power[p]);
   }
   std::vector<std::optional<double>> ratios;
   for (const Eigen::VectorXd& kept :
-       PooledAmplitudes(spectra, noise, threshold, std::max(band_half_width, 0), band_z))
+       PooledAmplitudes(spectra, noise_power, threshold, std::max(band_half_width, 0), band_z))
     ratios.push_back(RatioOfKept(kept, threshold));
   return ratios;
 }
@@ -409,8 +407,7 @@ std::optional<DebiasedComponents> DebiasComponents(const Eigen::MatrixXd& veloci
     const int column = DofIndexOrDie(kSmoothnessMotions[m]);
     // Each period's amplitudes above the threshold de-biased: on its own, or decided on the
     // periods' pooled power (UncertaintyOptions::pool_min_periods).
-    std::vector<const Eigen::VectorXd*> power;
-    for (const Eigen::VectorXd& period_power : noise.power[m]) power.push_back(&period_power);
+    const std::vector<Eigen::VectorXd>& power = noise.power[m];
     auto kept_of = [&](const std::vector<Eigen::VectorXd>& amplitudes) {
       if (pooled) {
         return PooledAmplitudes(amplitudes, power, harmonic_threshold,
@@ -418,7 +415,7 @@ std::optional<DebiasedComponents> DebiasComponents(const Eigen::MatrixXd& veloci
       }
       std::vector<Eigen::VectorXd> kept;
       for (size_t p = 0; p < amplitudes.size(); ++p) {
-        kept.push_back(DebiasedAmplitudes(amplitudes[p], *power[p], harmonic_threshold,
+        kept.push_back(DebiasedAmplitudes(amplitudes[p], power[p], harmonic_threshold,
                                           options.noise_gate, options.noise_band_half_width,
                                           options.noise_band_z));
       }

@@ -99,8 +99,8 @@ struct UncertaintyOptions {
   // min_velocity_gain, model error; the tracker's se_scale 1.09, error_correlation 0.575 and fixed
   // smoother) on noise-free synthetic skier-runs without weak frames, per frame rate and whether
   // the clip's periods were pooled (results/score_intervals: 110 distinct skier-runs of one period,
-  // runs at 20 and 45 fps in the 15 and 60 fps rows; results/score_intervals/long: 72 of 3-12
-  // periods), kIntervalPresets order, in [0, 1]. Each skier's intervals report the row of the
+  // runs at 20 and 45 fps in the 15 and 60 fps rows; results/score_intervals/long/pooled: 72 of
+  // 3-12 periods), kIntervalPresets order, in [0, 1]. Each skier's intervals report the row of the
   // frame rate nearest its clip's among those pooled as it was (MeasuredCoverageAt), so that none
   // is read as covering `level` of the time when it does not: the similarity interval covered 86%
   // at 15 fps, 100% at 30 fps, 95% at 60 fps (pooled: 85%, 100%, 88%). Empty: not

@@ -21,8 +21,8 @@ LADDERS = {
     "stance": "scenarios/knobs/stance",
     "symmetry": "scenarios/knobs/symmetry",
     "trunk": "scenarios/knobs/trunk",
-    # Clips of many periods (3-12), whose eq. 11 harmonics are decided on the periods' pooled
-    # power (UncertaintyOptions::pool_min_periods): --long.
+    # Clips of many periods (3-12), scored each period on its own and, with --pool-periods 2,
+    # pooled (UncertaintyOptions::pool_min_periods): --long.
     "paper_8s": "scenarios/long/paper_8s",
     "smoothness_8s": "scenarios/long/smoothness_8s",
     "paper_20s": "scenarios/long/paper_20s",
@@ -48,8 +48,8 @@ DEFAULT_SETS = [
     "paper:7000:30", "symmetry:0:20", "stance:3000:30", "trunk:4000:15", "smoothness:4000:30",
     "symmetry:0:45",
 ]
-# The long clips' sets (--long), for the coverage of clips whose periods are pooled: all held out
-# (the pooling was looked at on the committed long ladders, seed offset 0, only).
+# The long clips' sets (--long), for the coverage of clips of many periods, pooled or not: all held
+# out (the pooling was looked at on the committed long ladders, seed offset 0, only).
 LONG_SETS = [
     "paper_8s:1000:15", "smoothness_8s:1000:15", "paper_20s:1000:15", "smoothness_20s:1000:15",
     "paper_8s:2000:15", "smoothness_8s:2000:15",
