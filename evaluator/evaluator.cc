@@ -298,6 +298,7 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
   s.fps = motion.fps();
   s.weak_track = motion.weak_track;
   s.tracker_not_as_calibrated = motion.tracker_not_as_calibrated;
+  s.frames_not_as_calibrated = motion.frames_not_as_calibrated;
   const int n = static_cast<int>(motion.t_s.size());
   const double fps = s.fps;
   if (n < 4 || fps <= 0)
@@ -568,6 +569,12 @@ SkierScores ScoreSkier(const SkierMotion& motion, const EvaluationOptions& optio
           "measured with (" +
           motion.tracker_not_as_calibrated + "): measured_coverage null");
     }
+    if (s.uncertainty && !motion.frames_not_as_calibrated.empty()) {
+      s.warnings.push_back(
+          "its frames are not like those its intervals' coverage was measured "
+          "on (" +
+          motion.frames_not_as_calibrated + "): measured_coverage null");
+    }
     if (!s.uncertainty) {
       s.warnings.push_back("too few noise draws (" +
                            std::to_string(motion.velocity_noise_draws.size()) + ", at least " +
@@ -738,11 +745,15 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
       const MeasuredCoverage* measured =
           MeasuredCoverageAt(report.interval_measured_coverage, s.fps, u.periods_pooled);
       std::string measured_on;
-      const bool calibrated_tracker = s.tracker_not_as_calibrated.empty();
+      const bool calibrated_tracker =
+          s.tracker_not_as_calibrated.empty() && s.frames_not_as_calibrated.empty();
       if (s.weak_track) {
         measured_on = "not measured on tracks with weak frames (measured_coverage null)";
-      } else if (!calibrated_tracker) {
+      } else if (!s.tracker_not_as_calibrated.empty()) {
         measured_on = "not measured with these tracker options (" + s.tracker_not_as_calibrated +
+                      "; measured_coverage null)";
+      } else if (!s.frames_not_as_calibrated.empty()) {
+        measured_on = "not measured on frames like these (" + s.frames_not_as_calibrated +
                       "; measured_coverage null)";
       } else if (report.interval_measured_coverage.empty()) {
         measured_on = "not measured at these settings (measured_coverage null)";

@@ -40,6 +40,11 @@ struct SkierMotion {
   // was measured with (the defaults), named here ("region_weight 4, fixed_dofs ..."): its
   // intervals claim no measured coverage, and say why.
   std::string tracker_not_as_calibrated;
+  // Non-empty: the track measured that its frames are not like those the coverage was measured
+  // on, and says how here (a part's brightness moved from its first-frame appearance: shading or
+  // exposure, where the tracking noise's draws were measured to understate the error): its
+  // intervals claim no measured coverage, and say why.
+  std::string frames_not_as_calibrated;
   double fps() const;
 };
 
@@ -128,6 +133,8 @@ struct SkierScores {
   std::string name;
   bool weak_track = false;  // SkierMotion::weak_track: its intervals' coverage is not measured
   std::string tracker_not_as_calibrated;  // SkierMotion's: the same, for other tracker options
+  std::string
+      frames_not_as_calibrated;  // SkierMotion's: the same, for frames unlike the calibration's
   double fps = 0;           // SkierMotion::fps(): which measured coverage its intervals report
   double period_s = 0;
   bool period_estimated = false;

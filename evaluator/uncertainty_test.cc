@@ -773,3 +773,31 @@ TEST_CASE("evaluator/a_track_made_with_other_tracker_options_claims_no_coverage"
     CHECK((skier["warnings"].dump().find("region_weight 4") != std::string::npos) == other);
   }
 }
+
+TEST_CASE("evaluator/a_track_whose_frames_are_unlike_the_calibrations_claims_no_coverage",
+          "[evaluator]") {
+  // The same, for a track that measured its frames to be unlike the calibration's (shading):
+  // the second skier's intervals claim no coverage, and its warning and measured_on say why.
+  std::mt19937_64 random(7);
+  std::vector<SkierMotion> motions;
+  for (int k = 0; k < 2; ++k) {
+    SkierMotion motion = NoisySkier(0.1 * k, static_cast<char>('a' + k), &random);
+    if (k == 1) motion.frames_not_as_calibrated = "a part's brightness moved by 13%";
+    motions.push_back(motion);
+  }
+  const nlohmann::ordered_json json =
+      ReportToJson(Evaluate(motions, EvaluationOptions(), {}, std::nullopt));
+  for (const auto& skier : json["skiers"]) {
+    const bool unlike = skier["name"] == "b";
+    INFO(skier["name"] << " " << skier["intervals"].dump().substr(0, 400));
+    for (const char* preset : {"similarity", "smoothness", "combined"}) {
+      CHECK(skier["intervals"]["scores"][preset]["measured_coverage"].is_null() == unlike);
+      CHECK(skier["intervals"]["scores"][preset]["noise_only"]["measured_coverage"].is_null() ==
+            unlike);
+    }
+    CHECK((skier["warnings"].dump().find("brightness moved by 13%") != std::string::npos) ==
+          unlike);
+    CHECK((skier["intervals"]["measured_on"].get<std::string>().find("not measured on frames") !=
+           std::string::npos) == unlike);
+  }
+}

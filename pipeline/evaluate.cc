@@ -78,6 +78,7 @@ EvaluationReport RunEvaluate(const EvaluateRequest& request) {
       }
       motion.weak_track = statuses.weak > 0;
       motion.tracker_not_as_calibrated = TrackerNotAsCalibrated(folder);
+      motion.frames_not_as_calibrated = FramesNotAsCalibrated(ReadBrightnessChange(diagnostics));
       AttachTrackingNoise(raw, standard_errors, request.smoother, request.noise, &motion);
       motions.push_back(std::move(motion));
       continue;

@@ -2,9 +2,13 @@
 // applied, under a sweep's tracker factors.
 #include "pipeline/ladder.h"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "common/data_dir.h"
 #include "common/error.h"
@@ -27,14 +31,20 @@ fs::path WriteLadder(const fs::path& path, const std::string& tracker_block) {
   return path;
 }
 
-// Frame 0's message in a skier's diagnostics.csv (its 14th column, unquoted: no commas in it).
+// Frame 0's message in a skier's diagnostics.csv (its `message` column, unquoted: no commas in it).
 std::string FrameZeroMessage(const fs::path& skier_dir) {
   const std::string text = ReadFileOrThrow(skier_dir / "diagnostics.csv");
+  auto cells = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::istringstream stream(line);
+    for (std::string cell; std::getline(stream, cell, ',');) out.push_back(cell);
+    return out;
+  };
   const size_t row = text.find('\n') + 1;
-  std::string line = text.substr(row, text.find('\n', row) - row);
-  size_t at = 0;
-  for (int column = 0; column < 13; ++column) at = line.find(',', at) + 1;
-  return line.substr(at, line.find(',', at) - at);
+  const std::vector<std::string> header = cells(text.substr(0, row - 1));
+  const std::vector<std::string> frame_zero = cells(text.substr(row, text.find('\n', row) - row));
+  const size_t column = std::find(header.begin(), header.end(), "message") - header.begin();
+  return column < frame_zero.size() ? frame_zero[column] : "";
 }
 
 }  // namespace

@@ -133,6 +133,8 @@ SkierOutcome RunSkier(const SkierInput& input, const BodyModel& model, const Run
   outcome.tracked.position = result.position.values;
   outcome.tracked.weak_track = outcome.run.status == "weak";
   outcome.tracked.tracker_not_as_calibrated = JoinedOptions(OptionsNotAsCalibrated(options));
+  outcome.tracked.frames_not_as_calibrated =
+      FramesNotAsCalibrated(SummarizeBrightnessChange(result.frames));
   // Draws of the tracking noise in the smoothed velocity: the scores' de-biased values, intervals
   // and order probabilities (evaluator/README.md), reproducible per skier name.
   if (!result.lost && options.smooth) {

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "common/error.h"
 #include "common/files.h"
@@ -102,6 +103,27 @@ std::string TrackerNotAsCalibrated(const fs::path& track_dir) {
     options.push_back(item.get<std::string>());
   }
   return JoinedOptions(options);
+}
+
+std::string FramesNotAsCalibrated(const BrightnessChangeSummary& brightness) {
+  if (!brightness.recorded) {
+    return "the parts' brightness change was not recorded (diagnostics.csv from an older "
+           "skiskill): not known";
+  }
+  if (brightness.frames > 0 && brightness.frames_measured == 0) {
+    return "no part had enough first-frame anchors in view to measure its brightness change: not "
+           "known";
+  }
+  if (brightness.p90_abs <= kCalibratedBrightnessChange) return "";
+  std::ostringstream out;
+  out.precision(3);
+  out << "a part's brightness moved from its first-frame appearance by over "
+      << 100 * kCalibratedBrightnessChange
+      << "% on more than a tenth of the frames (90th percentile " << 100 * brightness.p90_abs
+      << "%; most " << brightness.largest_part << " at frame " << brightness.largest_frame << ", "
+      << (brightness.largest > 0 ? "+" : "") << 100 * brightness.largest
+      << "%): shading or exposure, under which the tracking noise's draws understate the error";
+  return out.str();
 }
 
 std::string JoinedOptions(const std::vector<std::string>& options) {

@@ -54,6 +54,20 @@ TrackResult TrackIntoFolder(const BodyModel& model, FrameSource* source, const D
 // calibrated with; the differing options joined by ", "; or why it is not known (no tracker.json:
 // a folder written before it was). Throws InputError naming the file when it is malformed.
 std::string TrackerNotAsCalibrated(const std::filesystem::path& track_dir);
+// The largest 90th percentile over a track's frames of the parts' brightness change
+// (BrightnessChangeSummary::p90_abs, a share) that its intervals' calibration holds for. On the
+// noise-free renders the coverage was measured on it stays under 0.016 (0.008-0.011 over the
+// smoothness and paper ladders' 8 s clips); under the sensor's blur, noise and JPEG it is
+// 0.030-0.042; under shading (`render.lighting`) 0.13-0.14, where the tracking noise's draws
+// understate the error about twofold (docs/tracker.md, "Brightness change").
+inline constexpr double kCalibratedBrightnessChange = 0.05;
+
+// For SkierMotion::frames_not_as_calibrated: "" when the track's brightness change is within
+// kCalibratedBrightnessChange; else what it was, in words; or that it was not recorded (a
+// diagnostics.csv written before the column was) or could not be measured (no part had enough
+// first-frame anchors in view).
+std::string FramesNotAsCalibrated(const BrightnessChangeSummary& brightness);
+
 // OptionsNotAsCalibrated's list as TrackerNotAsCalibrated gives it: joined by ", ".
 std::string JoinedOptions(const std::vector<std::string>& options);
 

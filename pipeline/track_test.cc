@@ -20,6 +20,7 @@ namespace {
 
 struct Fly {
   TrackAccuracy accuracy;
+  BrightnessChangeSummary brightness;  // of its frames' summaries
   SkierMotion tracked, truth;  // for the evaluator: the smoothed track's and the generator's
 };
 
@@ -41,6 +42,7 @@ Fly RenderAndTrack(const Scenario& scenario, const std::string& tag) {
   REQUIRE_FALSE(result.lost);
   Fly fly;
   fly.accuracy = CompareToTruth(truth.position, truth.velocity, result.position, result.velocity);
+  fly.brightness = SummarizeBrightnessChange(result.frames);
   fly.tracked.name = fly.truth.name = tag;
   fly.tracked.t_s = result.position.t_s;
   fly.tracked.velocity = result.velocity.values;
@@ -98,6 +100,25 @@ TEST_CASE(
       CHECK(a.velocity_correlation[DofIndexOrDie(dof)].value_or(0) >= 0.9);
     }
   }
+}
+
+TEST_CASE("pipeline/a_lit_clip_is_told_apart_from_the_calibrations_frames_by_its_brightness",
+          "[tracking]") {
+  // Expert A for 1.5 s, unlit as the coverage was measured, and lit (render.lighting): the track
+  // measures how far the parts' brightness moved from frame 0's (diagnostics.csv), and the lit
+  // clip's intervals then claim no measured coverage. Measured: p90 0.0083 unlit, 0.126 lit.
+  Scenario scenario = LoadScenario(LoadLadder(DefaultLadderPath()).skiers.front().scenario_path);
+  scenario.duration_s = 1.5;
+  const Fly unlit = RenderAndTrack(scenario, "brightness_unlit");
+  scenario.render.lighting = true;
+  const Fly lit = RenderAndTrack(scenario, "brightness_lit");
+  INFO("p90 of |brightness change|: unlit " << unlit.brightness.p90_abs << ", lit "
+                                            << lit.brightness.p90_abs);
+  CHECK(unlit.brightness.frames_measured >= unlit.brightness.frames - 1);
+  CHECK(unlit.brightness.p90_abs < 0.02);
+  CHECK(FramesNotAsCalibrated(unlit.brightness).empty());
+  CHECK(lit.brightness.p90_abs > 2 * kCalibratedBrightnessChange);
+  CHECK_THAT(FramesNotAsCalibrated(lit.brightness), Catch::Contains("shading or exposure"));
 }
 
 TEST_CASE("pipeline/a_tracks_noise_comes_with_its_smoothers_gain", "[tracking]") {

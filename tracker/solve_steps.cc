@@ -153,6 +153,29 @@ void CompensateBrightness(const BrightnessOptions& options, std::vector<Row>* ro
   }
 }
 
+std::array<double, kNumParts> PartBrightnessChanges(const BrightnessOptions& options,
+                                                    const std::vector<Row>& rows) {
+  const auto groups = RowGroups(rows);
+  std::array<double, kNumParts> changes{};
+  std::vector<int> fitted;
+  for (int part = 0; part < kNumParts; ++part) {
+    const std::vector<int>& anchors = groups[part][1];
+    if (static_cast<int>(anchors.size()) < std::max(1, options.min_rows_for_gain)) continue;
+    double gain, offset;
+    FitGroup(options, rows, anchors, &gain, &offset, &fitted);
+    // The fit's mean sample less its mean template (a least-squares line with an offset passes
+    // through the means), over the mean template.
+    double residual_sum = 0, template_sum = 0;
+    for (int i : fitted) {
+      residual_sum += rows[i].residual;
+      template_sum += rows[i].template_grey;
+    }
+    if (template_sum < 1) continue;  // a black part: no brightness to change by a share
+    changes[part] = residual_sum / template_sum;
+  }
+  return changes;
+}
+
 int ShadingBasis(int order, const Eigen::Vector3d& n, double* y, double* gradient) {
   const double x = n.x(), yy = n.y(), z = n.z();
   y[0] = x, y[1] = yy, y[2] = z;

@@ -67,6 +67,16 @@ struct BrightnessOptions {
 // What the pose explains is then only what a change of the part's brightness cannot.
 void CompensateBrightness(const BrightnessOptions& options, std::vector<Row>* rows);
 
+// How far each part's brightness has moved from its first-frame appearance, as a share of it:
+// over the part's anchor rows (set 1), the mean sample less the mean template over the mean
+// template, on the rows CompensateBrightness's robust gain-and-offset fit keeps (an occluded
+// patch is left out), for a part with at least options.min_rows_for_gain anchor rows (else 0). A
+// part turning to or from the light, or a change of exposure, moves it; zero-mean sensor noise
+// does not, nor do blur or JPEG, which change a texture's contrast but not its mean. The rows
+// must be uncompensated (before CompensateBrightness or ApplyShading).
+std::array<double, kNumParts> PartBrightnessChanges(const BrightnessOptions& options,
+                                                    const std::vector<Row>& rows);
+
 // Shading by one distant light shared by every part (FitShading, ApplyShading): a surface point of
 // albedo A and world normal n is seen as A s(n), with s(n) = 1 + sum_j c_j Y_j(n) in the real
 // spherical harmonics of order 1 (Y = nx, ny, nz: a directional light and an ambient term, 3

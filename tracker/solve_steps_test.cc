@@ -306,6 +306,50 @@ TEST_CASE("tracker/brightness_compensation_ignores_an_occluded_patch", "[tracker
   for (int i = 0; i < 30; ++i) CHECK(compensated[i].residual > 50);  // still outliers
 }
 
+TEST_CASE("tracker/part_brightness_change_is_the_anchors_mean_share_and_ignores_noise_and_blur",
+          "[tracker][solve]") {
+  const Eigen::Matrix<double, kMaxPartDofs, 1> zero =
+      Eigen::Matrix<double, kMaxPartDofs, 1>::Zero();
+  auto rows_of = [&](const LinearRows& linear, int part, int set, size_t count) {
+    std::vector<Row> rows = linear.At(zero, part, set);
+    rows.resize(std::min(count, rows.size()));
+    return rows;
+  };
+  std::vector<Row> rows;
+  auto add = [&rows](const std::vector<Row>& more) {
+    rows.insert(rows.end(), more.begin(), more.end());
+  };
+  add(rows_of(MakeRows(201, 1.2, 0, 0, 20, 1), 2, 1, 201));  // lit 20% brighter, exactly
+  add(rows_of(MakeRows(200, 1.0, 0, 8, 20, 2), 4, 1, 200));  // sensor noise of 8 grey alone
+  add(rows_of(MakeRows(200, 1.5, 0, 0, 20, 3), 5, 0, 200));  // frame-to-frame rows: not anchors
+  add(rows_of(MakeRows(200, 1.5, 0, 0, 20, 4), 6, 1, 11));   // 11 anchors: too few
+  LinearRows occluded = MakeRows(200, 0.8, 0, 1.0, 20, 5);   // 20% darker, 15% of it hidden
+  for (int i = 0; i < 30; ++i) occluded.base[i] = 250;
+  add(rows_of(occluded, 1, 1, 200));
+  // Blur on a skewed texture (mostly dark, a few bright flecks): contrast halved about its mean,
+  // which moves its median but not its mean.
+  LinearRows blurred;
+  double template_mean = 0;
+  for (int i = 0; i < 200; ++i) {
+    const double u = (i + 0.5) / 200;
+    blurred.templates.push_back(80 + 120 * u * u * u);
+    template_mean += blurred.templates.back() / 200;
+  }
+  for (double t : blurred.templates)
+    blurred.base.push_back(template_mean + 0.5 * (t - template_mean));
+  blurred.jacobians.resize(200);
+  add(rows_of(blurred, 7, 1, 200));
+  const std::array<double, kNumParts> changes = PartBrightnessChanges(BrightnessOptions(), rows);
+  CHECK(changes[2] == Approx(0.2).margin(1e-6));
+  CHECK(std::abs(changes[4]) < 0.02);  // 8 grey of noise on a 120-grey part: its median ~0.7 grey
+  CHECK(changes[5] == 0);
+  CHECK(changes[6] == 0);
+  CHECK(changes[1] == Approx(-0.2).margin(0.005));  // the hidden 15% are trimmed off
+  CHECK(changes[7] != 0);
+  CHECK(std::abs(changes[7]) < 0.01);
+  CHECK(changes[0] == 0);  // no rows at all
+}
+
 TEST_CASE("tracker/brightness_compensated_jacobian_equals_finite_differences",
           "[tracker][solve]") {
   // With the templates fixed the compensation is a fixed projection of the residuals, so the

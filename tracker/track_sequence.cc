@@ -1,7 +1,9 @@
 #include "tracker/track_sequence.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 #include "common/error.h"
@@ -90,7 +92,8 @@ std::string DiagnosticsCsv(const std::vector<FrameSummary>& frames) {
   std::ostringstream out;
   out.precision(8);
   out << "frame,t,status,points,anchor_points,residual_rms,condition_number,rejected_steps,"
-         "silhouette_iou,worst_part_foreground,worst_part,render_ms,solve_ms,message";
+         "silhouette_iou,worst_part_foreground,worst_part,brightness_change,brightness_change_part,"
+         "render_ms,solve_ms,message";
   for (std::string_view name : kDofNames) out << ",se." << name;
   out << "\n";
   for (const FrameSummary& f : frames) {
@@ -107,6 +110,9 @@ std::string DiagnosticsCsv(const std::vector<FrameSummary>& frames) {
     } else {
       out << ",,";
     }
+    out << "," << f.brightness_change << ","
+        << (f.brightness_change_part >= 0 ? kPartNames[f.brightness_change_part]
+                                          : std::string_view("-"));
     out << "," << f.render_ms << "," << f.solve_ms << "," << message;
     for (double se : f.standard_error) out << "," << se;
     out << "\n";
@@ -157,6 +163,94 @@ Eigen::MatrixXd ReadStandardErrors(const std::string& path, int frames) {
     }
   }
   return errors;
+}
+
+namespace {
+
+struct BrightnessSample {
+  int frame;
+  double change;
+  std::string part;
+};
+
+BrightnessChangeSummary Summarize(const std::vector<BrightnessSample>& samples) {
+  BrightnessChangeSummary summary;
+  summary.recorded = true;
+  summary.frames = static_cast<int>(samples.size());
+  std::vector<double> magnitudes;
+  for (const BrightnessSample& sample : samples) {
+    if (sample.part.empty()) continue;  // no part had enough anchors in view
+    magnitudes.push_back(std::abs(sample.change));
+    if (summary.largest_frame < 0 || std::abs(sample.change) > std::abs(summary.largest)) {
+      summary.largest = sample.change;
+      summary.largest_frame = sample.frame;
+      summary.largest_part = sample.part;
+    }
+  }
+  summary.frames_measured = static_cast<int>(magnitudes.size());
+  if (!magnitudes.empty()) {
+    // The nearest-rank 90th percentile: a few frames (an arm over a leg) do not set it.
+    const size_t rank = static_cast<size_t>(std::ceil(0.9 * magnitudes.size())) - 1;
+    std::nth_element(magnitudes.begin(), magnitudes.begin() + rank, magnitudes.end());
+    summary.p90_abs = magnitudes[rank];
+  }
+  return summary;
+}
+
+}  // namespace
+
+BrightnessChangeSummary SummarizeBrightnessChange(const std::vector<FrameSummary>& frames) {
+  std::vector<BrightnessSample> samples;
+  for (const FrameSummary& f : frames) {
+    samples.push_back({f.frame, f.brightness_change,
+                       f.brightness_change_part >= 0
+                           ? std::string(kPartNames[f.brightness_change_part])
+                           : std::string()});
+  }
+  return Summarize(samples);
+}
+
+BrightnessChangeSummary ReadBrightnessChange(const std::string& path) {
+  std::istringstream in(ReadFileOrThrow(path));
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> header = SplitCsvLine(line);
+  const auto find = [&header](const char* name) {
+    return static_cast<size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const size_t change_column = find("brightness_change"),
+               part_column = find("brightness_change_part");
+  const size_t frame_column = find("frame");
+  if (change_column >= header.size() || part_column >= header.size()) return {};
+  std::vector<BrightnessSample> samples;
+  for (int row = 2; std::getline(in, line); ++row) {
+    if (line.empty()) continue;
+    const std::vector<std::string> cells = SplitCsvLine(line);
+    const std::string where = "line " + std::to_string(row);
+    BrightnessSample sample{row - 2, 0, ""};
+    if (frame_column < cells.size()) {
+      char* end = nullptr;
+      const long frame = std::strtol(cells[frame_column].c_str(), &end, 10);
+      if (end != cells[frame_column].c_str() && *end == '\0')
+        sample.frame = static_cast<int>(frame);
+    }
+    const std::string part = part_column < cells.size() ? cells[part_column] : "";
+    if (part != "-") {
+      if (std::find(kPartNames.begin(), kPartNames.end(), part) == kPartNames.end())
+        throw InputError(path, where, "brightness_change_part '" + part + "' is no part's name");
+      sample.part = part;
+    }
+    char* end = nullptr;
+    const std::string& cell = change_column < cells.size() ? cells[change_column] : "";
+    sample.change = std::strtod(cell.c_str(), &end);
+    if (cell.empty() || *end != '\0' || !std::isfinite(sample.change) || sample.change < -1 ||
+        sample.change > 1e3) {
+      throw InputError(path, where,
+                       "brightness_change '" + cell + "' is not a finite share in [-1, 1000]");
+    }
+    samples.push_back(sample);
+  }
+  return Summarize(samples);
 }
 
 FrameStatusCounts CountFrameStatuses(const std::string& path) {

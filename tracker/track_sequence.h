@@ -47,6 +47,23 @@ struct FrameStatusCounts {
 FrameStatusCounts CountFrameStatuses(const std::string& path);
 // How many rows have a status other than "ok" (weak or lost).
 int CountFramesNotOk(const std::string& path);
+// How far the parts' brightness moved from their first-frame appearance over a track
+// (FrameSummary::brightness_change, diagnostics.csv `brightness_change`): shading or a change of
+// exposure, which brightness constancy and the tracking noise's calibration leave out.
+struct BrightnessChangeSummary {
+  bool recorded = false;    // false: a diagnostics.csv written before the column was
+  int frames = 0;           // frames read
+  int frames_measured = 0;  // of them, frames with a part that had enough anchors in view
+  double p90_abs = 0;       // 90th percentile of |change| over those frames (share, 0-1)
+  double largest = 0;       // the change of largest magnitude (signed share)
+  int largest_frame = -1;   // its frame
+  std::string largest_part;
+};
+BrightnessChangeSummary SummarizeBrightnessChange(const std::vector<FrameSummary>& frames);
+// The same from a diagnostics.csv. A file without the column (written before it was) gives
+// recorded false. Throws InputError naming the file and line for a value that is not a finite
+// number in [-1, 1e3], or a part that is none of kPartNames.
+BrightnessChangeSummary ReadBrightnessChange(const std::string& path);
 // The same from the frames' summaries (the first `frames`).
 Eigen::MatrixXd StandardErrors(const std::vector<FrameSummary>& summaries, int frames);
 

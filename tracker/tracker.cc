@@ -1385,7 +1385,23 @@ bool Tracker::Solve(const Pyramid& next, const Pyramid* region, const DofVector&
     ShadingFit updated;
     if (FitShading(options_.shading, rows, &prior, &updated)) light_ = updated;
   }
-  // 5. The summary, of the accepted pose's normal equations at level 0.
+  // 5. The summary, of the accepted pose's normal equations at level 0, and of how far each part's
+  // brightness moved from its anchors' (uncompensated rows at the solved pose, every part).
+  if (options_.compensate_brightness || (options_.compensate_shading && refining_)) {
+    std::array<bool, kNumParts> all_parts;
+    all_parts.fill(true);
+    BuildRowsAt(points, set_weight, first_anchor, next, 0, 1, all_parts, *q, &rows);
+  }
+  const std::array<double, kNumParts> brightness = PartBrightnessChanges(options_.brightness, rows);
+  summary->brightness_change_part = -1;
+  summary->brightness_change = 0;
+  for (int part = 0; part < kNumParts; ++part) {
+    if (brightness[part] != 0 &&
+        std::abs(brightness[part]) >= std::abs(summary->brightness_change)) {
+      summary->brightness_change_part = part;
+      summary->brightness_change = brightness[part];
+    }
+  }
   summary->residual_rms =
       equations.inliers ? std::sqrt(equations.inlier_square_sum / equations.inliers) : 0.0;
   DofMatrix A = equations.hessian;

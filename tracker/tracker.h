@@ -166,6 +166,12 @@ struct FrameSummary {
   double silhouette_iou = 0;         // rendered model against thresholded foreground, 0-1
   double worst_part_foreground = 0;  // least share of a judged part's pixels on foreground, 0-1
   int worst_part = -1;               // that part (docs/contracts.md order), -1 when none judged
+  // The part whose brightness moved furthest from its first-frame appearance, and by how much
+  // (signed share: -0.1 is 10% darker; PartBrightnessChanges), at the solved pose; -1 and 0 when
+  // no part had enough anchors in view. Shading or exposure: the tracking noise's draws were
+  // calibrated on frames without it (docs/tracker.md, "Brightness change").
+  int brightness_change_part = -1;
+  double brightness_change = 0;
   std::array<double, kNumDofs> standard_error{};  // rad or m, from the solve's covariance
   // Frame 0 only, when a background is known: how well the silhouette alone pins each DOF's
   // absolute value at the hand fit (rad or m; SilhouetteStandardErrors), and which DOFs it does

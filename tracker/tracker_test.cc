@@ -320,6 +320,43 @@ TEST_CASE("tracker/standard_errors_read_back_from_diagnostics_csv", "[tracker]")
   fs::remove(file);
 }
 
+TEST_CASE("tracker/brightness_change_reads_back_from_diagnostics_csv_and_a_bad_one_is_refused",
+          "[tracker]") {
+  // Ten frames: part 3 darker by 1..10% (frame i by i%), and one frame with no part measured.
+  std::vector<FrameSummary> frames(11);
+  for (int i = 0; i < 11; ++i) {
+    frames[i].frame = i;
+    frames[i].brightness_change_part = i == 0 ? -1 : 3;
+    frames[i].brightness_change = i == 0 ? 0 : -0.01 * i;
+  }
+  const BrightnessChangeSummary summary = SummarizeBrightnessChange(frames);
+  CHECK(summary.recorded);
+  CHECK(summary.frames == 11);
+  CHECK(summary.frames_measured == 10);
+  CHECK(summary.p90_abs == Approx(0.09).margin(1e-12));  // nearest rank: the 9th of 10
+  CHECK(summary.largest == Approx(-0.10).margin(1e-12));
+  CHECK(summary.largest_frame == 10);
+  CHECK(summary.largest_part == std::string(kPartNames[3]));
+  const fs::path dir = FreshTestDir("brightness_change");
+  const fs::path file = dir / "diagnostics.csv";
+  WriteFileAtomically(file, DiagnosticsCsv(frames));
+  const BrightnessChangeSummary read = ReadBrightnessChange(file.string());
+  CHECK(read.recorded);
+  CHECK(read.frames_measured == 10);
+  CHECK(read.p90_abs == Approx(summary.p90_abs).margin(1e-9));
+  CHECK(read.largest_frame == 10);
+  CHECK(read.largest_part == summary.largest_part);
+  // A file from before the column: not recorded, not refused.
+  WriteFileAtomically(file, "frame,status\n0,ok\n");
+  CHECK_FALSE(ReadBrightnessChange(file.string()).recorded);
+  WriteFileAtomically(file, "frame,brightness_change,brightness_change_part\n0,nan,trunk\n");
+  CHECK_THROWS_WITH(ReadBrightnessChange(file.string()),
+                    Catch::Contains("line 2") && Catch::Contains("brightness_change 'nan'"));
+  WriteFileAtomically(file, "frame,brightness_change,brightness_change_part\n0,0.1,tail\n");
+  CHECK_THROWS_WITH(ReadBrightnessChange(file.string()), Catch::Contains("'tail' is no part"));
+  fs::remove_all(dir);
+}
+
 TEST_CASE("tracker/the_silhouette_says_which_dofs_of_the_hand_fit_it_cannot_check",
           "[tracker][foreground]") {
   // The paper's frontal view: the skier comes toward the camera. Knee flexion and the pelvis's
