@@ -116,6 +116,7 @@ SkierOutcome RunSkier(const SkierInput& input, const BodyModel& model, const Run
   outcome.run.lost = result.lost;
   outcome.run.message = result.message;
   outcome.run.reacquired_frames = result.reacquired_frames;
+  outcome.run.brightness = SummarizeBrightnessChange(result.frames);
   WriteTrajectoryCsv(skier_dir / "truth.csv", truth_position);
   WriteTrajectoryCsv(skier_dir / "truth_velocity.csv", truth_velocity);
   if (!result.lost) {
@@ -133,8 +134,7 @@ SkierOutcome RunSkier(const SkierInput& input, const BodyModel& model, const Run
   outcome.tracked.position = result.position.values;
   outcome.tracked.weak_track = outcome.run.status == "weak";
   outcome.tracked.tracker_not_as_calibrated = JoinedOptions(OptionsNotAsCalibrated(options));
-  outcome.tracked.frames_not_as_calibrated =
-      FramesNotAsCalibrated(SummarizeBrightnessChange(result.frames));
+  outcome.tracked.frames_not_as_calibrated = FramesNotAsCalibrated(outcome.run.brightness);
   // Draws of the tracking noise in the smoothed velocity: the scores' de-biased values, intervals
   // and order probabilities (evaluator/README.md), reproducible per skier name.
   if (!result.lost && options.smooth) {
@@ -228,6 +228,8 @@ RunReport RunPipeline(const RunRequest& request, ProgressReporter* progress) {
       }
     } else {
       if (outcome.run.status == "weak") report.weak.push_back(outcome.run.name);
+      if (!outcome.tracked.frames_not_as_calibrated.empty())
+        report.frames_unlike_calibration.push_back(outcome.run.name);
       tracked.push_back(std::move(outcome.tracked));
     }
     truth.push_back(std::move(outcome.truth));
@@ -294,6 +296,7 @@ nlohmann::ordered_json RunReportToJson(const RunReport& report) {
   json["complete"] = report.lost.empty();
   json["lost"] = report.lost;
   json["rests_on_weak_tracks"] = report.weak;
+  json["frames_unlike_calibration"] = report.frames_unlike_calibration;
   json["tracker"] = {{"refine_hand_fit", report.hand_fit_refined},
                      {"brightness", report.brightness},
                      {"shading", report.shading}};
@@ -319,6 +322,12 @@ nlohmann::ordered_json RunReportToJson(const RunReport& report) {
          {"reacquired_frames", run.reacquired_frames},
          {"undetermined_by_silhouette",
           run.undetermined_by_silhouette ? Json(*run.undetermined_by_silhouette) : Json(nullptr)},
+         {"brightness_change", run.brightness.frames_measured > 0
+                                   ? Json({{"p90_abs", run.brightness.p90_abs},
+                                           {"largest", run.brightness.largest},
+                                           {"largest_part", run.brightness.largest_part},
+                                           {"largest_frame", run.brightness.largest_frame}})
+                                   : Json(nullptr)},
          {"min_velocity_correlation", a.min_evaluated_correlation},
          {"mean_joint_rmse_deg", a.mean_joint_rmse_rad * 180 / M_PI},
          {"max_joint_rmse_deg", a.max_joint_rmse_rad * 180 / M_PI},

@@ -13,6 +13,7 @@
 #include "pipeline/progress.h"
 #include "render/gl_context.h"
 #include "scenarios/scenario.h"
+#include "tracker/track_sequence.h"
 #include "tracker/tracker.h"
 
 namespace skiskill {
@@ -50,6 +51,9 @@ struct SkierRun {
   // background: a clip too short, or the silhouette check off).
   std::optional<std::vector<std::string>> undetermined_by_silhouette;
   std::vector<int> reacquired_frames;  // where the track was lost and re-acquired (weak frames)
+  // How far the parts' brightness moved from frame 0's (shading, exposure, or a part off its
+  // place).
+  BrightnessChangeSummary brightness;
   std::string status = "ok";  // "ok", "weak" (some frames weak), "lost" (left out of the ranking)
   bool lost = false;
   std::string message;  // why the track was lost
@@ -64,6 +68,9 @@ struct RunReport {
   std::vector<std::string> check_presets;
   std::vector<std::string> lost;  // skiers whose track was lost: not ranked from tracked data
   std::vector<std::string> weak;  // skiers ranked on a track with weak frames
+  // Skiers ranked on a track whose frames it measured to be unlike the calibration's
+  // (SkierMotion::frames_not_as_calibrated): their intervals claim no measured coverage.
+  std::vector<std::string> frames_unlike_calibration;
   bool agrees = false;            // every checked preset's tracked ranking equals expected_order
   bool matches_truth = false;     // ... and equals the ranking from the truth
   bool hand_fit_refined = false;  // the tracker refined each first pose (the ladder's tracker:)

@@ -122,7 +122,8 @@ std::string FramesNotAsCalibrated(const BrightnessChangeSummary& brightness) {
       << "% on more than a tenth of the frames (90th percentile " << 100 * brightness.p90_abs
       << "%; most " << brightness.largest_part << " at frame " << brightness.largest_frame << ", "
       << (brightness.largest > 0 ? "+" : "") << 100 * brightness.largest
-      << "%): shading or exposure, under which the tracking noise's draws understate the error";
+      << "%): shading or exposure, under which the tracking noise's draws understate the "
+         "error, or a part tracked off its place";
   return out.str();
 }
 

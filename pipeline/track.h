@@ -55,12 +55,13 @@ TrackResult TrackIntoFolder(const BodyModel& model, FrameSource* source, const D
 // a folder written before it was). Throws InputError naming the file when it is malformed.
 std::string TrackerNotAsCalibrated(const std::filesystem::path& track_dir);
 // The largest 90th percentile over a track's frames of the parts' brightness change
-// (BrightnessChangeSummary::p90_abs, a share) that its intervals' calibration holds for. On the
-// noise-free renders the coverage was measured on it stays under 0.016 (0.008-0.011 over the
-// smoothness and paper ladders' 8 s clips); under the sensor's blur, noise and JPEG it is
-// 0.030-0.042; under shading (`render.lighting`) 0.13-0.14, where the tracking noise's draws
-// understate the error about twofold (docs/tracker.md, "Brightness change").
-inline constexpr double kCalibratedBrightnessChange = 0.05;
+// (BrightnessChangeSummary::p90_abs, a share) that its intervals' calibration holds for: between
+// the largest measured without shading and the smallest with it (docs/tracker.md, "Brightness
+// change"; 8 s clips of the paper and smoothness ladders): noise-free as the coverage was measured
+// 0.007-0.009, a plain suit 0.002-0.004, the real camera's blur, noise and JPEG 0.022-0.042;
+// under shading (`render.lighting`) 0.117-0.130, and with a plain suit 0.092-0.107, where the
+// tracking noise's draws understate the error about twofold.
+inline constexpr double kCalibratedBrightnessChange = 0.06;
 
 // For SkierMotion::frames_not_as_calibrated: "" when the track's brightness change is within
 // kCalibratedBrightnessChange; else what it was, in words; or that it was not recorded (a

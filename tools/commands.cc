@@ -79,6 +79,15 @@ std::function<int()> DefineRunCommand(CLI::App* app) {
       summary += "\n  these rankings rest on tracks with weak frames:" + names +
                  " (tracking.frames_weak in report.json)";
     }
+    if (!report.frames_unlike_calibration.empty()) {
+      std::string names;
+      for (const std::string& name : report.frames_unlike_calibration) names += " " + name;
+      summary +=
+          "\n  these tracks' frames are unlike those the intervals were calibrated on (a "
+          "part's brightness moved from frame 0's: shading or exposure), so their "
+          "intervals claim no measured coverage:" +
+          names + " (tracking.brightness_change in report.json)";
+    }
     // Neighbours whose order the tracking noise and model error leave in doubt, and those whose
     // probability is not a calibrated one (a weak track). When every order rests on a weak track,
     // one line says so instead of naming each.
