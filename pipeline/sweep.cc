@@ -186,6 +186,9 @@ Json RunCell(const Sweep& sweep, const SweepCell& cell, const fs::path& cell_dir
            {"smoothness_resampled_tracked", mean(tracked.smoothness_resampled)},
            {"smoothness_resampled_truth", mean(truth.smoothness_resampled)},
            {"weak_track", tracked.weak_track},
+           {"brightness_change_p90",
+            run.brightness.frames_measured > 0 ? Json(run.brightness.p90_abs) : Json(nullptr)},
+           {"frames_unlike_calibration", !tracked.frames_not_as_calibrated.empty()},
            {"scores", scores}});
     }
     json["skiers"] = skiers;
@@ -288,6 +291,14 @@ void WriteResults(const Sweep& sweep, const std::vector<Json>& cells, const fs::
       if (skier.contains("weak_track"))
         tidy << prefix << "," << name << ",weak_track," << (skier["weak_track"].get<bool>() ? 1 : 0)
              << "\n";
+      if (skier.contains("brightness_change_p90") && skier["brightness_change_p90"].is_number()) {
+        tidy << prefix << "," << name << ",brightness_change_p90,"
+             << Number(skier["brightness_change_p90"].get<double>()) << "\n";
+      }
+      if (skier.contains("frames_unlike_calibration")) {
+        tidy << prefix << "," << name << ",frames_unlike_calibration,"
+             << (skier["frames_unlike_calibration"].get<bool>() ? 1 : 0) << "\n";
+      }
       if (skier.contains("scores")) {
         for (std::string_view preset : kIntervalPresets) {
           const Json& entry = skier["scores"][std::string(preset)];

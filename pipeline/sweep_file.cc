@@ -237,6 +237,14 @@ Json ParseCellJson(const std::string& text, const std::string& path,
     // Cells written before the scores were recorded lack these two; when present they are checked.
     if (skier.contains("weak_track"))
       need(skier, "skiers[]", "weak_track", &Json::is_boolean, "true or false");
+    // Cells written before the brightness change was measured lack these; checked when present.
+    if (skier.contains("frames_unlike_calibration")) {
+      need(skier, "skiers[]", "frames_unlike_calibration", &Json::is_boolean, "true or false");
+    }
+    if (skier.contains("brightness_change_p90") && !skier["brightness_change_p90"].is_null() &&
+        !skier["brightness_change_p90"].is_number()) {
+      fail("skiers[].brightness_change_p90", "expected a number or null");
+    }
     if (skier.contains("scores")) {
       const Json& scores = need(skier, "skiers[]", "scores", &Json::is_object, "an object");
       for (std::string_view preset : kIntervalPresets) {

@@ -62,6 +62,10 @@ TEST_CASE("a small sweep: the noise-free cell agrees and a rerun is identical", 
     // the paper's is 0.129 under), the de-biased smoothness is nearer the truth than the paper's,
     // and every interval holds the truth.
     CHECK(skier["weak_track"] == false);
+    // Noise-free, unlit: the parts' brightness stays as frame 0's (docs/tracker.md).
+    REQUIRE(skier["brightness_change_p90"].is_number());
+    CHECK(skier["brightness_change_p90"].get<double>() < 0.02);
+    CHECK(skier["frames_unlike_calibration"] == false);
     for (const char* preset : {"similarity", "smoothness", "combined"}) {
       INFO(skier["name"] << " " << preset);
       const auto& scores = skier["scores"][preset];
@@ -194,6 +198,16 @@ TEST_CASE("a cell.json's scores are checked field by field, and may be absent in
   weak["skiers"][0]["weak_track"] = 1;
   CHECK_THROWS_WITH(ParseCellJson(weak.dump(), "bad/cell.json", factors),
                     Catch::Contains("skiers[].weak_track"));
+  nlohmann::ordered_json unlike = with;
+  unlike["skiers"][0]["frames_unlike_calibration"] = "yes";
+  CHECK_THROWS_WITH(ParseCellJson(unlike.dump(), "bad/cell.json", factors),
+                    Catch::Contains("skiers[].frames_unlike_calibration"));
+  nlohmann::ordered_json brightness = with;
+  brightness["skiers"][0]["brightness_change_p90"] = "0.1";
+  CHECK_THROWS_WITH(ParseCellJson(brightness.dump(), "bad/cell.json", factors),
+                    Catch::Contains("skiers[].brightness_change_p90"));
+  brightness["skiers"][0]["brightness_change_p90"] = nullptr;
+  CHECK_NOTHROW(ParseCellJson(brightness.dump(), "bad/cell.json", factors));
 }
 
 TEST_CASE("a failed cell is reported, never cached, and retried", "[sweep]") {
