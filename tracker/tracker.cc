@@ -1386,7 +1386,8 @@ bool Tracker::Solve(const Pyramid& next, const Pyramid* region, const DofVector&
     if (FitShading(options_.shading, rows, &prior, &updated)) light_ = updated;
   }
   // 5. The summary, of the accepted pose's normal equations at level 0, and of how far each part's
-  // brightness moved from its anchors' (uncompensated rows at the solved pose, every part).
+  // brightness moved from its anchors': on the level-0 rows at the solved pose, rebuilt
+  // uncompensated (every part) where a compensation changed them.
   if (options_.compensate_brightness || (options_.compensate_shading && refining_)) {
     std::array<bool, kNumParts> all_parts;
     all_parts.fill(true);
