@@ -25,14 +25,15 @@ GlBackend ParseGlBackend(std::string_view name);
 // default member initialisers, so the CLI builds them inside its try (tools/main.cc: exit 2).
 GlBackend DefaultGlBackend();
 
-// Between the driver's bookkeeping and its drawing. Held exclusively while a context is made or
-// destroyed (GlContext::Create and the destructors take it themselves) and while a renderer sets
-// up or tears down its shaders, meshes and textures; held shared while a renderer draws and reads
-// back. So contexts are made and torn down one at a time, never while another thread draws, and
-// drawing stays parallel. Each skier's thread makes its own contexts (the render's, the
-// tracker's), and Mesa 22's llvmpipe has had sporadic crashes from contexts made and torn down on
-// many threads at once (reported by other projects' CI; a crash of unknown cause in this
-// project's CI, never reproduced here, led to this lock).
+// One GL call sequence at a time, process-wide. Held exclusively while a context is made or
+// destroyed (GlContext::Create and the destructors take it themselves), while a renderer sets up
+// or tears down its shaders, meshes and textures, and while it draws and reads back (Render,
+// RenderGeometry). Each skier's thread makes its own contexts (the render's, the tracker's).
+// Mesa 22's llvmpipe has had sporadic crashes with contexts on many threads: first with contexts
+// made and torn down at once (reported by other projects' CI), and on 2026-12-25, with drawing
+// still shared, a SIGSEGV inside swrast_dri under Renderer::Draw from the tracker's visibility
+// render in a 2-job `run` (CI, long/paper_20s; likely the same once locally in knobs/symmetry),
+// not reproduced in 10 reruns. So drawing is serialised too: the solves stay parallel.
 std::shared_mutex& GlLifetimeMutex();
 
 class GlContext {

@@ -302,7 +302,7 @@ void Renderer::EnsureFramebuffer(int width, int height) {
 
 void Renderer::Render(const Camera& camera, const BodyData& pose, const BodyData* next_pose,
                       bool ground_truth, RenderedFrame* frame, std::uint32_t parts) {
-  std::shared_lock<std::shared_mutex> drawing(GlLifetimeMutex());  // gl_context.h
+  std::unique_lock<std::shared_mutex> drawing(GlLifetimeMutex());  // gl_context.h
   const auto start = std::chrono::steady_clock::now();
   Draw(camera, pose, next_pose, /*colour=*/true, ground_truth, parts);
   timings_.draw_ms = MsSince(start);
@@ -324,7 +324,7 @@ void Renderer::Render(const Camera& camera, const BodyData& pose, const BodyData
 
 void Renderer::RenderGeometry(const Camera& camera, const BodyData& pose, RenderedFrame* frame,
                               std::uint32_t parts) {
-  std::shared_lock<std::shared_mutex> drawing(GlLifetimeMutex());  // gl_context.h
+  std::unique_lock<std::shared_mutex> drawing(GlLifetimeMutex());  // gl_context.h
   const auto start = std::chrono::steady_clock::now();
   Draw(camera, pose, nullptr, /*colour=*/false, /*geometry=*/true, parts);
   timings_.draw_ms = MsSince(start);
