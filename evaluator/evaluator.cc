@@ -745,7 +745,7 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
       const MeasuredCoverage* measured =
           MeasuredCoverageAt(report.interval_measured_coverage, s.fps, u.periods_pooled);
       std::string measured_on;
-      const bool calibrated_tracker =
+      const bool as_calibrated =
           s.tracker_not_as_calibrated.empty() && s.frames_not_as_calibrated.empty();
       if (s.weak_track) {
         measured_on = "not measured on tracks with weak frames (measured_coverage null)";
@@ -786,8 +786,8 @@ nlohmann::ordered_json ReportToJson(const EvaluationReport& report) {
         const std::string preset(kIntervalPresets[p]);
         debiased_scores[preset] = Nullable(u.debiased_score[p]);
         auto coverage = [p, &s, &u, measured,
-                         calibrated_tracker](const std::array<double, 3> MeasuredCoverage::*which) {
-          return measured && !s.weak_track && calibrated_tracker && u.velocity_gain_undone
+                         as_calibrated](const std::array<double, 3> MeasuredCoverage::*which) {
+          return measured && !s.weak_track && as_calibrated && u.velocity_gain_undone
                      ? Json((measured->*which)[p])
                      : Json(nullptr);
         };
